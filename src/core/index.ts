@@ -1,0 +1,49 @@
+/**
+ * BVH core public API (pure TypeScript: no DOM, no three.js).
+ *
+ * Building
+ *   validateMesh(mesh): void                       throws MeshError naming the first bad vertex or index
+ *   buildBVH(mesh, options?): BVH                  validates first; options.strategy 'median' | 'sah-sweep' |
+ *                                                  'sah-binned' (default) | 'lbvh'; maxLeafSize (4), bins (16),
+ *                                                  costTraversal / costTriangle (1, 1), onProgress, recorder
+ *   The tree uses the flat format of format.ts (32 B/node, depth-first, left child = i + 1); primIndices maps leaf
+ *   order to input triangle indices; leafTriangles (optional) is a leaf-ordered vertex copy used by the queries.
+ *
+ * Queries (results always report INPUT-order triangle indices; ties at equal t go to the lowest index)
+ *   closestHit(bvh, mesh, ray, hit, options?): boolean   fills hit {t, prim, u, v}; prim -1, t Infinity on a miss
+ *   anyHit(bvh, mesh, ray, options?): boolean
+ *   traceClosestBatch(bvh, mesh, rays, outT, outPrim, options?): number   6 floats per ray, tMin 0, tMax Infinity
+ *   options.triangle 'watertight' (default, Woop et al. 2013) | 'moller'; options.counters are ADDED to.
+ *   A NaN or infinite ray component, a zero direction or tMin > tMax is a miss.
+ *   bruteForceClosestHit / bruteForceAnyHit: the reference the tests compare against.
+ *
+ * Maintenance and metrics
+ *   refit(bvh, mesh): { sahCost, buildSahCost, qualityRatio }   O(n) bottom-up after vertices move
+ *   sahCost(bvh): number                           normalized by the root area (see metrics.ts)
+ *   computeMetrics(bvh): BVHMetrics
+ *
+ * Primitives (shared with instrumented traversals in src/core/record/)
+ *   new PreparedRay(); prepareRay(pr, ox, oy, oz, dx, dy, dz, tMin, tMax): boolean; farLimit(best)
+ *   intersectRayAABB(pr, f32, wordOffset, limit): entry t or Infinity
+ *   intersectRayTriangleWatertight / intersectRayTriangleMoller(pr, tMax, verts, a, b, c): boolean (pr.t/u/v)
+ */
+export { MeshError } from './errors';
+export type { MeshErrorKind } from './errors';
+export { validateMesh, triangleCountOf } from './validate';
+export { buildBVH } from './build/index';
+export { closestHit, anyHit, traceClosestBatch } from './query/traverse';
+export type { Ray, Hit, TraversalCounters, QueryOptions } from './query/traverse';
+export { bruteForceClosestHit, bruteForceAnyHit } from './query/brute';
+export { PreparedRay, prepareRay, farLimit, TWO_GAMMA3 } from './query/ray';
+export {
+  intersectRayAABB,
+  intersectRayTriangleWatertight,
+  intersectRayTriangleMoller,
+  isZeroAreaTriangle,
+} from './query/primitives';
+export { refit } from './refit';
+export type { RefitResult } from './refit';
+export { sahCost, computeMetrics } from './metrics';
+export type { BVHMetrics } from './metrics';
+export * from './format';
+export type { Mesh, Strategy, TriangleTest, BuildOptions, BVH, BuildRecorder, SplitKind } from './types';

@@ -1,0 +1,257 @@
+/**
+ * Closest-hit and any-hit traversal of the flat BVH (format.ts): iterative, with a fixed module-level explicit stack,
+ * nearer child first by entry distance, pruning of boxes entered beyond the closest hit so far.
+ * No allocation per ray: the prepared ray, the stacks and the results are module-level scratch.
+ *
+ * Ties: among triangles hit at exactly the same t, the lowest input triangle index wins (as in brute force), so
+ * results do not depend on the tree.
+ */
+import { gatherLeafTriangles } from '../build/common';
+import type { BVH, Mesh, TriangleTest } from '../types';
+import { intersectRayAABB, intersectRayTriangleMoller, intersectRayTriangleWatertight } from './primitives';
+import { farLimit, PreparedRay, prepareRay } from './ray';
+
+export interface Ray {
+  ox: number;
+  oy: number;
+  oz: number;
+  dx: number;
+  dy: number;
+  dz: number;
+  tMin: number;
+  tMax: number;
+}
+/** A query result: prim = input-order triangle index, -1 on a miss (then t = Infinity). u, v weight vertices 1, 2. */
+export interface Hit {
+  t: number;
+  prim: number;
+  u: number;
+  v: number;
+}
+export interface TraversalCounters {
+  boxTests: number;
+  triangleTests: number;
+  nodesVisited: number;
+}
+export interface QueryOptions {
+  /** Ray/triangle test, default 'watertight'. */
+  triangle?: TriangleTest;
+  /** When given, the counts of this query are ADDED to it. */
+  counters?: TraversalCounters | null;
+}
+
+const pr = new PreparedRay();
+let stackNode = new Int32Array(256);
+let stackT = new Float64Array(256);
+// Results of the last traversal.
+let resT = Infinity;
+let resK = -1;
+let resU = 0;
+let resV = 0;
+// Counts of the last traversal.
+let cBox = 0;
+let cTri = 0;
+let cNodes = 0;
+
+function growStack(): void {
+  const n = new Int32Array(stackNode.length * 2);
+  n.set(stackNode);
+  stackNode = n;
+  const t = new Float64Array(stackT.length * 2);
+  t.set(stackT);
+  stackT = t;
+}
+
+/** The leaf-ordered triangle copy of a tree, made on first use when the tree came without one. */
+function trianglesOf(bvh: BVH, mesh: Mesh): Float32Array {
+  let tris = bvh.leafTriangles;
+  if (tris === undefined || tris.length !== 9 * bvh.primIndices.length) {
+    tris = gatherLeafTriangles(mesh, bvh.primIndices, new Float32Array(9 * bvh.primIndices.length));
+    bvh.leafTriangles = tris;
+  }
+  return tris;
+}
+
+/**
+ * Closest hit of the prepared ray `pr`; sets resT/resK/resU/resV (resK = leaf-order primitive, -1 on a miss)
+ * and the counts. `anyHit` stops at the first accepted hit.
+ */
+function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean): void {
+  const f32 = bvh.f32;
+  const u32 = bvh.u32;
+  const prims = bvh.primIndices;
+  let best = pr.tMax;
+  let bestPrim = 0x7fffffff;
+  let bestK = -1;
+  let bu = 0;
+  let bv = 0;
+  let limit = farLimit(best);
+  let nBox = 1;
+  let nTri = 0;
+  let nNodes = 0;
+  resK = -1;
+  resT = Infinity;
+  if (bvh.nodeCount === 0 || intersectRayAABB(pr, f32, 0, limit) === Infinity) {
+    cBox = bvh.nodeCount === 0 ? 0 : 1;
+    cTri = 0;
+    cNodes = 0;
+    return;
+  }
+  let node = 0;
+  let sp = 0;
+  for (;;) {
+    nNodes++;
+    const o = node << 3;
+    const meta = u32[o + 7];
+    if (meta >= 4) {
+      const first = u32[o + 6];
+      const end = first + (meta >>> 2);
+      for (let k = first; k < end; k++) {
+        nTri++;
+        const a = 9 * k;
+        const hit = moller
+          ? intersectRayTriangleMoller(pr, best, tris, a, a + 3, a + 6)
+          : intersectRayTriangleWatertight(pr, best, tris, a, a + 3, a + 6);
+        if (hit) {
+          const prim = prims[k];
+          if (pr.t < best || prim < bestPrim) {
+            best = pr.t;
+            bestPrim = prim;
+            bestK = k;
+            bu = pr.u;
+            bv = pr.v;
+            limit = farLimit(best);
+            if (anyHit) {
+              sp = 0;
+              break;
+            }
+          }
+        }
+      }
+      if (anyHit && bestK >= 0) break;
+    } else {
+      const left = node + 1;
+      const right = u32[o + 6];
+      const tl = intersectRayAABB(pr, f32, left << 3, limit);
+      const tr = intersectRayAABB(pr, f32, right << 3, limit);
+      nBox += 2;
+      if (tl !== Infinity) {
+        if (tr !== Infinity) {
+          if (sp === stackNode.length) growStack();
+          if (tr < tl) {
+            stackNode[sp] = left;
+            stackT[sp++] = tl;
+            node = right;
+          } else {
+            stackNode[sp] = right;
+            stackT[sp++] = tr;
+            node = left;
+          }
+        } else node = left;
+        continue;
+      } else if (tr !== Infinity) {
+        node = right;
+        continue;
+      }
+    }
+    // Pop the nearest pending subtree whose entry is not beyond the closest hit so far.
+    let found = false;
+    while (sp > 0) {
+      sp--;
+      if (stackT[sp] <= limit) {
+        node = stackNode[sp];
+        found = true;
+        break;
+      }
+    }
+    if (!found) break;
+  }
+  cBox = nBox;
+  cTri = nTri;
+  cNodes = nNodes;
+  if (bestK >= 0) {
+    resK = bestK;
+    resT = best;
+    resU = bu;
+    resV = bv;
+  }
+}
+
+function addCounters(c: TraversalCounters | null | undefined): void {
+  if (c !== null && c !== undefined) {
+    c.boxTests += cBox;
+    c.triangleTests += cTri;
+    c.nodesVisited += cNodes;
+  }
+}
+
+function missHit(hit: Hit): false {
+  hit.t = Infinity;
+  hit.prim = -1;
+  hit.u = 0;
+  hit.v = 0;
+  return false;
+}
+
+/** Closest hit along the ray within [tMin, tMax]. Fills `hit` (prim -1, t Infinity on a miss). */
+export function closestHit(bvh: BVH, mesh: Mesh, ray: Ray, hit: Hit, options?: QueryOptions): boolean {
+  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax)) return missHit(hit);
+  const tris = trianglesOf(bvh, mesh);
+  traverse(bvh, tris, options?.triangle === 'moller', false);
+  addCounters(options?.counters);
+  if (resK < 0) return missHit(hit);
+  hit.t = resT;
+  hit.prim = bvh.primIndices[resK];
+  hit.u = resU;
+  hit.v = resV;
+  return true;
+}
+
+/** True when the ray hits any triangle within [tMin, tMax] (shadow rays). */
+export function anyHit(bvh: BVH, mesh: Mesh, ray: Ray, options?: QueryOptions): boolean {
+  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax)) return false;
+  const tris = trianglesOf(bvh, mesh);
+  traverse(bvh, tris, options?.triangle === 'moller', true);
+  addCounters(options?.counters);
+  return resK >= 0;
+}
+
+/**
+ * Closest hits of many rays: `rays` holds 6 floats per ray (origin, direction), tMin 0, tMax Infinity.
+ * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
+ */
+export function traceClosestBatch(
+  bvh: BVH,
+  mesh: Mesh,
+  rays: Float32Array,
+  outT: Float32Array,
+  outPrim: Int32Array,
+  options?: QueryOptions,
+): number {
+  const n = (rays.length / 6) | 0;
+  if (outT.length < n || outPrim.length < n) throw new RangeError(`output arrays hold fewer than ${n} rays`);
+  const tris = trianglesOf(bvh, mesh);
+  const moller = options?.triangle === 'moller';
+  const counters = options?.counters;
+  const prims = bvh.primIndices;
+  let hits = 0;
+  for (let i = 0; i < n; i++) {
+    const r = 6 * i;
+    if (!prepareRay(pr, rays[r], rays[r + 1], rays[r + 2], rays[r + 3], rays[r + 4], rays[r + 5], 0, Infinity)) {
+      outT[i] = Infinity;
+      outPrim[i] = -1;
+      continue;
+    }
+    traverse(bvh, tris, moller, false);
+    addCounters(counters);
+    if (resK >= 0) {
+      outT[i] = resT;
+      outPrim[i] = prims[resK];
+      hits++;
+    } else {
+      outT[i] = Infinity;
+      outPrim[i] = -1;
+    }
+  }
+  return hits;
+}

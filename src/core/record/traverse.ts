@@ -1,0 +1,221 @@
+/**
+ * Instrumented closest-hit / any-hit traversal: the SAME algorithm as the fast path (../query/traverse.ts) — same
+ * primitives (intersectRayAABB, the two triangle tests, farLimit), same child order, same stack discipline, same
+ * pruning and tie rules — with a TraversalRecorder call at every decision. The fast path carries no recording code
+ * at all, so recording costs it nothing; tests/unit/record-traverse.test.ts asserts, on many random meshes and rays,
+ * every builder and both triangle tests, that this function's result and counts equal the fast path's.
+ *
+ * Not a hot path: it allocates a little per tree (the subtree triangle counts, cached) but nothing per node.
+ */
+import { gatherLeafTriangles } from '../build/common';
+import { intersectRayAABB, intersectRayTriangleMoller, intersectRayTriangleWatertight } from '../query/primitives';
+import { farLimit, PreparedRay, prepareRay, TWO_GAMMA3 } from '../query/ray';
+import type { Hit, QueryOptions, Ray, TraversalCounters } from '../query/traverse';
+import type { BVH, Mesh } from '../types';
+import { PRUNE_BEYOND_CLOSEST_HIT, PRUNE_MISSED, type TraversalRecorder } from './recorder';
+
+const pr = new PreparedRay();
+let stackNode = new Int32Array(256);
+let stackT = new Float64Array(256);
+const FAR_SCALE = 1 + TWO_GAMMA3;
+const NEAR_SCALE = 1 / FAR_SCALE;
+
+const subtreeCache = new WeakMap<BVH, Uint32Array>();
+
+/** Number of triangles under each node (leaves: their count), cached per tree. Children follow parents. */
+export function subtreeTriangleCounts(bvh: BVH): Uint32Array {
+  let c = subtreeCache.get(bvh);
+  if (c !== undefined && c.length === bvh.nodeCount) return c;
+  const n = bvh.nodeCount;
+  const u32 = bvh.u32;
+  c = new Uint32Array(n);
+  for (let i = n - 1; i >= 0; i--) {
+    const meta = u32[8 * i + 7];
+    c[i] = meta >= 4 ? meta >>> 2 : c[i + 1] + c[u32[8 * i + 6]];
+  }
+  subtreeCache.set(bvh, c);
+  return c;
+}
+
+/** The exit distance of the slab test (display only: the decisions use intersectRayAABB's entry distance). */
+function boxExit(f32: Float32Array, base: number, limit: number): number {
+  let tFar = Infinity;
+  let t = (f32[base + 3 - pr.nearX] - pr.ox) * pr.idx;
+  if (t < tFar) tFar = t;
+  t = (f32[base + 4 - pr.nearY] - pr.oy) * pr.idy;
+  if (t < tFar) tFar = t;
+  t = (f32[base + 5 - pr.nearZ] - pr.oz) * pr.idz;
+  if (t < tFar) tFar = t;
+  tFar = tFar >= 0 ? tFar * FAR_SCALE : tFar * NEAR_SCALE;
+  return tFar > limit ? limit : tFar;
+}
+
+function testBox(rec: TraversalRecorder, f32: Float32Array, node: number, parent: number, limit: number): number {
+  const t = intersectRayAABB(pr, f32, node << 3, limit);
+  if (t === Infinity) rec.boxTested(node, parent, false, NaN, NaN);
+  else rec.boxTested(node, parent, true, t, boxExit(f32, node << 3, limit));
+  return t;
+}
+
+function growStack(): void {
+  const n = new Int32Array(stackNode.length * 2);
+  n.set(stackNode);
+  stackNode = n;
+  const t = new Float64Array(stackT.length * 2);
+  t.set(stackT);
+  stackT = t;
+}
+
+export interface RecordedQueryOptions extends QueryOptions {
+  /** Stop at the first accepted hit (shadow ray), like anyHit. */
+  anyHit?: boolean;
+}
+
+/**
+ * Traces one ray through `bvh`, calling `rec` at every step, and returns what closestHit (or anyHit) returns.
+ * Fills `hit` like closestHit; counts are ADDED to options.counters like the fast path.
+ */
+export function recordTraversal(
+  bvh: BVH,
+  mesh: Mesh,
+  ray: Ray,
+  hit: Hit,
+  rec: TraversalRecorder,
+  options?: RecordedQueryOptions,
+): boolean {
+  const anyHit = options?.anyHit === true;
+  hit.t = Infinity;
+  hit.prim = -1;
+  hit.u = 0;
+  hit.v = 0;
+  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax)) {
+    rec.done(false, -1, Infinity, 0, 0, anyHit, 0, 0, 0);
+    return false;
+  }
+  let tris = bvh.leafTriangles;
+  if (tris === undefined || tris.length !== 9 * bvh.primIndices.length) {
+    tris = gatherLeafTriangles(mesh, bvh.primIndices, new Float32Array(9 * bvh.primIndices.length));
+    bvh.leafTriangles = tris;
+  }
+  const moller = options?.triangle === 'moller';
+  const f32 = bvh.f32;
+  const u32 = bvh.u32;
+  const prims = bvh.primIndices;
+  const skipped = subtreeTriangleCounts(bvh);
+  let best = pr.tMax;
+  let bestPrim = 0x7fffffff;
+  let bestK = -1;
+  let bu = 0;
+  let bv = 0;
+  let limit = farLimit(best);
+  let nBox = 0;
+  let nTri = 0;
+  let nNodes = 0;
+  if (bvh.nodeCount > 0) {
+    nBox = 1;
+    if (testBox(rec, f32, 0, -1, limit) === Infinity) {
+      rec.pruned(0, PRUNE_MISSED, skipped[0]);
+    } else {
+      let node = 0;
+      let sp = 0;
+      for (;;) {
+        nNodes++;
+        const o = node << 3;
+        const meta = u32[o + 7];
+        if (meta >= 4) {
+          const first = u32[o + 6];
+          const end = first + (meta >>> 2);
+          rec.leafEntered(node, first, meta >>> 2);
+          let stop = false;
+          for (let k = first; k < end; k++) {
+            nTri++;
+            const a = 9 * k;
+            const ok = moller
+              ? intersectRayTriangleMoller(pr, best, tris, a, a + 3, a + 6)
+              : intersectRayTriangleWatertight(pr, best, tris, a, a + 3, a + 6);
+            const prim = prims[k];
+            rec.triangleTested(node, prim, ok, ok ? pr.t : NaN);
+            if (ok && (pr.t < best || prim < bestPrim)) {
+              best = pr.t;
+              bestPrim = prim;
+              bestK = k;
+              bu = pr.u;
+              bv = pr.v;
+              limit = farLimit(best);
+              rec.closestHitImproved(prim, best, bu, bv);
+              if (anyHit) {
+                sp = 0;
+                stop = true;
+                break;
+              }
+            }
+          }
+          if (stop) break;
+        } else {
+          rec.nodeEntered(node, sp);
+          const left = node + 1;
+          const right = u32[o + 6];
+          const tl = testBox(rec, f32, left, node, limit);
+          const tr = testBox(rec, f32, right, node, limit);
+          nBox += 2;
+          if (tl !== Infinity) {
+            if (tr !== Infinity) {
+              if (sp === stackNode.length) growStack();
+              if (tr < tl) {
+                rec.childOrder(node, right, left);
+                stackNode[sp] = left;
+                stackT[sp++] = tl;
+                rec.pushed(left, sp);
+                node = right;
+              } else {
+                rec.childOrder(node, left, right);
+                stackNode[sp] = right;
+                stackT[sp++] = tr;
+                rec.pushed(right, sp);
+                node = left;
+              }
+            } else {
+              rec.pruned(right, PRUNE_MISSED, skipped[right]);
+              node = left;
+            }
+            continue;
+          } else if (tr !== Infinity) {
+            rec.pruned(left, PRUNE_MISSED, skipped[left]);
+            node = right;
+            continue;
+          }
+          rec.pruned(left, PRUNE_MISSED, skipped[left]);
+          rec.pruned(right, PRUNE_MISSED, skipped[right]);
+        }
+        // Pop the nearest pending subtree whose entry is not beyond the closest hit so far.
+        let found = false;
+        while (sp > 0) {
+          sp--;
+          const n = stackNode[sp];
+          rec.popped(n, sp);
+          if (stackT[sp] <= limit) {
+            node = n;
+            found = true;
+            break;
+          }
+          rec.pruned(n, PRUNE_BEYOND_CLOSEST_HIT, skipped[n]);
+        }
+        if (!found) break;
+      }
+    }
+  }
+  const c: TraversalCounters | null | undefined = options?.counters;
+  if (c !== null && c !== undefined) {
+    c.boxTests += nBox;
+    c.triangleTests += nTri;
+    c.nodesVisited += nNodes;
+  }
+  if (bestK >= 0) {
+    hit.t = best;
+    hit.prim = prims[bestK];
+    hit.u = bu;
+    hit.v = bv;
+  }
+  rec.done(bestK >= 0, hit.prim, hit.t, hit.u, hit.v, anyHit, nBox, nTri, nNodes);
+  return bestK >= 0;
+}

@@ -1,0 +1,374 @@
+/**
+ * PLY files (ASCII, binary little- and big-endian) through three.js's PLYLoader.
+ *
+ * PLYLoader is lenient: it silently drops faces that are not triangles or quads, reads past the end of
+ * truncated binary data (RangeError), loops over huge list counts, and stores out-of-range indices.
+ * So before calling it we check the header and walk the body once (cheap: no geometry is built),
+ * which lets errors name the line (ASCII) or byte offset (binary) and the face or vertex at fault.
+ */
+import { PLYLoader } from 'three/examples/jsm/loaders/PLYLoader.js';
+import type { Mesh } from '../core/types';
+import { MeshFileError, describeThrown } from './errors';
+import { checkMesh, mergeGeometryParts } from './geometry';
+import { withQuietConsole } from './quiet';
+import { firstNonTextByte } from './sniff';
+
+const TYPE_SIZES: Record<string, number> = {
+  char: 1, uchar: 1, int8: 1, uint8: 1,
+  short: 2, ushort: 2, int16: 2, uint16: 2,
+  int: 4, uint: 4, int32: 4, uint32: 4, float: 4, float32: 4,
+  double: 8, float64: 8,
+};
+const FLOAT_TYPES = new Set(['float', 'float32', 'double', 'float64']);
+/** Position property names PLYLoader accepts (see its getAttributeDescriptor). */
+const POSITION_NAMES = [['x', 'px', 'posx'], ['y', 'py', 'posy'], ['z', 'pz', 'posz']];
+const MAX_HEADER_BYTES = 1 << 20;
+
+interface PlyProperty {
+  name: string;
+  type: string;
+  list: boolean;
+  countType: string;
+}
+interface PlyElement {
+  name: string;
+  count: number;
+  properties: PlyProperty[];
+}
+export interface PlyHeader {
+  format: 'ascii' | 'binary_little_endian' | 'binary_big_endian';
+  elements: PlyElement[];
+  /** Byte offset where the body starts. */
+  bodyStart: number;
+  /** Number of header lines (the body starts on line headerLines + 1). */
+  headerLines: number;
+  vertexCount: number;
+  faceElement: PlyElement | null;
+  faceListName: string;
+}
+
+/** Parses and checks the header. Throws MeshFileError (bad-header / truncated / binary-garbage / no-triangles). */
+export function parsePlyHeader(fileName: string, bytes: Uint8Array): PlyHeader {
+  const limit = Math.min(bytes.length, MAX_HEADER_BYTES);
+  let end = -1;
+  for (let i = 0; i + 10 <= limit; i++) {
+    if (bytes[i] === 0x65 /* e */ && (i === 0 || bytes[i - 1] === 0x0a || bytes[i - 1] === 0x0d)) {
+      let match = true;
+      for (let k = 0; k < 10 && match; k++) match = bytes[i + k] === 'end_header'.charCodeAt(k);
+      if (match) {
+        end = i;
+        break;
+      }
+    }
+  }
+  if (end < 0) {
+    if (bytes.length < MAX_HEADER_BYTES) {
+      throw new MeshFileError(fileName, 'truncated', 'PLY header has no end_header line (file truncated or not a PLY file)');
+    }
+    throw new MeshFileError(fileName, 'bad-header', `PLY header has no end_header line in the first ${MAX_HEADER_BYTES} bytes`);
+  }
+  const garbage = firstNonTextByte(bytes, 0, end);
+  if (garbage >= 0) {
+    throw new MeshFileError(fileName, 'binary-garbage', `binary byte 0x${bytes[garbage].toString(16)} inside the PLY header`, {
+      byteOffset: garbage,
+    });
+  }
+  let bodyStart = end + 10;
+  if (bytes[bodyStart] === 0x0d && bytes[bodyStart + 1] === 0x0a) bodyStart += 2;
+  else if (bytes[bodyStart] === 0x0a || bytes[bodyStart] === 0x0d) bodyStart += 1;
+  else if (bodyStart < bytes.length) {
+    throw new MeshFileError(fileName, 'bad-header', 'end_header must be followed by a line break');
+  }
+  // PLYLoader finds the body as "end_header + one newline char, + 1 more if the first line ended in CRLF":
+  // mixed line endings would make it read binary data off by one byte, so refuse them.
+  const firstLineCrlf = bytes[3] === 0x0d && bytes[4] === 0x0a;
+  if (end + 11 + (firstLineCrlf ? 1 : 0) !== bodyStart && bodyStart < bytes.length) {
+    throw new MeshFileError(fileName, 'bad-header', 'mixed line endings in the PLY header (use all LF or all CRLF)');
+  }
+
+  const lines = new TextDecoder().decode(bytes.subarray(0, end)).split(/\r\n|\r|\n/);
+  if (lines[0].trim() !== 'ply') throw new MeshFileError(fileName, 'bad-header', 'PLY files must start with "ply"', { line: 1 });
+  let format: PlyHeader['format'] | null = null;
+  const elements: PlyElement[] = [];
+  for (let l = 1; l < lines.length; l++) {
+    const words = lines[l].trim().split(/\s+/);
+    const bad = (what: string) => new MeshFileError(fileName, 'bad-header', what, { line: l + 1 });
+    switch (words[0]) {
+      case '':
+      case 'comment':
+      case 'obj_info':
+        break;
+      case 'format':
+        if (words[1] !== 'ascii' && words[1] !== 'binary_little_endian' && words[1] !== 'binary_big_endian') {
+          throw bad(`unknown PLY format "${words[1] ?? ''}" (expected ascii, binary_little_endian or binary_big_endian)`);
+        }
+        format = words[1];
+        break;
+      case 'element': {
+        if (words.length !== 3 || !/^\d+$/.test(words[2])) throw bad(`malformed element line "${lines[l].trim()}"`);
+        elements.push({ name: words[1], count: Number(words[2]), properties: [] });
+        break;
+      }
+      case 'property': {
+        const el = elements[elements.length - 1];
+        if (!el) throw bad('property line before any element line');
+        if (words[1] === 'list') {
+          if (words.length !== 5 || !(words[2] in TYPE_SIZES) || !(words[3] in TYPE_SIZES)) {
+            throw bad(`malformed list property "${lines[l].trim()}"`);
+          }
+          if (FLOAT_TYPES.has(words[2])) throw bad(`list count type must be an integer type, not ${words[2]}`);
+          el.properties.push({ name: words[4], type: words[3], list: true, countType: words[2] });
+        } else {
+          if (words.length !== 3 || !(words[1] in TYPE_SIZES)) throw bad(`malformed property "${lines[l].trim()}"`);
+          el.properties.push({ name: words[2], type: words[1], list: false, countType: '' });
+        }
+        break;
+      }
+      default:
+        throw bad(`unknown PLY header line "${lines[l].trim().slice(0, 40)}"`);
+    }
+  }
+  if (!format) throw new MeshFileError(fileName, 'bad-header', 'PLY header has no format line');
+  const vertex = elements.find((e) => e.name === 'vertex');
+  if (!vertex) throw new MeshFileError(fileName, 'bad-header', 'PLY header has no vertex element');
+  for (const names of POSITION_NAMES) {
+    const p = vertex.properties.find((q) => names.includes(q.name));
+    if (!p) throw new MeshFileError(fileName, 'bad-header', `PLY vertex element has no ${names[0]} property`);
+    if (p.list) throw new MeshFileError(fileName, 'bad-header', `PLY vertex property ${p.name} must not be a list`);
+  }
+  const face = elements.find((e) => e.name === 'face') ?? null;
+  let faceListName = '';
+  if (face) {
+    const list = face.properties.find((p) => p.name === 'vertex_indices') ?? face.properties.find((p) => p.name === 'vertex_index');
+    if (!list) throw new MeshFileError(fileName, 'bad-header', 'PLY face element has no vertex_indices property');
+    if (!list.list) throw new MeshFileError(fileName, 'bad-header', `PLY face property ${list.name} must be a list`);
+    faceListName = list.name;
+  }
+  if (!face || face.count === 0) {
+    throw new MeshFileError(fileName, 'no-triangles', 'PLY file has no faces (a point cloud has no triangles to build a BVH of)');
+  }
+  return { format, elements, bodyStart, headerLines: lines.length, vertexCount: vertex.count, faceElement: face, faceListName };
+}
+
+function countSummary(h: PlyHeader): string {
+  return `header says ${h.vertexCount} vertices and ${h.faceElement!.count} faces`;
+}
+
+function faceSizeError(fileName: string, face: number, n: number, where: { line?: number; byteOffset?: number }): MeshFileError {
+  return n < 3
+    ? new MeshFileError(fileName, 'unsupported-polygon', `face ${face} has ${n} vertices (a face needs at least 3)`, where)
+    : new MeshFileError(
+        fileName,
+        'unsupported-polygon',
+        `face ${face} has ${n} vertices; only triangles and quads can be triangulated`,
+        where,
+      );
+}
+
+/** Result of walking the body: how many triangles the loader should produce, and where vertices are. */
+interface BodyScan {
+  triangles: number;
+  /** ASCII: 1-based line of each vertex (for error messages). */
+  vertexLines: Int32Array | null;
+  /** Binary: byte offset of vertex 0 and the vertex stride (0 if variable). */
+  vertexStart: number;
+  vertexStride: number;
+}
+
+function isSpace(b: number): boolean {
+  return b === 0x20 || b === 0x09 || b === 0x0a || b === 0x0d || b === 0x0b || b === 0x0c;
+}
+
+/** Walks an ASCII body token by token (as PLYLoader does), checking counts, list sizes and face indices. */
+function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyScan {
+  const garbage = firstNonTextByte(bytes, h.bodyStart);
+  if (garbage >= 0) {
+    throw new MeshFileError(fileName, 'binary-garbage', `binary byte 0x${bytes[garbage].toString(16)} in an ASCII PLY body`, {
+      byteOffset: garbage,
+    });
+  }
+  const n = bytes.length;
+  let at = h.bodyStart;
+  let line = h.headerLines + 1;
+  let tokStart = 0;
+  let tokLine = 0;
+  // Advances to the next token; returns false at the end of the data.
+  const next = (): boolean => {
+    while (at < n && isSpace(bytes[at])) {
+      if (bytes[at] === 0x0a || (bytes[at] === 0x0d && bytes[at + 1] !== 0x0a)) line++;
+      at++;
+    }
+    if (at >= n) return false;
+    tokStart = at;
+    tokLine = line;
+    while (at < n && !isSpace(bytes[at])) at++;
+    return true;
+  };
+  const tokenText = () => new TextDecoder().decode(bytes.subarray(tokStart, Math.min(at, tokStart + 24)));
+  // Parses the current token as a decimal integer (as PLY integer types are written), or NaN.
+  const tokenInt = (): number => {
+    let i = tokStart;
+    let sign = 1;
+    if (bytes[i] === 0x2d || bytes[i] === 0x2b) {
+      if (bytes[i] === 0x2d) sign = -1;
+      i++;
+    }
+    if (i >= at) return NaN;
+    let v = 0;
+    for (; i < at; i++) {
+      const d = bytes[i] - 0x30;
+      if (d < 0 || d > 9) return NaN;
+      v = v * 10 + d;
+    }
+    return sign * v;
+  };
+  const remaining = n - at;
+  for (const el of h.elements) {
+    // Each value takes at least 2 bytes (a digit and a separator): a larger count cannot fit.
+    if (el.count * el.properties.length > remaining / 2 + 1) {
+      throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the file is far too short for ${el.count} ${el.name} elements`);
+    }
+  }
+  const vertexLines = new Int32Array(h.vertexCount);
+  let triangles = 0;
+  for (const el of h.elements) {
+    const isVertex = el.name === 'vertex';
+    const isFace = el === h.faceElement;
+    for (let j = 0; j < el.count; j++) {
+      for (let p = 0; p < el.properties.length; p++) {
+        const prop = el.properties[p];
+        if (!next()) {
+          throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, { line });
+        }
+        if (p === 0 && isVertex) vertexLines[j] = tokLine;
+        if (!prop.list) continue;
+        const count = tokenInt();
+        if (!(count >= 0)) {
+          throw new MeshFileError(fileName, 'syntax', `${el.name} ${j}: list length "${tokenText()}" is not a non-negative integer`, {
+            line: tokLine,
+          });
+        }
+        const isIndexList = isFace && prop.name === h.faceListName;
+        if (isIndexList && (count < 3 || count > 4)) throw faceSizeError(fileName, j, count, { line: tokLine });
+        if (isIndexList) triangles += count - 2;
+        for (let k = 0; k < count; k++) {
+          if (!next()) {
+            throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, { line });
+          }
+          if (!isIndexList) continue;
+          const v = tokenInt();
+          if (Number.isNaN(v)) {
+            throw new MeshFileError(fileName, 'syntax', `face ${j}: vertex index "${tokenText()}" is not an integer`, { line: tokLine });
+          }
+          if (v < 0 || v >= h.vertexCount) {
+            throw new MeshFileError(
+              fileName,
+              'index-out-of-range',
+              `face ${j} references vertex ${v}, but there are only ${h.vertexCount} vertices (0..${h.vertexCount - 1})`,
+              { line: tokLine },
+            );
+          }
+        }
+      }
+    }
+  }
+  return { triangles, vertexLines, vertexStart: 0, vertexStride: 0 };
+}
+
+/** Walks a binary body, checking that the data is long enough and that faces and indices are valid. */
+function scanBinaryBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyScan {
+  const little = h.format === 'binary_little_endian';
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const n = bytes.length;
+  const truncated = (el: PlyElement, j: number) =>
+    new MeshFileError(fileName, 'truncated', `truncated binary PLY: ${countSummary(h)}, but the data ends at byte ${n} (in ${el.name} ${j})`, {
+      byteOffset: n,
+    });
+  const readInt = (type: string, at: number): number => {
+    switch (TYPE_SIZES[type]) {
+      case 1:
+        return type === 'char' || type === 'int8' ? view.getInt8(at) : view.getUint8(at);
+      case 2:
+        return type === 'short' || type === 'int16' ? view.getInt16(at, little) : view.getUint16(at, little);
+      case 4:
+        if (type === 'float' || type === 'float32') return view.getFloat32(at, little);
+        return type === 'int' || type === 'int32' ? view.getInt32(at, little) : view.getUint32(at, little);
+      default:
+        return view.getFloat64(at, little);
+    }
+  };
+  let at = h.bodyStart;
+  let triangles = 0;
+  let vertexStart = 0;
+  let vertexStride = 0;
+  for (const el of h.elements) {
+    const fixed = el.properties.every((p) => !p.list);
+    if (el.name === 'vertex') vertexStart = at;
+    if (fixed) {
+      const stride = el.properties.reduce((s, p) => s + TYPE_SIZES[p.type], 0);
+      if (el.name === 'vertex') vertexStride = stride;
+      if (at + stride * el.count > n) throw truncated(el, Math.floor((n - at) / Math.max(stride, 1)));
+      at += stride * el.count;
+      continue;
+    }
+    const isFace = el === h.faceElement;
+    for (let j = 0; j < el.count; j++) {
+      for (const prop of el.properties) {
+        if (!prop.list) {
+          at += TYPE_SIZES[prop.type];
+          if (at > n) throw truncated(el, j);
+          continue;
+        }
+        const countSize = TYPE_SIZES[prop.countType];
+        if (at + countSize > n) throw truncated(el, j);
+        const countAt = at;
+        const count = readInt(prop.countType, at);
+        at += countSize;
+        const isIndexList = isFace && prop.name === h.faceListName;
+        if (count < 0) {
+          throw new MeshFileError(fileName, 'syntax', `${el.name} ${j} has a negative list length ${count}`, { byteOffset: countAt });
+        }
+        if (isIndexList && (count < 3 || count > 4)) throw faceSizeError(fileName, j, count, { byteOffset: countAt });
+        const itemSize = TYPE_SIZES[prop.type];
+        if (at + count * itemSize > n) throw truncated(el, j);
+        if (isIndexList) {
+          triangles += count - 2;
+          for (let k = 0; k < count; k++) {
+            const v = readInt(prop.type, at + k * itemSize);
+            if (!(Number.isInteger(v) && v >= 0 && v < h.vertexCount)) {
+              throw new MeshFileError(
+                fileName,
+                'index-out-of-range',
+                `face ${j} references vertex ${v}, but there are only ${h.vertexCount} vertices (0..${h.vertexCount - 1})`,
+                { byteOffset: at + k * itemSize },
+              );
+            }
+          }
+        }
+        at += count * itemSize;
+      }
+    }
+  }
+  return { triangles, vertexLines: null, vertexStart, vertexStride };
+}
+
+export function parsePly(fileName: string, bytes: Uint8Array): Mesh {
+  const header = parsePlyHeader(fileName, bytes);
+  const scan = header.format === 'ascii' ? scanAsciiBody(fileName, bytes, header) : scanBinaryBody(fileName, bytes, header);
+  const data = bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
+  let geometry;
+  try {
+    geometry = withQuietConsole(() => new PLYLoader().parse(data as ArrayBuffer)).value;
+  } catch (e) {
+    throw new MeshFileError(fileName, 'loader-error', `PLYLoader failed: ${describeThrown(e)}`, { cause: e });
+  }
+  const mesh = mergeGeometryParts(fileName, [{ geometry, matrix: null }]);
+  const got = mesh.indices ? mesh.indices.length / 3 : 0;
+  if (got !== scan.triangles) {
+    throw new MeshFileError(fileName, 'loader-error', `PLYLoader produced ${got} triangles where the file has ${scan.triangles}`);
+  }
+  return checkMesh(fileName, mesh, {
+    vertexLine: (v) => (scan.vertexLines ? scan.vertexLines[v] : undefined),
+    vertexByteOffset: (v) => (scan.vertexStride > 0 ? scan.vertexStart + v * scan.vertexStride : undefined),
+  });
+}

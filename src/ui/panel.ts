@@ -1,0 +1,154 @@
+/**
+ * The side panel: scene title, stats readout, depth range controls, status line and error banner.
+ * It renders what the app state says and reports user input through callbacks; it owns no state.
+ */
+import type { TreeStats } from '../worker/protocol';
+
+export interface PanelCallbacks {
+  onDepthRange(min: number, max: number): void;
+}
+
+function el<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Record<string, string> = {}, text?: string) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text !== undefined) e.textContent = text;
+  return e;
+}
+
+const STAT_ROWS: [keyof TreeStats | 'bytesPerNode', string][] = [
+  ['triangles', 'Triangles'],
+  ['nodes', 'Nodes'],
+  ['leaves', 'Leaves'],
+  ['maxDepth', 'Depth'],
+  ['sahCost', 'SAH cost'],
+  ['bytes', 'Tree bytes'],
+  ['bytesPerNode', 'Bytes / node'],
+  ['buildMs', 'Build time'],
+  ['strategy', 'Strategy'],
+];
+
+export class Panel {
+  readonly root: HTMLElement;
+  private readonly title: HTMLElement;
+  private readonly purpose: HTMLElement;
+  private readonly statCells = new Map<string, HTMLElement>();
+  private readonly depthMin: HTMLInputElement;
+  private readonly depthMax: HTMLInputElement;
+  private readonly depthMinOut: HTMLOutputElement;
+  private readonly depthMaxOut: HTMLOutputElement;
+  private readonly status: HTMLElement;
+  private readonly progress: HTMLProgressElement;
+  private readonly error: HTMLElement;
+
+  constructor(callbacks: PanelCallbacks) {
+    this.root = el('aside', { 'aria-label': 'Controls and statistics' });
+    this.title = el('h2', { 'data-testid': 'scene-title' });
+    this.purpose = el('p', { 'data-testid': 'scene-purpose' });
+    this.status = el('div', { class: 'status', role: 'status', 'data-testid': 'status' });
+    this.progress = el('progress', {
+      max: '1',
+      'data-testid': 'progress',
+      'aria-label': 'Progress',
+    }) as HTMLProgressElement;
+    this.progress.hidden = true;
+    this.error = el('div', { class: 'error', role: 'alert', 'data-testid': 'error' });
+
+    const stats = el('dl', { class: 'stats', 'data-testid': 'stats' });
+    for (const [key, label] of STAT_ROWS) {
+      const dd = el('dd', { 'data-testid': `stat-${key}` }, '–');
+      stats.append(el('dt', {}, label), dd);
+      this.statCells.set(key, dd);
+    }
+
+    const range = (id: string, label: string) => {
+      const input = el('input', {
+        type: 'range',
+        min: '0',
+        max: '0',
+        value: '0',
+        step: '1',
+        'data-testid': id,
+        id,
+      }) as HTMLInputElement;
+      const out = el('output', { for: id }) as HTMLOutputElement;
+      const wrap = el('label', { class: 'range' });
+      wrap.append(el('span', {}, label), input, out);
+      return { input, out, wrap };
+    };
+    const lo = range('depth-min', 'Depth from');
+    const hi = range('depth-max', 'Depth to');
+    this.depthMin = lo.input;
+    this.depthMax = hi.input;
+    this.depthMinOut = lo.out;
+    this.depthMaxOut = hi.out;
+    const emit = (changed: 'min' | 'max') => {
+      let a = Number(this.depthMin.value);
+      let b = Number(this.depthMax.value);
+      if (a > b) {
+        if (changed === 'min') b = a;
+        else a = b;
+        this.depthMin.value = String(a);
+        this.depthMax.value = String(b);
+      }
+      this.depthMinOut.value = String(a);
+      this.depthMaxOut.value = String(b);
+      callbacks.onDepthRange(a, b);
+    };
+    this.depthMin.addEventListener('input', () => emit('min'));
+    this.depthMax.addEventListener('input', () => emit('max'));
+
+    this.root.append(
+      this.title,
+      this.purpose,
+      this.status,
+      this.progress,
+      this.error,
+      el('h2', {}, 'Tree'),
+      stats,
+      el('h2', {}, 'Boxes shown'),
+      lo.wrap,
+      hi.wrap,
+    );
+  }
+
+  setScene(title: string, purpose: string): void {
+    this.title.textContent = title;
+    this.purpose.textContent = purpose;
+  }
+
+  setStatus(text: string, fraction?: number): void {
+    this.status.textContent = text;
+    this.progress.hidden = fraction === undefined;
+    if (fraction !== undefined) this.progress.value = fraction;
+  }
+
+  setError(message: string): void {
+    this.error.textContent = message;
+  }
+
+  setStats(s: TreeStats): void {
+    const fmt = new Intl.NumberFormat('en-US');
+    const put = (k: string, v: string) => {
+      const cell = this.statCells.get(k);
+      if (cell) cell.textContent = v;
+    };
+    put('triangles', fmt.format(s.triangles));
+    put('nodes', fmt.format(s.nodes));
+    put('leaves', fmt.format(s.leaves));
+    put('maxDepth', String(s.maxDepth));
+    put('sahCost', s.sahCost.toFixed(2));
+    put('bytes', fmt.format(s.bytes));
+    put('bytesPerNode', s.nodes ? (s.nodeBytes / s.nodes).toFixed(1) : '–');
+    put('buildMs', `${s.buildMs.toFixed(1)} ms (${s.engine})`);
+    put('strategy', s.strategy);
+  }
+
+  /** Sets the depth sliders' bounds to the tree's depth and selects [min, max]. */
+  setDepthBounds(maxDepth: number, min: number, max: number): void {
+    for (const input of [this.depthMin, this.depthMax]) input.max = String(Math.max(0, maxDepth));
+    this.depthMin.value = String(min);
+    this.depthMax.value = String(max);
+    this.depthMinOut.value = String(min);
+    this.depthMaxOut.value = String(max);
+  }
+}

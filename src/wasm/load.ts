@@ -1,0 +1,73 @@
+/**
+ * Loads and instantiates the WASM core (src/wasm/build/bvh.wasm, compiled from src/wasm/assembly/ by
+ * ensure-built.mjs). Works in Node (reads the file with fs; builds it first when missing, e.g. a fresh
+ * clone before `npm ci` ran) and in the browser or a worker (fetch of the URL Vite emits for the asset).
+ *
+ * The module imports its memory (env.memory) so the glue can cap the maximum size (maxMemoryMiB): the
+ * out-of-memory error path is then testable with a small cap.
+ */
+
+/** Raw exports of bvh.wasm. Pointers are byte offsets into `memory`. */
+export interface WasmExports {
+  heapBase(): number;
+  ensureMemory(bytes: number): number;
+  prepareTriangles(pos: number, idx: number, n: number, vertexCount: number, boxes: number, cents: number, prims: number): number;
+  beginBuild(boxes: number, cents: number, prims: number, nodes: number, stack: number): void;
+  lastMaxDepth(): number;
+  buildMedian(n: number, maxLeaf: number, keys: number): number;
+  buildBinned(n: number, maxLeaf: number, bins: number, costTraversal: number, costTriangle: number, scratch: number): number;
+  gatherTriangles(pos: number, idx: number, prims: number, triCount: number, tri: number): void;
+  refitNodes(nodes: number, nodeCount: number, tri: number): void;
+  traceClosest(
+    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
+    outT: number, outPrim: number, stack: number, test: number, tMin: number, tMax: number,
+  ): void;
+  traceAny(
+    nodes: number, nodeCount: number, tri: number, rays: number, rayCount: number,
+    outHit: number, stack: number, test: number, tMin: number, tMax: number,
+  ): void;
+}
+
+export interface LoadOptions {
+  /** Bytes of bvh.wasm or a compiled module (skips the file/fetch). */
+  source?: BufferSource | WebAssembly.Module;
+  /** Cap on linear memory in MiB (default: whatever the engine allows, 4 GiB for wasm32). */
+  maxMemoryMiB?: number;
+}
+
+export interface LoadedWasm {
+  exports: WasmExports;
+  memory: WebAssembly.Memory;
+}
+
+const WASM_URL = new URL('./build/bvh.wasm', import.meta.url);
+
+function isNode(): boolean {
+  return typeof process !== 'undefined' && typeof process.versions === 'object' && !!process.versions.node;
+}
+
+async function readWasmBytes(): Promise<BufferSource> {
+  if (isNode() && WASM_URL.protocol === 'file:') {
+    // Hidden from the bundler: these imports only ever run under Node.
+    const fs = await import(/* @vite-ignore */ 'node:fs/promises');
+    const { fileURLToPath } = await import(/* @vite-ignore */ 'node:url');
+    const path = fileURLToPath(WASM_URL);
+    const ensureUrl = new URL('./ensure-built.mjs', import.meta.url).href;
+    const { ensureWasmBuilt } = (await import(/* @vite-ignore */ ensureUrl)) as typeof import('./ensure-built.mjs');
+    await ensureWasmBuilt();
+    const buf = await fs.readFile(path);
+    return new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength);
+  }
+  const res = await fetch(WASM_URL);
+  if (!res.ok) throw new Error(`cannot load the WASM core from ${WASM_URL.href}: HTTP ${res.status}`);
+  return res.arrayBuffer();
+}
+
+export async function loadWasm(options: LoadOptions = {}): Promise<LoadedWasm> {
+  const maxPages = options.maxMemoryMiB !== undefined ? Math.max(2, Math.floor(options.maxMemoryMiB * 16)) : undefined;
+  const memory = new WebAssembly.Memory(maxPages !== undefined ? { initial: 2, maximum: maxPages } : { initial: 2 });
+  const src = options.source ?? (await readWasmBytes());
+  const module = src instanceof WebAssembly.Module ? src : await WebAssembly.compile(src);
+  const instance = await WebAssembly.instantiate(module, { env: { memory } });
+  return { exports: instance.exports as unknown as WasmExports, memory };
+}

@@ -1,0 +1,336 @@
+/**
+ * The WASM core behind a TypeScript API: lays out meshes, trees and ray batches in linear memory, calls the
+ * AssemblyScript kernels (src/wasm/assembly/) and copies results into the same BVH objects the TypeScript core
+ * makes (src/core/types.ts, node format of src/core/format.ts), so a tree built by either core can be traversed
+ * by either.
+ *
+ * Memory layout (byte offsets from heapBase, every region 16-byte aligned), rebuilt per scene:
+ *   scene:      positions (12 B/vertex) | indices (12 B/triangle, absent when non-indexed) | prims (4 B/tri)
+ *               | nodes (32 B/node; capacity 2n - 1 while building) | leaf-order triangles (36 B/tri)
+ *   transient:  build scratch (boxes 24 B/tri, centroids 24 B/tri, work stack 16 B/tri, keys/bins)
+ *               or a ray chunk (rays 24 B, outT 4 B, outPrim 4 B per ray) and the traversal stack.
+ * The scene stays resident: tracing the tree that was last built, traced or refitted uploads nothing.
+ * That cache is keyed on object identity (the BVH, its buffer, the mesh arrays); after changing a tree or
+ * mesh in place outside this core, call invalidate().
+ *
+ * Growing memory: every layout asks the module for the bytes it needs (memory.grow inside WASM); when the page
+ * cannot get them the call throws "mesh too large for WASM memory: needs N MiB" instead of trapping later.
+ */
+import { resolveOptions } from '../core/build/common';
+import { sahCost } from '../core/metrics';
+import type { RefitResult } from '../core/refit';
+import type { BuildOptions, BVH, Mesh, TriangleTest } from '../core/types';
+import { triangleCountOf, validateMesh } from '../core/validate';
+import { loadWasm, type LoadOptions, type WasmExports } from './load';
+
+export interface WasmTraceOptions {
+  /** 'watertight' (default, Woop et al. 2013) or 'moller'. */
+  triangle?: TriangleTest;
+  /** Ray interval; defaults 0 and Infinity like traceClosestBatch of the TS core. */
+  tMin?: number;
+  tMax?: number;
+}
+
+/** Rays per WASM call: bounds the transient memory of a batch (24 + 8 B per ray) whatever the batch size. */
+const RAY_CHUNK = 1 << 16;
+const MIB = 1024 * 1024;
+
+const align16 = (x: number): number => (x + 15) & ~15;
+
+interface Scene {
+  bvh: BVH | null;
+  buffer: ArrayBuffer | null;
+  positions: Float32Array | null;
+  indices: Uint32Array | null;
+  nodes: number;
+  nodeCount: number;
+  prims: number;
+  tri: number;
+  triCount: number;
+  maxDepth: number;
+  end: number;
+}
+
+export class WasmCore {
+  private readonly ex: WasmExports;
+  private readonly memory: WebAssembly.Memory;
+  private readonly base: number;
+  private scene: Scene | null = null;
+
+  constructor(ex: WasmExports, memory: WebAssembly.Memory) {
+    this.ex = ex;
+    this.memory = memory;
+    this.base = ex.heapBase();
+  }
+
+  /** Bytes of linear memory currently held. */
+  get memoryBytes(): number {
+    return this.memory.buffer.byteLength;
+  }
+
+  /** Forget the resident scene (after a tree or mesh was changed in place by other code). */
+  invalidate(): void {
+    this.scene = null;
+  }
+
+  private reserve(end: number): void {
+    if (this.ex.ensureMemory(end) < 0) {
+      this.scene = null;
+      throw new Error(`mesh too large for WASM memory: needs ${Math.ceil(end / MIB)} MiB`);
+    }
+  }
+
+  private f32(ptr: number, len: number): Float32Array {
+    return new Float32Array(this.memory.buffer, ptr, len);
+  }
+  private u32(ptr: number, len: number): Uint32Array {
+    return new Uint32Array(this.memory.buffer, ptr, len);
+  }
+
+  /** Places positions and indices at the start of the heap; returns the offsets and the next free byte. */
+  private layoutMesh(mesh: Mesh, n: number, extraPerTri: number, nodeCap: number): {
+    pos: number;
+    idx: number;
+    prims: number;
+    nodes: number;
+    tri: number;
+    end: number;
+  } {
+    const pos = this.base;
+    const idx = align16(pos + mesh.positions.length * 4);
+    const prims = align16(idx + (mesh.indices ? mesh.indices.length * 4 : 0));
+    const nodes = align16(prims + n * 4);
+    const tri = align16(nodes + nodeCap * 32);
+    const end = align16(tri + n * 36);
+    this.reserve(end + n * extraPerTri + 4096);
+    this.f32(pos, mesh.positions.length).set(mesh.positions);
+    if (mesh.indices) this.u32(idx, mesh.indices.length).set(mesh.indices);
+    return { pos, idx: mesh.indices ? idx : 0, prims, nodes, tri, end };
+  }
+
+  /** Builds a tree with the median or binned-SAH builder (same trees as the TypeScript core). */
+  build(mesh: Mesh, options?: BuildOptions): BVH {
+    validateMesh(mesh);
+    const opts = resolveOptions(options);
+    if (opts.recorder !== null) throw new Error('the WASM core does not record builds: use the TypeScript core');
+    if (opts.strategy !== 'median' && opts.strategy !== 'sah-binned') {
+      throw new Error(`the WASM core builds 'median' and 'sah-binned' trees, not '${opts.strategy}'`);
+    }
+    const n = triangleCountOf(mesh);
+    const vertexCount = mesh.positions.length / 3;
+    this.scene = null;
+    // Scratch after the scene: boxes 24 + centroids 24 + stack 16 + keys 8 B per triangle, plus the bins.
+    const L = this.layoutMesh(mesh, n, 72, n > 0 ? 2 * n - 1 : 0);
+    const boxes = L.end;
+    const cents = align16(boxes + n * 24);
+    const stack = align16(cents + n * 24);
+    const scratch = align16(stack + (n + 1) * 16);
+    const ex = this.ex;
+    let nodeCount = 0;
+    if (n > 0) {
+      const bad = ex.prepareTriangles(L.pos, L.idx, n, vertexCount, boxes, cents, L.prims);
+      if (bad >= 0) throw new RangeError(`index ${bad} (triangle ${(bad / 3) | 0}) is out of range`);
+      ex.beginBuild(boxes, cents, L.prims, L.nodes, stack);
+      nodeCount =
+        opts.strategy === 'median'
+          ? ex.buildMedian(n, opts.maxLeafSize, scratch)
+          : ex.buildBinned(n, opts.maxLeafSize, opts.bins, opts.costTraversal, opts.costTriangle, scratch);
+      ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
+    }
+    const buffer = new ArrayBuffer(nodeCount * 32);
+    new Uint8Array(buffer).set(new Uint8Array(this.memory.buffer, L.nodes, nodeCount * 32));
+    const bvh: BVH = {
+      buffer,
+      f32: new Float32Array(buffer),
+      u32: new Uint32Array(buffer),
+      nodeCount,
+      primIndices: this.u32(L.prims, n).slice(),
+      triangleCount: n,
+      strategy: opts.strategy,
+      maxLeafSize: opts.maxLeafSize,
+      costTraversal: opts.costTraversal,
+      costTriangle: opts.costTriangle,
+      leafTriangles: this.f32(L.tri, 9 * n).slice(),
+      maxDepth: n > 0 ? ex.lastMaxDepth() : 0,
+    };
+    bvh.buildSahCost = sahCost(bvh);
+    if (opts.onProgress !== null) opts.onProgress(1);
+    this.scene = {
+      bvh,
+      buffer,
+      positions: mesh.positions,
+      indices: mesh.indices,
+      nodes: L.nodes,
+      nodeCount,
+      prims: L.prims,
+      tri: L.tri,
+      triCount: n,
+      maxDepth: bvh.maxDepth ?? nodeCount,
+      end: L.end,
+    };
+    return bvh;
+  }
+
+  /** Makes (bvh, mesh) the resident scene, uploading it unless it already is. */
+  private useScene(bvh: BVH, mesh: Mesh): Scene {
+    const s = this.scene;
+    if (
+      s !== null &&
+      s.bvh === bvh &&
+      s.buffer === bvh.buffer &&
+      s.positions === mesh.positions &&
+      s.indices === mesh.indices &&
+      s.nodeCount === bvh.nodeCount
+    ) {
+      return s;
+    }
+    this.scene = null;
+    const n = bvh.primIndices.length;
+    if (bvh.nodeCount > 0 && n !== triangleCountOf(mesh)) {
+      throw new RangeError(`tree has ${n} triangles but the mesh has ${triangleCountOf(mesh)}`);
+    }
+    const haveTris = bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n;
+    const L = haveTris
+      ? this.layoutTree(n, bvh.nodeCount)
+      : this.layoutMesh(mesh, n, 0, bvh.nodeCount);
+    new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32).set(
+      new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32),
+    );
+    this.u32(L.prims, n).set(bvh.primIndices);
+    if (haveTris) this.f32(L.tri, 9 * n).set(bvh.leafTriangles as Float32Array);
+    else this.ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
+    const scene: Scene = {
+      bvh,
+      buffer: bvh.buffer,
+      positions: mesh.positions,
+      indices: mesh.indices,
+      nodes: L.nodes,
+      nodeCount: bvh.nodeCount,
+      prims: L.prims,
+      tri: L.tri,
+      triCount: n,
+      maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
+      end: L.end,
+    };
+    this.scene = scene;
+    return scene;
+  }
+
+  /** Scene layout without the mesh (the tree carries its leaf-order triangles). */
+  private layoutTree(n: number, nodeCount: number): { pos: number; idx: number; prims: number; nodes: number; tri: number; end: number } {
+    const prims = this.base;
+    const nodes = align16(prims + n * 4);
+    const tri = align16(nodes + nodeCount * 32);
+    const end = align16(tri + n * 36);
+    this.reserve(end + 4096);
+    return { pos: 0, idx: 0, prims, nodes, tri, end };
+  }
+
+  /**
+   * Closest hits of a batch: rays = 6 f32 per ray (origin, direction). outT gets the distance (Infinity on a
+   * miss), outPrim the input triangle index (-1 on a miss). Returns the number of hits.
+   */
+  traceClosest(
+    bvh: BVH,
+    mesh: Mesh,
+    rays: Float32Array,
+    outT: Float32Array,
+    outPrim: Int32Array,
+    options?: WasmTraceOptions,
+  ): number {
+    const count = (rays.length / 6) | 0;
+    if (outT.length < count || outPrim.length < count) throw new RangeError(`output arrays hold fewer than ${count} rays`);
+    const s = this.useScene(bvh, mesh);
+    const test = options?.triangle === 'moller' ? 1 : 0;
+    const tMin = options?.tMin ?? 0;
+    const tMax = options?.tMax ?? Infinity;
+    const chunk = Math.min(RAY_CHUNK, Math.max(count, 1));
+    const raysPtr = s.end;
+    const tPtr = align16(raysPtr + chunk * 24);
+    const primPtr = align16(tPtr + chunk * 4);
+    const stackPtr = align16(primPtr + chunk * 4);
+    this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    let hits = 0;
+    for (let r0 = 0; r0 < count; r0 += chunk) {
+      const m = Math.min(chunk, count - r0);
+      this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
+      this.ex.traceClosest(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax);
+      outT.set(this.f32(tPtr, m), r0);
+      const p = new Int32Array(this.memory.buffer, primPtr, m);
+      outPrim.set(p, r0);
+      for (let i = 0; i < m; i++) if (p[i] >= 0) hits++;
+    }
+    return hits;
+  }
+
+  /** Any hit within [tMin, tMax] per ray: outHit[r] = 1 or 0. Returns the number of rays that hit. */
+  traceAny(bvh: BVH, mesh: Mesh, rays: Float32Array, outHit: Uint8Array, options?: WasmTraceOptions): number {
+    const count = (rays.length / 6) | 0;
+    if (outHit.length < count) throw new RangeError(`output array holds fewer than ${count} rays`);
+    const s = this.useScene(bvh, mesh);
+    const test = options?.triangle === 'moller' ? 1 : 0;
+    const tMin = options?.tMin ?? 0;
+    const tMax = options?.tMax ?? Infinity;
+    const chunk = Math.min(RAY_CHUNK, Math.max(count, 1));
+    const raysPtr = s.end;
+    const hitPtr = align16(raysPtr + chunk * 24);
+    const stackPtr = align16(hitPtr + chunk);
+    this.reserve(stackPtr + (s.maxDepth + 2) * 4);
+    let hits = 0;
+    for (let r0 = 0; r0 < count; r0 += chunk) {
+      const m = Math.min(chunk, count - r0);
+      this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
+      this.ex.traceAny(s.nodes, s.nodeCount, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax);
+      const h = new Uint8Array(this.memory.buffer, hitPtr, m);
+      outHit.set(h, r0);
+      for (let i = 0; i < m; i++) hits += h[i];
+    }
+    return hits;
+  }
+
+  /**
+   * Refit after the vertices moved (same triangles): recomputes every box in WASM and writes the boxes and the
+   * leaf-order triangles back into `bvh` in place, like refit() of the TypeScript core.
+   */
+  refit(bvh: BVH, mesh: Mesh): RefitResult {
+    validateMesh(mesh);
+    if (triangleCountOf(mesh) !== bvh.triangleCount) {
+      throw new RangeError(`refit needs the same triangles: tree has ${bvh.triangleCount}, mesh ${triangleCountOf(mesh)}`);
+    }
+    const n = bvh.triangleCount;
+    // The resident scene may hold this tree already; its positions need refreshing either way.
+    this.scene = null;
+    const L = this.layoutMesh(mesh, n, 0, bvh.nodeCount);
+    const nodeBytes = new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32);
+    new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32).set(nodeBytes);
+    this.u32(L.prims, n).set(bvh.primIndices);
+    this.ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
+    this.ex.refitNodes(L.nodes, bvh.nodeCount, L.tri);
+    nodeBytes.set(new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32));
+    const tris = this.f32(L.tri, 9 * n);
+    if (bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n) bvh.leafTriangles.set(tris);
+    else bvh.leafTriangles = tris.slice();
+    this.scene = {
+      bvh,
+      buffer: bvh.buffer,
+      positions: mesh.positions,
+      indices: mesh.indices,
+      nodes: L.nodes,
+      nodeCount: bvh.nodeCount,
+      prims: L.prims,
+      tri: L.tri,
+      triCount: n,
+      maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
+      end: L.end,
+    };
+    const cost = sahCost(bvh);
+    const buildCost = bvh.buildSahCost ?? cost;
+    return { sahCost: cost, buildSahCost: buildCost, qualityRatio: buildCost > 0 ? cost / buildCost : 1 };
+  }
+}
+
+/** Loads the module and returns a ready core. */
+export async function createWasmCore(options?: LoadOptions): Promise<WasmCore> {
+  const { exports, memory } = await loadWasm(options);
+  return new WasmCore(exports, memory);
+}

@@ -1,0 +1,97 @@
+/**
+ * The named-case runner of the hard-case suite: a case is a ray with an expectation, run on every
+ * builder and both triangle tests, named "group/case/strategy/triangle" so a failure names the hard case.
+ *
+ * Expectations:
+ *   'exact'    the float64 reference must find the case unambiguous (a definite nearest hit, or a definite
+ *              miss), and the core must report exactly that (same hit/miss, triangle, t within error);
+ *              optional hand-computed `t` / `prim` are checked against the reference first.
+ *   'must-hit' the ray passes exactly through a shared edge or vertex of a continuous surface: the
+ *              watertight test must report a (correct) hit; Moller-Trumbore is only judged when it hits
+ *              (its misses are leaks, counted in closed-mesh.test.ts, not asserted here).
+ *   'judge'    ambiguous by construction (boundary edge, t exactly at a limit): any answer the judge
+ *              accepts (see judgeClosestHit) is right, but the core must not throw or report nonsense.
+ */
+import { describe, expect, it } from 'vitest';
+import { closestHit, anyHit, traceClosestBatch } from '../../src/core/index';
+import { judgeClosestHit, referenceOutcome, type RefRay } from '../../src/core/testing';
+import type { BuildOptions, Mesh } from '../../src/core/types';
+import { CONFIGS, fmtRay, newHit, treeFor } from './harness';
+
+export interface RayCase {
+  name: string;
+  ray: RefRay;
+  expect: 'exact' | 'must-hit' | 'judge';
+  /** Hand-computed expectations for 'exact' cases (checked against the reference too). */
+  t?: number;
+  prim?: number;
+  miss?: boolean;
+}
+
+/** Register one `it` per (case, strategy, triangle test). */
+export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: BuildOptions = {}): void {
+  describe(group, () => {
+    for (const c of cases) {
+      // Validate the case itself once: a wrong expectation must fail loudly, not silently pass.
+      it(`${group}/${c.name}/reference`, () => {
+        const ref = referenceOutcome(mesh, c.ray);
+        if (c.expect === 'exact') {
+          expect(ref.kind, `reference finds "${c.name}" ambiguous`).not.toBe('ambiguous');
+          if (c.miss !== undefined) expect(ref.kind === 'miss').toBe(c.miss);
+          if (c.t !== undefined) expect(Math.abs(ref.t - c.t)).toBeLessThanOrEqual(ref.tErr);
+          if (c.prim !== undefined) expect(ref.prims).toContain(c.prim);
+        }
+      });
+      for (const cfg of CONFIGS) {
+        it(`${group}/${c.name}/${cfg.name}`, () => {
+          const bvh = treeFor(mesh, cfg.strategy, build);
+          const hit = newHit();
+          const ok = closestHit(bvh, mesh, c.ray, hit, { triangle: cfg.triangle });
+          const where = `${fmtRay(c.ray)} -> ${ok ? `hit prim ${hit.prim} t=${hit.t}` : 'miss'}`;
+          expect(ok, `closestHit's return value disagrees with hit.prim (${where})`).toBe(hit.prim >= 0);
+          const occluded = anyHit(bvh, mesh, c.ray, { triangle: cfg.triangle });
+          if (c.expect === 'exact') {
+            const ref = referenceOutcome(mesh, c.ray);
+            expect(ok, where).toBe(ref.kind === 'hit');
+            expect(occluded, `anyHit disagrees (${where})`).toBe(ref.kind === 'hit');
+            if (ok) {
+              expect(ref.prims, where).toContain(hit.prim);
+              expect(Math.abs(hit.t - ref.t), where).toBeLessThanOrEqual(ref.tErr);
+            }
+            return;
+          }
+          if (c.expect === 'must-hit' && cfg.triangle === 'watertight') {
+            expect(ok, `watertight leak: ${where}`).toBe(true);
+            expect(occluded, `watertight anyHit leak: ${where}`).toBe(true);
+          }
+          if (c.expect === 'must-hit' && cfg.triangle === 'moller' && !ok) return; // a leak: measured elsewhere
+          expect(judgeClosestHit(mesh, c.ray, { hit: ok, t: hit.t, prim: hit.prim }), where).toBeNull();
+        });
+      }
+    }
+    // The batch API takes f32 rays with tMin 0, tMax Infinity: it must agree with closestHit on the same rays.
+    const batchable = cases.filter((c) => c.ray.tMin === 0 && c.ray.tMax === Infinity);
+    if (batchable.length === 0) return;
+    for (const cfg of CONFIGS) {
+      it(`${group}/batch agrees with closestHit on f32 rays/${cfg.name}`, () => {
+        const bvh = treeFor(mesh, cfg.strategy, build);
+        const flat = new Float32Array(batchable.length * 6);
+        batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
+        const outT = new Float32Array(batchable.length);
+        const outPrim = new Int32Array(batchable.length);
+        const hits = traceClosestBatch(bvh, mesh, flat, outT, outPrim, { triangle: cfg.triangle });
+        let expectedHits = 0;
+        const hit = newHit();
+        batchable.forEach((c, i) => {
+          const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
+          const f32Ray = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
+          const ok = closestHit(bvh, mesh, f32Ray, hit, { triangle: cfg.triangle });
+          if (ok) expectedHits++;
+          expect(outPrim[i], `${c.name}: batch prim`).toBe(ok ? hit.prim : -1);
+          expect(outT[i], `${c.name}: batch t`).toBe(ok ? Math.fround(hit.t) : Infinity);
+        });
+        expect(hits).toBe(expectedHits);
+      });
+    }
+  });
+}

@@ -1,0 +1,91 @@
+/**
+ * Hard cases: rays from inside closed meshes aimed exactly (float64) at every vertex and at points of
+ * every edge (midpoint, 1/4, 1/3). Every such ray must hit the surface no later than its target (t = 1):
+ * the watertight test (Woop et al. 2013) must report ZERO leaks; Moller-Trumbore's leak count on the same
+ * rays is measured and printed, not asserted (it is a property of that test, not a bug).
+ * Every reported hit, of either test, must also satisfy the float64 judge.
+ */
+import { describe, expect, it } from 'vitest';
+import { closestHit, anyHit } from '../../src/core/index';
+import {
+  edgeAndVertexRays,
+  icosphere,
+  isClosedOriented,
+  judgePrepared,
+  prepareJudge,
+  tessellatedCube,
+  torus,
+  type AimedRay,
+  type JudgeSummary,
+} from '../../src/core/testing';
+import type { Mesh } from '../../src/core/types';
+import { CONFIGS, fmtRay, newHit, treeFor } from './harness';
+
+interface ClosedScene {
+  name: string;
+  mesh: Mesh;
+  origins: [number, number, number][];
+}
+
+const scenes: ClosedScene[] = [
+  // Grid vertices exact in f32, so edge midpoints are exact too: the hardest "exactly on the edge" case.
+  { name: 'tessellated cube 6', mesh: tessellatedCube(6), origins: [[0.125, -0.25, 0.375], [0.1, 0.2, 0.3]] },
+  { name: 'icosphere 2', mesh: icosphere(2), origins: [[0, 0, 0], [0.1, -0.2, 0.15]] },
+  // Origins inside the tube (major radius 1, tube radius 0.375); the torus is not convex, so some rays
+  // hit the far side of the tube before... no: from inside the tube every ray leaves the tube first.
+  { name: 'torus 16x10', mesh: torus(16, 10), origins: [[1, 0, 0], [0, -1.1, 0.1]] },
+];
+
+/** Precomputed rays and float64 summaries per scene (shared by the 8 configs). */
+const prepared = new Map<string, { rays: AimedRay[]; summaries: JudgeSummary[] }>();
+function raysOf(scene: ClosedScene): { rays: AimedRay[]; summaries: JudgeSummary[] } {
+  let p = prepared.get(scene.name);
+  if (!p) {
+    const rays = scene.origins.flatMap((o) => edgeAndVertexRays(scene.mesh, o));
+    p = { rays, summaries: rays.map((r) => prepareJudge(scene.mesh, r)) };
+    prepared.set(scene.name, p);
+  }
+  return p;
+}
+
+/** The target lies at t = 1; a hit later than that went through the surface. */
+const PASSED_THROUGH = 1 + 1e-9;
+
+describe('closed-mesh', () => {
+  for (const scene of scenes) {
+    it(`closed-mesh/${scene.name}/generator is closed and oriented`, () => {
+      expect(isClosedOriented(scene.mesh)).toBe(true);
+    });
+    for (const cfg of CONFIGS) {
+      it(`closed-mesh/${scene.name}/edge and vertex rays from inside/${cfg.name}`, () => {
+        const { rays, summaries } = raysOf(scene);
+        const bvh = treeFor(scene.mesh, cfg.strategy, { maxLeafSize: 2 });
+        const hit = newHit();
+        const wrong: string[] = [];
+        const leaks: string[] = [];
+        let anyLeaks = 0;
+        for (let i = 0; i < rays.length; i++) {
+          const r = rays[i];
+          const ok = closestHit(bvh, scene.mesh, r, hit, { triangle: cfg.triangle });
+          if (!anyHit(bvh, scene.mesh, r, { triangle: cfg.triangle })) anyLeaks++;
+          if (!ok || hit.t > PASSED_THROUGH) {
+            leaks.push(`${r.kind} ${r.a}${r.b >= 0 ? `-${r.b}` : ''}: ${fmtRay(r)} -> ${ok ? `t=${hit.t}` : 'miss'}`);
+            continue;
+          }
+          const why = judgePrepared(scene.mesh, r, summaries[i], { hit: ok, t: hit.t, prim: hit.prim });
+          if (why) wrong.push(`${fmtRay(r)}: ${why}`);
+        }
+        expect(wrong.slice(0, 5), `${wrong.length} wrong hits of ${rays.length}`).toEqual([]);
+        if (cfg.triangle === 'watertight') {
+          expect(leaks.slice(0, 5), `${leaks.length} watertight leaks of ${rays.length} rays`).toEqual([]);
+          expect(anyLeaks, 'watertight anyHit leaks').toBe(0);
+        } else {
+          console.info(
+            `[measured] closed-mesh/${scene.name}/${cfg.name}: Moller-Trumbore leaks ${leaks.length} of ${rays.length}` +
+              ` edge/vertex rays (closestHit), ${anyLeaks} (anyHit)`,
+          );
+        }
+      });
+    }
+  }
+});
