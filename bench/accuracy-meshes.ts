@@ -173,8 +173,7 @@ function parseBinaryBody(bytes: Uint8Array, h: PlyHeader, file: string): Mesh {
   let off = h.bodyOffset;
   if (off + stride * h.vertexCount > bytes.length) throw new Error(`${file}: file ends inside the vertex list`);
   for (let v = 0; v < h.vertexCount; v++, off += stride)
-    for (let k = 0; k < 3; k++)
-      positions[v * 3 + k] = readScalar(dv, off + offsets[h.xyz[k]], h.vertexProps[h.xyz[k]]);
+    for (let k = 0; k < 3; k++) positions[v * 3 + k] = readScalar(dv, off + offsets[h.xyz[k]], h.vertexProps[h.xyz[k]]);
   const cs = SIZES[h.listCount],
     is = SIZES[h.listIndex];
   const indices: number[] = [];

@@ -23,7 +23,7 @@
  *   computeMetrics(bvh): BVHMetrics
  *
  * Primitives (shared with instrumented traversals in src/core/record/)
- *   new PreparedRay(); prepareRay(pr, ox, oy, oz, dx, dy, dz, tMin, tMax): boolean; farLimit(best)
+ *   new PreparedRay(); prepareRay(pr, ox, oy, oz, dx, dy, dz, tMin, tMax, sceneScale(bvh)): boolean; farLimit(best)
  *   intersectRayAABB(pr, f32, wordOffset, limit): entry t or Infinity
  *   intersectRayTriangleWatertight / intersectRayTriangleMoller(pr, tMax, verts, a, b, c): boolean (pr.t/u/v)
  */
@@ -31,7 +31,7 @@ export { MeshError } from './errors';
 export type { MeshErrorKind } from './errors';
 export { validateMesh, triangleCountOf } from './validate';
 export { buildBVH } from './build/index';
-export { closestHit, anyHit, traceClosestBatch } from './query/traverse';
+export { closestHit, anyHit, traceClosestBatch, sceneScale } from './query/traverse';
 export type { Ray, Hit, TraversalCounters, QueryOptions } from './query/traverse';
 export { bruteForceClosestHit, bruteForceAnyHit } from './query/brute';
 export { PreparedRay, prepareRay, farLimit, TWO_GAMMA3 } from './query/ray';

@@ -39,7 +39,11 @@ export class MeshFileError extends Error {
 
   constructor(fileName: string, kind: MeshFileErrorKind, problem: string, details: MeshFileErrorDetails = {}) {
     const where =
-      details.line !== undefined ? ` line ${details.line}` : details.byteOffset !== undefined ? ` byte ${details.byteOffset}` : '';
+      details.line !== undefined
+        ? ` line ${details.line}`
+        : details.byteOffset !== undefined
+          ? ` byte ${details.byteOffset}`
+          : '';
     super(`${fileName}${where}: ${problem}`, details.cause !== undefined ? { cause: details.cause } : undefined);
     this.name = 'MeshFileError';
     this.fileName = fileName;

@@ -24,9 +24,16 @@ export interface SourceLines {
 }
 
 const AXES = ['x', 'y', 'z'];
+/** 2^27 vertices (1.5 GiB of positions): more cannot be held, so say so instead of failing to allocate. */
+const MAX_VERTICES = 1 << 27;
 
 /** Copies positions into a Float32Array (applying `matrix`), without any per-vertex allocation. */
-function readPositions(attr: BufferAttribute | InterleavedBufferAttribute, matrix: Matrix4 | null, out: Float32Array, at: number): void {
+function readPositions(
+  attr: BufferAttribute | InterleavedBufferAttribute,
+  matrix: Matrix4 | null,
+  out: Float32Array,
+  at: number,
+): void {
   const n = attr.count;
   const plain = !('isInterleavedBufferAttribute' in attr) && !attr.normalized && attr.itemSize === 3;
   const src = plain ? (attr as BufferAttribute).array : null;
@@ -56,13 +63,21 @@ export function mergeGeometryParts(fileName: string, parts: GeometryPart[]): Mes
   let anyIndexed = false;
   for (const p of parts) {
     const pos = p.geometry.getAttribute('position');
-    if (!pos || pos.itemSize < 3) throw new MeshFileError(fileName, 'no-triangles', 'a geometry has no 3D vertex positions');
+    if (!pos || pos.itemSize < 3)
+      throw new MeshFileError(fileName, 'no-triangles', 'a geometry has no 3D vertex positions');
     vertexCount += pos.count;
     if (p.geometry.index) anyIndexed = true;
   }
   for (const p of parts) {
     const pos = p.geometry.getAttribute('position');
     indexCount += p.geometry.index ? p.geometry.index.count : pos.count;
+  }
+  if (vertexCount > MAX_VERTICES || indexCount > MAX_VERTICES) {
+    throw new MeshFileError(
+      fileName,
+      'too-large',
+      `the mesh would have ${Math.max(vertexCount, indexCount)} vertices or indices (limit ${MAX_VERTICES})`,
+    );
   }
   const positions = new Float32Array(vertexCount * 3);
   const indices = anyIndexed ? new Uint32Array(indexCount) : null;

@@ -36,13 +36,30 @@ export async function loadMeshFile(path: string, options: ParseMeshOptions = {})
   } catch (e) {
     if (e instanceof MeshFileError) throw e;
     const code = (e as NodeJS.ErrnoException).code;
-    throw new MeshFileError(path, 'io', code === 'ENOENT' ? 'no such file' : `cannot read the file (${code ?? String(e)})`);
+    throw new MeshFileError(
+      path,
+      'io',
+      code === 'ENOENT' ? 'no such file' : `cannot read the file (${code ?? String(e)})`,
+    );
   }
   if (size > maxBytes) {
-    throw new MeshFileError(path, 'too-large', `the file is ${Math.round(size / 2 ** 20)} MiB, over the limit of ${Math.round(maxBytes / 2 ** 20)} MiB`);
+    throw new MeshFileError(
+      path,
+      'too-large',
+      `the file is ${Math.round(size / 2 ** 20)} MiB, over the limit of ${Math.round(maxBytes / 2 ** 20)} MiB`,
+    );
   }
-  const buf = await readFile(path);
-  return parseMeshFile(path, new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength), { gunzip: zlibGunzip, ...options });
+  let buf: Buffer;
+  try {
+    buf = await readFile(path);
+  } catch (e) {
+    const code = (e as NodeJS.ErrnoException).code;
+    throw new MeshFileError(path, 'io', `cannot read the file (${code ?? String(e)})`);
+  }
+  return parseMeshFile(path, new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength), {
+    gunzip: zlibGunzip,
+    ...options,
+  });
 }
 
 export const BUILTIN_MESHES = {
@@ -70,7 +87,11 @@ const require = createRequire(import.meta.url);
 /** Loads a builtin mesh: 'bunny' or 'dragon-11k' | 'dragon-48k' | 'dragon-203k' | 'dragon-871k'. */
 export async function loadBuiltinMesh(id: BuiltinMeshId | string): Promise<Mesh> {
   if (!isBuiltinMeshId(id)) {
-    throw new MeshFileError(id, 'unknown-format', `unknown builtin mesh (known: ${Object.keys(BUILTIN_MESHES).join(', ')})`);
+    throw new MeshFileError(
+      id,
+      'unknown-format',
+      `unknown builtin mesh (known: ${Object.keys(BUILTIN_MESHES).join(', ')})`,
+    );
   }
   if (id === 'bunny') {
     const bunny = require('bunny') as { positions: number[][]; cells: number[][] };

@@ -35,9 +35,14 @@ function scanObj(fileName: string, text: string): ObjScan {
     const words = line.split(/\s+/);
     if (words[0] === 'v') {
       if (words.length < 4) {
-        throw new MeshFileError(fileName, 'syntax', `vertex ${vertices} has ${words.length - 1} coordinates (needs x y z)`, {
-          line: lineNo,
-        });
+        throw new MeshFileError(
+          fileName,
+          'syntax',
+          `vertex ${vertices} has ${words.length - 1} coordinates (needs x y z)`,
+          {
+            line: lineNo,
+          },
+        );
       }
       for (let k = 1; k <= 3; k++) {
         const x = parseFloat(words[k]);
@@ -54,17 +59,27 @@ function scanObj(fileName: string, text: string): ObjScan {
     } else if (words[0] === 'f') {
       const n = words.length - 1;
       if (n < 3) {
-        throw new MeshFileError(fileName, 'unsupported-polygon', `face ${faces} has ${n} vertices (a face needs at least 3)`, {
-          line: lineNo,
-        });
+        throw new MeshFileError(
+          fileName,
+          'unsupported-polygon',
+          `face ${faces} has ${n} vertices (a face needs at least 3)`,
+          {
+            line: lineNo,
+          },
+        );
       }
       for (let k = 1; k <= n; k++) {
         const ref = words[k].split('/')[0];
         const v = /^[-+]?\d+$/.test(ref) ? parseInt(ref, 10) : NaN;
         if (Number.isNaN(v)) {
-          throw new MeshFileError(fileName, 'syntax', `face ${faces}: "${words[k].slice(0, 24)}" is not a vertex index`, {
-            line: lineNo,
-          });
+          throw new MeshFileError(
+            fileName,
+            'syntax',
+            `face ${faces}: "${words[k].slice(0, 24)}" is not a vertex index`,
+            {
+              line: lineNo,
+            },
+          );
         }
         // OBJ indices are 1-based; negative ones count back from the latest vertex.
         if (v === 0 || v > vertices || v < -vertices) {
@@ -86,9 +101,14 @@ function scanObj(fileName: string, text: string): ObjScan {
 export function parseObj(fileName: string, bytes: Uint8Array): Mesh {
   const garbage = firstNonTextByte(bytes);
   if (garbage >= 0) {
-    throw new MeshFileError(fileName, 'binary-garbage', `binary byte 0x${bytes[garbage].toString(16)} in an OBJ text file`, {
-      byteOffset: garbage,
-    });
+    throw new MeshFileError(
+      fileName,
+      'binary-garbage',
+      `binary byte 0x${bytes[garbage].toString(16)} in an OBJ text file`,
+      {
+        byteOffset: garbage,
+      },
+    );
   }
   const text = new TextDecoder().decode(bytes);
   const scan = scanObj(fileName, text);
@@ -104,7 +124,8 @@ export function parseObj(fileName: string, bytes: Uint8Array): Mesh {
     const m = child as ThreeMesh;
     if (m.isMesh) parts.push({ geometry: m.geometry, matrix: null });
   }
-  const mesh = parts.length > 0 ? mergeGeometryParts(fileName, parts) : { positions: new Float32Array(0), indices: null };
+  const mesh =
+    parts.length > 0 ? mergeGeometryParts(fileName, parts) : { positions: new Float32Array(0), indices: null };
   const got = mesh.positions.length / 9;
   if (got !== scan.triangles) {
     throw new MeshFileError(

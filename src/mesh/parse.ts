@@ -29,7 +29,13 @@ function chooseFormat(fileName: string, bytes: Uint8Array): MeshFormat {
   const seen = sniffFormat(bytes);
   // Content is sniffed only by signs no other format shows (magic bytes, "solid", glTF JSON, "v x y z"
   // lines, an exact binary STL size), so a disagreement is a misnamed file, not a guess gone wrong.
-  if (claimed && seen && claimed !== seen && !(claimed === 'glb' && seen === 'gltf') && !(claimed === 'gltf' && seen === 'glb')) {
+  if (
+    claimed &&
+    seen &&
+    claimed !== seen &&
+    !(claimed === 'glb' && seen === 'gltf') &&
+    !(claimed === 'gltf' && seen === 'glb')
+  ) {
     throw new MeshFileError(
       fileName,
       'wrong-extension',
@@ -67,7 +73,11 @@ async function parseByFormat(fileName: string, format: MeshFormat, bytes: Uint8A
  * Triangles keep file order (quads and polygons become consecutive triangles). Rejects with
  * MeshFileError, never anything else.
  */
-export async function parseMeshFile(fileName: string, input: Uint8Array, options: ParseMeshOptions = {}): Promise<Mesh> {
+export async function parseMeshFile(
+  fileName: string,
+  input: Uint8Array,
+  options: ParseMeshOptions = {},
+): Promise<Mesh> {
   const maxBytes = options.maxBytes ?? DEFAULT_MAX_BYTES;
   const progress = options.onProgress ?? (() => undefined);
   let bytes = input;
@@ -80,15 +90,25 @@ export async function parseMeshFile(fileName: string, input: Uint8Array, options
       if (e instanceof GunzipLimitError) {
         throw new MeshFileError(fileName, 'too-large', `decompressed size exceeds the limit of ${mib(maxBytes)}`);
       }
-      throw new MeshFileError(fileName, 'bad-gzip', `corrupt or truncated gzip data (${describeThrown(e)})`, { cause: e });
+      throw new MeshFileError(fileName, 'bad-gzip', `corrupt or truncated gzip data (${describeThrown(e)})`, {
+        cause: e,
+      });
     }
     if (bytes.length === 0) throw new MeshFileError(fileName, 'empty', 'the gzip stream decompresses to 0 bytes');
     if (isGzip(bytes)) throw new MeshFileError(fileName, 'unsupported', 'gzip inside gzip is not supported');
   } else if (/\.gz$/i.test(fileName)) {
-    throw new MeshFileError(fileName, 'bad-gzip', 'the name ends in .gz but the content is not gzip (no 1f 8b magic bytes)');
+    throw new MeshFileError(
+      fileName,
+      'bad-gzip',
+      'the name ends in .gz but the content is not gzip (no 1f 8b magic bytes)',
+    );
   }
   if (bytes.length > maxBytes) {
-    throw new MeshFileError(fileName, 'too-large', `the file is ${mib(bytes.length)}, over the limit of ${mib(maxBytes)}`);
+    throw new MeshFileError(
+      fileName,
+      'too-large',
+      `the file is ${mib(bytes.length)}, over the limit of ${mib(maxBytes)}`,
+    );
   }
   progress(0.2);
   const format = chooseFormat(fileName, bytes);
@@ -98,9 +118,14 @@ export async function parseMeshFile(fileName: string, input: Uint8Array, options
   } catch (e) {
     if (e instanceof MeshFileError) throw e;
     // Anything else (a loader bug, an out-of-memory RangeError) still surfaces as a MeshFileError.
-    throw new MeshFileError(fileName, 'loader-error', `could not parse the ${FORMAT_NAMES[format]} file: ${describeThrown(e)}`, {
-      cause: e,
-    });
+    throw new MeshFileError(
+      fileName,
+      'loader-error',
+      `could not parse the ${FORMAT_NAMES[format]} file: ${describeThrown(e)}`,
+      {
+        cause: e,
+      },
+    );
   }
   progress(1);
   return mesh;

@@ -14,14 +14,30 @@ import { withQuietConsole } from './quiet';
 import { firstNonTextByte } from './sniff';
 
 const TYPE_SIZES: Record<string, number> = {
-  char: 1, uchar: 1, int8: 1, uint8: 1,
-  short: 2, ushort: 2, int16: 2, uint16: 2,
-  int: 4, uint: 4, int32: 4, uint32: 4, float: 4, float32: 4,
-  double: 8, float64: 8,
+  char: 1,
+  uchar: 1,
+  int8: 1,
+  uint8: 1,
+  short: 2,
+  ushort: 2,
+  int16: 2,
+  uint16: 2,
+  int: 4,
+  uint: 4,
+  int32: 4,
+  uint32: 4,
+  float: 4,
+  float32: 4,
+  double: 8,
+  float64: 8,
 };
 const FLOAT_TYPES = new Set(['float', 'float32', 'double', 'float64']);
 /** Position property names PLYLoader accepts (see its getAttributeDescriptor). */
-const POSITION_NAMES = [['x', 'px', 'posx'], ['y', 'py', 'posy'], ['z', 'pz', 'posz']];
+const POSITION_NAMES = [
+  ['x', 'px', 'posx'],
+  ['y', 'py', 'posy'],
+  ['z', 'pz', 'posz'],
+];
 const MAX_HEADER_BYTES = 1 << 20;
 
 interface PlyProperty {
@@ -49,6 +65,9 @@ export interface PlyHeader {
 
 /** Parses and checks the header. Throws MeshFileError (bad-header / truncated / binary-garbage / no-triangles). */
 export function parsePlyHeader(fileName: string, bytes: Uint8Array): PlyHeader {
+  if (!(bytes[0] === 0x70 && bytes[1] === 0x6c && bytes[2] === 0x79 && (bytes[3] === 0x0a || bytes[3] === 0x0d))) {
+    throw new MeshFileError(fileName, 'bad-header', 'not a PLY file: it does not start with a "ply" line', { line: 1 });
+  }
   const limit = Math.min(bytes.length, MAX_HEADER_BYTES);
   let end = -1;
   for (let i = 0; i + 10 <= limit; i++) {
@@ -63,15 +82,28 @@ export function parsePlyHeader(fileName: string, bytes: Uint8Array): PlyHeader {
   }
   if (end < 0) {
     if (bytes.length < MAX_HEADER_BYTES) {
-      throw new MeshFileError(fileName, 'truncated', 'PLY header has no end_header line (file truncated or not a PLY file)');
+      throw new MeshFileError(
+        fileName,
+        'truncated',
+        'PLY header has no end_header line (file truncated or not a PLY file)',
+      );
     }
-    throw new MeshFileError(fileName, 'bad-header', `PLY header has no end_header line in the first ${MAX_HEADER_BYTES} bytes`);
+    throw new MeshFileError(
+      fileName,
+      'bad-header',
+      `PLY header has no end_header line in the first ${MAX_HEADER_BYTES} bytes`,
+    );
   }
   const garbage = firstNonTextByte(bytes, 0, end);
   if (garbage >= 0) {
-    throw new MeshFileError(fileName, 'binary-garbage', `binary byte 0x${bytes[garbage].toString(16)} inside the PLY header`, {
-      byteOffset: garbage,
-    });
+    throw new MeshFileError(
+      fileName,
+      'binary-garbage',
+      `binary byte 0x${bytes[garbage].toString(16)} inside the PLY header`,
+      {
+        byteOffset: garbage,
+      },
+    );
   }
   let bodyStart = end + 10;
   if (bytes[bodyStart] === 0x0d && bytes[bodyStart + 1] === 0x0a) bodyStart += 2;
@@ -87,7 +119,8 @@ export function parsePlyHeader(fileName: string, bytes: Uint8Array): PlyHeader {
   }
 
   const lines = new TextDecoder().decode(bytes.subarray(0, end)).split(/\r\n|\r|\n/);
-  if (lines[0].trim() !== 'ply') throw new MeshFileError(fileName, 'bad-header', 'PLY files must start with "ply"', { line: 1 });
+  if (lines[0].trim() !== 'ply')
+    throw new MeshFileError(fileName, 'bad-header', 'PLY files must start with "ply"', { line: 1 });
   let format: PlyHeader['format'] | null = null;
   const elements: PlyElement[] = [];
   for (let l = 1; l < lines.length; l++) {
@@ -100,7 +133,9 @@ export function parsePlyHeader(fileName: string, bytes: Uint8Array): PlyHeader {
         break;
       case 'format':
         if (words[1] !== 'ascii' && words[1] !== 'binary_little_endian' && words[1] !== 'binary_big_endian') {
-          throw bad(`unknown PLY format "${words[1] ?? ''}" (expected ascii, binary_little_endian or binary_big_endian)`);
+          throw bad(
+            `unknown PLY format "${words[1] ?? ''}" (expected ascii, binary_little_endian or binary_big_endian)`,
+          );
         }
         format = words[1];
         break;
@@ -139,24 +174,48 @@ export function parsePlyHeader(fileName: string, bytes: Uint8Array): PlyHeader {
   const face = elements.find((e) => e.name === 'face') ?? null;
   let faceListName = '';
   if (face) {
-    const list = face.properties.find((p) => p.name === 'vertex_indices') ?? face.properties.find((p) => p.name === 'vertex_index');
+    const list =
+      face.properties.find((p) => p.name === 'vertex_indices') ??
+      face.properties.find((p) => p.name === 'vertex_index');
     if (!list) throw new MeshFileError(fileName, 'bad-header', 'PLY face element has no vertex_indices property');
     if (!list.list) throw new MeshFileError(fileName, 'bad-header', `PLY face property ${list.name} must be a list`);
     faceListName = list.name;
   }
   if (!face || face.count === 0) {
-    throw new MeshFileError(fileName, 'no-triangles', 'PLY file has no faces (a point cloud has no triangles to build a BVH of)');
+    throw new MeshFileError(
+      fileName,
+      'no-triangles',
+      'PLY file has no faces (a point cloud has no triangles to build a BVH of)',
+    );
   }
-  return { format, elements, bodyStart, headerLines: lines.length, vertexCount: vertex.count, faceElement: face, faceListName };
+  return {
+    format,
+    elements,
+    bodyStart,
+    headerLines: lines.length,
+    vertexCount: vertex.count,
+    faceElement: face,
+    faceListName,
+  };
 }
 
 function countSummary(h: PlyHeader): string {
   return `header says ${h.vertexCount} vertices and ${h.faceElement!.count} faces`;
 }
 
-function faceSizeError(fileName: string, face: number, n: number, where: { line?: number; byteOffset?: number }): MeshFileError {
+function faceSizeError(
+  fileName: string,
+  face: number,
+  n: number,
+  where: { line?: number; byteOffset?: number },
+): MeshFileError {
   return n < 3
-    ? new MeshFileError(fileName, 'unsupported-polygon', `face ${face} has ${n} vertices (a face needs at least 3)`, where)
+    ? new MeshFileError(
+        fileName,
+        'unsupported-polygon',
+        `face ${face} has ${n} vertices (a face needs at least 3)`,
+        where,
+      )
     : new MeshFileError(
         fileName,
         'unsupported-polygon',
@@ -183,9 +242,14 @@ function isSpace(b: number): boolean {
 function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyScan {
   const garbage = firstNonTextByte(bytes, h.bodyStart);
   if (garbage >= 0) {
-    throw new MeshFileError(fileName, 'binary-garbage', `binary byte 0x${bytes[garbage].toString(16)} in an ASCII PLY body`, {
-      byteOffset: garbage,
-    });
+    throw new MeshFileError(
+      fileName,
+      'binary-garbage',
+      `binary byte 0x${bytes[garbage].toString(16)} in an ASCII PLY body`,
+      {
+        byteOffset: garbage,
+      },
+    );
   }
   const n = bytes.length;
   let at = h.bodyStart;
@@ -222,14 +286,9 @@ function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyS
     }
     return sign * v;
   };
-  const remaining = n - at;
-  for (const el of h.elements) {
-    // Each value takes at least 2 bytes (a digit and a separator): a larger count cannot fit.
-    if (el.count * el.properties.length > remaining / 2 + 1) {
-      throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the file is far too short for ${el.count} ${el.name} elements`);
-    }
-  }
-  const vertexLines = new Int32Array(h.vertexCount);
+  // Each value takes at least 2 bytes (a digit and a separator), so no more vertices than that can
+  // exist: a header claiming billions cannot make us allocate for them.
+  const vertexLines = new Int32Array(Math.min(h.vertexCount, Math.floor((n - at) / 2) + 1));
   let triangles = 0;
   for (const el of h.elements) {
     const isVertex = el.name === 'vertex';
@@ -238,27 +297,38 @@ function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyS
       for (let p = 0; p < el.properties.length; p++) {
         const prop = el.properties[p];
         if (!next()) {
-          throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, { line });
+          throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, {
+            line,
+          });
         }
-        if (p === 0 && isVertex) vertexLines[j] = tokLine;
+        if (p === 0 && isVertex && j < vertexLines.length) vertexLines[j] = tokLine;
         if (!prop.list) continue;
         const count = tokenInt();
         if (!(count >= 0)) {
-          throw new MeshFileError(fileName, 'syntax', `${el.name} ${j}: list length "${tokenText()}" is not a non-negative integer`, {
-            line: tokLine,
-          });
+          throw new MeshFileError(
+            fileName,
+            'syntax',
+            `${el.name} ${j}: list length "${tokenText()}" is not a non-negative integer`,
+            {
+              line: tokLine,
+            },
+          );
         }
         const isIndexList = isFace && prop.name === h.faceListName;
         if (isIndexList && (count < 3 || count > 4)) throw faceSizeError(fileName, j, count, { line: tokLine });
         if (isIndexList) triangles += count - 2;
         for (let k = 0; k < count; k++) {
           if (!next()) {
-            throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, { line });
+            throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, {
+              line,
+            });
           }
           if (!isIndexList) continue;
           const v = tokenInt();
           if (Number.isNaN(v)) {
-            throw new MeshFileError(fileName, 'syntax', `face ${j}: vertex index "${tokenText()}" is not an integer`, { line: tokLine });
+            throw new MeshFileError(fileName, 'syntax', `face ${j}: vertex index "${tokenText()}" is not an integer`, {
+              line: tokLine,
+            });
           }
           if (v < 0 || v >= h.vertexCount) {
             throw new MeshFileError(
@@ -281,9 +351,14 @@ function scanBinaryBody(fileName: string, bytes: Uint8Array, h: PlyHeader): Body
   const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   const n = bytes.length;
   const truncated = (el: PlyElement, j: number) =>
-    new MeshFileError(fileName, 'truncated', `truncated binary PLY: ${countSummary(h)}, but the data ends at byte ${n} (in ${el.name} ${j})`, {
-      byteOffset: n,
-    });
+    new MeshFileError(
+      fileName,
+      'truncated',
+      `truncated binary PLY: ${countSummary(h)}, but the data ends at byte ${n} (in ${el.name} ${j})`,
+      {
+        byteOffset: n,
+      },
+    );
   const readInt = (type: string, at: number): number => {
     switch (TYPE_SIZES[type]) {
       case 1:
@@ -326,7 +401,9 @@ function scanBinaryBody(fileName: string, bytes: Uint8Array, h: PlyHeader): Body
         at += countSize;
         const isIndexList = isFace && prop.name === h.faceListName;
         if (count < 0) {
-          throw new MeshFileError(fileName, 'syntax', `${el.name} ${j} has a negative list length ${count}`, { byteOffset: countAt });
+          throw new MeshFileError(fileName, 'syntax', `${el.name} ${j} has a negative list length ${count}`, {
+            byteOffset: countAt,
+          });
         }
         if (isIndexList && (count < 3 || count > 4)) throw faceSizeError(fileName, j, count, { byteOffset: countAt });
         const itemSize = TYPE_SIZES[prop.type];
@@ -354,8 +431,10 @@ function scanBinaryBody(fileName: string, bytes: Uint8Array, h: PlyHeader): Body
 
 export function parsePly(fileName: string, bytes: Uint8Array): Mesh {
   const header = parsePlyHeader(fileName, bytes);
-  const scan = header.format === 'ascii' ? scanAsciiBody(fileName, bytes, header) : scanBinaryBody(fileName, bytes, header);
-  const data = bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
+  const scan =
+    header.format === 'ascii' ? scanAsciiBody(fileName, bytes, header) : scanBinaryBody(fileName, bytes, header);
+  const data =
+    bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
   let geometry;
   try {
     geometry = withQuietConsole(() => new PLYLoader().parse(data as ArrayBuffer)).value;
@@ -365,7 +444,11 @@ export function parsePly(fileName: string, bytes: Uint8Array): Mesh {
   const mesh = mergeGeometryParts(fileName, [{ geometry, matrix: null }]);
   const got = mesh.indices ? mesh.indices.length / 3 : 0;
   if (got !== scan.triangles) {
-    throw new MeshFileError(fileName, 'loader-error', `PLYLoader produced ${got} triangles where the file has ${scan.triangles}`);
+    throw new MeshFileError(
+      fileName,
+      'loader-error',
+      `PLYLoader produced ${got} triangles where the file has ${scan.triangles}`,
+    );
   }
   return checkMesh(fileName, mesh, {
     vertexLine: (v) => (scan.vertexLines ? scan.vertexLines[v] : undefined),

@@ -9,8 +9,7 @@ export interface Quieted<T> {
   messages: string[];
 }
 
-export function withQuietConsole<T>(run: () => T): Quieted<T> {
-  const messages: string[] = [];
+function silence(messages: string[]): () => void {
   const saved = { log: console.log, warn: console.warn, error: console.error };
   const capture = (...args: unknown[]) => {
     if (messages.length < 20) messages.push(args.map((a) => (a instanceof Error ? a.message : String(a))).join(' '));
@@ -18,11 +17,33 @@ export function withQuietConsole<T>(run: () => T): Quieted<T> {
   console.log = capture;
   console.warn = capture;
   console.error = capture;
-  try {
-    return { value: run(), messages };
-  } finally {
+  return () => {
     console.log = saved.log;
     console.warn = saved.warn;
     console.error = saved.error;
+  };
+}
+
+export function withQuietConsole<T>(run: () => T): Quieted<T> {
+  const messages: string[] = [];
+  const restore = silence(messages);
+  try {
+    return { value: run(), messages };
+  } finally {
+    restore();
+  }
+}
+
+/**
+ * The same for an asynchronous loader (GLTFLoader). Console output of anything else running
+ * meanwhile is captured too, which is acceptable in the CLI and in the parsing worker.
+ */
+export async function withQuietConsoleAsync<T>(run: () => Promise<T>): Promise<Quieted<T>> {
+  const messages: string[] = [];
+  const restore = silence(messages);
+  try {
+    return { value: await run(), messages };
+  } finally {
+    restore();
   }
 }

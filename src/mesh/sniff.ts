@@ -54,7 +54,8 @@ function firstNonSpace(bytes: Uint8Array): number {
   let i = 0;
   while (i < bytes.length && (bytes[i] === 0x20 || bytes[i] === 0x09 || bytes[i] === 0x0a || bytes[i] === 0x0d)) i++;
   // A UTF-8 byte order mark is not content either.
-  if (i === 0 && bytes.length >= 3 && bytes[0] === 0xef && bytes[1] === 0xbb && bytes[2] === 0xbf) return firstNonSpace(bytes.subarray(3)) + 3;
+  if (i === 0 && bytes.length >= 3 && bytes[0] === 0xef && bytes[1] === 0xbb && bytes[2] === 0xbf)
+    return firstNonSpace(bytes.subarray(3)) + 3;
   return i;
 }
 

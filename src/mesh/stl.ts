@@ -35,7 +35,9 @@ function looksAscii(bytes: Uint8Array): boolean {
 }
 
 function toArrayBuffer(bytes: Uint8Array): ArrayBuffer {
-  return (bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer) as ArrayBuffer;
+  return (
+    bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer
+  ) as ArrayBuffer;
 }
 
 function runLoader(fileName: string, data: ArrayBuffer): { geometry: BufferGeometry; messages: string[] } {
@@ -69,7 +71,9 @@ function parseBinaryStl(fileName: string, bytes: Uint8Array): Mesh {
   // Trailing bytes after the last record are ignored; the loader is given exactly the records.
   const { geometry } = runLoader(fileName, toArrayBuffer(bytes.subarray(0, expected)));
   const mesh = mergeGeometryParts(fileName, [{ geometry, matrix: null }]);
-  return checkMesh(fileName, mesh, { vertexByteOffset: (v) => HEADER_BYTES + RECORD_BYTES * ((v / 3) | 0) + 12 + 12 * (v % 3) });
+  return checkMesh(fileName, mesh, {
+    vertexByteOffset: (v) => HEADER_BYTES + RECORD_BYTES * ((v / 3) | 0) + 12 + 12 * (v % 3),
+  });
 }
 
 /** Checks the structure of an ASCII STL; returns the triangle count and each triangle's line. */
@@ -87,9 +91,12 @@ function scanAsciiStl(fileName: string, text: string): { triangles: number; face
     if (w === '') continue;
     const lineNo = i + 1;
     const expect = (what: string) =>
-      new MeshFileError(fileName, 'syntax', `expected ${what} in ASCII STL, found "${lines[i].trim().slice(0, 40)}"`, { line: lineNo });
+      new MeshFileError(fileName, 'syntax', `expected ${what} in ASCII STL, found "${lines[i].trim().slice(0, 40)}"`, {
+        line: lineNo,
+      });
     const numbers = (from: number, what: string) => {
-      if (words.length < from + 3) throw new MeshFileError(fileName, 'syntax', `${what} needs 3 numbers`, { line: lineNo });
+      if (words.length < from + 3)
+        throw new MeshFileError(fileName, 'syntax', `${what} needs 3 numbers`, { line: lineNo });
       for (let k = from; k < from + 3; k++) {
         const word = words[k];
         const x = FLOAT_PATTERN.test(word) ? Number(word) : NaN;
@@ -125,17 +132,27 @@ function scanAsciiStl(fileName: string, text: string): { triangles: number; face
       case 3:
         if (w === 'vertex') {
           if (vertsInLoop === 3) {
-            throw new MeshFileError(fileName, 'unsupported-polygon', `facet ${facetLines.length - 1} has more than 3 vertices`, {
-              line: lineNo,
-            });
+            throw new MeshFileError(
+              fileName,
+              'unsupported-polygon',
+              `facet ${facetLines.length - 1} has more than 3 vertices`,
+              {
+                line: lineNo,
+              },
+            );
           }
           numbers(1, `facet ${facetLines.length - 1} vertex ${vertsInLoop}`);
           vertsInLoop++;
         } else if (w === 'endloop') {
           if (vertsInLoop !== 3) {
-            throw new MeshFileError(fileName, 'unsupported-polygon', `facet ${facetLines.length - 1} has ${vertsInLoop} vertices (needs 3)`, {
-              line: lineNo,
-            });
+            throw new MeshFileError(
+              fileName,
+              'unsupported-polygon',
+              `facet ${facetLines.length - 1} has ${vertsInLoop} vertices (needs 3)`,
+              {
+                line: lineNo,
+              },
+            );
           }
           state = 4;
         } else throw expect('"vertex" or "endloop"');
@@ -147,9 +164,14 @@ function scanAsciiStl(fileName: string, text: string): { triangles: number; face
     }
   }
   if (state !== 0) {
-    throw new MeshFileError(fileName, 'truncated', `ASCII STL ends inside the solid started on line ${solidLine} (no "endsolid")`, {
-      line: lines.length,
-    });
+    throw new MeshFileError(
+      fileName,
+      'truncated',
+      `ASCII STL ends inside the solid started on line ${solidLine} (no "endsolid")`,
+      {
+        line: lines.length,
+      },
+    );
   }
   return { triangles: facetLines.length, facetLines };
 }
@@ -157,9 +179,14 @@ function scanAsciiStl(fileName: string, text: string): { triangles: number; face
 function parseAsciiStl(fileName: string, bytes: Uint8Array): Mesh {
   const garbage = firstNonTextByte(bytes);
   if (garbage >= 0) {
-    throw new MeshFileError(fileName, 'binary-garbage', `binary byte 0x${bytes[garbage].toString(16)} in an ASCII STL file`, {
-      byteOffset: garbage,
-    });
+    throw new MeshFileError(
+      fileName,
+      'binary-garbage',
+      `binary byte 0x${bytes[garbage].toString(16)} in an ASCII STL file`,
+      {
+        byteOffset: garbage,
+      },
+    );
   }
   const text = new TextDecoder().decode(bytes);
   const scan = scanAsciiStl(fileName, text);
@@ -169,7 +196,11 @@ function parseAsciiStl(fileName: string, bytes: Uint8Array): Mesh {
   const mesh = mergeGeometryParts(fileName, [{ geometry, matrix: null }]);
   const got = mesh.positions.length / 9;
   if (got !== scan.triangles) {
-    throw new MeshFileError(fileName, 'loader-error', `STLLoader produced ${got} triangles where the file has ${scan.triangles}`);
+    throw new MeshFileError(
+      fileName,
+      'loader-error',
+      `STLLoader produced ${got} triangles where the file has ${scan.triangles}`,
+    );
   }
   return checkMesh(fileName, mesh, { vertexLine: (v) => scan.facetLines[(v / 3) | 0] + 2 + (v % 3) });
 }

@@ -19,7 +19,7 @@ export const TEACHING_TRIANGLES: Readonly<Record<TeachingKind, number>> = {
   scattered: 80,
   'cluster-outlier': 128,
   'centroid-fan': 32,
-  slivers: 48,
+  slivers: 32,
 };
 
 /** Accumulates vertices and triangles into growable plain arrays, then packs them into a Mesh. */
@@ -149,20 +149,20 @@ function centroidFan(rand: Random): Mesh {
   return w.toMesh();
 }
 
-/** 48 long, thin triangles (length >= 1.2, width ~0.01) crossing the cube in random directions. */
+/** 32 long, thin triangles (length >= 1.2, width 0.03..0.05: thin, yet still visible) crossing the cube. */
 function slivers(rand: Random): Mesh {
   const w = new MeshWriter();
-  for (let i = 0; i < 48; i++) {
+  for (let i = 0; i < 32; i++) {
     let p: number[], q: number[], len: number;
     do {
-      p = [between(rand, -0.97, 0.97), between(rand, -0.97, 0.97), between(rand, -0.97, 0.97)];
-      q = [between(rand, -0.97, 0.97), between(rand, -0.97, 0.97), between(rand, -0.97, 0.97)];
+      p = [between(rand, -0.94, 0.94), between(rand, -0.94, 0.94), between(rand, -0.94, 0.94)];
+      q = [between(rand, -0.94, 0.94), between(rand, -0.94, 0.94), between(rand, -0.94, 0.94)];
       len = Math.hypot(q[0] - p[0], q[1] - p[1], q[2] - p[2]);
     } while (len < 1.2);
-    // The third vertex sits 0.01..0.02 away from p along a random direction (at most 0.02 per axis: stays inside).
+    // The third vertex sits 0.03..0.05 away from p along a random direction (at most 0.05 per axis: stays inside).
     const off = [between(rand, -1, 1), between(rand, -1, 1), between(rand, -1, 1)];
     const offLen = Math.hypot(off[0], off[1], off[2]) || 1;
-    const width = between(rand, 0.01, 0.02);
+    const width = between(rand, 0.03, 0.05);
     const a = w.vertex(p[0], p[1], p[2]);
     const b = w.vertex(q[0], q[1], q[2]);
     const c = w.vertex(

@@ -1,11 +1,9 @@
 /**
  * Scale scenes: three.js parametric geometries (a torus knot, the Utah teapot) tessellated to a chosen
  * triangle count, so build time and SAH cost can be watched as the mesh grows from 1k to 2M triangles.
- * The segment planning is pure arithmetic (used by the registry and the URL parser on the page); the
- * geometry itself is built by three.js, which is imported lazily (this runs in the worker).
+ * This module is the segment planning, pure arithmetic used by the registry and the URL parser on the page;
+ * ./tessellated-mesh.ts builds the geometry with three.js (in the worker).
  */
-import type { Mesh } from '../core/types';
-
 export type TessellatedShape = 'torus-knot' | 'teapot';
 
 export const TESSELLATED_SHAPES: readonly TessellatedShape[] = ['torus-knot', 'teapot'];
@@ -60,29 +58,4 @@ export function planTeapot(target: number): { segments: number; triangles: numbe
 /** The exact triangle count the generator will produce for a requested count. */
 export function tessellatedTriangles(shape: TessellatedShape, target: number): number {
   return shape === 'torus-knot' ? planTorusKnot(target).triangles : planTeapot(target).triangles;
-}
-
-/** Builds the mesh with three.js (positions and indices only; normals and uvs are dropped). */
-export async function tessellatedMesh(shape: TessellatedShape, target: number): Promise<Mesh> {
-  let geometry: import('three').BufferGeometry;
-  if (shape === 'torus-knot') {
-    const { TorusKnotGeometry } = await import('three');
-    const plan = planTorusKnot(target);
-    geometry = new TorusKnotGeometry(1, 0.3, plan.tubularSegments, plan.radialSegments, 2, 3);
-  } else {
-    const { TeapotGeometry } = await import('three/examples/jsm/geometries/TeapotGeometry.js');
-    geometry = new TeapotGeometry(1, planTeapot(target).segments);
-  }
-  const position = geometry.getAttribute('position');
-  // Use three's arrays directly when they already have the core's types (no copy of a 1M-triangle mesh).
-  const positions =
-    position.array instanceof Float32Array ? position.array : Float32Array.from(position.array as ArrayLike<number>);
-  const index = geometry.getIndex();
-  const indices = !index
-    ? null
-    : index.array instanceof Uint32Array
-      ? index.array
-      : Uint32Array.from(index.array as ArrayLike<number>);
-  geometry.dispose();
-  return { positions, indices };
 }

@@ -1,18 +1,16 @@
 /**
- * The side panel: scene title, stats readout, depth range controls, status line and error banner.
+ * The side panel: scene title, status line and error banner, a slot for the current mode's controls, the box
+ * filters (depth range, leaves only, only the boxes the ray touched) and the tree's stats.
  * It renders what the app state says and reports user input through callbacks; it owns no state.
  */
 import type { TreeStats } from '../worker/protocol';
 
+import { el } from './dom';
+
 export interface PanelCallbacks {
   onDepthRange(min: number, max: number): void;
-}
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Record<string, string> = {}, text?: string) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text !== undefined) e.textContent = text;
-  return e;
+  /** The "leaves only" / "only boxes the ray touched" switches changed. */
+  onBoxSwitches?(leavesOnly: boolean, touchedOnly: boolean): void;
 }
 
 const STAT_ROWS: [keyof TreeStats | 'bytesPerNode', string][] = [
@@ -39,6 +37,10 @@ export class Panel {
   private readonly status: HTMLElement;
   private readonly progress: HTMLProgressElement;
   private readonly error: HTMLElement;
+  /** Where the app mounts the current mode's controls (after the status and error lines). */
+  readonly modeSlot: HTMLElement;
+  readonly leavesOnly: HTMLInputElement;
+  readonly touchedOnly: HTMLInputElement;
 
   constructor(callbacks: PanelCallbacks) {
     this.root = el('aside', { 'aria-label': 'Controls and statistics' });
@@ -97,17 +99,35 @@ export class Panel {
     this.depthMin.addEventListener('input', () => emit('min'));
     this.depthMax.addEventListener('input', () => emit('max'));
 
+    const check = (id: string, label: string) => {
+      const input = el('input', { type: 'checkbox', id, 'data-testid': id });
+      const wrap = el('label', { class: 'check', for: id });
+      wrap.append(input, ` ${label}`);
+      return { input, wrap };
+    };
+    const leaves = check('boxes-leaves-only', 'Leaves only');
+    const touched = check('boxes-touched-only', 'Only boxes the ray touched');
+    this.leavesOnly = leaves.input;
+    this.touchedOnly = touched.input;
+    const switches = () => callbacks.onBoxSwitches?.(this.leavesOnly.checked, this.touchedOnly.checked);
+    this.leavesOnly.addEventListener('change', switches);
+    this.touchedOnly.addEventListener('change', switches);
+    this.modeSlot = el('div', { class: 'mode-slot' });
+
     this.root.append(
       this.title,
       this.purpose,
       this.status,
       this.progress,
       this.error,
-      el('h2', {}, 'Tree'),
-      stats,
+      this.modeSlot,
       el('h2', {}, 'Boxes shown'),
       lo.wrap,
       hi.wrap,
+      leaves.wrap,
+      touched.wrap,
+      el('h2', {}, 'Tree'),
+      stats,
     );
   }
 

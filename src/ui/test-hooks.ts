@@ -1,14 +1,21 @@
 /**
  * A small read-only window.__bvhlab object that end-to-end tests use to read what the view did
- * (frames drawn, pixels drawn) without reaching into three.js.
+ * (frames drawn, pixels drawn, the visualizer's state) without reaching into three.js.
  */
 import type { SceneView } from '../view/scene-view';
+import type { Visualizer, VisualizerSnapshot } from './app';
 
 export interface BVHLabTestHooks {
   renderCount(): number;
   visibleBoxCount(): number;
   /** Renders a frame now and reads it back in the same task: RGBA rows, bottom row first. */
   readPixels(): { width: number; height: number; data: Uint8Array };
+  /** The visualizer's mode, player cursor, hovered/selected nodes, ray and heatmap (null before it exists). */
+  app(): VisualizerSnapshot | null;
+  /** Canvas rectangle [x0, y0, x1, y1] in CSS pixels covering a node's box (null if unknown). */
+  boxScreenRect(node: number): [number, number, number, number] | null;
+  /** Canvas position (CSS px) of a world point, null when behind the camera. */
+  project(p: [number, number, number]): [number, number] | null;
 }
 
 declare global {
@@ -17,7 +24,7 @@ declare global {
   }
 }
 
-export function installTestHooks(view: SceneView): void {
+export function installTestHooks(view: SceneView, visualizer: Visualizer | null = null): void {
   window.__bvhlab = {
     renderCount: () => view.renderCount,
     visibleBoxCount: () => view.visibleBoxCount(),
@@ -30,5 +37,8 @@ export function installTestHooks(view: SceneView): void {
       gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, data);
       return { width, height, data };
     },
+    app: () => (visualizer ? visualizer.snapshot() : null),
+    boxScreenRect: (node) => (visualizer ? visualizer.boxScreenRect(node) : null),
+    project: (p) => view.project(p),
   };
 }

@@ -18,3 +18,27 @@ export const DEPTH_COLORS: readonly number[] = [
 export function depthColor(depth: number): number {
   return DEPTH_COLORS[depth % DEPTH_COLORS.length];
 }
+
+/*
+ * Traversal colours. Hit and miss use the blue/orange pair that stays distinct under every common colour-vision
+ * deficiency (Okabe & Ito 2008), and every state also has a non-colour cue: hit boxes are solid lines with a
+ * "✓ hit" label, missed boxes dashed with "✗ miss", pruned subtrees dashed and faded with a text label.
+ */
+export const HIT_COLOR = 0x56b4e9;
+export const MISS_COLOR = 0xe69f00;
+export const CURRENT_COLOR = 0xffffff;
+export const VISITED_COLOR = 0x56b4e9;
+export const PRUNED_COLOR = 0x8a8f99;
+export const BEYOND_COLOR = 0xcc79a7;
+export const CLOSEST_HIT_COLOR = 0xf0e442;
+export const RAY_COLOR = 0xffffff;
+export const SELECT_COLOR = 0xffffff;
+/** The colour the tree's boxes fade to while a ray or a build is shown, so the highlights stand out. */
+export const DIMMED_BOX_COLOR = 0x5a606c;
+/** Build animation: the node being split and its split plane. */
+export const SPLIT_NODE_COLOR = 0xffffff;
+export const SPLIT_PLANE_COLOR = 0xf0e442;
+
+export function cssHex(hex: number): string {
+  return `#${hex.toString(16).padStart(6, '0')}`;
+}

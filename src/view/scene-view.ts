@@ -1,12 +1,16 @@
 /**
- * The three.js view: the mesh, lit, and its BVH boxes. Renders on demand only: a frame is drawn
- * when something changed (camera, settings, data), never in a continuous loop.
+ * The three.js view: the lit mesh, its BVH boxes (batched), the highlight overlay, the ray layer, text labels pinned
+ * to 3D points, and the cost heatmap. Renders on demand only: a frame is drawn when something changed (camera,
+ * settings, data, a player step), never in a continuous loop. Pointer input is turned into intents (aim here, move
+ * the origin there, hovering this box) for the app controller; the view keeps no app state of its own.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { BoxSet } from '../worker/protocol';
-import { BoxLines } from './box-lines';
+import { BoxLines, type BoxFilter } from './box-lines';
+import { OverlayBoxes, type OverlayBox } from './overlay-boxes';
 import { BACKGROUND, MESH_COLOR } from './palette';
+import { RayLayer, type Vec3 } from './ray-layer';
 
 export interface SceneData {
   positions: Float32Array;
@@ -15,15 +19,60 @@ export interface SceneData {
   camera: { direction: [number, number, number]; up: [number, number, number] };
 }
 
+export interface ViewLabel {
+  position: Vec3;
+  text: string;
+  /** CSS modifier: hit, miss, pruned, beyond, hitpoint, info. */
+  kind: string;
+}
+
+/** What pointer input on the canvas means to the app. */
+export interface ViewIntents {
+  /** A click (no drag) on the mesh (onMesh) or the background: aim the ray at `point`. */
+  onAim?(point: Vec3, onMesh: boolean): void;
+  /** The ray origin handle is being dragged (final = the pointer was released). */
+  onOriginDrag?(origin: Vec3, final: boolean): void;
+  /** The deepest drawn box under the pointer changed (-1: none). Box index into the BoxSet. */
+  onHoverBox?(box: number): void;
+}
+
+export interface HeatmapImage {
+  width: number;
+  height: number;
+  /** RGBA, row 0 = top. */
+  rgba: Uint8ClampedArray;
+}
+
+const CLICK_SLOP_PX = 5;
+const HANDLE_GRAB_PX = 16;
+
 export class SceneView {
   readonly renderer: THREE.WebGLRenderer;
+  readonly ray = new RayLayer();
   private readonly scene = new THREE.Scene();
   private readonly camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   private readonly controls: OrbitControls;
+  private readonly overlay = new OverlayBoxes();
+  private readonly labelLayer: HTMLElement;
+  private labels: { label: ViewLabel; el: HTMLElement }[] = [];
   private mesh: THREE.Mesh | null = null;
   private boxes: BoxLines | null = null;
+  private boxSet: BoxSet | null = null;
+  private sphere = new THREE.Sphere(new THREE.Vector3(), 1);
+  private readonly heatScene = new THREE.Scene();
+  private readonly heatCamera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
+  private readonly heatQuad: THREE.Mesh;
+  private heatTexture: THREE.DataTexture | null = null;
   private frameRequested = false;
-  private resizeObserver: ResizeObserver;
+  private readonly resizeObserver: ResizeObserver;
+  private intents: ViewIntents = {};
+  private readonly cameraListeners = new Set<(moving: boolean) => void>();
+  private down: { x: number; y: number; id: number } | null = null;
+  private dragging = false;
+  private hoverPending = false;
+  private hoverXY: [number, number] | null = null;
+  private hovered = -1;
+  private readonly raycaster = new THREE.Raycaster();
   /** Frames drawn so far (tests read it to prove that a still scene draws nothing). */
   renderCount = 0;
 
@@ -31,23 +80,64 @@ export class SceneView {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.setClearColor(BACKGROUND, 1);
-    this.renderer.domElement.setAttribute('data-testid', 'view-canvas');
-    this.renderer.domElement.setAttribute('aria-label', 'BVH view: the mesh and its bounding boxes');
-    this.renderer.domElement.setAttribute('role', 'img');
-    container.appendChild(this.renderer.domElement);
+    this.renderer.autoClear = false;
+    const canvas = this.renderer.domElement;
+    canvas.setAttribute('data-testid', 'view-canvas');
+    canvas.setAttribute('role', 'img');
+    canvas.setAttribute(
+      'aria-label',
+      'BVH view: the mesh and its bounding boxes. Click to aim the ray; drag to turn the camera. With focus: arrow keys turn, + and - zoom.',
+    );
+    canvas.tabIndex = 0;
+    container.appendChild(canvas);
+    this.labelLayer = document.createElement('div');
+    this.labelLayer.className = 'view-labels';
+    this.labelLayer.setAttribute('aria-hidden', 'true');
+    container.appendChild(this.labelLayer);
 
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303040, 1.6));
     const sun = new THREE.DirectionalLight(0xffffff, 1.8);
     sun.position.set(1, 2, 1.5);
     this.camera.add(sun);
-    this.scene.add(this.camera);
+    this.scene.add(this.camera, this.overlay.group, this.ray.group);
 
-    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.addEventListener('change', () => this.requestRender());
+    this.heatQuad = new THREE.Mesh(
+      new THREE.PlaneGeometry(2, 2),
+      new THREE.MeshBasicMaterial({ transparent: true, depthTest: false, depthWrite: false }),
+    );
+    this.heatQuad.visible = false;
+    this.heatScene.add(this.heatQuad);
+
+    // Registered before OrbitControls so a grab of the ray origin can switch the controls off first.
+    canvas.addEventListener('pointerdown', (e) => this.pointerDown(e));
+    canvas.addEventListener('pointermove', (e) => this.pointerMove(e));
+    canvas.addEventListener('pointerup', (e) => this.pointerUp(e));
+    canvas.addEventListener('pointerleave', () => this.setHovered(-1));
+    canvas.addEventListener('keydown', (e) => this.keyDown(e));
+
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.addEventListener('change', () => {
+      this.requestRender();
+      for (const fn of this.cameraListeners) fn(true);
+    });
+    this.controls.addEventListener('end', () => {
+      for (const fn of this.cameraListeners) fn(false);
+    });
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
+    window.matchMedia?.('(resolution: 1dppx)').addEventListener?.('change', () => this.resize());
     this.resize();
+  }
+
+  setIntents(intents: ViewIntents): void {
+    this.intents = intents;
+  }
+
+  /** Called with moving = true on every camera change and false when a camera gesture ends. */
+  onCamera(fn: (moving: boolean) => void): () => void {
+    this.cameraListeners.add(fn);
+    return () => this.cameraListeners.delete(fn);
   }
 
   setData(data: SceneData): void {
@@ -68,10 +158,40 @@ export class SceneView {
     });
     this.mesh = new THREE.Mesh(geometry, material);
     this.scene.add(this.mesh);
+    this.boxSet = data.boxes;
     this.boxes = new BoxLines(data.boxes);
     this.scene.add(this.boxes.object);
-    this.frame(geometry.boundingSphere ?? new THREE.Sphere(), data.camera);
+    this.sphere = geometry.boundingSphere?.clone() ?? new THREE.Sphere();
+    if (!(this.sphere.radius > 0)) this.sphere.radius = 1;
+    this.ray.setMesh(data.positions, data.indices, this.sphere.radius);
+    this.overlay.setDashScale(this.sphere.radius * 0.02);
+    this.frame(data.camera);
     this.requestRender();
+  }
+
+  /** Replaces the tree's boxes (a rebuilt tree over the same mesh), keeping the mesh, camera and filter. */
+  setBoxes(boxes: BoxSet): void {
+    const filter = this.boxes?.getFilter();
+    const dimmed = this.boxes ? this.boxes.isDimmed : false;
+    const visible = this.boxes ? this.boxes.object.visible : true;
+    if (this.boxes) {
+      this.scene.remove(this.boxes.object);
+      this.boxes.dispose();
+    }
+    this.boxSet = boxes;
+    this.boxes = new BoxLines(boxes);
+    if (filter) this.boxes.setFilter({ ...filter, only: null });
+    this.boxes.setDimmed(dimmed);
+    this.boxes.object.visible = visible;
+    this.scene.add(this.boxes.object);
+    this.requestRender();
+  }
+
+  get center(): Vec3 {
+    return [this.sphere.center.x, this.sphere.center.y, this.sphere.center.z];
+  }
+  get radius(): number {
+    return this.sphere.radius;
   }
 
   /** Deepest box level of the current tree (-1 when there is none). */
@@ -84,11 +204,266 @@ export class SceneView {
     this.requestRender();
   }
 
+  setBoxFilter(filter: BoxFilter): void {
+    this.boxes?.setFilter(filter);
+    this.requestRender();
+  }
+
+  setBoxesVisible(visible: boolean): void {
+    if (this.boxes) this.boxes.object.visible = visible;
+    this.requestRender();
+  }
+
+  setBoxesDimmed(dimmed: boolean): void {
+    this.boxes?.setDimmed(dimmed);
+    this.requestRender();
+  }
+
+  setMeshOpacity(opacity: number): void {
+    if (!this.mesh) return;
+    const m = this.mesh.material as THREE.MeshStandardMaterial;
+    m.transparent = opacity < 1;
+    m.opacity = opacity;
+    m.depthWrite = opacity >= 1;
+    m.needsUpdate = true;
+    this.requestRender();
+  }
+
+  setOverlay(boxes: readonly OverlayBox[]): void {
+    this.overlay.set(boxes);
+    this.requestRender();
+  }
+
   visibleBoxCount(): number {
     return this.boxes ? this.boxes.visibleCount() : 0;
   }
 
-  private frame(sphere: THREE.Sphere, cam: SceneData['camera']): void {
+  setLabels(labels: readonly ViewLabel[]): void {
+    for (const l of this.labels) l.el.remove();
+    this.labels = labels.map((label) => {
+      const el = document.createElement('div');
+      el.className = `view-label view-label--${label.kind}`;
+      el.textContent = label.text;
+      this.labelLayer.appendChild(el);
+      return { label, el };
+    });
+    this.placeLabels();
+    this.requestRender();
+  }
+
+  /** Shows a heatmap image over the whole view (null: back to the normal scene). */
+  setHeatmap(image: HeatmapImage | null): void {
+    const mat = this.heatQuad.material as THREE.MeshBasicMaterial;
+    if (this.heatTexture) {
+      this.heatTexture.dispose();
+      this.heatTexture = null;
+    }
+    if (image) {
+      // DataTexture rows go bottom-up; the image is top-down, so flip while copying.
+      const { width: w, height: h } = image;
+      const flipped = new Uint8Array(w * h * 4);
+      for (let y = 0; y < h; y++) flipped.set(image.rgba.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
+      const t = new THREE.DataTexture(flipped, w, h, THREE.RGBAFormat);
+      t.colorSpace = THREE.SRGBColorSpace;
+      t.magFilter = THREE.NearestFilter;
+      t.minFilter = THREE.NearestFilter;
+      t.needsUpdate = true;
+      this.heatTexture = t;
+      mat.map = t;
+      mat.needsUpdate = true;
+    }
+    this.heatQuad.visible = image !== null;
+    this.requestRender();
+  }
+
+  get heatmapShown(): boolean {
+    return this.heatQuad.visible;
+  }
+
+  /** Camera rays for a w x h image of the current view: origin and directions through the 4 image corners. */
+  cameraRays(): { origin: Vec3; corners: number[] } {
+    this.camera.updateMatrixWorld();
+    const o = this.camera.position;
+    const corners: number[] = [];
+    for (const [x, y] of [
+      [-1, 1],
+      [1, 1],
+      [-1, -1],
+      [1, -1],
+    ]) {
+      const p = new THREE.Vector3(x, y, 1).unproject(this.camera).sub(o);
+      corners.push(p.x, p.y, p.z);
+    }
+    return { origin: [o.x, o.y, o.z], corners };
+  }
+
+  /** Size of the drawing area in CSS pixels. */
+  cssSize(): { width: number; height: number } {
+    return { width: Math.max(1, this.container.clientWidth), height: Math.max(1, this.container.clientHeight) };
+  }
+
+  viewDirection(): Vec3 {
+    const d = new THREE.Vector3();
+    this.camera.getWorldDirection(d);
+    return [d.x, d.y, d.z];
+  }
+
+  // ---- pointer and keyboard ----
+
+  private pointerRay(clientX: number, clientY: number): THREE.Ray {
+    const r = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
+    this.raycaster.setFromCamera(ndc, this.camera);
+    return this.raycaster.ray;
+  }
+
+  /** Screen position (CSS px relative to the view) of a 3D point; null when behind the camera. */
+  project(p: Vec3): [number, number] | null {
+    const v = new THREE.Vector3(...p).project(this.camera);
+    if (v.z > 1) return null;
+    const { width, height } = this.cssSize();
+    return [((v.x + 1) / 2) * width, ((1 - v.y) / 2) * height];
+  }
+
+  /** Where the ray through a client point meets the mesh, or else the plane through the centre facing the camera. */
+  aimPoint(clientX: number, clientY: number): { point: Vec3; onMesh: boolean } {
+    const ray = this.pointerRay(clientX, clientY);
+    if (this.mesh) {
+      const hits = this.raycaster.intersectObject(this.mesh, false);
+      if (hits.length > 0) {
+        const p = hits[0].point;
+        return { point: [p.x, p.y, p.z], onMesh: true };
+      }
+    }
+    const normal = new THREE.Vector3(...this.viewDirection());
+    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, this.sphere.center);
+    const p = new THREE.Vector3();
+    if (!ray.intersectPlane(plane, p)) p.copy(ray.at(this.sphere.radius * 2, p));
+    return { point: [p.x, p.y, p.z], onMesh: false };
+  }
+
+  /** The deepest drawn box the pointer ray passes through (nearest entry among equals), -1 if none. */
+  boxAt(clientX: number, clientY: number): number {
+    const boxes = this.boxes;
+    const set = this.boxSet;
+    if (!boxes || !set || !boxes.object.visible) return -1;
+    const ray = this.pointerRay(clientX, clientY);
+    const box = new THREE.Box3();
+    const hit = new THREE.Vector3();
+    let best = -1;
+    let bestDepth = -1;
+    let bestT = Infinity;
+    const levels = set.depthStart.length - 1;
+    for (let d = 0; d < levels; d++) {
+      for (let b = set.depthStart[d]; b < set.depthStart[d + 1]; b++) {
+        if (d < bestDepth || !boxes.isShown(b, d)) continue;
+        const o = b * 6;
+        box.min.set(set.bounds[o], set.bounds[o + 1], set.bounds[o + 2]);
+        box.max.set(set.bounds[o + 3], set.bounds[o + 4], set.bounds[o + 5]);
+        if (!ray.intersectBox(box, hit)) continue;
+        const t = hit.distanceTo(ray.origin);
+        if (d > bestDepth || t < bestT) {
+          best = b;
+          bestDepth = d;
+          bestT = t;
+        }
+      }
+    }
+    return best;
+  }
+
+  private handleGrabbed(clientX: number, clientY: number): boolean {
+    if (!this.ray.rayVisible) return false;
+    const p = this.ray.handle.position;
+    const s = this.project([p.x, p.y, p.z]);
+    if (!s) return false;
+    const r = this.renderer.domElement.getBoundingClientRect();
+    return Math.hypot(clientX - r.left - s[0], clientY - r.top - s[1]) <= HANDLE_GRAB_PX;
+  }
+
+  private pointerDown(e: PointerEvent): void {
+    if (e.button !== 0) return;
+    this.down = { x: e.clientX, y: e.clientY, id: e.pointerId };
+    if (this.handleGrabbed(e.clientX, e.clientY)) {
+      this.dragging = true;
+      this.controls.enabled = false;
+      this.renderer.domElement.setPointerCapture(e.pointerId);
+      e.preventDefault();
+    }
+  }
+
+  private dragPoint(e: PointerEvent): Vec3 {
+    const ray = this.pointerRay(e.clientX, e.clientY);
+    const normal = new THREE.Vector3(...this.viewDirection());
+    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, this.ray.handle.position);
+    const p = new THREE.Vector3();
+    if (!ray.intersectPlane(plane, p)) p.copy(this.ray.handle.position);
+    return [p.x, p.y, p.z];
+  }
+
+  private pointerMove(e: PointerEvent): void {
+    if (this.dragging) {
+      this.intents.onOriginDrag?.(this.dragPoint(e), false);
+      return;
+    }
+    if (e.buttons !== 0) return;
+    this.hoverXY = [e.clientX, e.clientY];
+    if (this.hoverPending) return;
+    this.hoverPending = true;
+    requestAnimationFrame(() => {
+      this.hoverPending = false;
+      if (this.hoverXY) this.setHovered(this.boxAt(this.hoverXY[0], this.hoverXY[1]));
+    });
+  }
+
+  private setHovered(box: number): void {
+    if (box === this.hovered) return;
+    this.hovered = box;
+    if (box < 0) this.hoverXY = null;
+    this.intents.onHoverBox?.(box);
+  }
+
+  private pointerUp(e: PointerEvent): void {
+    const down = this.down;
+    this.down = null;
+    if (this.dragging) {
+      this.dragging = false;
+      this.controls.enabled = true;
+      this.intents.onOriginDrag?.(this.dragPoint(e), true);
+      return;
+    }
+    if (!down || down.id !== e.pointerId) return;
+    if (Math.hypot(e.clientX - down.x, e.clientY - down.y) > CLICK_SLOP_PX) return;
+    const aim = this.aimPoint(e.clientX, e.clientY);
+    this.intents.onAim?.(aim.point, aim.onMesh);
+  }
+
+  /** Keyboard camera: arrows orbit around the target, + and - zoom (the canvas must have focus). */
+  private keyDown(e: KeyboardEvent): void {
+    const step = Math.PI / 24;
+    let turned = true;
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    const sph = new THREE.Spherical().setFromVector3(offset);
+    if (e.key === 'ArrowLeft') sph.theta -= step;
+    else if (e.key === 'ArrowRight') sph.theta += step;
+    else if (e.key === 'ArrowUp') sph.phi = Math.max(0.05, sph.phi - step);
+    else if (e.key === 'ArrowDown') sph.phi = Math.min(Math.PI - 0.05, sph.phi + step);
+    else if (e.key === '+' || e.key === '=') sph.radius *= 0.9;
+    else if (e.key === '-') sph.radius /= 0.9;
+    else turned = false;
+    if (!turned) return;
+    e.preventDefault();
+    e.stopPropagation();
+    offset.setFromSpherical(sph);
+    this.camera.position.copy(this.controls.target).add(offset);
+    this.controls.update();
+    for (const fn of this.cameraListeners) fn(false);
+  }
+
+  // ---- framing, sizing, drawing ----
+
+  private frame(cam: SceneData['camera']): void {
+    const sphere = this.sphere;
     const dir = new THREE.Vector3(...cam.direction).normalize();
     const dist = ((sphere.radius || 1) / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.05;
     this.camera.up.set(...cam.up);
@@ -101,14 +476,34 @@ export class SceneView {
   }
 
   private resize(): void {
-    const w = Math.max(1, this.container.clientWidth);
-    const h = Math.max(1, this.container.clientHeight);
+    const { width: w, height: h } = this.cssSize();
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
     this.renderer.setSize(w, h, false);
     this.renderer.domElement.style.width = '100%';
     this.renderer.domElement.style.height = '100%';
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.requestRender();
+    for (const fn of this.cameraListeners) fn(false);
+  }
+
+  private placeLabels(): void {
+    // A label that would overlap an earlier one is pushed down a line, so stacked boxes stay readable.
+    const taken: [number, number, number][] = []; // centre x, top y, half width
+    for (const { label, el } of this.labels) {
+      const s = this.project(label.position);
+      if (!s) {
+        el.hidden = true;
+        continue;
+      }
+      el.hidden = false;
+      const [x] = s;
+      let y = s[1];
+      const half = (el.offsetWidth || 120) / 2 + 4;
+      while (taken.some(([tx, ty, th]) => Math.abs(tx - x) < th + half && Math.abs(ty - y) < 20)) y += 20;
+      taken.push([x, y, half]);
+      el.style.transform = `translate(${Math.round(x)}px, ${Math.round(y)}px)`;
+    }
   }
 
   /** Asks for one frame; several requests before the next animation frame draw once. */
@@ -123,7 +518,10 @@ export class SceneView {
 
   /** Draws now (used by requestRender, and by tests that read pixels in the same task). */
   render(): void {
+    this.renderer.clear();
     this.renderer.render(this.scene, this.camera);
+    if (this.heatQuad.visible) this.renderer.render(this.heatScene, this.heatCamera);
+    this.placeLabels();
     this.renderCount++;
   }
 
@@ -139,12 +537,20 @@ export class SceneView {
       this.boxes.dispose();
       this.boxes = null;
     }
+    this.boxSet = null;
+    this.setHeatmap(null);
+    this.setLabels([]);
+    this.overlay.set([]);
+    this.ray.setRayVisible(false);
+    this.ray.setSplitPlane(null);
   }
 
   dispose(): void {
     this.clear();
     this.resizeObserver.disconnect();
     this.controls.dispose();
+    this.overlay.dispose();
+    this.ray.dispose();
     this.renderer.dispose();
   }
 }

@@ -11,21 +11,39 @@
 export interface WasmExports {
   heapBase(): number;
   ensureMemory(bytes: number): number;
-  prepareTriangles(pos: number, idx: number, n: number, vertexCount: number, boxes: number, cents: number, prims: number): number;
-  beginBuild(boxes: number, cents: number, prims: number, nodes: number, stack: number): void;
+  prepareRecords(pos: number, idx: number, n: number, vertexCount: number, recs: number): number;
+  extractPrims(recs: number, n: number, prims: number): void;
+  beginBuild(recs: number, nodes: number, stack: number): void;
   lastMaxDepth(): number;
   buildMedian(n: number, maxLeaf: number, keys: number): number;
-  buildBinned(n: number, maxLeaf: number, bins: number, costTraversal: number, costTriangle: number, scratch: number): number;
+  buildBinned(
+    n: number, maxLeaf: number, bins: number, costTraversal: number, costTriangle: number, scratch: number, simd: number,
+  ): number;
   gatherTriangles(pos: number, idx: number, prims: number, triCount: number, tri: number): void;
   refitNodes(nodes: number, nodeCount: number, tri: number): void;
+  refitFromPositions(nodes: number, nodeCount: number, pos: number, idx: number, prims: number, tri: number): void;
+  refitFromLeafIndices(nodes: number, nodeCount: number, pos: number, lidx: number, tri: number): void;
+  leafVertexIndices(idx: number, prims: number, triCount: number, lidx: number): void;
+  firstNonFinite(ptr: number, count: number): number;
+  sahCostOf(nodes: number, nodeCount: number, costTraversal: number, costTriangle: number): number;
   traceClosest(
     nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
-    outT: number, outPrim: number, stack: number, test: number, tMin: number, tMax: number,
+    outT: number, outPrim: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
+  ): void;
+  traceClosestCounted(
+    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
+    outT: number, outPrim: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
   ): void;
   traceAny(
-    nodes: number, nodeCount: number, tri: number, rays: number, rayCount: number,
-    outHit: number, stack: number, test: number, tMin: number, tMax: number,
+    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
+    outHit: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
   ): void;
+  traceAnyCounted(
+    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
+    outHit: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
+  ): void;
+  /** 0 = box tests, 1 = triangle tests, 2 = nodes visited; 3 resets all three. */
+  counter(i: number): number;
 }
 
 export interface LoadOptions {

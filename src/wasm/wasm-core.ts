@@ -17,13 +17,22 @@
  * cannot get them the call throws "mesh too large for WASM memory: needs N MiB" instead of trapping later.
  */
 import { resolveOptions } from '../core/build/common';
-import { sahCost } from '../core/metrics';
 import type { RefitResult } from '../core/refit';
 import type { BuildOptions, BVH, Mesh, TriangleTest } from '../core/types';
+import { sceneScale } from '../core/query/traverse';
 import { triangleCountOf, validateMesh } from '../core/validate';
 import { loadWasm, type LoadOptions, type WasmExports } from './load';
 
+/** Traversal counters (same meaning as the TS core's TraversalCounters); counts are ADDED to it. */
+export interface WasmCounters {
+  boxTests: number;
+  triangleTests: number;
+  nodesVisited: number;
+}
+
 export interface WasmTraceOptions {
+  /** When given, the traversal counts of this batch are added to it (slightly slower loop). */
+  counters?: WasmCounters | null;
   /** 'watertight' (default, Woop et al. 2013) or 'moller'. */
   triangle?: TriangleTest;
   /** Ray interval; defaults 0 and Infinity like traceClosestBatch of the TS core. */
@@ -33,12 +42,19 @@ export interface WasmTraceOptions {
 
 /** Rays per WASM call: bounds the transient memory of a batch (24 + 8 B per ray) whatever the batch size. */
 const RAY_CHUNK = 1 << 16;
+/** Bytes of the binned builder's bin scratch (3 axes x 256 bins x (32 B box + 4 B count) + 256 f64). */
+const BINNED_SCRATCH_BYTES = 3 * 256 * 36 + 256 * 8;
 const MIB = 1024 * 1024;
 
 const align16 = (x: number): number => (x + 15) & ~15;
 
 interface Scene {
   bvh: BVH | null;
+  /** Offsets of the mesh copy (pos 0 when the scene was uploaded from leafTriangles without the mesh). */
+  pos: number;
+  idx: number;
+  /** Leaf-order vertex indices for fast refits (0 until the first refit of this scene). */
+  lidx: number;
   buffer: ArrayBuffer | null;
   positions: Float32Array | null;
   indices: Uint32Array | null;
@@ -56,6 +72,8 @@ export class WasmCore {
   private readonly memory: WebAssembly.Memory;
   private readonly base: number;
   private scene: Scene | null = null;
+  /** Binned builder: SIMD bin updates (default) or the lane-by-lane version, for measuring the gain. */
+  simd = true;
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
     this.ex = ex;
@@ -73,6 +91,11 @@ export class WasmCore {
     this.scene = null;
   }
 
+  /** Drop the resident scene if it is `bvh` (its memory is reused by the next call). */
+  release(bvh: BVH): void {
+    if (this.scene !== null && this.scene.bvh === bvh) this.scene = null;
+  }
+
   private reserve(end: number): void {
     if (this.ex.ensureMemory(end) < 0) {
       this.scene = null;
@@ -88,7 +111,7 @@ export class WasmCore {
   }
 
   /** Places positions and indices at the start of the heap; returns the offsets and the next free byte. */
-  private layoutMesh(mesh: Mesh, n: number, extraPerTri: number, nodeCap: number): {
+  private layoutMesh(mesh: Mesh, n: number, extraPerTri: number, nodeCap: number, extraBytes = 0): {
     pos: number;
     idx: number;
     prims: number;
@@ -102,7 +125,7 @@ export class WasmCore {
     const nodes = align16(prims + n * 4);
     const tri = align16(nodes + nodeCap * 32);
     const end = align16(tri + n * 36);
-    this.reserve(end + n * extraPerTri + 4096);
+    this.reserve(end + n * extraPerTri + extraBytes + 4096);
     this.f32(pos, mesh.positions.length).set(mesh.positions);
     if (mesh.indices) this.u32(idx, mesh.indices.length).set(mesh.indices);
     return { pos, idx: mesh.indices ? idx : 0, prims, nodes, tri, end };
@@ -119,22 +142,22 @@ export class WasmCore {
     const n = triangleCountOf(mesh);
     const vertexCount = mesh.positions.length / 3;
     this.scene = null;
-    // Scratch after the scene: boxes 24 + centroids 24 + stack 16 + keys 8 B per triangle, plus the bins.
-    const L = this.layoutMesh(mesh, n, 72, n > 0 ? 2 * n - 1 : 0);
-    const boxes = L.end;
-    const cents = align16(boxes + n * 24);
-    const stack = align16(cents + n * 24);
+    // Scratch after the scene: records 32 + work stack 16 + median keys 8 B per triangle, plus the bins.
+    const L = this.layoutMesh(mesh, n, 56, n > 0 ? 2 * n - 1 : 0, BINNED_SCRATCH_BYTES);
+    const recs = L.end;
+    const stack = align16(recs + n * 32);
     const scratch = align16(stack + (n + 1) * 16);
     const ex = this.ex;
     let nodeCount = 0;
     if (n > 0) {
-      const bad = ex.prepareTriangles(L.pos, L.idx, n, vertexCount, boxes, cents, L.prims);
+      const bad = ex.prepareRecords(L.pos, L.idx, n, vertexCount, recs);
       if (bad >= 0) throw new RangeError(`index ${bad} (triangle ${(bad / 3) | 0}) is out of range`);
-      ex.beginBuild(boxes, cents, L.prims, L.nodes, stack);
+      ex.beginBuild(recs, L.nodes, stack);
       nodeCount =
         opts.strategy === 'median'
           ? ex.buildMedian(n, opts.maxLeafSize, scratch)
-          : ex.buildBinned(n, opts.maxLeafSize, opts.bins, opts.costTraversal, opts.costTriangle, scratch);
+          : ex.buildBinned(n, opts.maxLeafSize, opts.bins, opts.costTraversal, opts.costTriangle, scratch, this.simd ? 1 : 0);
+      ex.extractPrims(recs, n, L.prims);
       ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
     }
     const buffer = new ArrayBuffer(nodeCount * 32);
@@ -150,13 +173,15 @@ export class WasmCore {
       maxLeafSize: opts.maxLeafSize,
       costTraversal: opts.costTraversal,
       costTriangle: opts.costTriangle,
-      leafTriangles: this.f32(L.tri, 9 * n).slice(),
       maxDepth: n > 0 ? ex.lastMaxDepth() : 0,
     };
-    bvh.buildSahCost = sahCost(bvh);
+    bvh.buildSahCost = ex.sahCostOf(L.nodes, nodeCount, opts.costTraversal, opts.costTriangle);
     if (opts.onProgress !== null) opts.onProgress(1);
     this.scene = {
       bvh,
+      pos: L.pos,
+      idx: L.idx,
+      lidx: 0,
       buffer,
       positions: mesh.positions,
       indices: mesh.indices,
@@ -201,6 +226,9 @@ export class WasmCore {
     else this.ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
     const scene: Scene = {
       bvh,
+      pos: L.pos,
+      idx: L.idx,
+      lidx: 0,
       buffer: bvh.buffer,
       positions: mesh.positions,
       indices: mesh.indices,
@@ -250,17 +278,29 @@ export class WasmCore {
     const primPtr = align16(tPtr + chunk * 4);
     const stackPtr = align16(primPtr + chunk * 4);
     this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    const counters = options?.counters ?? null;
+    const scale = sceneScale(bvh);
+    const ex = this.ex;
+    const kernel = counters !== null ? ex.traceClosestCounted : ex.traceClosest;
+    if (counters !== null) ex.counter(3);
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
       this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
-      this.ex.traceClosest(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax);
+      kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale);
       outT.set(this.f32(tPtr, m), r0);
       const p = new Int32Array(this.memory.buffer, primPtr, m);
       outPrim.set(p, r0);
       for (let i = 0; i < m; i++) if (p[i] >= 0) hits++;
     }
+    if (counters !== null) this.addCounters(counters);
     return hits;
+  }
+
+  private addCounters(c: WasmCounters): void {
+    c.boxTests += this.ex.counter(0);
+    c.triangleTests += this.ex.counter(1);
+    c.nodesVisited += this.ex.counter(2);
   }
 
   /** Any hit within [tMin, tMax] per ray: outHit[r] = 1 or 0. Returns the number of rays that hit. */
@@ -275,16 +315,22 @@ export class WasmCore {
     const raysPtr = s.end;
     const hitPtr = align16(raysPtr + chunk * 24);
     const stackPtr = align16(hitPtr + chunk);
-    this.reserve(stackPtr + (s.maxDepth + 2) * 4);
+    this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    const counters = options?.counters ?? null;
+    const scale = sceneScale(bvh);
+    const ex = this.ex;
+    const kernel = counters !== null ? ex.traceAnyCounted : ex.traceAny;
+    if (counters !== null) ex.counter(3);
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
       this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
-      this.ex.traceAny(s.nodes, s.nodeCount, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax);
+      kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax, scale);
       const h = new Uint8Array(this.memory.buffer, hitPtr, m);
       outHit.set(h, r0);
       for (let i = 0; i < m; i++) hits += h[i];
     }
+    if (counters !== null) this.addCounters(counters);
     return hits;
   }
 
@@ -293,37 +339,76 @@ export class WasmCore {
    * leaf-order triangles back into `bvh` in place, like refit() of the TypeScript core.
    */
   refit(bvh: BVH, mesh: Mesh): RefitResult {
-    validateMesh(mesh);
-    if (triangleCountOf(mesh) !== bvh.triangleCount) {
-      throw new RangeError(`refit needs the same triangles: tree has ${bvh.triangleCount}, mesh ${triangleCountOf(mesh)}`);
-    }
     const n = bvh.triangleCount;
-    // The resident scene may hold this tree already; its positions need refreshing either way.
-    this.scene = null;
-    const L = this.layoutMesh(mesh, n, 0, bvh.nodeCount);
-    const nodeBytes = new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32);
-    new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32).set(nodeBytes);
-    this.u32(L.prims, n).set(bvh.primIndices);
-    this.ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
-    this.ex.refitNodes(L.nodes, bvh.nodeCount, L.tri);
-    nodeBytes.set(new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32));
-    const tris = this.f32(L.tri, 9 * n);
-    if (bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n) bvh.leafTriangles.set(tris);
-    else bvh.leafTriangles = tris.slice();
-    this.scene = {
-      bvh,
-      buffer: bvh.buffer,
-      positions: mesh.positions,
-      indices: mesh.indices,
-      nodes: L.nodes,
-      nodeCount: bvh.nodeCount,
-      prims: L.prims,
-      tri: L.tri,
-      triCount: n,
-      maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
-      end: L.end,
-    };
-    const cost = sahCost(bvh);
+    if (triangleCountOf(mesh) !== n) {
+      throw new RangeError(`refit needs the same triangles: tree has ${n}, mesh ${triangleCountOf(mesh)}`);
+    }
+    const ex = this.ex;
+    const s = this.scene;
+    let scene: Scene;
+    if (
+      s !== null &&
+      s.bvh === bvh &&
+      s.buffer === bvh.buffer &&
+      s.nodeCount === bvh.nodeCount &&
+      s.pos !== 0 &&
+      s.indices === mesh.indices &&
+      s.positions !== null &&
+      s.positions.length === mesh.positions.length
+    ) {
+      // Resident tree (the usual animation loop): only the positions travel. Indices were validated and copied
+      // when the tree was built or uploaded; the positions are checked for NaN/Infinity here, in WASM.
+      scene = s;
+      this.f32(s.pos, mesh.positions.length).set(mesh.positions);
+      if (ex.firstNonFinite(s.pos, mesh.positions.length) >= 0) {
+        this.scene = null;
+        validateMesh(mesh); // throws the TS core's MeshError naming the vertex
+      }
+      scene.positions = mesh.positions;
+    } else {
+      validateMesh(mesh);
+      this.scene = null;
+      const L = this.layoutMesh(mesh, n, 0, bvh.nodeCount);
+      new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32).set(
+        new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32),
+      );
+      this.u32(L.prims, n).set(bvh.primIndices);
+      scene = {
+        bvh,
+        pos: L.pos,
+        idx: L.idx,
+        lidx: 0,
+        buffer: bvh.buffer,
+        positions: mesh.positions,
+        indices: mesh.indices,
+        nodes: L.nodes,
+        nodeCount: bvh.nodeCount,
+        prims: L.prims,
+        tri: L.tri,
+        triCount: n,
+        maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
+        end: L.end,
+      };
+    }
+    if (scene.lidx === 0) {
+      // First refit of this scene: keep leaf-order vertex indices resident (12 B/triangle) for the next ones.
+      const lidx = scene.end;
+      this.reserve(lidx + n * 12 + 4096);
+      ex.leafVertexIndices(scene.idx, scene.prims, n, lidx);
+      scene.lidx = lidx;
+      scene.end = align16(lidx + n * 12);
+    }
+    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri);
+    new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(
+      new Uint8Array(this.memory.buffer, scene.nodes, bvh.nodeCount * 32),
+    );
+    // The leaf-order triangle copy lives in WASM memory; a JS copy is refreshed only when the tree carries one
+    // (the TS core gathers it on first use otherwise), which keeps refit free of a 36 B/triangle copy-out.
+    if (bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n) {
+      bvh.leafTriangles.set(this.f32(scene.tri, 9 * n));
+    } else bvh.leafTriangles = undefined;
+    this.scene = scene;
+    const cost = ex.sahCostOf(scene.nodes, scene.nodeCount, bvh.costTraversal, bvh.costTriangle);
     const buildCost = bvh.buildSahCost ?? cost;
     return { sahCost: cost, buildSahCost: buildCost, qualityRatio: buildCost > 0 ? cost / buildCost : 1 };
   }

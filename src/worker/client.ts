@@ -1,66 +1,271 @@
 /**
- * The page's side of the worker: sends requests with increasing generation ids, drops stale replies,
- * and restarts the worker if it dies.
+ * The page's side of the worker: sends requests with increasing generation ids, drops every reply, progress report
+ * and event batch of a superseded or cancelled generation, and restarts the worker when it throws or dies (the last
+ * loaded scene is rebuilt in the new worker, so the page keeps working).
+ *
+ * Cancelling long work (a scene load or a recorded build) from the page terminates the busy worker and starts a
+ * fresh one: the core's builders run synchronously, so terminating is the only way to stop one mid-build.
  */
-import type { FromWorker, ToWorker, WireBuildOptions } from './protocol';
+import { fromWire, type EventBatch } from './event-codec';
+import {
+  laneOf,
+  requestTransferables,
+  type EngineChoice,
+  type FromWorker,
+  type ProgressPhase,
+  type RequestType,
+  type ToWorker,
+  type WireBuildOptions,
+  type WireRay,
+} from './protocol';
+import type { TriangleTest } from '../core/types';
 
 export type SceneReady = Extract<FromWorker, { type: 'scene-ready' }>;
+export type BuildRecorded = Extract<FromWorker, { type: 'build-recorded' }>;
+export type RayRecorded = Extract<FromWorker, { type: 'ray-recorded' }>;
 
 export interface WorkerClientEvents {
-  onProgress(phase: 'load' | 'build', fraction: number): void;
+  onProgress(phase: ProgressPhase, fraction: number): void;
+  /** A failure, in words for the user. */
   onError(message: string): void;
+  /** Information that is not an error (e.g. engine fallback, worker restarted). */
+  onNotice?(message: string): void;
 }
 
-export class BVHWorkerClient {
-  private worker: Worker;
-  private gen = 0;
-  private pending: { gen: number; resolve(r: SceneReady): void; reject(e: Error): void } | null = null;
+/** The part of Worker the client uses (tests pass an in-process fake). */
+export interface WorkerLike {
+  postMessage(msg: ToWorker, transfer: Transferable[]): void;
+  terminate(): void;
+  onmessage: ((e: MessageEvent<FromWorker>) => void) | null;
+  onerror: ((e: ErrorEvent) => void) | null;
+}
 
-  constructor(private readonly events: WorkerClientEvents) {
+export function spawnModuleWorker(): WorkerLike {
+  return new Worker(new URL('./bvh.worker.ts', import.meta.url), { type: 'module', name: 'bvh-worker' }) as WorkerLike;
+}
+
+/** Thrown (as a rejection) for a request replaced by a newer one. */
+export const SUPERSEDED = 'superseded';
+export const CANCELLED = 'cancelled';
+
+export interface BatchInfo {
+  stream: 'build' | 'ray';
+  /** Worker wall clock (performance.timeOrigin + now) when the batch was posted. */
+  sentAt: number;
+}
+
+interface Pending {
+  gen: number;
+  type: RequestType;
+  resolve(msg: FromWorker): void;
+  reject(e: Error): void;
+  onBatch?: (batch: EventBatch, info: BatchInfo) => void;
+}
+
+/** How to rebuild the last loaded scene after a restart. */
+type Recipe =
+  | { type: 'load-scene'; sceneId: string; build: WireBuildOptions; engine?: EngineChoice }
+  | { type: 'load-file'; fileName: string; source: Blob | null; build: WireBuildOptions; engine?: EngineChoice };
+
+export class BVHWorkerClient {
+  private worker: WorkerLike;
+  private gen = 0;
+  private readonly pending = new Map<number, Pending>();
+  private committed: Recipe | null = null;
+  /** Generation of an internal restore request (its reply is not handed to anyone). */
+  private restoreGen = -1;
+  /** Number of times the worker was restarted (crash or hard cancel). */
+  restarts = 0;
+
+  constructor(
+    private readonly events: WorkerClientEvents,
+    private readonly spawnWorker: () => WorkerLike = spawnModuleWorker,
+  ) {
     this.worker = this.spawn();
   }
 
-  private spawn(): Worker {
-    const w = new Worker(new URL('./bvh.worker.ts', import.meta.url), { type: 'module', name: 'bvh-worker' });
-    w.onmessage = (e: MessageEvent<FromWorker>) => this.receive(e.data);
+  private spawn(): WorkerLike {
+    const w = this.spawnWorker();
+    w.onmessage = (e: MessageEvent<FromWorker>) => {
+      if (w === this.worker) this.receive(e.data);
+    };
     w.onerror = (e: ErrorEvent) => {
-      e.preventDefault();
-      this.fail(`The BVH worker stopped unexpectedly (${e.message || 'unknown error'}); it has been restarted.`);
-      this.worker.terminate();
-      this.worker = this.spawn();
+      e.preventDefault?.();
+      if (w !== this.worker) return;
+      this.restart(`The BVH worker stopped unexpectedly (${e.message || 'unknown error'}); it has been restarted.`);
     };
     return w;
   }
 
-  private receive(msg: FromWorker): void {
-    if (msg.gen !== this.gen) return; // a reply for a superseded request
-    if (msg.type === 'progress') this.events.onProgress(msg.phase, msg.fraction);
-    else if (msg.type === 'error') this.fail(msg.message);
-    else if (this.pending) {
-      this.pending.resolve(msg);
-      this.pending = null;
-    }
+  /** Terminates the worker, fails everything in flight with `message`, starts a new worker and restores the scene. */
+  private restart(message: string | null, rejectWith = message ?? CANCELLED): void {
+    this.worker.terminate();
+    this.restarts++;
+    const inFlight = [...this.pending.values()];
+    this.pending.clear();
+    for (const p of inFlight) p.reject(new Error(rejectWith));
+    if (message) this.events.onError(message);
+    this.worker = this.spawn();
+    this.restore();
   }
 
-  private fail(message: string): void {
-    this.events.onError(message);
-    if (this.pending) {
-      this.pending.reject(new Error(message));
-      this.pending = null;
-    }
-  }
-
-  loadScene(sceneId: string, build: WireBuildOptions): Promise<SceneReady> {
+  private restore(): void {
+    const r = this.committed;
+    if (!r) return;
     const gen = ++this.gen;
-    if (this.pending) this.pending.reject(new Error('superseded'));
-    const msg: ToWorker = { type: 'load-scene', gen, sceneId, build };
-    this.worker.postMessage(msg);
-    return new Promise((resolve, reject) => {
-      this.pending = { gen, resolve, reject };
+    this.restoreGen = gen;
+    const done = () => {
+      if (this.restoreGen === gen) this.restoreGen = -1;
+    };
+    const p: Pending = { gen, type: r.type, resolve: done, reject: done };
+    this.pending.set(gen, p);
+    if (r.type === 'load-scene') {
+      this.post({ type: 'load-scene', gen, sceneId: r.sceneId, build: r.build, engine: r.engine });
+    } else if (r.source) {
+      void r.source.arrayBuffer().then((bytes) => {
+        if (this.pending.get(gen) === p) {
+          this.post({ type: 'load-file', gen, fileName: r.fileName, bytes, build: r.build, engine: r.engine });
+        }
+      });
+    } else {
+      this.pending.delete(gen);
+    }
+  }
+
+  private post(msg: ToWorker): void {
+    this.worker.postMessage(msg, requestTransferables(msg));
+  }
+
+  private receive(msg: FromWorker): void {
+    const p = this.pending.get(msg.gen);
+    if (!p) return; // a reply of a superseded or cancelled request: never applied
+    const internal = msg.gen === this.restoreGen;
+    switch (msg.type) {
+      case 'progress':
+        if (!internal) this.events.onProgress(msg.phase, msg.fraction);
+        return;
+      case 'events':
+        p.onBatch?.(fromWire(msg.batch), { stream: msg.stream, sentAt: msg.sentAt });
+        return;
+      case 'notice':
+        if (!internal) this.events.onNotice?.(msg.message);
+        return;
+      case 'error':
+        this.pending.delete(msg.gen);
+        if (!internal) this.events.onError(msg.message);
+        p.reject(new Error(msg.message));
+        return;
+      default:
+        this.pending.delete(msg.gen);
+        p.resolve(msg);
+    }
+  }
+
+  /** Sends a request; older requests it supersedes (same lane, or any for a scene request) are rejected. */
+  private request<T extends FromWorker>(
+    make: (gen: number) => ToWorker & { type: RequestType },
+    onBatch?: Pending['onBatch'],
+  ): Promise<T> {
+    const gen = ++this.gen;
+    const msg = make(gen);
+    const lane = laneOf(msg.type);
+    for (const [g, p] of this.pending) {
+      if (lane === 'scene' || laneOf(p.type) === 'record') {
+        this.pending.delete(g);
+        if (g === this.restoreGen) this.restoreGen = -1;
+        p.reject(new Error(SUPERSEDED));
+      }
+    }
+    return new Promise<T>((resolve, reject) => {
+      this.pending.set(gen, { gen, type: msg.type, resolve: resolve as (m: FromWorker) => void, reject, onBatch });
+      this.post(msg);
     });
+  }
+
+  loadScene(sceneId: string, build: WireBuildOptions, engine?: EngineChoice): Promise<SceneReady> {
+    const recipe: Recipe = { type: 'load-scene', sceneId, build, engine };
+    return this.request<SceneReady>((gen) => ({ type: 'load-scene', gen, sceneId, build, engine })).then((r) => {
+      this.committed = recipe;
+      return r;
+    });
+  }
+
+  /** Loads the user's file. Pass the Blob/File when you have it: a restarted worker can then re-read it. */
+  async loadFile(fileName: string, source: Blob | ArrayBuffer, build: WireBuildOptions, engine?: EngineChoice) {
+    const bytes = source instanceof ArrayBuffer ? source : await source.arrayBuffer();
+    const recipe: Recipe = {
+      type: 'load-file',
+      fileName,
+      source: source instanceof ArrayBuffer ? null : source,
+      build,
+      engine,
+    };
+    const r = await this.request<SceneReady>((gen) => ({ type: 'load-file', gen, fileName, bytes, build, engine }));
+    this.committed = recipe;
+    return r;
+  }
+
+  /** Records a rebuild of the current scene; batches arrive through onBatch before the promise resolves. */
+  recordBuild(
+    build: WireBuildOptions,
+    onBatch: (batch: EventBatch, info: BatchInfo) => void,
+    options: { deliver?: 'live' | 'after'; maxBatch?: number; commit?: boolean } = {},
+  ): Promise<BuildRecorded> {
+    return this.request<BuildRecorded>((gen) => ({ type: 'record-build', gen, build, ...options }), onBatch).then(
+      (r) => {
+        if (options.commit && this.committed) this.committed = { ...this.committed, build };
+        return r;
+      },
+    );
+  }
+
+  /** Records one ray through the current tree. */
+  recordRay(
+    ray: WireRay,
+    onBatch: (batch: EventBatch, info: BatchInfo) => void,
+    options: { triangle?: TriangleTest; anyHit?: boolean } = {},
+  ): Promise<RayRecorded> {
+    return this.request<RayRecorded>((gen) => ({ type: 'record-ray', gen, ray, ...options }), onBatch);
+  }
+
+  /** True while a request (other than an internal restore) is in flight. */
+  get busy(): boolean {
+    for (const g of this.pending.keys()) if (g !== this.restoreGen) return true;
+    return false;
+  }
+
+  /**
+   * Cancels everything in flight: its promises reject with 'cancelled' and nothing of it is applied. Long work
+   * (scene loads, recorded builds) is stopped by restarting the worker, which then rebuilds the last loaded scene.
+   */
+  cancel(): void {
+    const long = [...this.pending.values()].some((p) => p.gen !== this.restoreGen && p.type !== 'record-ray');
+    if (long) {
+      this.restart(null, CANCELLED);
+      return;
+    }
+    const inFlight = [...this.pending.values()].filter((p) => p.gen !== this.restoreGen);
+    for (const p of inFlight) {
+      this.pending.delete(p.gen);
+      p.reject(new Error(CANCELLED));
+    }
+    const restoring = this.restoreGen >= 0;
+    this.post({ type: 'cancel', gen: this.gen });
+    // The cancel also covers a restore in flight; ask for it again so the worker ends up with the scene.
+    if (restoring) {
+      this.pending.delete(this.restoreGen);
+      this.restore();
+    }
+  }
+
+  /** Test aid: makes the worker throw (uncaught) or hang, to exercise the restart path. */
+  debugCrash(how: 'throw' | 'hang'): void {
+    this.post({ type: 'debug-crash', gen: ++this.gen, how });
   }
 
   dispose(): void {
     this.worker.terminate();
+    for (const p of this.pending.values()) p.reject(new Error(CANCELLED));
+    this.pending.clear();
   }
 }

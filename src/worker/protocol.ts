@@ -1,15 +1,67 @@
 /**
- * The typed message protocol between the page and the BVH worker: one discriminated union each way,
- * shared by both sides. Every request carries a generation id; replies echo it, and the page drops
- * replies of any generation older than the newest it asked for.
+ * The typed message protocol between the page and the BVH worker: one discriminated union each way, shared by both
+ * sides. Every request carries a generation id (increasing); replies echo it. Requests belong to a lane:
+ *   scene lane:  load-scene, load-file         (a newer one cancels every older request of both lanes)
+ *   record lane: record-build, record-ray      (a newer one cancels older record requests)
+ * The worker skips or abandons cancelled work at its phase boundaries; the page drops every reply, progress report
+ * and event batch of a cancelled generation, so they are never applied.
+ * Buffers (mesh, boxes, event batches, file bytes) are transferred, never copied: see transferablesOf.
  */
-import type { BuildOptions, Strategy } from '../core/types';
+import type { BuildOptions, Strategy, TriangleTest } from '../core/types';
+import { wireTransferables, type WireBatch } from './event-codec';
 
 /** Build settings that can cross the worker boundary (no callbacks). */
 export type WireBuildOptions = Omit<BuildOptions, 'onProgress' | 'recorder'> & { strategy: Strategy };
 
+/** Which core builds the scene's tree: 'auto' = WASM at or above WASM_TRIANGLE_THRESHOLD triangles, else TS. */
+export type EngineChoice = 'auto' | 'ts' | 'wasm';
+export type EngineName = 'ts' | 'wasm';
+
+export interface WireRay {
+  ox: number;
+  oy: number;
+  oz: number;
+  dx: number;
+  dy: number;
+  dz: number;
+  tMin: number;
+  tMax: number;
+}
+
 export type ToWorker =
-  { type: 'load-scene'; gen: number; sceneId: string; build: WireBuildOptions } | { type: 'cancel'; gen: number };
+  | { type: 'load-scene'; gen: number; sceneId: string; build: WireBuildOptions; engine?: EngineChoice }
+  | {
+      type: 'load-file';
+      gen: number;
+      fileName: string;
+      /** The file's bytes, transferred. */
+      bytes: ArrayBuffer;
+      build: WireBuildOptions;
+      engine?: EngineChoice;
+    }
+  | {
+      type: 'record-build';
+      gen: number;
+      build: WireBuildOptions;
+      /** 'live' (default): batches stream while the build runs. 'after': batches are sent back to back once the
+       *  build is done (measures the stream itself). */
+      deliver?: 'live' | 'after';
+      /** Largest batch in events (default 65536). */
+      maxBatch?: number;
+      /** Replace the worker's current tree by the recorded one (then record-done carries its boxes and stats). */
+      commit?: boolean;
+    }
+  | { type: 'record-ray'; gen: number; ray: WireRay; triangle?: TriangleTest; anyHit?: boolean }
+  | { type: 'cancel'; gen: number }
+  /** Test aid: makes the worker fail the way a bug would ('throw': an uncaught exception; 'hang' never answers). */
+  | { type: 'debug-crash'; gen: number; how: 'throw' | 'hang' };
+
+export type RequestType = Exclude<ToWorker['type'], 'cancel'>;
+export type Lane = 'scene' | 'record';
+
+export function laneOf(type: RequestType): Lane {
+  return type === 'load-scene' || type === 'load-file' ? 'scene' : 'record';
+}
 
 /** What the view needs to draw a tree's boxes, without knowing the node format. */
 export interface BoxSet {
@@ -30,17 +82,29 @@ export interface TreeStats {
   maxDepth: number;
   meanLeafDepth: number;
   sahCost: number;
-  /** Every byte the tree uses (nodes, primitive indices, derived per-tree arrays). */
   bytes: number;
-  /** Bytes of the node array alone (the 32 B/node format). */
+  /** Bytes of the node array alone (nodes * 32). */
   nodeBytes: number;
   buildMs: number;
   strategy: Strategy;
-  engine: 'ts' | 'wasm';
+  engine: EngineName;
+}
+
+export type ProgressPhase = 'load' | 'build' | 'record';
+
+export interface RayResult {
+  hit: boolean;
+  prim: number;
+  t: number;
+  u: number;
+  v: number;
+  boxTests: number;
+  triangleTests: number;
+  nodesVisited: number;
 }
 
 export type FromWorker =
-  | { type: 'progress'; gen: number; phase: 'load' | 'build'; fraction: number }
+  | { type: 'progress'; gen: number; phase: ProgressPhase; fraction: number }
   | {
       type: 'scene-ready';
       gen: number;
@@ -50,18 +114,58 @@ export type FromWorker =
       boxes: BoxSet;
       stats: TreeStats;
     }
+  | {
+      type: 'events';
+      gen: number;
+      stream: 'build' | 'ray';
+      batch: WireBatch;
+      /** performance.timeOrigin + performance.now() in the worker when the batch was posted. */
+      sentAt: number;
+    }
+  | {
+      type: 'build-recorded';
+      gen: number;
+      eventCount: number;
+      batches: number;
+      stats: TreeStats;
+      /** Present when the request asked to commit the tree. */
+      boxes: BoxSet | null;
+    }
+  | {
+      type: 'ray-recorded';
+      gen: number;
+      eventCount: number;
+      /** What the recorded traversal found. */
+      recorded: RayResult;
+      /** What the fast path (closestHit / anyHit with counters) found for the same ray on the same tree. */
+      fast: RayResult;
+    }
+  /** Something the user should know that is not an error (e.g. WASM unavailable, TS used instead). */
+  | { type: 'notice'; gen: number; message: string }
   | { type: 'error'; gen: number; message: string };
 
-/** The buffers of a message that should be transferred rather than copied. */
+function boxTransferables(b: BoxSet): Transferable[] {
+  return [b.bounds.buffer, b.nodeIds.buffer, b.depthStart.buffer, b.isLeaf.buffer] as Transferable[];
+}
+
+/** The buffers of a message that are transferred rather than copied. */
 export function transferablesOf(msg: FromWorker): Transferable[] {
-  if (msg.type !== 'scene-ready') return [];
-  const b = msg.boxes;
-  return [
-    msg.positions.buffer,
-    msg.indices.buffer,
-    b.bounds.buffer,
-    b.nodeIds.buffer,
-    b.depthStart.buffer,
-    b.isLeaf.buffer,
-  ];
+  switch (msg.type) {
+    case 'scene-ready': {
+      const t = [msg.positions.buffer as Transferable, ...boxTransferables(msg.boxes)];
+      if (msg.indices.buffer !== msg.positions.buffer) t.push(msg.indices.buffer as Transferable);
+      return t;
+    }
+    case 'events':
+      return wireTransferables(msg.batch);
+    case 'build-recorded':
+      return msg.boxes ? boxTransferables(msg.boxes) : [];
+    default:
+      return [];
+  }
+}
+
+/** The buffers of a request that are transferred. */
+export function requestTransferables(msg: ToWorker): Transferable[] {
+  return msg.type === 'load-file' ? [msg.bytes] : [];
 }

@@ -56,10 +56,21 @@ runCases(
   [
     { name: 'origin on the box face z=2', ray: ray(0.5, -0.25, 2, 0, 0, 1), expect: 'exact', t: 0.375, prim: 0 },
     { name: 'origin inside the box', ray: ray(0.5, -0.25, 2.25, 0, 0, 1), expect: 'exact', t: 0.125, prim: 0 },
-    { name: 'origin inside the box, past the surface', ray: ray(0.5, -0.25, 2.5, 0, 0, 1), expect: 'exact', miss: true },
+    {
+      name: 'origin inside the box, past the surface',
+      ray: ray(0.5, -0.25, 2.5, 0, 0, 1),
+      expect: 'exact',
+      miss: true,
+    },
     { name: '-z with -0 x and y', ray: ray(-0.5, 0.5, 3, -0, -0, -1), expect: 'exact', t: 0.25, prim: 1 },
     { name: 'origin on the root face x=-1, dy=0', ray: ray(-1, 0, 2.25, 1, 0, 0.5), expect: 'exact', t: 0.5, prim: 1 },
-    { name: 'origin on the root face x=-1, dy=-0', ray: ray(-1, 0, 2.25, 1, -0, 0.5), expect: 'exact', t: 0.5, prim: 1 },
+    {
+      name: 'origin on the root face x=-1, dy=-0',
+      ray: ray(-1, 0, 2.25, 1, -0, 0.5),
+      expect: 'exact',
+      t: 0.5,
+      prim: 1,
+    },
     { name: 'origin on box corner', ray: ray(1, -1, 2, -1, 1, 1), expect: 'judge' },
   ],
   { maxLeafSize: 1 },

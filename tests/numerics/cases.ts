@@ -14,7 +14,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { closestHit, anyHit, traceClosestBatch } from '../../src/core/index';
-import { judgeClosestHit, referenceOutcome, type RefRay } from '../../src/core/testing';
+import { judgeClosestHit, referenceOutcome, F32_TOLERANCE, type RefRay, type Tolerance } from '../../src/core/testing';
 import type { BuildOptions, Mesh } from '../../src/core/types';
 import { CONFIGS, fmtRay, newHit, treeFor } from './harness';
 
@@ -26,6 +26,8 @@ export interface RayCase {
   t?: number;
   prim?: number;
   miss?: boolean;
+  /** Tolerance of the reference for this case (default F32_TOLERANCE). */
+  tol?: Tolerance;
 }
 
 /** Register one `it` per (case, strategy, triangle test). */
@@ -34,7 +36,7 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
     for (const c of cases) {
       // Validate the case itself once: a wrong expectation must fail loudly, not silently pass.
       it(`${group}/${c.name}/reference`, () => {
-        const ref = referenceOutcome(mesh, c.ray);
+        const ref = referenceOutcome(mesh, c.ray, c.tol ?? F32_TOLERANCE);
         if (c.expect === 'exact') {
           expect(ref.kind, `reference finds "${c.name}" ambiguous`).not.toBe('ambiguous');
           if (c.miss !== undefined) expect(ref.kind === 'miss').toBe(c.miss);
@@ -51,7 +53,7 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
           expect(ok, `closestHit's return value disagrees with hit.prim (${where})`).toBe(hit.prim >= 0);
           const occluded = anyHit(bvh, mesh, c.ray, { triangle: cfg.triangle });
           if (c.expect === 'exact') {
-            const ref = referenceOutcome(mesh, c.ray);
+            const ref = referenceOutcome(mesh, c.ray, c.tol ?? F32_TOLERANCE);
             expect(ok, where).toBe(ref.kind === 'hit');
             expect(occluded, `anyHit disagrees (${where})`).toBe(ref.kind === 'hit');
             if (ok) {
@@ -65,7 +67,7 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
             expect(occluded, `watertight anyHit leak: ${where}`).toBe(true);
           }
           if (c.expect === 'must-hit' && cfg.triangle === 'moller' && !ok) return; // a leak: measured elsewhere
-          expect(judgeClosestHit(mesh, c.ray, { hit: ok, t: hit.t, prim: hit.prim }), where).toBeNull();
+          expect(judgeClosestHit(mesh, c.ray, { hit: ok, t: hit.t, prim: hit.prim }, c.tol), where).toBeNull();
         });
       }
     }

@@ -6,8 +6,9 @@
  * Every reported hit, of either test, must also satisfy the float64 judge.
  */
 import { describe, expect, it } from 'vitest';
-import { closestHit, anyHit } from '../../src/core/index';
+import { anyHit, bruteForceClosestHit, closestHit } from '../../src/core/index';
 import {
+  crossesAtTarget,
   edgeAndVertexRays,
   icosphere,
   isClosedOriented,
@@ -29,20 +30,51 @@ interface ClosedScene {
 
 const scenes: ClosedScene[] = [
   // Grid vertices exact in f32, so edge midpoints are exact too: the hardest "exactly on the edge" case.
-  { name: 'tessellated cube 6', mesh: tessellatedCube(6), origins: [[0.125, -0.25, 0.375], [0.1, 0.2, 0.3]] },
-  { name: 'icosphere 2', mesh: icosphere(2), origins: [[0, 0, 0], [0.1, -0.2, 0.15]] },
-  // Origins inside the tube (major radius 1, tube radius 0.375); the torus is not convex, so some rays
-  // hit the far side of the tube before... no: from inside the tube every ray leaves the tube first.
-  { name: 'torus 16x10', mesh: torus(16, 10), origins: [[1, 0, 0], [0, -1.1, 0.1]] },
+  {
+    name: 'tessellated cube 6',
+    mesh: tessellatedCube(6),
+    origins: [
+      [0.125, -0.25, 0.375],
+      [0.1, 0.2, 0.3],
+    ],
+  },
+  {
+    name: 'icosphere 2',
+    mesh: icosphere(2),
+    origins: [
+      [0, 0, 0],
+      [0.1, -0.2, 0.15],
+    ],
+  },
+  // Origins inside the tube (major radius 1, tube radius 0.375). The torus is not convex: some targets
+  // sit on reflex edges seen from inside, where the ray only touches the surface (see crossesAtTarget).
+  {
+    name: 'torus 16x10',
+    mesh: torus(16, 10),
+    origins: [
+      [1, 0, 0],
+      [0, -1.1, 0.1],
+    ],
+  },
 ];
 
 /** Precomputed rays and float64 summaries per scene (shared by the 8 configs). */
-const prepared = new Map<string, { rays: AimedRay[]; summaries: JudgeSummary[] }>();
-function raysOf(scene: ClosedScene): { rays: AimedRay[]; summaries: JudgeSummary[] } {
+interface PreparedRays {
+  rays: AimedRay[];
+  summaries: JudgeSummary[];
+  /** The ray crosses the surface at its target, so a hit at t <= 1 is required. */
+  crossing: boolean[];
+}
+const prepared = new Map<string, PreparedRays>();
+function raysOf(scene: ClosedScene): PreparedRays {
   let p = prepared.get(scene.name);
   if (!p) {
     const rays = scene.origins.flatMap((o) => edgeAndVertexRays(scene.mesh, o));
-    p = { rays, summaries: rays.map((r) => prepareJudge(scene.mesh, r)) };
+    p = {
+      rays,
+      summaries: rays.map((r) => prepareJudge(scene.mesh, r)),
+      crossing: rays.map((r) => crossesAtTarget(scene.mesh, r)),
+    };
     prepared.set(scene.name, p);
   }
   return p;
@@ -51,6 +83,24 @@ function raysOf(scene: ClosedScene): { rays: AimedRay[]; summaries: JudgeSummary
 /** The target lies at t = 1; a hit later than that went through the surface. */
 const PASSED_THROUGH = 1 + 1e-9;
 
+/** Leaks of the core's brute-force Moller-Trumbore on the crossing rays: a tree must neither add nor hide any. */
+const bruteLeaks = new Map<string, number>();
+function bruteMollerLeaks(scene: ClosedScene): number {
+  let n = bruteLeaks.get(scene.name);
+  if (n === undefined) {
+    const { rays, crossing } = raysOf(scene);
+    const hit = newHit();
+    n = 0;
+    for (let i = 0; i < rays.length; i++) {
+      if (!crossing[i]) continue;
+      const ok = bruteForceClosestHit(scene.mesh, rays[i], hit, 'moller');
+      if (!ok || hit.t > PASSED_THROUGH) n++;
+    }
+    bruteLeaks.set(scene.name, n);
+  }
+  return n;
+}
+
 describe('closed-mesh', () => {
   for (const scene of scenes) {
     it(`closed-mesh/${scene.name}/generator is closed and oriented`, () => {
@@ -58,7 +108,7 @@ describe('closed-mesh', () => {
     });
     for (const cfg of CONFIGS) {
       it(`closed-mesh/${scene.name}/edge and vertex rays from inside/${cfg.name}`, () => {
-        const { rays, summaries } = raysOf(scene);
+        const { rays, summaries, crossing } = raysOf(scene);
         const bvh = treeFor(scene.mesh, cfg.strategy, { maxLeafSize: 2 });
         const hit = newHit();
         const wrong: string[] = [];
@@ -67,19 +117,24 @@ describe('closed-mesh', () => {
         for (let i = 0; i < rays.length; i++) {
           const r = rays[i];
           const ok = closestHit(bvh, scene.mesh, r, hit, { triangle: cfg.triangle });
-          if (!anyHit(bvh, scene.mesh, r, { triangle: cfg.triangle })) anyLeaks++;
-          if (!ok || hit.t > PASSED_THROUGH) {
+          if (crossing[i] && !anyHit(bvh, scene.mesh, r, { triangle: cfg.triangle })) anyLeaks++;
+          if (crossing[i] && (!ok || hit.t > PASSED_THROUGH)) {
             leaks.push(`${r.kind} ${r.a}${r.b >= 0 ? `-${r.b}` : ''}: ${fmtRay(r)} -> ${ok ? `t=${hit.t}` : 'miss'}`);
             continue;
           }
           const why = judgePrepared(scene.mesh, r, summaries[i], { hit: ok, t: hit.t, prim: hit.prim });
           if (why) wrong.push(`${fmtRay(r)}: ${why}`);
         }
+        // The crossing filter must leave the hard cases in: at least 90% of the rays are crossings.
+        expect(crossing.filter(Boolean).length).toBeGreaterThan(0.9 * rays.length);
         expect(wrong.slice(0, 5), `${wrong.length} wrong hits of ${rays.length}`).toEqual([]);
         if (cfg.triangle === 'watertight') {
           expect(leaks.slice(0, 5), `${leaks.length} watertight leaks of ${rays.length} rays`).toEqual([]);
           expect(anyLeaks, 'watertight anyHit leaks').toBe(0);
         } else {
+          expect(leaks.length, 'Moller leaks through the tree differ from brute-force Moller leaks').toBe(
+            bruteMollerLeaks(scene),
+          );
           console.info(
             `[measured] closed-mesh/${scene.name}/${cfg.name}: Moller-Trumbore leaks ${leaks.length} of ${rays.length}` +
               ` edge/vertex rays (closestHit), ${anyLeaks} (anyHit)`,

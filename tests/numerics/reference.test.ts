@@ -20,7 +20,16 @@ import {
   type RefRay,
 } from '../../src/core/testing';
 
-const ray = (ox: number, oy: number, oz: number, dx: number, dy: number, dz: number, tMin = 0, tMax = Infinity): RefRay => ({
+const ray = (
+  ox: number,
+  oy: number,
+  oz: number,
+  dx: number,
+  dy: number,
+  dz: number,
+  tMin = 0,
+  tMax = Infinity,
+): RefRay => ({
   ox,
   oy,
   oz,
@@ -68,7 +77,18 @@ describe('reference/classifyCoords', () => {
   it('reference/scale invariance: same verdicts at 1e-30 and 1e30', () => {
     for (const s of [1e-30, 1e30]) {
       const t = tri.map((x) => Math.fround(x * s));
-      const c = classifyCoords(t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], ray(0.25 * s, 0.25 * s, 0, 0, 0, 1));
+      const c = classifyCoords(
+        t[0],
+        t[1],
+        t[2],
+        t[3],
+        t[4],
+        t[5],
+        t[6],
+        t[7],
+        t[8],
+        ray(0.25 * s, 0.25 * s, 0, 0, 0, 1),
+      );
       expect(c.status).toBe(HIT);
       expect(Math.abs(c.t - 2 * s) / (2 * s)).toBeLessThan(1e-6);
     }

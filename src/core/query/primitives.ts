@@ -9,8 +9,8 @@ const NEAR_SCALE = 1 / FAR_SCALE;
 
 /**
  * Robust slab test (Ize 2013, "Robust BVH Ray Traversal", with Williams et al. 2005's sign-selected slabs).
- * Box = f32[base .. base+6) (min xyz, max xyz). `limit` is the far bound already widened by farLimit().
- * Returns the entry distance (>= tMin) or Infinity on a miss.
+ * Box = f32[base .. base+6) (min xyz, max xyz), tested grown by the ray's pad (prepareRay). `limit` is the far
+ * bound already widened by farLimit(). Returns the entry distance (>= tMin) or Infinity on a miss.
  *
  * A zero direction component has an infinite inverse; a ray lying in a slab plane gives 0 * inf = NaN. Every
  * comparison below is written so a NaN slab distance is ignored (the ray counts as inside that slab, which is
@@ -19,17 +19,17 @@ const NEAR_SCALE = 1 / FAR_SCALE;
 export function intersectRayAABB(pr: PreparedRay, f32: Float32Array, base: number, limit: number): number {
   let tNear = pr.tMin;
   let tFar = Infinity;
-  let t = (f32[base + pr.nearX] - pr.ox) * pr.idx;
+  let t = (f32[base + pr.nearX] - pr.onX) * pr.idx;
   if (t > tNear) tNear = t;
-  t = (f32[base + 3 - pr.nearX] - pr.ox) * pr.idx;
+  t = (f32[base + 3 - pr.nearX] - pr.ofX) * pr.idx;
   if (t < tFar) tFar = t;
-  t = (f32[base + 1 + pr.nearY] - pr.oy) * pr.idy;
+  t = (f32[base + 1 + pr.nearY] - pr.onY) * pr.idy;
   if (t > tNear) tNear = t;
-  t = (f32[base + 4 - pr.nearY] - pr.oy) * pr.idy;
+  t = (f32[base + 4 - pr.nearY] - pr.ofY) * pr.idy;
   if (t < tFar) tFar = t;
-  t = (f32[base + 2 + pr.nearZ] - pr.oz) * pr.idz;
+  t = (f32[base + 2 + pr.nearZ] - pr.onZ) * pr.idz;
   if (t > tNear) tNear = t;
-  t = (f32[base + 5 - pr.nearZ] - pr.oz) * pr.idz;
+  t = (f32[base + 5 - pr.nearZ] - pr.ofZ) * pr.idz;
   if (t < tFar) tFar = t;
   // Ize 2013: widen the far distance by 1 + 2 gamma(3) to cover the rounding of the slab distances.
   tFar = tFar >= 0 ? tFar * FAR_SCALE : tFar * NEAR_SCALE;
@@ -89,7 +89,8 @@ export function intersectRayTriangleWatertight(
   const sz = pr.sz;
   const T = sz * (U * az + V * bz + W * cz);
   const t = T / det;
-  if (!(t >= pr.tMin && t <= tMax)) return false;
+  // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
+  if (!(t >= pr.tMin && t <= tMax && t < Infinity)) return false;
   if (isZeroAreaTriangle(v, a, b, c)) return false;
   pr.t = t;
   pr.u = V / det;
@@ -138,7 +139,8 @@ export function intersectRayTriangleMoller(
   const w = (dx * qx + dy * qy + dz * qz) * inv;
   if (!(w >= 0 && u + w <= 1)) return false;
   const t = (e2x * qx + e2y * qy + e2z * qz) * inv;
-  if (!(t >= pr.tMin && t <= tMax)) return false;
+  // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
+  if (!(t >= pr.tMin && t <= tMax && t < Infinity)) return false;
   if (isZeroAreaTriangle(v, a, b, c)) return false;
   pr.t = t;
   pr.u = u;

@@ -8,6 +8,8 @@ const U32 = 2 ** -24;
 const GAMMA3 = (3 * U32) / (1 - 3 * U32);
 /** The far slab distance is scaled up by 1 + 2 gamma(3) so rounding never makes a box miss its own triangle. */
 export const TWO_GAMMA3 = 2 * GAMMA3;
+const FLUSH = 2 ** -60;
+const PAD = 2 ** -40;
 
 /** A ray prepared for traversal; one module-level instance is reused by the queries (no allocation per ray). */
 export class PreparedRay {
@@ -23,6 +25,16 @@ export class PreparedRay {
   idx = 0;
   idy = 0;
   idz = 0;
+  /**
+   * Origins used against the near and far slab planes: the origin shifted by `pad` so each box is tested as if
+   * grown by pad on every side (see prepareRay). Near plane distance = (plane - on) * id, far = (plane - of) * id.
+   */
+  onX = 0;
+  onY = 0;
+  onZ = 0;
+  ofX = 0;
+  ofY = 0;
+  ofZ = 0;
   /** Word offsets (0 = min, 3 = max) of the near slab per axis; the far slab is the other one. */
   nearX = 0;
   nearY = 0;
@@ -47,6 +59,13 @@ export class PreparedRay {
 /**
  * Fills `pr` from a ray; returns false (the query is a miss) for a NaN or infinite component, a zero direction,
  * a NaN tMin/tMax or an empty interval.
+ *
+ * `sceneScale` (the largest coordinate magnitude of the tree's root box) sets the box padding: every box is tested
+ * as if grown by pad = (sceneScale + max |origin|) * 2^-40 on each side. Ize 2013's 1 + 2 gamma(3) covers the
+ * rounding of the slab distances; the padding covers the rounding of the f64 triangle tests, which may accept a
+ * point a few ulps (~2^-52 relative) outside the triangle (for instance an origin lying on the triangle, t = 0):
+ * without it the box could reject a hit the triangle test accepts. It also removes 0 * Infinity = NaN for rays
+ * in a slab plane. 2^-40 is ~4000x the triangle tests' error and far below any f32 feature size (2^-24).
  */
 export function prepareRay(
   pr: PreparedRay,
@@ -58,11 +77,19 @@ export function prepareRay(
   dz: number,
   tMin: number,
   tMax: number,
+  sceneScale = 0,
 ): boolean {
   // x - x is 0 only for finite x.
   if (ox - ox !== 0 || oy - oy !== 0 || oz - oz !== 0 || dx - dx !== 0 || dy - dy !== 0 || dz - dz !== 0) return false;
   if (dx === 0 && dy === 0 && dz === 0) return false;
   if (!(tMin <= tMax)) return false;
+  // Flush components negligible next to the largest one (below 2^-60 of it) to a signed zero: the ray moves by
+  // less than one part in 10^18, and the slab and triangle tests then agree exactly (a subnormal component would
+  // otherwise overflow 1/d in one test and not in the other).
+  const m = Math.max(Math.abs(dx), Math.abs(dy), Math.abs(dz)) * FLUSH;
+  if (Math.abs(dx) < m) dx = dx < 0 || Object.is(dx, -0) ? -0 : 0;
+  if (Math.abs(dy) < m) dy = dy < 0 || Object.is(dy, -0) ? -0 : 0;
+  if (Math.abs(dz) < m) dz = dz < 0 || Object.is(dz, -0) ? -0 : 0;
   pr.ox = ox;
   pr.oy = oy;
   pr.oz = oz;
@@ -80,6 +107,14 @@ export function prepareRay(
   pr.nearX = ix < 0 ? 3 : 0;
   pr.nearY = iy < 0 ? 3 : 0;
   pr.nearZ = iz < 0 ? 3 : 0;
+  const pad = (Math.max(Math.abs(ox), Math.abs(oy), Math.abs(oz)) + (sceneScale > 0 ? sceneScale : 0)) * PAD;
+  // Near plane min - pad when d >= 0 (max + pad otherwise): (min - pad - o) = (min - (o + pad)).
+  pr.onX = ix < 0 ? ox - pad : ox + pad;
+  pr.ofX = ix < 0 ? ox + pad : ox - pad;
+  pr.onY = iy < 0 ? oy - pad : oy + pad;
+  pr.ofY = iy < 0 ? oy + pad : oy - pad;
+  pr.onZ = iz < 0 ? oz - pad : oz + pad;
+  pr.ofZ = iz < 0 ? oz + pad : oz - pad;
   const ax = Math.abs(dx);
   const ay = Math.abs(dy);
   const az = Math.abs(dz);

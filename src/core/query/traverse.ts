@@ -177,6 +177,18 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
   }
 }
 
+/** Largest coordinate magnitude of the root box (0 for an empty tree): scales the box padding of prepareRay. */
+export function sceneScale(bvh: BVH): number {
+  if (bvh.nodeCount === 0) return 0;
+  const f = bvh.f32;
+  let m = 0;
+  for (let k = 0; k < 6; k++) {
+    const a = Math.abs(f[k]);
+    if (a > m) m = a;
+  }
+  return m;
+}
+
 function addCounters(c: TraversalCounters | null | undefined): void {
   if (c !== null && c !== undefined) {
     c.boxTests += cBox;
@@ -195,7 +207,9 @@ function missHit(hit: Hit): false {
 
 /** Closest hit along the ray within [tMin, tMax]. Fills `hit` (prim -1, t Infinity on a miss). */
 export function closestHit(bvh: BVH, mesh: Mesh, ray: Ray, hit: Hit, options?: QueryOptions): boolean {
-  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax)) return missHit(hit);
+  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax, sceneScale(bvh))) {
+    return missHit(hit);
+  }
   const tris = trianglesOf(bvh, mesh);
   traverse(bvh, tris, options?.triangle === 'moller', false);
   addCounters(options?.counters);
@@ -209,7 +223,9 @@ export function closestHit(bvh: BVH, mesh: Mesh, ray: Ray, hit: Hit, options?: Q
 
 /** True when the ray hits any triangle within [tMin, tMax] (shadow rays). */
 export function anyHit(bvh: BVH, mesh: Mesh, ray: Ray, options?: QueryOptions): boolean {
-  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax)) return false;
+  if (!prepareRay(pr, ray.ox, ray.oy, ray.oz, ray.dx, ray.dy, ray.dz, ray.tMin, ray.tMax, sceneScale(bvh))) {
+    return false;
+  }
   const tris = trianglesOf(bvh, mesh);
   traverse(bvh, tris, options?.triangle === 'moller', true);
   addCounters(options?.counters);
@@ -234,10 +250,11 @@ export function traceClosestBatch(
   const moller = options?.triangle === 'moller';
   const counters = options?.counters;
   const prims = bvh.primIndices;
+  const scale = sceneScale(bvh);
   let hits = 0;
   for (let i = 0; i < n; i++) {
     const r = 6 * i;
-    if (!prepareRay(pr, rays[r], rays[r + 1], rays[r + 2], rays[r + 3], rays[r + 4], rays[r + 5], 0, Infinity)) {
+    if (!prepareRay(pr, rays[r], rays[r + 1], rays[r + 2], rays[r + 3], rays[r + 4], rays[r + 5], 0, Infinity, scale)) {
       outT[i] = Infinity;
       outPrim[i] = -1;
       continue;

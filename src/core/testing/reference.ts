@@ -47,6 +47,11 @@ export interface Tolerance {
 
 /** f32-scale tolerance: 256 ulps of 2^-24 on edge functions and on t. */
 export const F32_TOLERANCE: Tolerance = { edge: 256 * 2 ** -24, t: 256 * 2 ** -24 };
+/**
+ * f64-scale tolerance (2^-40, about 8000 ulps of 2^-53), for cores that compute in float64 from f32
+ * vertices (the TypeScript core): grazing rays and tiny t are only decidable at this scale.
+ */
+export const F64_TOLERANCE: Tolerance = { edge: 2 ** -40, t: 2 ** -40 };
 
 /** Result of classifying one triangle against one ray. */
 export interface TriangleVerdict {
@@ -67,7 +72,12 @@ export function triangleCount(mesh: Mesh): number {
 }
 
 /** Classify triangle `prim` of `mesh` against `ray`. Pure float64, allocates one small object. */
-export function classifyTriangle(mesh: Mesh, prim: number, ray: RefRay, tol: Tolerance = F32_TOLERANCE): TriangleVerdict {
+export function classifyTriangle(
+  mesh: Mesh,
+  prim: number,
+  ray: RefRay,
+  tol: Tolerance = F32_TOLERANCE,
+): TriangleVerdict {
   const p = mesh.positions;
   const i0 = 3 * vertexIndex(mesh, prim, 0);
   const i1 = 3 * vertexIndex(mesh, prim, 1);
@@ -107,7 +117,13 @@ export function classifyCoords(
   ray: RefRay,
   tol: Tolerance = F32_TOLERANCE,
 ): TriangleVerdict {
-  const { dx, dy, dz } = ray;
+  // Scale the direction by a power of two (exact) so its largest component is in [1, 2): tiny or huge
+  // directions (1e-300, 1e300) would otherwise underflow or overflow the triple products. t scales back exactly.
+  const dMax = Math.max(Math.abs(ray.dx), Math.abs(ray.dy), Math.abs(ray.dz));
+  const dScale = dMax > 0 && Number.isFinite(dMax) ? 2 ** -Math.floor(Math.log2(dMax)) : 1;
+  const dx = ray.dx * dScale,
+    dy = ray.dy * dScale,
+    dz = ray.dz * dScale;
   // Normal from edges; exactly zero means the f32 vertices are exactly collinear (or repeated).
   const e1x = x1 - x0,
     e1y = y1 - y0,
@@ -158,27 +174,50 @@ export function classifyCoords(
     ady * (Math.abs(az * bx) + Math.abs(ax * bz)) +
     adz * (Math.abs(ax * by) + Math.abs(ay * bx));
 
-  const su = signWithin(u, uB, tol.edge);
-  const sv = signWithin(v, vB, tol.edge);
-  const sw = signWithin(w, wB, tol.edge);
+  // Formulation-independent floor: a core may compute the same edge function from other vectors (Moller-
+  // Trumbore uses o - v0 and the edges), whose rounding scales with |d| * edge length * vertex distance. Without
+  // it an origin sitting on a vertex (B ~ 0) would make the bound of U vanish while the core's error does not.
+  const eMax = Math.max(
+    Math.abs(e1x) + Math.abs(e1y) + Math.abs(e1z),
+    Math.abs(e2x) + Math.abs(e2y) + Math.abs(e2z),
+    Math.abs(x2 - x1) + Math.abs(y2 - y1) + Math.abs(z2 - z1),
+  );
+  const rMax =
+    Math.abs(ax) +
+    Math.abs(ay) +
+    Math.abs(az) +
+    Math.abs(bx) +
+    Math.abs(by) +
+    Math.abs(bz) +
+    Math.abs(cx) +
+    Math.abs(cy) +
+    Math.abs(cz);
+  const floor = (adx + ady + adz) * eMax * rMax;
+  const su = signWithin(u, uB + floor, tol.edge);
+  const sv = signWithin(v, vB + floor, tol.edge);
+  const sw = signWithin(w, wB + floor, tol.edge);
   // Two definite opposite signs: the ray passes definitely outside.
   if ((su > 0 || sv > 0 || sw > 0) && (su < 0 || sv < 0 || sw < 0)) return { status: MISS, t: NaN, tErr: Infinity };
 
   const det = dx * nx + dy * ny + dz * nz;
-  const dLen = Math.hypot(dx, dy, dz);
-  // Near-degenerate triangle (normal lost in rounding at f32 scale) or ray parallel to the plane:
-  // t is ill-conditioned, so the triangle may be reported or not, and t is unconstrained.
+  // Near-degenerate triangle (normal lost in rounding at this tolerance) or ray exactly parallel to the
+  // plane: t is meaningless, so the triangle may be reported or not, and t is unconstrained. A ray that
+  // is merely nearly parallel (grazing) keeps definite edge signs; its t error grows as 1 / |det| below.
   const nearDegenerate = nLen <= tol.edge * nBound;
-  const parallel = Math.abs(det) <= tol.edge * dLen * nLen;
-  if (nearDegenerate || parallel) return { status: BORDER, t: NaN, tErr: Infinity };
+  if (nearDegenerate || det === 0) return { status: BORDER, t: NaN, tErr: Infinity };
 
-  const t = (nx * ax + ny * ay + nz * az) / det;
+  // t for the scaled direction, then back to the caller's direction (dScale is a power of two: exact
+  // unless t itself overflows or underflows, which then gives an honest Infinity or 0).
+  const tS = (nx * ax + ny * ay + nz * az) / det;
   // t error: an error of delta in the plane offset moves t by delta * |N| / |d . N|; the plane offset
   // of an f32-rounded computation errs by about eps * (|A| + |B| + |C|) (vertices relative to origin).
   const aLen = Math.hypot(ax, ay, az) + Math.hypot(bx, by, bz) + Math.hypot(cx, cy, cz);
-  const tErr = tol.t * (Math.abs(t) + (aLen * nLen) / Math.abs(det));
+  const t = tS * dScale;
+  const tErr = tol.t * (Math.abs(tS) + (aLen * nLen) / Math.abs(det)) * dScale;
 
   const inside = su !== 0 && su === sv && sv === sw;
+  // A t beyond the double range is no hit (no finite point of the ray reaches the plane).
+  if (!Number.isFinite(t)) return { status: MISS, t, tErr: Infinity };
   // Any t outside [tMin, tMax] by more than its error: miss regardless of edges.
   if (!(t >= ray.tMin - tErr) || !(t <= ray.tMax + tErr)) return { status: MISS, t, tErr };
   const tSure = t >= ray.tMin + tErr && t <= ray.tMax - tErr;
@@ -343,4 +382,41 @@ export function referenceOutcome(mesh: Mesh, ray: RefRay, tol: Tolerance = F32_T
     t: best >= 0 ? bt : NaN,
     tErr: be,
   };
+}
+
+/**
+ * Number of nodes of a flat BVH (format.ts) whose box the ray pierces within [tMin, tMax], each box
+ * first inflated by `inflate` times its size plus its magnitude (so rounding never undercounts).
+ * A correct traversal visits only pierced nodes, so this bounds the core's nodesVisited counter.
+ */
+export function countPiercedNodes(f32: Float32Array, nodeCount: number, ray: RefRay, inflate = 2 ** -20): number {
+  let count = 0;
+  const o = [ray.ox, ray.oy, ray.oz],
+    d = [ray.dx, ray.dy, ray.dz];
+  for (let i = 0; i < nodeCount; i++) {
+    let t0 = ray.tMin,
+      t1 = ray.tMax;
+    for (let k = 0; k < 3 && t0 <= t1; k++) {
+      const lo0 = f32[i * 8 + k],
+        hi0 = f32[i * 8 + 3 + k];
+      // 2^-148: two of the smallest f32 steps, since a box rounded outward from 0 reaches +-2^-149.
+      const pad = inflate * (hi0 - lo0 + Math.abs(lo0) + Math.abs(hi0)) + 2 ** -148;
+      const lo = lo0 - pad,
+        hi = hi0 + pad;
+      if (d[k] === 0) {
+        if (o[k] < lo || o[k] > hi) t1 = -Infinity;
+        continue;
+      }
+      let a = (lo - o[k]) / d[k],
+        b = (hi - o[k]) / d[k];
+      if (a > b) [a, b] = [b, a];
+      // Widen the slab interval by its own rounding (relative 2^-40) so an exact grazing stays in.
+      a -= Math.abs(a) * 2 ** -40;
+      b += Math.abs(b) * 2 ** -40;
+      if (a > t0) t0 = a;
+      if (b < t1) t1 = b;
+    }
+    if (t0 <= t1) count++;
+  }
+  return count;
 }

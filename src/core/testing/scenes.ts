@@ -173,7 +173,8 @@ export function torus(nu: number, nv: number, R = 1, r = 0.375): Mesh {
   }
   const at = (i: number, j: number): number => (i % nu) * nv + (j % nv);
   for (let i = 0; i < nu; i++)
-    for (let j = 0; j < nv; j++) idx.push(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1));
+    for (let j = 0; j < nv; j++)
+      idx.push(at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i, j + 1));
   return meshFrom(pos, idx);
 }
 
@@ -251,22 +252,34 @@ export function edgeAndVertexRays(
 }
 
 /**
- * The fan case: n triangles that all share one centroid c (vertices c + a, c + b, c - a - b with random
- * a, b), so every centroid-based split finds nothing to split. Non-indexed.
+ * The fan case: n triangles that all share one centroid c, both as the vertex mean and as the centre of
+ * their bounding box (builders split on either), so every centroid-based split finds nothing to split.
+ * Per axis, one vertex sits at c and the other two at c +- x (random x and vertex order). Non-indexed.
  */
-export function sharedCentroidFan(n: number, seed = 1, c: readonly [number, number, number] = [0.5, 0.25, -0.75]): Mesh {
+export function sharedCentroidFan(
+  n: number,
+  seed = 1,
+  c: readonly [number, number, number] = [0.5, 0.25, -0.75],
+): Mesh {
   const rng = makeRng(seed);
   const p = new Float32Array(n * 9);
-  for (let i = 0; i < n; i++) {
-    const ax = rng() * 2 - 1,
-      ay = rng() * 2 - 1,
-      az = rng() * 2 - 1;
-    const bx = rng() * 2 - 1,
-      by = rng() * 2 - 1,
-      bz = rng() * 2 - 1;
-    p.set([c[0] + ax, c[1] + ay, c[2] + az, c[0] + bx, c[1] + by, c[2] + bz], i * 9);
-    p.set([c[0] - ax - bx, c[1] - ay - by, c[2] - az - bz], i * 9 + 6);
-  }
+  const perms = [
+    [0, 1, 2],
+    [0, 2, 1],
+    [1, 0, 2],
+    [1, 2, 0],
+    [2, 0, 1],
+    [2, 1, 0],
+  ];
+  for (let i = 0; i < n; i++)
+    for (let axis = 0; axis < 3; axis++) {
+      // x in [0.25, 1) on a 2^-20 grid, so c + x and c - x are exact in f32 and the box centre is exactly c
+      // (for the default c; keep a custom c on a coarse binary grid too).
+      const x = (2 ** 18 + Math.floor(rng() * 3 * 2 ** 18)) * 2 ** -20;
+      const perm = perms[Math.floor(rng() * 6)];
+      const offsets = [0, x, -x];
+      for (let k = 0; k < 3; k++) p[i * 9 + 3 * k + axis] = c[axis] + offsets[perm[k]];
+    }
   return { positions: p, indices: null };
 }
 
@@ -320,7 +333,12 @@ export function meshBounds(mesh: Mesh): number[] {
  * point of the bounding box's surroundings. Returned as a flat Float32Array of (ox, oy, oz, dx, dy, dz)
  * per ray, already f32 (the batch API's format), with the same values as f64 RefRays.
  */
-export function randomRays(mesh: Mesh, count: number, seed = 7, missFraction = 0.2): { flat: Float32Array; rays: RefRay[] } {
+export function randomRays(
+  mesh: Mesh,
+  count: number,
+  seed = 7,
+  missFraction = 0.2,
+): { flat: Float32Array; rays: RefRay[] } {
   const rng = makeRng(seed);
   const b = meshBounds(mesh);
   const cx = (b[0] + b[3]) / 2,
@@ -397,4 +415,153 @@ export function isClosedOriented(mesh: Mesh): boolean {
     if (directed.get(b * nv + a) !== 1) return false;
   }
   return true;
+}
+
+/**
+ * True when an aimed ray really crosses the surface at its target: every triangle around the target
+ * (the two sharing the edge, or the whole star of the vertex) faces the ray the same way (d . N has one
+ * strict sign). Otherwise the ray only touches the surface there (a reflex edge seen from inside a
+ * non-convex mesh, a silhouette), and going on past the target is the right answer, not a leak.
+ */
+export function crossesAtTarget(mesh: Mesh, r: AimedRay): boolean {
+  if (!mesh.indices) return false;
+  const ix = mesh.indices,
+    p = mesh.positions;
+  let sign = 0;
+  for (let f = 0; f < ix.length; f += 3) {
+    const has = (v: number): boolean => ix[f] === v || ix[f + 1] === v || ix[f + 2] === v;
+    if (!has(r.a) || (r.b >= 0 && !has(r.b))) continue;
+    const i0 = 3 * ix[f],
+      i1 = 3 * ix[f + 1],
+      i2 = 3 * ix[f + 2];
+    const e1x = p[i1] - p[i0],
+      e1y = p[i1 + 1] - p[i0 + 1],
+      e1z = p[i1 + 2] - p[i0 + 2];
+    const e2x = p[i2] - p[i0],
+      e2y = p[i2 + 1] - p[i0 + 1],
+      e2z = p[i2 + 2] - p[i0 + 2];
+    const dn = r.dx * (e1y * e2z - e1z * e2y) + r.dy * (e1z * e2x - e1x * e2z) + r.dz * (e1x * e2y - e1y * e2x);
+    const s = Math.sign(dn);
+    if (s === 0 || (sign !== 0 && s !== sign)) return false;
+    sign = s;
+  }
+  return sign !== 0;
+}
+
+/**
+ * Rays aimed exactly (float64) at interior edges and interior vertices of any indexed mesh, from random
+ * origins at `distance` from their target (target at t = 1), kept only when they really cross the surface
+ * there (every triangle around the target faces the ray the same way, see crossesAtTarget). A correct
+ * watertight test never lets one through: a miss or a hit beyond t = 1 is a leak. Interior edge = used by
+ * exactly two triangles; interior vertex = every edge around it is interior. `vertexFraction` of the rays
+ * aim at vertices, the rest at random points of edges. O(triangles) setup, for benchmark-sized meshes.
+ */
+export function surfaceAimedRays(
+  mesh: Mesh,
+  count: number,
+  seed = 3,
+  distance = 0.05,
+  vertexFraction = 0.25,
+): AimedRay[] {
+  if (!mesh.indices) throw new Error('surfaceAimedRays needs an indexed mesh');
+  const ix = mesh.indices,
+    p = mesh.positions;
+  const nv = p.length / 3,
+    nt = ix.length / 3;
+  // Edge -> first triangle, second triangle, use count.
+  const edgeTri = new Map<number, number>();
+  const edgeUse = new Map<number, number>();
+  const edgeOther = new Map<number, number>();
+  for (let f = 0; f < nt; f++)
+    for (let k = 0; k < 3; k++) {
+      const a = ix[3 * f + k],
+        b = ix[3 * f + ((k + 1) % 3)];
+      const key = Math.min(a, b) * nv + Math.max(a, b);
+      const u = edgeUse.get(key) ?? 0;
+      edgeUse.set(key, u + 1);
+      if (u === 0) edgeTri.set(key, f);
+      else if (u === 1) edgeOther.set(key, f);
+    }
+  const interiorEdges: number[] = [];
+  const boundaryVertex = new Uint8Array(nv);
+  for (const [key, u] of edgeUse) {
+    if (u === 2) interiorEdges.push(key);
+    else {
+      boundaryVertex[Math.floor(key / nv)] = 1;
+      boundaryVertex[key % nv] = 1;
+    }
+  }
+  // Vertex star in CSR form.
+  const starStart = new Uint32Array(nv + 1);
+  for (let i = 0; i < ix.length; i++) starStart[ix[i] + 1]++;
+  for (let v = 0; v < nv; v++) starStart[v + 1] += starStart[v];
+  const star = new Uint32Array(ix.length);
+  const fill = starStart.slice(0, nv);
+  for (let i = 0; i < ix.length; i++) star[fill[ix[i]]++] = (i / 3) | 0;
+  const interiorVertices: number[] = [];
+  for (let v = 0; v < nv; v++) if (!boundaryVertex[v] && starStart[v + 1] > starStart[v]) interiorVertices.push(v);
+
+  const b = meshBounds(mesh);
+  const r = distance * Math.hypot(b[3] - b[0], b[4] - b[1], b[5] - b[2]);
+  const rng = makeRng(seed);
+  const faceSign = (f: number, dx: number, dy: number, dz: number): number => {
+    const i0 = 3 * ix[3 * f],
+      i1 = 3 * ix[3 * f + 1],
+      i2 = 3 * ix[3 * f + 2];
+    const e1x = p[i1] - p[i0],
+      e1y = p[i1 + 1] - p[i0 + 1],
+      e1z = p[i1 + 2] - p[i0 + 2];
+    const e2x = p[i2] - p[i0],
+      e2y = p[i2 + 1] - p[i0 + 1],
+      e2z = p[i2 + 2] - p[i0 + 2];
+    return Math.sign(dx * (e1y * e2z - e1z * e2y) + dy * (e1z * e2x - e1x * e2z) + dz * (e1x * e2y - e1y * e2x));
+  };
+  const rays: AimedRay[] = [];
+  const canVertex = interiorVertices.length > 0,
+    canEdge = interiorEdges.length > 0;
+  if (!canVertex && !canEdge) return rays;
+  for (let attempt = 0; rays.length < count && attempt < count * 20; attempt++) {
+    const vertexRay = canVertex && (!canEdge || rng() < vertexFraction);
+    let tx: number, ty: number, tz: number, a: number, bb: number;
+    if (vertexRay) {
+      a = interiorVertices[Math.floor(rng() * interiorVertices.length)];
+      bb = -1;
+      tx = p[3 * a];
+      ty = p[3 * a + 1];
+      tz = p[3 * a + 2];
+    } else {
+      const key = interiorEdges[Math.floor(rng() * interiorEdges.length)];
+      a = Math.floor(key / nv);
+      bb = key % nv;
+      const f = rng() < 0.5 ? 0.5 : rng();
+      tx = p[3 * a] + f * (p[3 * bb] - p[3 * a]);
+      ty = p[3 * a + 1] + f * (p[3 * bb + 1] - p[3 * a + 1]);
+      tz = p[3 * a + 2] + f * (p[3 * bb + 2] - p[3 * a + 2]);
+    }
+    const uz = rng() * 2 - 1,
+      phi = rng() * 2 * Math.PI,
+      s = Math.sqrt(1 - uz * uz);
+    const ox = tx + r * s * Math.cos(phi),
+      oy = ty + r * s * Math.sin(phi),
+      oz = tz + r * uz;
+    const dx = tx - ox,
+      dy = ty - oy,
+      dz = tz - oz;
+    let sign = 0,
+      crossing = true;
+    const check = (f: number): void => {
+      const sg = faceSign(f, dx, dy, dz);
+      if (sg === 0 || (sign !== 0 && sg !== sign)) crossing = false;
+      sign = sg;
+    };
+    if (vertexRay) for (let k = starStart[a]; k < starStart[a + 1] && crossing; k++) check(star[k]);
+    else {
+      const key = Math.min(a, bb) * nv + Math.max(a, bb);
+      check(edgeTri.get(key)!);
+      if (crossing) check(edgeOther.get(key)!);
+    }
+    if (!crossing) continue;
+    rays.push({ ox, oy, oz, dx, dy, dz, tMin: 0, tMax: Infinity, kind: vertexRay ? 'vertex' : 'edge', a, b: bb });
+  }
+  return rays;
 }

@@ -4,18 +4,24 @@
 // popped; right child pushed first, so the left child lands at i + 1 and the right child patches its
 // parent's link when popped); leaves hold their triangle indices sorted ascending.
 //
+// One deviation in representation (not in result): instead of an index array into per-triangle tables, the
+// WASM builders partition 32-byte RECORDS that carry each triangle's box and index with them,
+//   record = [minX, minY, minZ, triangle index (u32) | maxX, maxY, maxZ, unused]   (f32 except the index)
+// so every pass over a node's range reads memory sequentially instead of jumping through the index array.
+// The box values are the exact f32 min/max, the centroid 0.5 * (min + max) is recomputed in f64 when needed:
+// bit-identical to the TS core's f64 tables. At the end the indices are copied out as primIndices.
+//
 // Memory (all regions laid out by the JS glue, see src/wasm/wasm-core.ts):
-//   boxes     6 f32 per triangle   min xyz, max xyz
-//   cents     3 f64 per triangle   centroid xyz
-//   prims     1 u32 per triangle   the permutation being partitioned (becomes primIndices)
+//   recs      32 B per triangle (above)
 //   nodes     32 B per node, capacity 2n - 1
 //   stack     16 B per entry (first, count, parent, depth), capacity n + 1
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF, LEAF_AXIS } from './layout';
 
-export let boxes: usize = 0;
-export let cents: usize = 0;
-export let prims: usize = 0;
+export const REC_BYTES: usize = 32;
+export const REC_ID: usize = 12;
+
+export let recs: usize = 0;
 export let nodes: usize = 0;
 export let stack: usize = 0;
 export let nodeCount: u32 = 0;
@@ -32,10 +38,10 @@ export function lastMaxDepth(): u32 {
 }
 
 /**
- * Triangle bounds and centroids from the f32 vertices; prims = identity. Returns -1, or the first index
- * position holding a vertex index >= vertexCount (the glue validates first; this is the memory-safety net).
+ * Triangle records from the f32 vertices (mirrors computePrimData). Returns -1, or the first index position
+ * holding a vertex index >= vertexCount (the glue validates first; this is the memory-safety net).
  */
-export function prepareTriangles(pos: usize, idx: usize, n: u32, vertexCount: u32, boxesPtr: usize, centsPtr: usize, primsPtr: usize): i32 {
+export function prepareRecords(pos: usize, idx: usize, n: u32, vertexCount: u32, recsPtr: usize): i32 {
   for (let t: u32 = 0; t < n; t++) {
     let a: u32, b: u32, c: u32;
     if (idx != 0) {
@@ -52,27 +58,31 @@ export function prepareTriangles(pos: usize, idx: usize, n: u32, vertexCount: u3
       c = a + 2;
     }
     const pa = pos + <usize>a * 12, pb = pos + <usize>b * 12, pc = pos + <usize>c * 12;
-    const bo = boxesPtr + <usize>t * 24;
-    const co = centsPtr + <usize>t * 24;
+    const r = recsPtr + <usize>t * REC_BYTES;
     for (let k: usize = 0; k < 12; k += 4) {
       const va = load<f32>(pa + k), vb = load<f32>(pb + k), vc = load<f32>(pc + k);
       let lo = va < vb ? va : vb;
       if (vc < lo) lo = vc;
       let hi = va > vb ? va : vb;
       if (vc > hi) hi = vc;
-      store<f32>(bo + k, lo);
-      store<f32>(bo + 12 + k, hi);
-      store<f64>(co + (k << 1), 0.5 * (<f64>lo + <f64>hi));
+      store<f32>(r + k, lo);
+      store<f32>(r + 16 + k, hi);
     }
-    store<u32>(primsPtr + (<usize>t << 2), t);
+    store<u32>(r, t, REC_ID);
+    store<u32>(r, 0, 28);
   }
   return -1;
 }
 
-export function beginBuild(boxesPtr: usize, centsPtr: usize, primsPtr: usize, nodesPtr: usize, stackPtr: usize): void {
-  boxes = boxesPtr;
-  cents = centsPtr;
-  prims = primsPtr;
+/** Copies the record indices out as primIndices (u32 per triangle). */
+export function extractPrims(recsPtr: usize, n: u32, primsPtr: usize): void {
+  for (let k: u32 = 0; k < n; k++) {
+    store<u32>(primsPtr + (<usize>k << 2), load<u32>(recsPtr + <usize>k * REC_BYTES, REC_ID));
+  }
+}
+
+export function beginBuild(recsPtr: usize, nodesPtr: usize, stackPtr: usize): void {
+  recs = recsPtr;
   nodes = nodesPtr;
   stack = stackPtr;
   nodeCount = 0;
@@ -97,36 +107,38 @@ export function beginBuild(boxesPtr: usize, centsPtr: usize, primsPtr: usize, no
   return node;
 }
 
-/** Node bounds and centroid bounds of prims[first .. first+count) into nb and cb (same comparisons as scanBounds). */
+/** Swaps the 32-byte records at a and b. */
+@inline export function swapRecords(a: usize, b: usize): void {
+  const a0 = v128.load(a), a1 = v128.load(a, 16);
+  v128.store(a, v128.load(b));
+  v128.store(a, v128.load(b, 16), 16);
+  v128.store(b, a0);
+  v128.store(b, a1, 16);
+}
+
+/** Node bounds and centroid bounds of records [first, first+count) into nb and cb (same comparisons as scanBounds). */
 export function scanBounds(first: u32, count: u32): void {
   let bx0: f64 = Infinity, by0: f64 = Infinity, bz0: f64 = Infinity;
   let bx1: f64 = -Infinity, by1: f64 = -Infinity, bz1: f64 = -Infinity;
   let cx0: f64 = Infinity, cy0: f64 = Infinity, cz0: f64 = Infinity;
   let cx1: f64 = -Infinity, cy1: f64 = -Infinity, cz1: f64 = -Infinity;
-  const end = prims + (<usize>(first + count) << 2);
-  for (let p = prims + (<usize>first << 2); p < end; p += 4) {
-    const t = <usize>load<u32>(p);
-    const b = boxes + t * 24;
-    let v = <f64>load<f32>(b);
-    if (v < bx0) bx0 = v;
-    v = <f64>load<f32>(b, 4);
-    if (v < by0) by0 = v;
-    v = <f64>load<f32>(b, 8);
-    if (v < bz0) bz0 = v;
-    v = <f64>load<f32>(b, 12);
-    if (v > bx1) bx1 = v;
-    v = <f64>load<f32>(b, 16);
-    if (v > by1) by1 = v;
-    v = <f64>load<f32>(b, 20);
-    if (v > bz1) bz1 = v;
-    const c = cents + t * 24;
-    v = load<f64>(c);
+  const end = recs + <usize>(first + count) * REC_BYTES;
+  for (let r = recs + <usize>first * REC_BYTES; r < end; r += REC_BYTES) {
+    const x0 = <f64>load<f32>(r), y0 = <f64>load<f32>(r, 4), z0 = <f64>load<f32>(r, 8);
+    const x1 = <f64>load<f32>(r, 16), y1 = <f64>load<f32>(r, 20), z1 = <f64>load<f32>(r, 24);
+    if (x0 < bx0) bx0 = x0;
+    if (y0 < by0) by0 = y0;
+    if (z0 < bz0) bz0 = z0;
+    if (x1 > bx1) bx1 = x1;
+    if (y1 > by1) by1 = y1;
+    if (z1 > bz1) bz1 = z1;
+    let v = 0.5 * (x0 + x1);
     if (v < cx0) cx0 = v;
     if (v > cx1) cx1 = v;
-    v = load<f64>(c, 8);
+    v = 0.5 * (y0 + y1);
     if (v < cy0) cy0 = v;
     if (v > cy1) cy1 = v;
-    v = load<f64>(c, 16);
+    v = 0.5 * (z0 + z1);
     if (v < cz0) cz0 = v;
     if (v > cz1) cz1 = v;
   }
@@ -164,35 +176,42 @@ export function writeNodeBounds(node: u32): void {
   store<u32>(o, axis & 3, W_META_OFF);
 }
 
-/** Makes `node` a leaf over prims[first .. first+count), sorting that range ascending. */
+/** Makes `node` a leaf over records [first, first+count), sorting them by triangle index. */
 export function makeLeaf(node: u32, first: u32, count: u32): void {
-  sortPrims(first, count);
+  sortRecords(recs + <usize>first * REC_BYTES, count);
   const o = nodes + <usize>node * NODE_BYTES;
   store<u32>(o, first, W_LINK_OFF);
   store<u32>(o, (count << 2) | LEAF_AXIS, W_META_OFF);
 }
 
-/** Ascending sort of prims[first .. first+count): insertion sort when short, heapsort otherwise (no recursion). */
-function sortPrims(first: u32, count: u32): void {
-  const base = prims + (<usize>first << 2);
+@inline function idAt(base: usize, i: u32): u32 {
+  return load<u32>(base + <usize>i * REC_BYTES, REC_ID);
+}
+
+/** Ascending sort of `count` records at base by triangle index: insertion sort when short, heapsort otherwise. */
+export function sortRecords(base: usize, count: u32): void {
   if (count <= 24) {
     for (let i: u32 = 1; i < count; i++) {
-      const v = load<u32>(base + (<usize>i << 2));
+      const p = base + <usize>i * REC_BYTES;
+      const v0 = v128.load(p), v1 = v128.load(p, 16);
+      const v = load<u32>(p, REC_ID);
       let j: i32 = <i32>i - 1;
-      while (j >= 0 && load<u32>(base + (<usize>j << 2)) > v) {
-        store<u32>(base + (<usize>(j + 1) << 2), load<u32>(base + (<usize>j << 2)));
+      while (j >= 0 && idAt(base, <u32>j) > v) {
+        const q = base + <usize>j * REC_BYTES;
+        v128.store(q + REC_BYTES, v128.load(q));
+        v128.store(q + REC_BYTES, v128.load(q, 16), 16);
         j--;
       }
-      store<u32>(base + (<usize>(j + 1) << 2), v);
+      const q = base + <usize>(j + 1) * REC_BYTES;
+      v128.store(q, v0);
+      v128.store(q, v1, 16);
     }
     return;
   }
   // Heapsort: only long leaves (maxLeafSize > 24 or SAH leaves that stay big) get here.
   for (let i: i32 = <i32>(count >> 1) - 1; i >= 0; i--) siftDown(base, <u32>i, count);
   for (let end: u32 = count - 1; end > 0; end--) {
-    const t = load<u32>(base);
-    store<u32>(base, load<u32>(base + (<usize>end << 2)));
-    store<u32>(base + (<usize>end << 2), t);
+    swapRecords(base, base + <usize>end * REC_BYTES);
     siftDown(base, 0, end);
   }
 }
@@ -202,12 +221,9 @@ function siftDown(base: usize, start: u32, n: u32): void {
   while (true) {
     let child: u32 = 2 * root + 1;
     if (child >= n) return;
-    if (child + 1 < n && load<u32>(base + (<usize>(child + 1) << 2)) > load<u32>(base + (<usize>child << 2))) child++;
-    const rv = load<u32>(base + (<usize>root << 2));
-    const cv = load<u32>(base + (<usize>child << 2));
-    if (rv >= cv) return;
-    store<u32>(base + (<usize>root << 2), cv);
-    store<u32>(base + (<usize>child << 2), rv);
+    if (child + 1 < n && idAt(base, child + 1) > idAt(base, child)) child++;
+    if (idAt(base, root) >= idAt(base, child)) return;
+    swapRecords(base + <usize>root * REC_BYTES, base + <usize>child * REC_BYTES);
     root = child;
   }
 }

@@ -5,7 +5,7 @@
 import { NODE_BYTES } from './layout';
 import * as C from './build-common';
 
-/** Builds into the regions set by beginBuild; `keys` holds n f64. Returns the node count. */
+/** Builds into the regions set by beginBuild; `keys` holds n f64 (centroid on the split axis, per record). Returns the node count. */
 export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
   if (n == 0) return 0;
   C.push(0, n, -1, 0);
@@ -38,12 +38,12 @@ export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
     }
     const half = count >> 1;
     const end = first + count;
-    const coff = <usize>axis << 3;
+    const aoff = <usize>axis << 2;
     for (let i = first; i < end; i++) {
-      const t = <usize>load<u32>(C.prims + (<usize>i << 2));
-      store<f64>(keys + (<usize>i << 3), load<f64>(C.cents + t * 24 + coff));
+      const r = C.recs + <usize>i * C.REC_BYTES + aoff;
+      store<f64>(keys + (<usize>i << 3), 0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)));
     }
-    selectNth(keys, C.prims, <i32>first, <i32>(end - 1), <i32>(first + half));
+    selectNth(keys, C.recs, <i32>first, <i32>(end - 1), <i32>(first + half));
     C.writeInner(node, axis);
     C.push(first + half, count - half, <i32>node, depth + 1);
     C.push(first, half, <i32>node, depth + 1);
@@ -54,8 +54,8 @@ export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
 @inline function kAt(key: usize, i: i32): f64 {
   return load<f64>(key + (<usize>i << 3));
 }
-@inline function iAt(idx: usize, i: i32): u32 {
-  return load<u32>(idx + (<usize>i << 2));
+@inline function iAt(recs: usize, i: i32): u32 {
+  return load<u32>(recs + <usize>i * C.REC_BYTES, C.REC_ID);
 }
 @inline function less(key: usize, idx: usize, a: i32, b: i32): bool {
   const ka = kAt(key, a), kb = kAt(key, b);
@@ -66,13 +66,10 @@ export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
   const tk = load<f64>(pa);
   store<f64>(pa, load<f64>(pb));
   store<f64>(pb, tk);
-  const qa = idx + (<usize>a << 2), qb = idx + (<usize>b << 2);
-  const ti = load<u32>(qa);
-  store<u32>(qa, load<u32>(qb));
-  store<u32>(qb, ti);
+  C.swapRecords(idx + <usize>a * C.REC_BYTES, idx + <usize>b * C.REC_BYTES);
 }
 
-/** Quickselect over [lo, hi] so position k holds the k-th element of the total order (key, idx). */
+/** Quickselect over [lo, hi] so position k holds the k-th element of the total order (key, triangle index). `idx` = records. */
 export function selectNth(key: usize, idx: usize, lo: i32, hi: i32, k: i32): void {
   while (hi > lo) {
     const m = (lo + hi) >>> 1;

@@ -50,3 +50,149 @@ export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
     store<f32>(base, mxz, 20);
   }
 }
+
+/**
+ * Refit straight from the vertex positions: one reverse sweep that, at each leaf, gathers its triangles' vertices
+ * into the leaf-order copy (tri, 36 B per primitive slot, as trace.ts gatherTriangles) and takes their bounds in the
+ * same vertex order as src/core/refit.ts; inner nodes as refitNodes. `idx` = 0 for a non-indexed mesh.
+ */
+export function refitFromPositions(nodes: usize, nodeCount: u32, pos: usize, idx: usize, prims: usize, tri: usize): void {
+  for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
+    const base = nodes + <usize>i * NODE_BYTES;
+    const meta = load<u32>(base, W_META_OFF);
+    const link = load<u32>(base, W_LINK_OFF);
+    const count = meta >>> 2;
+    let mnx: f32 = Infinity, mny: f32 = Infinity, mnz: f32 = Infinity;
+    let mxx: f32 = -Infinity, mxy: f32 = -Infinity, mxz: f32 = -Infinity;
+    if (count != 0) {
+      for (let k: u32 = link, e = link + count; k < e; k++) {
+        const p = load<u32>(prims + (<usize>k << 2));
+        const dst = tri + <usize>k * 36;
+        for (let j: u32 = 0; j < 3; j++) {
+          const v = idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j;
+          const src = pos + <usize>v * 12;
+          const x = load<f32>(src), y = load<f32>(src, 4), z = load<f32>(src, 8);
+          store<f32>(dst + j * 12, x);
+          store<f32>(dst + j * 12, y, 4);
+          store<f32>(dst + j * 12, z, 8);
+          if (x < mnx) mnx = x;
+          if (x > mxx) mxx = x;
+          if (y < mny) mny = y;
+          if (y > mxy) mxy = y;
+          if (z < mnz) mnz = z;
+          if (z > mxz) mxz = z;
+        }
+      }
+    } else {
+      const a = base + NODE_BYTES;
+      const b = nodes + <usize>link * NODE_BYTES;
+      mnx = min<f32>(load<f32>(a), load<f32>(b));
+      mny = min<f32>(load<f32>(a, 4), load<f32>(b, 4));
+      mnz = min<f32>(load<f32>(a, 8), load<f32>(b, 8));
+      mxx = max<f32>(load<f32>(a, 12), load<f32>(b, 12));
+      mxy = max<f32>(load<f32>(a, 16), load<f32>(b, 16));
+      mxz = max<f32>(load<f32>(a, 20), load<f32>(b, 20));
+    }
+    store<f32>(base, mnx);
+    store<f32>(base, mny, 4);
+    store<f32>(base, mnz, 8);
+    store<f32>(base, mxx, 12);
+    store<f32>(base, mxy, 16);
+    store<f32>(base, mxz, 20);
+  }
+}
+
+/** Index of the first NaN or infinite float among `count` f32 at ptr, or -1. */
+export function firstNonFinite(ptr: usize, count: u32): i32 {
+  for (let i: u32 = 0; i < count; i++) {
+    const x = load<f32>(ptr + (<usize>i << 2));
+    if (x - x != 0) return <i32>i;
+  }
+  return -1;
+}
+
+@inline function halfAreaAt(o: usize): f64 {
+  const dx = <f64>load<f32>(o, 12) - <f64>load<f32>(o);
+  const dy = <f64>load<f32>(o, 16) - <f64>load<f32>(o, 4);
+  const dz = <f64>load<f32>(o, 20) - <f64>load<f32>(o, 8);
+  return dx * dy + dy * dz + dz * dx;
+}
+
+/** SAH cost exactly as sahCost() of src/core/metrics.ts (same summation order, same zero-area fallback). */
+export function sahCostOf(nodes: usize, nodeCount: u32, ct: f64, ci: f64): f64 {
+  if (nodeCount == 0) return 0;
+  let inner: f64 = 0, leaf: f64 = 0, innerCount: f64 = 0, primSum: f64 = 0;
+  for (let i: u32 = 0; i < nodeCount; i++) {
+    const o = nodes + <usize>i * NODE_BYTES;
+    const count = load<u32>(o, W_META_OFF) >>> 2;
+    const a = halfAreaAt(o);
+    if (count == 0) {
+      inner += a;
+      innerCount += 1;
+    } else {
+      leaf += a * <f64>count;
+      primSum += <f64>count;
+    }
+  }
+  const root = halfAreaAt(nodes);
+  if (root > 0) return (ct * inner + ci * leaf) / root;
+  return ct * innerCount + ci * primSum;
+}
+
+/**
+ * Leaf-order vertex indices: lidx[3k + j] = vertex j of triangle prims[k] (idx = 0: non-indexed). Built once per
+ * resident tree so each refit reads them sequentially instead of chasing prims -> indices.
+ */
+export function leafVertexIndices(idx: usize, prims: usize, triCount: u32, lidx: usize): void {
+  for (let k: u32 = 0; k < triCount; k++) {
+    const p = load<u32>(prims + (<usize>k << 2));
+    const dst = lidx + <usize>k * 12;
+    for (let j: u32 = 0; j < 3; j++) {
+      store<u32>(dst + (<usize>j << 2), idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j);
+    }
+  }
+}
+
+/** refitFromPositions with the leaf-order vertex indices of leafVertexIndices (one indirection less per vertex). */
+export function refitFromLeafIndices(nodes: usize, nodeCount: u32, pos: usize, lidx: usize, tri: usize): void {
+  for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
+    const base = nodes + <usize>i * NODE_BYTES;
+    const meta = load<u32>(base, W_META_OFF);
+    const link = load<u32>(base, W_LINK_OFF);
+    const count = meta >>> 2;
+    let mnx: f32 = Infinity, mny: f32 = Infinity, mnz: f32 = Infinity;
+    let mxx: f32 = -Infinity, mxy: f32 = -Infinity, mxz: f32 = -Infinity;
+    if (count != 0) {
+      const vEnd = (link + count) * 3;
+      for (let v: u32 = link * 3; v < vEnd; v++) {
+        const src = pos + <usize>load<u32>(lidx + (<usize>v << 2)) * 12;
+        const dst = tri + <usize>v * 12;
+        const x = load<f32>(src), y = load<f32>(src, 4), z = load<f32>(src, 8);
+        store<f32>(dst, x);
+        store<f32>(dst, y, 4);
+        store<f32>(dst, z, 8);
+        if (x < mnx) mnx = x;
+        if (x > mxx) mxx = x;
+        if (y < mny) mny = y;
+        if (y > mxy) mxy = y;
+        if (z < mnz) mnz = z;
+        if (z > mxz) mxz = z;
+      }
+    } else {
+      const a = base + NODE_BYTES;
+      const b = nodes + <usize>link * NODE_BYTES;
+      mnx = min<f32>(load<f32>(a), load<f32>(b));
+      mny = min<f32>(load<f32>(a, 4), load<f32>(b, 4));
+      mnz = min<f32>(load<f32>(a, 8), load<f32>(b, 8));
+      mxx = max<f32>(load<f32>(a, 12), load<f32>(b, 12));
+      mxy = max<f32>(load<f32>(a, 16), load<f32>(b, 16));
+      mxz = max<f32>(load<f32>(a, 20), load<f32>(b, 20));
+    }
+    store<f32>(base, mnx);
+    store<f32>(base, mny, 4);
+    store<f32>(base, mnz, 8);
+    store<f32>(base, mxx, 12);
+    store<f32>(base, mxy, 16);
+    store<f32>(base, mxz, 20);
+  }
+}

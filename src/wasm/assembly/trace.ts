@@ -3,8 +3,8 @@
 // (closest) or outHit (any): one call per batch, no per-ray JS call.
 //
 // Robustness (same rules as the TypeScript core):
-// - Box test: slab test in f32 with the far distance scaled by 1 + 2*gamma(3) (PBRT 3rd ed. 3.9.2), so
-//   rounding never culls a box the ray really enters. Axis-parallel rays get an infinite inverse; a NaN
+// - Box test: slab test in f64 on the f32 bounds, origin padded by 2^-40 of the origin + scene magnitude and the
+//   far distance scaled by 1 + 2*gamma(3) (Ize 2013), so rounding never culls a box the ray really enters. Axis-parallel rays get an infinite inverse; a NaN
 //   slab distance (0 * inf, origin on the slab plane) is ignored by the comparisons, never a false hit.
 // - Triangle test: f64 arithmetic from the f32 vertices, watertight (Woop, Benthin, Wald 2013, JCGT 2(1))
 //   by default, Moller-Trumbore (1997) selectable. det == 0 (zero-area or edge-on) never hits.
@@ -24,6 +24,10 @@ const TWO_GAMMA3: f64 = 2.0 * GAMMA3;
 const FAR_SCALE: f64 = 1.0 + TWO_GAMMA3;
 const NEAR_SCALE: f64 = 1.0 / FAR_SCALE;
 const MAX_F64: f64 = 1.7976931348623157e308;
+/** Direction components below 2^-60 of the largest are flushed to a signed zero (mirrors prepareRay). */
+const FLUSH: f64 = 8.673617379884035e-19;
+/** Box padding relative to the origin and scene magnitude (mirrors prepareRay's PAD = 2^-40). */
+const PAD: f64 = 9.094947017729282e-13;
 
 export const TEST_WATERTIGHT: i32 = 0;
 export const TEST_MOLLER: i32 = 1;
@@ -32,6 +36,10 @@ export const TEST_MOLLER: i32 = 1;
 let ox: f64 = 0, oy: f64 = 0, oz: f64 = 0;
 let dx: f64 = 0, dy: f64 = 0, dz: f64 = 0;
 let idx_: f64 = 0, idy_: f64 = 0, idz_: f64 = 0;
+// Padded origins for the near and far slabs (prepareRay's onX/ofX...).
+let onX: f64 = 0, onY: f64 = 0, onZ: f64 = 0, ofX: f64 = 0, ofY: f64 = 0, ofZ: f64 = 0;
+/** Largest coordinate magnitude of the root box, set per batch (sceneScale() of the TS core). */
+let sceneScale: f64 = 0;
 // Byte offsets (0 = min, 12 = max) of the near slab per axis.
 let nearX: usize = 0, nearY: usize = 0, nearZ: usize = 0;
 let kx: i32 = 0, ky: i32 = 1, kz: i32 = 2;
@@ -70,6 +78,11 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   if (ox - ox != 0 || oy - oy != 0 || oz - oz != 0 || dx - dx != 0 || dy - dy != 0 || dz - dz != 0) return false;
   if (dx == 0 && dy == 0 && dz == 0) return false;
   if (!(tMin <= tMax)) return false;
+  // Flush components negligible next to the largest one to a signed zero (mirrors prepareRay).
+  const m = max<f64>(max<f64>(Math.abs(dx), Math.abs(dy)), Math.abs(dz)) * FLUSH;
+  if (Math.abs(dx) < m) dx = copysign<f64>(0, dx);
+  if (Math.abs(dy) < m) dy = copysign<f64>(0, dy);
+  if (Math.abs(dz) < m) dz = copysign<f64>(0, dz);
   rayTMin = tMin;
   idx_ = 1.0 / dx;
   idy_ = 1.0 / dy;
@@ -77,6 +90,13 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   nearX = idx_ < 0 ? 12 : 0;
   nearY = idy_ < 0 ? 12 : 0;
   nearZ = idz_ < 0 ? 12 : 0;
+  const pad = (max<f64>(max<f64>(Math.abs(ox), Math.abs(oy)), Math.abs(oz)) + (sceneScale > 0 ? sceneScale : 0)) * PAD;
+  onX = idx_ < 0 ? ox - pad : ox + pad;
+  ofX = idx_ < 0 ? ox + pad : ox - pad;
+  onY = idy_ < 0 ? oy - pad : oy + pad;
+  ofY = idy_ < 0 ? oy + pad : oy - pad;
+  onZ = idz_ < 0 ? oz - pad : oz + pad;
+  ofZ = idz_ < 0 ? oz + pad : oz - pad;
   const ax = Math.abs(dx), ay = Math.abs(dy), az = Math.abs(dz);
   kz = 0;
   if (ay > ax) kz = 1;
@@ -135,7 +155,7 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   if (det == 0) return NaN;
   const T = sz * (U * az + V * bz + W * cz);
   const t = T / det;
-  if (!(t >= rayTMin && t <= tMax)) return NaN;
+  if (!(t >= rayTMin && t <= tMax && t < Infinity)) return NaN;
   if (zeroArea(tri)) return NaN;
   return t;
 }
@@ -156,7 +176,7 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   const w = (dx * qx + dy * qy + dz * qz) * inv;
   if (!(w >= 0 && u + w <= 1)) return NaN;
   const t = (e2x * qx + e2y * qy + e2z * qz) * inv;
-  if (!(t >= rayTMin && t <= tMax)) return NaN;
+  if (!(t >= rayTMin && t <= tMax && t < Infinity)) return NaN;
   if (zeroArea(tri)) return NaN;
   return t;
 }
@@ -168,147 +188,209 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
 @inline function boxEntry(box: usize, limit: f64): f64 {
   let tNear = rayTMin;
   let tFar: f64 = Infinity;
-  let t = (<f64>load<f32>(box + nearX) - ox) * idx_;
+  let t = (<f64>load<f32>(box + nearX) - onX) * idx_;
   if (t > tNear) tNear = t;
-  t = (<f64>load<f32>(box + (12 - nearX)) - ox) * idx_;
+  t = (<f64>load<f32>(box + (12 - nearX)) - ofX) * idx_;
   if (t < tFar) tFar = t;
-  t = (<f64>load<f32>(box + 4 + nearY) - oy) * idy_;
+  t = (<f64>load<f32>(box + 4 + nearY) - onY) * idy_;
   if (t > tNear) tNear = t;
-  t = (<f64>load<f32>(box + (16 - nearY)) - oy) * idy_;
+  t = (<f64>load<f32>(box + (16 - nearY)) - ofY) * idy_;
   if (t < tFar) tFar = t;
-  t = (<f64>load<f32>(box + 8 + nearZ) - oz) * idz_;
+  t = (<f64>load<f32>(box + 8 + nearZ) - onZ) * idz_;
   if (t > tNear) tNear = t;
-  t = (<f64>load<f32>(box + (20 - nearZ)) - oz) * idz_;
+  t = (<f64>load<f32>(box + (20 - nearZ)) - ofZ) * idz_;
   if (t < tFar) tFar = t;
   tFar = tFar >= 0 ? tFar * FAR_SCALE : tFar * NEAR_SCALE;
   if (tFar > limit) tFar = limit;
   return tNear <= tFar ? tNear : Infinity;
 }
 
-/**
- * Closest hit for rays [0, rayCount) within [tMin, tMax]: outT[r] = distance (f32; Infinity on a miss),
- * outPrim[r] = input triangle index (-1 on a miss). Equal distances go to the lower triangle index.
- * `stack` must hold maxDepth + 1 entries of 16 B (node u32, entry t f64); nodeCount entries always suffice.
- */
-export function traceClosest(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64,
-): void {
-  for (let r: u32 = 0; r < rayCount; r++) {
-    let best: f64 = tMax;
-    let bestPrim: i32 = -1;
-    if (nodeCount > 0 && setupRay(rays, r, tMin, tMax) && boxEntry(nodes, farLimit(best)) != Infinity) {
-      let limit = farLimit(best);
-      let sp: usize = 0;
-      let node: u32 = 0;
-      while (true) {
-        const base = nodes + <usize>node * NODE_BYTES;
-        const meta = load<u32>(base, W_META_OFF);
-        const link = load<u32>(base, W_LINK_OFF);
-        const count = meta >>> 2;
-        if (count != 0) {
-          for (let k: u32 = link, e = link + count; k < e; k++) {
-            const tp = tri + <usize>k * 36;
-            const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
-            if (t == t) {
-              const prim = load<i32>(prims + (<usize>k << 2));
-              if (t < best || bestPrim < 0 || prim < bestPrim) {
-                best = t;
-                bestPrim = prim;
-                limit = farLimit(best);
-              }
-            }
-          }
-        } else {
-          const left = node + 1;
-          const tl = boxEntry(base + NODE_BYTES, limit);
-          const tr = boxEntry(nodes + <usize>link * NODE_BYTES, limit);
-          if (tl != Infinity) {
-            if (tr != Infinity) {
-              const e = stack + (sp << 4);
-              if (tr < tl) {
-                store<u32>(e, left);
-                store<f64>(e, tl, 8);
-                node = link;
-              } else {
-                store<u32>(e, link);
-                store<f64>(e, tr, 8);
-                node = left;
-              }
-              sp++;
-            } else node = left;
-            continue;
-          } else if (tr != Infinity) {
-            node = link;
-            continue;
-          }
-        }
-        // Pop the nearest pending subtree whose entry is not beyond the closest hit so far.
-        let found = false;
-        while (sp > 0) {
-          sp--;
-          const e = stack + (sp << 4);
-          if (load<f64>(e, 8) <= limit) {
-            node = load<u32>(e);
-            found = true;
-            break;
-          }
-        }
-        if (!found) break;
-      }
-    }
-    store<f32>(outT + (<usize>r << 2), bestPrim >= 0 ? <f32>best : Infinity);
-    store<i32>(outPrim + (<usize>r << 2), bestPrim);
-  }
+// Traversal counters of the *Counted entry points (same definitions as the TS core's TraversalCounters:
+// box tests, triangle tests, nodes visited). f64 so long batches never overflow.
+let cBox: f64 = 0, cTri: f64 = 0, cNodes: f64 = 0;
+
+/** Reads (0 = box tests, 1 = triangle tests, 2 = nodes visited) and, for i = 3, resets the counters. */
+export function counter(i: i32): f64 {
+  if (i == 0) return cBox;
+  if (i == 1) return cTri;
+  if (i == 2) return cNodes;
+  cBox = 0;
+  cTri = 0;
+  cNodes = 0;
+  return 0;
 }
 
-/** Any hit in [tMin, tMax] for each ray: outHit[r] = 1 or 0 (u8). Stops at the first hit found. Stack: u32 entries. */
-export function traceAny(
-  nodes: usize, nodeCount: u32, tri: usize, rays: usize, rayCount: u32,
-  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64,
+// Result of the last traverse(): leaf-order primitive slot (-1 on a miss) and distance.
+let resK: i32 = -1;
+let resT: f64 = Infinity;
+
+/**
+ * Mirrors traverse() of src/core/query/traverse.ts step for step (nearer child first by entry distance, the far
+ * child pushed with its entry distance, pops skip entries beyond the closest hit so far), so hits AND counters
+ * match the TS core. Ties at equal t go to the lower input triangle index. `anyHit` stops at the first hit.
+ * The constant flags are inlined away, giving four specialised loops.
+ */
+@inline function traverse(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, stack: usize, test: i32, tMax: f64,
+  anyHit: bool, counting: bool,
 ): void {
-  const limit = farLimit(tMax);
-  for (let r: u32 = 0; r < rayCount; r++) {
-    let hit: u8 = 0;
-    if (nodeCount > 0 && setupRay(rays, r, tMin, tMax) && boxEntry(nodes, limit) != Infinity) {
-      let sp: usize = 0;
-      let node: u32 = 0;
-      while (true) {
-        const base = nodes + <usize>node * NODE_BYTES;
-        const meta = load<u32>(base, W_META_OFF);
-        const link = load<u32>(base, W_LINK_OFF);
-        const count = meta >>> 2;
-        if (count != 0) {
-          for (let k: u32 = link, e = link + count; k < e; k++) {
-            const tp = tri + <usize>k * 36;
-            const t = test == TEST_WATERTIGHT ? hitWatertight(tp, tMax) : hitMoller(tp, tMax);
-            if (t == t) {
-              hit = 1;
+  let best = tMax;
+  let bestPrim: i32 = 0x7fffffff;
+  let bestK: i32 = -1;
+  let limit = farLimit(best);
+  let nBox: f64 = 1, nTri: f64 = 0, nNodes: f64 = 0;
+  resK = -1;
+  resT = Infinity;
+  if (nodeCount == 0 || boxEntry(nodes, limit) == Infinity) {
+    if (counting && nodeCount != 0) cBox += 1;
+    return;
+  }
+  let node: u32 = 0;
+  let sp: usize = 0;
+  while (true) {
+    if (counting) nNodes += 1;
+    const base = nodes + <usize>node * NODE_BYTES;
+    const meta = load<u32>(base, W_META_OFF);
+    const link = load<u32>(base, W_LINK_OFF);
+    if (meta >= 4) {
+      const end = link + (meta >>> 2);
+      let stop = false;
+      for (let k: u32 = link; k < end; k++) {
+        if (counting) nTri += 1;
+        const tp = tri + <usize>k * 36;
+        const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
+        if (t == t) {
+          const prim = load<i32>(prims + (<usize>k << 2));
+          if (t < best || prim < bestPrim) {
+            best = t;
+            bestPrim = prim;
+            bestK = <i32>k;
+            limit = farLimit(best);
+            if (anyHit) {
+              stop = true;
               break;
             }
           }
-          if (hit) break;
-        } else {
-          const left = node + 1;
-          const inL = boxEntry(base + NODE_BYTES, limit) != Infinity;
-          const inR = boxEntry(nodes + <usize>link * NODE_BYTES, limit) != Infinity;
-          if (inL) {
-            if (inR) {
-              store<u32>(stack + (sp << 2), link);
-              sp++;
-            }
-            node = left;
-            continue;
-          } else if (inR) {
-            node = link;
-            continue;
-          }
         }
-        if (sp == 0) break;
-        sp--;
-        node = load<u32>(stack + (sp << 2));
       }
+      if (anyHit && stop) break;
+    } else {
+      const left = node + 1;
+      const tl = boxEntry(base + NODE_BYTES, limit);
+      const tr = boxEntry(nodes + <usize>link * NODE_BYTES, limit);
+      if (counting) nBox += 2;
+      if (tl != Infinity) {
+        if (tr != Infinity) {
+          const e = stack + (sp << 4);
+          if (tr < tl) {
+            store<u32>(e, left);
+            store<f64>(e, tl, 8);
+            node = link;
+          } else {
+            store<u32>(e, link);
+            store<f64>(e, tr, 8);
+            node = left;
+          }
+          sp++;
+        } else node = left;
+        continue;
+      } else if (tr != Infinity) {
+        node = link;
+        continue;
+      }
+    }
+    // Pop the nearest pending subtree whose entry is not beyond the closest hit so far.
+    let found = false;
+    while (sp > 0) {
+      sp--;
+      const e = stack + (sp << 4);
+      if (load<f64>(e, 8) <= limit) {
+        node = load<u32>(e);
+        found = true;
+        break;
+      }
+    }
+    if (!found) break;
+  }
+  if (counting) {
+    cBox += nBox;
+    cTri += nTri;
+    cNodes += nNodes;
+  }
+  if (bestK >= 0) {
+    resK = bestK;
+    resT = best;
+  }
+}
+
+@inline function closestBatch(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
+  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64, counting: bool,
+): void {
+  for (let r: u32 = 0; r < rayCount; r++) {
+    let t: f32 = Infinity;
+    let prim: i32 = -1;
+    if (setupRay(rays, r, tMin, tMax)) {
+      traverse(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
+      if (resK >= 0) {
+        t = <f32>resT;
+        prim = load<i32>(prims + (<usize>resK << 2));
+      }
+    }
+    store<f32>(outT + (<usize>r << 2), t);
+    store<i32>(outPrim + (<usize>r << 2), prim);
+  }
+}
+
+@inline function anyBatch(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
+  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64, counting: bool,
+): void {
+  for (let r: u32 = 0; r < rayCount; r++) {
+    let hit: u8 = 0;
+    if (setupRay(rays, r, tMin, tMax)) {
+      traverse(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
+      if (resK >= 0) hit = 1;
     }
     store<u8>(outHit + <usize>r, hit);
   }
+}
+
+/**
+ * Closest hit for rays [0, rayCount) within [tMin, tMax]: outT[r] = distance as f32 (Infinity on a miss),
+ * outPrim[r] = input triangle index (-1 on a miss). `stack` holds maxDepth + 1 entries of 16 B.
+ */
+export function traceClosest(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
+  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+): void {
+  sceneScale = scale;
+  closestBatch(nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, stack, test, tMin, tMax, false);
+}
+
+/** traceClosest that also adds to the traversal counters (see counter()). */
+export function traceClosestCounted(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
+  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+): void {
+  sceneScale = scale;
+  closestBatch(nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, stack, test, tMin, tMax, true);
+}
+
+/** Any hit within [tMin, tMax] per ray: outHit[r] = 1 or 0 (u8). Same stack as traceClosest. */
+export function traceAny(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
+  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+): void {
+  sceneScale = scale;
+  anyBatch(nodes, nodeCount, prims, tri, rays, rayCount, outHit, stack, test, tMin, tMax, false);
+}
+
+/** traceAny that also adds to the traversal counters. */
+export function traceAnyCounted(
+  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
+  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+): void {
+  sceneScale = scale;
+  anyBatch(nodes, nodeCount, prims, tri, rays, rayCount, outHit, stack, test, tMin, tMax, true);
 }

@@ -1,0 +1,183 @@
+/**
+ * The timeline model: the log of one build's or one ray's step events (as received, encoded batches) plus a step
+ * cursor. Seeking to step k gives the state after events 0..k, computed from the nearest checkpoint (a saved state
+ * every `checkpointEvery` events, made as events are appended) by applying at most checkpointEvery events — never by
+ * re-running the algorithm. Stepping forward by one applies one event to the current state.
+ *
+ * Cursor -1 is the start (nothing has happened yet); cursor length - 1 is the end.
+ * States returned by state()/seek()/step() are owned by the timeline and change on the next cursor move; use
+ * stateAt(k) for an independent copy.
+ */
+import type { StepEvent } from './events';
+import { decodeEvent, type EventBatch } from '../worker/event-codec';
+
+/** How a state evolves: the reducer applies one encoded event (slot i of a batch, global index `index`). */
+export interface StepReducer<S> {
+  initial(): S;
+  apply(state: S, batch: EventBatch, i: number, index: number): void;
+  clone(state: S): S;
+}
+
+/** Per-append hook for data that does not depend on the cursor (e.g. each node's bounds, known once created). */
+export type AppendHook = (batch: EventBatch, i: number, index: number) => void;
+
+export class Timeline<S> {
+  private readonly batches: EventBatch[] = [];
+  private readonly starts: number[] = [];
+  private total = 0;
+  private readonly checkpoints: S[] = [];
+  private head: S;
+  private cur: S;
+  private cursorIndex = -1;
+  private finished = false;
+  private readonly listeners = new Set<() => void>();
+
+  constructor(
+    readonly reducer: StepReducer<S>,
+    readonly checkpointEvery = 256,
+    private readonly onAppend: AppendHook | null = null,
+  ) {
+    if (!(checkpointEvery >= 1)) throw new RangeError('checkpointEvery must be >= 1');
+    this.head = reducer.initial();
+    this.checkpoints.push(reducer.clone(this.head));
+    this.cur = reducer.initial();
+  }
+
+  /** Number of events received so far. */
+  get length(): number {
+    return this.total;
+  }
+  get cursor(): number {
+    return this.cursorIndex;
+  }
+  /** True once the stream's last batch arrived. */
+  get complete(): boolean {
+    return this.finished;
+  }
+
+  /** Subscribe to growth and completion (for a player that follows a live stream). Returns an unsubscribe. */
+  subscribe(fn: () => void): () => void {
+    this.listeners.add(fn);
+    return () => this.listeners.delete(fn);
+  }
+
+  /** Appends a batch; its first global index must continue the log (batches arrive in order, none lost). */
+  append(batch: EventBatch): void {
+    if (this.finished) throw new Error('timeline is complete; no more events can be appended');
+    if (batch.first !== this.total) {
+      throw new Error(`event batch starts at ${batch.first} but the timeline holds ${this.total} events`);
+    }
+    if (batch.count === 0) return;
+    this.batches.push(batch);
+    this.starts.push(batch.first);
+    const K = this.checkpointEvery;
+    const r = this.reducer;
+    const hook = this.onAppend;
+    let index = this.total;
+    for (let i = 0; i < batch.count; i++, index++) {
+      if (hook !== null) hook(batch, i, index);
+      r.apply(this.head, batch, i, index);
+      if ((index + 1) % K === 0) this.checkpoints.push(r.clone(this.head));
+    }
+    this.total = index;
+    this.emit();
+  }
+
+  /** Marks the log complete. */
+  finish(): void {
+    this.finished = true;
+    this.emit();
+  }
+
+  private emit(): void {
+    for (const fn of this.listeners) fn();
+  }
+
+  private locate(index: number): [number, number] {
+    if (!(index >= 0 && index < this.total)) throw new RangeError(`event ${index} is outside 0..${this.total - 1}`);
+    const s = this.starts;
+    let lo = 0;
+    let hi = s.length - 1;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (s[mid] <= index) lo = mid;
+      else hi = mid - 1;
+    }
+    return [lo, index - s[lo]];
+  }
+
+  /** The decoded event at a global index. */
+  event(index: number): StepEvent {
+    const [bi, i] = this.locate(index);
+    return decodeEvent(this.batches[bi], i);
+  }
+
+  /** Decoded events [from, to). */
+  events(from = 0, to = this.total): StepEvent[] {
+    const out: StepEvent[] = [];
+    for (let k = Math.max(0, from); k < Math.min(to, this.total); k++) out.push(this.event(k));
+    return out;
+  }
+
+  /** Kind code of an event without decoding it. */
+  kindAt(index: number): number {
+    const [bi, i] = this.locate(index);
+    return this.batches[bi].kind[i];
+  }
+
+  private applyRange(state: S, from: number, toInclusive: number): void {
+    if (toInclusive < from) return;
+    let [bi, i] = this.locate(from);
+    let b = this.batches[bi];
+    for (let index = from; index <= toInclusive; index++) {
+      if (i === b.count) {
+        b = this.batches[++bi];
+        i = 0;
+      }
+      this.reducer.apply(state, b, i, index);
+      i++;
+    }
+  }
+
+  /** A fresh state after events 0..k (k = -1: the start), from the nearest checkpoint at or before k. */
+  stateAt(k: number): S {
+    const kk = this.clampStep(k);
+    const j = Math.floor((kk + 1) / this.checkpointEvery);
+    const s = this.reducer.clone(this.checkpoints[j]);
+    this.applyRange(s, j * this.checkpointEvery, kk);
+    return s;
+  }
+
+  private clampStep(k: number): number {
+    if (!Number.isInteger(k)) throw new RangeError(`step ${k} is not an integer`);
+    return Math.max(-1, Math.min(k, this.total - 1));
+  }
+
+  /** Moves the cursor to step k (clamped to -1 .. length - 1) and returns the state there. */
+  seek(k: number): S {
+    const kk = this.clampStep(k);
+    if (kk === this.cursorIndex) return this.cur;
+    if (kk > this.cursorIndex && kk - this.cursorIndex <= this.checkpointEvery) {
+      this.applyRange(this.cur, this.cursorIndex + 1, kk);
+    } else {
+      this.cur = this.stateAt(kk);
+    }
+    this.cursorIndex = kk;
+    return this.cur;
+  }
+
+  /** Moves the cursor by delta steps (clamped) and returns the state there. */
+  step(delta = 1): S {
+    return this.seek(this.cursorIndex + delta);
+  }
+
+  /** The state at the cursor. */
+  state(): S {
+    return this.cur;
+  }
+
+  /** The state after every event received so far. */
+  final(): S {
+    return this.reducer.clone(this.head);
+  }
+}

@@ -1,0 +1,311 @@
+/**
+ * `bvhlab bench MESH...`: our four build strategies against three-mesh-bvh (SAH and CENTER), measured
+ * side by side in one run: build time (median of --repeat builds), SAH cost (our formula for both),
+ * closest-hit Mrays/s on camera rays and on seeded incoherent rays, the ours/theirs ratios, and a
+ * correctness check: how many of our hits disagree with three-mesh-bvh's (t within 1e-4 relative),
+ * so a fast but wrong result shows as wrong.
+ */
+import type { BufferGeometry } from 'three';
+import type { MeshBVH } from 'three-mesh-bvh';
+import type { BuildOptions, Mesh, Strategy } from '../core/types';
+import { parseArgs } from './args';
+import { BENCH_USAGE } from './usage';
+import { CORE_FLAG, type Output, STRATEGIES, engineFrom, median, timeMs } from './common';
+import type { Engine, EngineTree } from './engine';
+import { UsageError } from './errors';
+import { loadMeshArg, triangleCount } from './load';
+import { cameraRays, incoherentRays, meshBounds } from './rays';
+import { type ThreeStrategy, buildThreeBvh, meshGeometry, threeSahCost, traceThree } from './three-bvh';
+
+const DEFAULT_RAYS = 200_000;
+const DEFAULT_REPEAT = 3;
+const DEFAULT_LEAF = 4;
+const T_TOLERANCE = 1e-4;
+const THREE_STRATEGIES: readonly ThreeStrategy[] = ['SAH', 'CENTER'];
+
+export interface BuilderResult {
+  builder: string;
+  /** The strategy the engine reports it really used (ours only). */
+  builtStrategy?: string;
+  buildMs: number;
+  sahCost: number;
+  cameraMrays: number;
+  incoherentMrays: number;
+  cameraHits: number;
+  incoherentHits: number;
+  /** Rays whose hit (or miss) differs from three-mesh-bvh SAH's: t differs by more than 1e-4 relative. */
+  disagreements: { camera: number; incoherent: number };
+}
+
+export interface Ratio {
+  ours: Strategy;
+  theirs: ThreeStrategy;
+  /** ours / theirs build time (below 1: we build faster). */
+  buildTime: number;
+  /** ours / theirs Mrays/s (above 1: we trace faster). */
+  cameraMrays: number;
+  incoherentMrays: number;
+}
+
+export interface MeshBench {
+  mesh: string;
+  triangles: number;
+  ours: BuilderResult[];
+  threeMeshBvh: BuilderResult[];
+  ratios: Ratio[];
+}
+
+interface RaySet {
+  rays: Float32Array;
+  count: number;
+}
+
+/** Number of rays whose results differ: hit vs miss, or t off by more than T_TOLERANCE relative. */
+export function countDisagreements(a: Float32Array, b: Float32Array): number {
+  let n = 0;
+  for (let i = 0; i < a.length; i++) {
+    const x = a[i];
+    const y = b[i];
+    if (x === y) continue;
+    if (x === Infinity || y === Infinity || Math.abs(x - y) > T_TOLERANCE * Math.max(Math.abs(x), Math.abs(y))) n++;
+  }
+  return n;
+}
+
+/** Median time (ms) of `repeat` runs of `run`, after one untimed warm-up on a prefix. */
+function timeTrace(repeat: number, warm: () => void, run: () => void): number {
+  warm();
+  const times: number[] = [];
+  for (let k = 0; k < repeat; k++) times.push(timeMs(run));
+  return median(times);
+}
+
+/** The first `maxTriangles` triangles of a mesh (for warm-up builds). */
+function prefixMesh(mesh: Mesh, maxTriangles: number): Mesh {
+  if (triangleCount(mesh) <= maxTriangles) return mesh;
+  if (mesh.indices) return { positions: mesh.positions, indices: mesh.indices.subarray(0, 3 * maxTriangles) };
+  return { positions: mesh.positions.subarray(0, 9 * maxTriangles), indices: null };
+}
+
+const mrays = (count: number, ms: number) => (ms > 0 ? count / (ms * 1000) : Infinity);
+
+async function benchMesh(
+  name: string,
+  mesh: Mesh,
+  engine: Engine,
+  opts: { rays: number; repeat: number; leaf: number; seed: number },
+  log: (s: string) => void,
+): Promise<MeshBench> {
+  const tris = triangleCount(mesh);
+  const box = meshBounds(mesh);
+  const sets: Record<'camera' | 'incoherent', RaySet> = {
+    camera: { rays: cameraRays(box, opts.rays), count: opts.rays },
+    incoherent: { rays: incoherentRays(box, opts.rays, opts.seed), count: opts.rays },
+  };
+  const warmCount = Math.min(opts.rays, 2000);
+  const traceRepeat = Math.min(opts.repeat, 3);
+
+  // three-mesh-bvh first: its SAH hits are the reference for the disagreement counts.
+  const theirs: BuilderResult[] = [];
+  const reference: Record<string, Float32Array> = {};
+  const warmGeometry = meshGeometry(prefixMesh(mesh, 20_000));
+  for (const strategy of THREE_STRATEGIES) {
+    buildThreeBvh(warmGeometry.clone(), strategy, opts.leaf);
+    const times: number[] = [];
+    let bvh: MeshBVH | null = null;
+    for (let k = 0; k < opts.repeat; k++) {
+      log(`bench: ${name}: three-mesh-bvh ${strategy} build ${k + 1}/${opts.repeat}`);
+      const geometry: BufferGeometry = meshGeometry(mesh);
+      times.push(timeMs(() => (bvh = buildThreeBvh(geometry, strategy, opts.leaf))));
+    }
+    const built = bvh as unknown as MeshBVH;
+    const result: BuilderResult = {
+      builder: `three-mesh-bvh ${strategy}`,
+      buildMs: median(times),
+      sahCost: threeSahCost(built, tris),
+      cameraMrays: 0,
+      incoherentMrays: 0,
+      cameraHits: 0,
+      incoherentHits: 0,
+      disagreements: { camera: 0, incoherent: 0 },
+    };
+    for (const kind of ['camera', 'incoherent'] as const) {
+      log(`bench: ${name}: three-mesh-bvh ${strategy} ${kind} rays`);
+      const { rays, count } = sets[kind];
+      const outT = new Float32Array(count);
+      let hits = 0;
+      const ms = timeTrace(
+        traceRepeat,
+        () => traceThree(built, rays.subarray(0, warmCount * 6), outT),
+        () => (hits = traceThree(built, rays, outT)),
+      );
+      result[`${kind}Mrays`] = mrays(count, ms);
+      result[`${kind}Hits`] = hits;
+      if (strategy === 'SAH') reference[kind] = outT;
+      else result.disagreements[kind] = countDisagreements(outT, reference[kind]);
+    }
+    theirs.push(result);
+  }
+
+  // One untimed build of a small prefix per strategy first, so the first strategy measured does not
+  // also pay for JIT compilation of the shared code.
+  const warmMesh = prefixMesh(mesh, 20_000);
+  const ours: BuilderResult[] = [];
+  for (const strategy of STRATEGIES) {
+    const options: BuildOptions = { strategy, maxLeafSize: opts.leaf };
+    engine.dispose(engine.build(warmMesh, options));
+    const times: number[] = [];
+    let tree: EngineTree | null = null;
+    for (let k = 0; k < opts.repeat; k++) {
+      log(`bench: ${name}: ours ${strategy} build ${k + 1}/${opts.repeat}`);
+      if (tree) engine.dispose(tree);
+      times.push(timeMs(() => (tree = engine.build(mesh, options))));
+    }
+    const built = tree as unknown as EngineTree;
+    const result: BuilderResult = {
+      builder: `ours ${strategy}`,
+      builtStrategy: built.strategy,
+      buildMs: median(times),
+      sahCost: engine.metrics(built).sahCost,
+      cameraMrays: 0,
+      incoherentMrays: 0,
+      cameraHits: 0,
+      incoherentHits: 0,
+      disagreements: { camera: 0, incoherent: 0 },
+    };
+    for (const kind of ['camera', 'incoherent'] as const) {
+      log(`bench: ${name}: ours ${strategy} ${kind} rays`);
+      const { rays, count } = sets[kind];
+      const outT = new Float32Array(count);
+      const outPrim = new Int32Array(count);
+      const traceOptions = { triangle: 'watertight' as const, counters: null };
+      let hits = 0;
+      const ms = timeTrace(
+        traceRepeat,
+        () => engine.traceClosest(built, rays.subarray(0, warmCount * 6), outT, outPrim, traceOptions),
+        () => (hits = engine.traceClosest(built, rays, outT, outPrim, traceOptions)),
+      );
+      result[`${kind}Mrays`] = mrays(count, ms);
+      result[`${kind}Hits`] = hits;
+      result.disagreements[kind] = countDisagreements(outT, reference[kind]);
+    }
+    engine.dispose(built);
+    ours.push(result);
+  }
+
+  const ratios: Ratio[] = [];
+  ours.forEach((o, i) => {
+    THREE_STRATEGIES.forEach((s, j) => {
+      const t = theirs[j];
+      ratios.push({
+        ours: STRATEGIES[i],
+        theirs: s,
+        buildTime: o.buildMs / t.buildMs,
+        cameraMrays: o.cameraMrays / t.cameraMrays,
+        incoherentMrays: o.incoherentMrays / t.incoherentMrays,
+      });
+    });
+  });
+  return { mesh: name, triangles: tris, ours, threeMeshBvh: theirs, ratios };
+}
+
+function pad(s: string, n: number, left = false): string {
+  return left ? s.padStart(n) : s.padEnd(n);
+}
+
+function formatTable(b: MeshBench, opts: { rays: number; repeat: number; leaf: number }, core: string): string[] {
+  const lines: string[] = [];
+  lines.push(
+    `${b.mesh}: ${b.triangles.toLocaleString('en-US')} triangles; ${opts.rays.toLocaleString('en-US')} camera + ${opts.rays.toLocaleString('en-US')} incoherent rays; leaf size ${opts.leaf}; build = median of ${opts.repeat}; ${core} core`,
+  );
+  lines.push(
+    pad('builder', 24) +
+      pad('build ms', 11, true) +
+      pad('SAH cost', 10, true) +
+      pad('camera Mray/s', 15, true) +
+      pad('incoh. Mray/s', 15, true) +
+      pad('hits cam/inc', 17, true) +
+      pad('disagree cam/inc', 18, true),
+  );
+  for (const r of [...b.ours, ...b.threeMeshBvh]) {
+    const name =
+      r.builtStrategy && r.builder !== `ours ${r.builtStrategy}` ? `${r.builder} (=${r.builtStrategy})` : r.builder;
+    lines.push(
+      pad(name, 24) +
+        pad(r.buildMs.toFixed(1), 11, true) +
+        pad(r.sahCost.toFixed(2), 10, true) +
+        pad(r.cameraMrays.toFixed(3), 15, true) +
+        pad(r.incoherentMrays.toFixed(3), 15, true) +
+        pad(`${r.cameraHits}/${r.incoherentHits}`, 17, true) +
+        pad(
+          r.builder === 'three-mesh-bvh SAH'
+            ? '(reference)'
+            : `${r.disagreements.camera}/${r.disagreements.incoherent}`,
+          18,
+          true,
+        ),
+    );
+  }
+  lines.push(
+    'ours / three-mesh-bvh   build time (<1 faster)   camera Mray/s (>1 faster)   incoherent Mray/s (>1 faster)',
+  );
+  lines.push(
+    pad('', 24) +
+      pad('vs SAH   vs CENTER', 24, true) +
+      pad('vs SAH   vs CENTER', 28, true) +
+      pad('vs SAH   vs CENTER', 32, true),
+  );
+  for (const s of STRATEGIES) {
+    const [a, c] = THREE_STRATEGIES.map((t) => b.ratios.find((r) => r.ours === s && r.theirs === t)!);
+    const pair = (x: number, y: number) => `${x.toFixed(2).padStart(6)}   ${y.toFixed(2).padStart(9)}`;
+    lines.push(
+      pad(s, 24) +
+        pad(pair(a.buildTime, c.buildTime), 24, true) +
+        pad(pair(a.cameraMrays, c.cameraMrays), 28, true) +
+        pad(pair(a.incoherentMrays, c.incoherentMrays), 32, true),
+    );
+  }
+  return lines;
+}
+
+export async function benchCommand(argv: string[], io: Output): Promise<void> {
+  const { positionals, flags } = parseArgs(argv, {
+    ...CORE_FLAG,
+    json: { type: 'boolean' },
+    rays: { type: 'int', min: 1, max: 50_000_000 },
+    repeat: { type: 'int', min: 1, max: 1000 },
+    leaf: { type: 'int', min: 1, max: 255 },
+    seed: { type: 'int', min: 0, max: 0xffffffff },
+  });
+  if (positionals.length === 0) throw new UsageError(`bench needs at least one MESH (usage: ${BENCH_USAGE})`);
+  const opts = {
+    rays: (flags.rays as number | undefined) ?? DEFAULT_RAYS,
+    repeat: (flags.repeat as number | undefined) ?? DEFAULT_REPEAT,
+    leaf: (flags.leaf as number | undefined) ?? DEFAULT_LEAF,
+    seed: (flags.seed as number | undefined) ?? 1,
+  };
+  const engine = await engineFrom(flags);
+  const results: MeshBench[] = [];
+  for (const arg of positionals) {
+    io.err(`bench: loading ${arg}`);
+    const mesh = await loadMeshArg(arg);
+    const b = await benchMesh(arg, mesh, engine, opts, (s) => io.err(s));
+    results.push(b);
+    if (!flags.json) {
+      io.out(formatTable(b, opts, engine.name).join('\n'));
+      io.out('');
+    }
+  }
+  if (flags.json) {
+    io.out(
+      JSON.stringify({
+        core: engine.name,
+        rays: opts.rays,
+        repeat: opts.repeat,
+        leafSize: opts.leaf,
+        seed: opts.seed,
+        meshes: results,
+      }),
+    );
+  }
+}

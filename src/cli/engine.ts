@@ -1,0 +1,78 @@
+/**
+ * The Engine interface: what the CLI needs from a BVH core (build, metrics, batched closest/any-hit
+ * traces), so the TypeScript core and the WASM core are interchangeable behind `--core ts|wasm`.
+ *
+ * A WASM implementation lives in src/wasm/engine.ts and must export
+ *   `createWasmEngine(): Promise<Engine>`
+ * (types from this file). Until that file exists, `--core wasm` fails with "the wasm core is not available".
+ */
+import { existsSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import type { BuildOptions, Mesh, Strategy, TriangleTest } from '../core/types';
+import { CliError } from './errors';
+
+export type CoreName = 'ts' | 'wasm';
+
+export interface EngineCounters {
+  boxTests: number;
+  triangleTests: number;
+  nodesVisited: number;
+}
+
+export interface TraceOptions {
+  triangle: TriangleTest;
+  /** When given, the counts of the traces are ADDED to it. */
+  counters: EngineCounters | null;
+}
+
+export interface EngineMetrics {
+  triangles: number;
+  nodes: number;
+  leaves: number;
+  maxDepth: number;
+  meanLeafDepth: number;
+  sahCost: number;
+  bytes: number;
+}
+
+/** A built tree, opaque to the CLI; an engine may keep the mesh, WASM memory handles, etc. in it. */
+export interface EngineTree {
+  /** The strategy the tree was really built with (reported, so a fallback cannot go unnoticed). */
+  readonly strategy: Strategy;
+  readonly triangleCount: number;
+}
+
+export interface Engine {
+  readonly name: CoreName;
+  /** Builds a tree over `mesh` (which the engine may keep a reference to until dispose). */
+  build(mesh: Mesh, options: BuildOptions): EngineTree;
+  metrics(tree: EngineTree): EngineMetrics;
+  /**
+   * Closest hits: `rays` holds 6 floats per ray (origin, direction; t in units of the direction,
+   * tMin 0, tMax Infinity). Writes outT (Infinity on a miss) and outPrim (input triangle index, -1 on
+   * a miss); returns the number of hits.
+   */
+  traceClosest(
+    tree: EngineTree,
+    rays: Float32Array,
+    outT: Float32Array,
+    outPrim: Int32Array,
+    options: TraceOptions,
+  ): number;
+  /** Any-hit (occlusion) queries: outHit[i] = 1 when ray i hits anything, else 0; returns the number of hits. */
+  traceAny(tree: EngineTree, rays: Float32Array, outHit: Uint8Array, options: TraceOptions): number;
+  /** Releases what the tree holds (no-op for the TS engine). */
+  dispose(tree: EngineTree): void;
+}
+
+/** Loads the engine for `--core`. */
+export async function loadEngine(core: CoreName): Promise<Engine> {
+  if (core === 'ts') return (await import('./ts-engine')).createTsEngine();
+  const url = new URL('../wasm/engine.ts', import.meta.url);
+  if (!existsSync(fileURLToPath(url))) throw new CliError('the wasm core is not available', 2);
+  const mod = (await import(url.href)) as { createWasmEngine?: () => Promise<Engine> };
+  if (typeof mod.createWasmEngine !== 'function') {
+    throw new CliError('the wasm core is not available (src/wasm/engine.ts does not export createWasmEngine)', 2);
+  }
+  return mod.createWasmEngine();
+}

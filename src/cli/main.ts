@@ -1,0 +1,64 @@
+/**
+ * The `bvhlab` command line (run through bin/bvhlab.mjs): stats, trace and bench over mesh files
+ * or builtin meshes. Errors print one line to stderr and set a non-zero exit code (2 for usage).
+ */
+import { MeshFileError } from '../mesh/errors';
+import { type Output, processOutput } from './common';
+import { CliError } from './errors';
+import { BUILTIN_IDS } from './load';
+import { BENCH_USAGE, STATS_USAGE, TRACE_USAGE } from './usage';
+
+const HELP = `bvhlab: build and query bounding volume hierarchies over triangle meshes
+
+usage:
+  ${STATS_USAGE}
+  ${TRACE_USAGE}
+  ${BENCH_USAGE}
+
+MESH is a .ply, .obj, .stl, .glb or .gltf file (optionally gzipped) or a builtin mesh:
+  ${BUILTIN_IDS.join(', ')}
+RAYS.json is [[ox,oy,oz,dx,dy,dz], ...]; t is in units of the given direction.
+--json prints only JSON on stdout (progress goes to stderr).`;
+
+type Command = (argv: string[], io: Output) => Promise<void>;
+
+/** Commands load on demand: `stats` does not pay for loading three-mesh-bvh. */
+const COMMANDS: Record<string, () => Promise<Command>> = {
+  stats: async () => (await import('./stats')).statsCommand,
+  trace: async () => (await import('./trace')).traceCommand,
+  bench: async () => (await import('./bench')).benchCommand,
+};
+
+/** Runs the CLI; returns the exit code. */
+export async function main(argv: string[], io: Output = processOutput): Promise<number> {
+  const [command, ...rest] = argv;
+  if (command === undefined || command === '--help' || command === '-h' || command === 'help') {
+    io.out(HELP);
+    return command === undefined ? 2 : 0;
+  }
+  const load = Object.prototype.hasOwnProperty.call(COMMANDS, command) ? COMMANDS[command] : undefined;
+  if (!load) {
+    io.err(`bvhlab: unknown command "${command}" (expected stats, trace or bench; see bvhlab --help)`);
+    return 2;
+  }
+  if (rest.includes('--help') || rest.includes('-h')) {
+    io.out(HELP);
+    return 0;
+  }
+  try {
+    const run = await load();
+    await run(rest, io);
+    return 0;
+  } catch (e) {
+    if (e instanceof CliError || e instanceof MeshFileError) {
+      // One line: the first line of the message (usage text follows on the next lines, for humans).
+      const [first, ...more] = e.message.split('\n');
+      io.err(`bvhlab ${command}: ${first}`);
+      for (const line of more) io.err(line);
+      return e instanceof CliError ? e.exitCode : 1;
+    }
+    const message = e instanceof Error ? e.message : String(e);
+    io.err(`bvhlab ${command}: internal error: ${message.replace(/\s+/g, ' ')}`);
+    return 1;
+  }
+}

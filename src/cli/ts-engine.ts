@@ -1,0 +1,69 @@
+/** The Engine (see engine.ts) backed by the pure TypeScript core in src/core. */
+import { type Ray, anyHit, buildBVH, computeMetrics, traceClosestBatch } from '../core/index';
+import type { BVH, BuildOptions, Mesh, Strategy } from '../core/types';
+import type { Engine, EngineMetrics, EngineTree, TraceOptions } from './engine';
+
+class TsTree implements EngineTree {
+  constructor(
+    readonly bvh: BVH,
+    readonly mesh: Mesh,
+  ) {}
+  get strategy(): Strategy {
+    return this.bvh.strategy;
+  }
+  get triangleCount(): number {
+    return this.bvh.triangleCount;
+  }
+}
+
+function asTsTree(tree: EngineTree): TsTree {
+  if (!(tree instanceof TsTree)) throw new TypeError('this tree was not built by the TypeScript engine');
+  return tree;
+}
+
+// Reused by traceAny: no allocation per ray.
+const scratchRay: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 0, tMin: 0, tMax: Infinity };
+
+export function createTsEngine(): Engine {
+  return {
+    name: 'ts',
+    build(mesh: Mesh, options: BuildOptions): EngineTree {
+      return new TsTree(buildBVH(mesh, options), mesh);
+    },
+    metrics(tree: EngineTree): EngineMetrics {
+      const m = computeMetrics(asTsTree(tree).bvh);
+      return {
+        triangles: m.triangles,
+        nodes: m.nodes,
+        leaves: m.leaves,
+        maxDepth: m.maxDepth,
+        meanLeafDepth: m.meanLeafDepth,
+        sahCost: m.sahCost,
+        bytes: m.bytes,
+      };
+    },
+    traceClosest(tree, rays, outT, outPrim, options: TraceOptions): number {
+      const t = asTsTree(tree);
+      return traceClosestBatch(t.bvh, t.mesh, rays, outT, outPrim, options);
+    },
+    traceAny(tree, rays, outHit, options: TraceOptions): number {
+      const t = asTsTree(tree);
+      const n = (rays.length / 6) | 0;
+      let hits = 0;
+      for (let i = 0; i < n; i++) {
+        const r = 6 * i;
+        scratchRay.ox = rays[r];
+        scratchRay.oy = rays[r + 1];
+        scratchRay.oz = rays[r + 2];
+        scratchRay.dx = rays[r + 3];
+        scratchRay.dy = rays[r + 4];
+        scratchRay.dz = rays[r + 5];
+        const hit = anyHit(t.bvh, t.mesh, scratchRay, options);
+        outHit[i] = hit ? 1 : 0;
+        if (hit) hits++;
+      }
+      return hits;
+    },
+    dispose(): void {},
+  };
+}

@@ -1,0 +1,7 @@
+/** Usage lines of the CLI commands (kept apart so `--help` loads no command code). */
+export const BENCH_USAGE =
+  'bvhlab bench MESH... [--rays N] [--repeat N] [--leaf N] [--seed N] [--json] [--core ts|wasm]';
+export const STATS_USAGE =
+  'bvhlab stats MESH [--strategy median|sah-sweep|sah-binned|lbvh] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
+export const TRACE_USAGE =
+  'bvhlab trace MESH --rays RAYS.json [--strategy ...] [--bins N] [--leaf N] [--any] [--triangle watertight|moller] [--json] [--core ts|wasm]';

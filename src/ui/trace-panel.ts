@@ -1,0 +1,96 @@
+/**
+ * The traversal readouts beside the view: live counts for the current ray (box tests, triangle tests, what brute
+ * force would have tested and the ratio, triangles skipped, the closest hit so far), the traversal stack, and a key
+ * to the colours and shapes used in the 3D view.
+ */
+import type { RayStepState } from '../app/ray-timeline';
+import type { RayResult } from '../worker/protocol';
+import { CLOSEST_HIT_COLOR, HIT_COLOR, MISS_COLOR, PRUNED_COLOR, cssHex } from '../view/palette';
+import { el, fmtInt, fmtRatio } from './dom';
+import { formatT } from './narrate';
+
+const ROWS: [string, string][] = [
+  ['box-tests', 'Box tests'],
+  ['triangle-tests', 'Triangle tests'],
+  ['brute-force', 'Brute force'],
+  ['ratio', 'Saved'],
+  ['skipped', 'Triangles skipped'],
+  ['nodes-visited', 'Nodes visited'],
+  ['hit', 'Closest hit'],
+];
+
+export class TracePanel {
+  readonly root: HTMLElement;
+  private readonly cells = new Map<string, HTMLElement>();
+  private readonly stack: HTMLOListElement;
+  private readonly stackEmpty: HTMLElement;
+
+  constructor() {
+    this.root = el('section', { class: 'trace-panel', 'aria-label': 'This ray' });
+    const dl = el('dl', { class: 'stats', 'data-testid': 'ray-counts' });
+    for (const [key, label] of ROWS) {
+      const dd = el('dd', { 'data-testid': `ray-${key}` }, '–');
+      dl.append(el('dt', {}, label), dd);
+      this.cells.set(key, dd);
+    }
+    this.stack = el('ol', { class: 'stack', 'data-testid': 'stack', 'aria-label': 'Traversal stack, top first' });
+    this.stackEmpty = el('p', { class: 'hint' }, 'empty');
+    const key = el('ul', { class: 'key', 'aria-label': 'Key to the 3D view' });
+    const item = (cls: string, color: number, text: string) => {
+      const li = el('li');
+      const sw = el('span', { class: `swatch ${cls}`, 'aria-hidden': 'true' });
+      sw.style.setProperty('--c', cssHex(color));
+      li.append(sw, text);
+      key.append(li);
+    };
+    item('solid', HIT_COLOR, '✓ box hit (solid)');
+    item('dashed', MISS_COLOR, '✗ box missed (dashed)');
+    item('dashed faded', PRUNED_COLOR, 'pruned subtree (faded)');
+    item('diamond', CLOSEST_HIT_COLOR, '◆ closest hit');
+    this.root.append(
+      el('h2', {}, 'This ray'),
+      dl,
+      el('h2', {}, 'Stack'),
+      this.stack,
+      this.stackEmpty,
+      el('h2', {}, 'Key'),
+      key,
+    );
+    this.clear();
+  }
+
+  private put(k: string, v: string): void {
+    this.cells.get(k)!.textContent = v;
+  }
+
+  clear(): void {
+    for (const [k] of ROWS) this.put(k, '–');
+    this.stack.replaceChildren();
+    this.stackEmpty.hidden = false;
+  }
+
+  /** The counts at the cursor; `final` is the whole traversal's result (shown as "of N"). */
+  show(s: RayStepState, final: RayResult, triangles: number, depthOf: (node: number) => number): void {
+    const c = s.counters;
+    this.put('box-tests', `${fmtInt(c.boxTests)} of ${fmtInt(final.boxTests)}`);
+    this.put('triangle-tests', `${fmtInt(c.triangleTests)} of ${fmtInt(final.triangleTests)}`);
+    this.put('brute-force', `${fmtInt(triangles)} triangle tests`);
+    this.put(
+      'ratio',
+      s.done ? `${fmtRatio(triangles, c.triangleTests)} fewer triangle tests` : `${fmtRatio(triangles, final.triangleTests)} at the end`,
+    );
+    this.put('skipped', fmtInt(c.trianglesSkipped));
+    this.put('nodes-visited', fmtInt(c.nodesVisited));
+    this.put(
+      'hit',
+      s.best ? `triangle ${s.best.prim}, t = ${formatT(s.best.t)}` : s.done ? 'none: the ray misses' : 'none yet',
+    );
+    const items: HTMLElement[] = [];
+    for (let i = s.stack.length - 1; i >= 0; i--) {
+      const n = s.stack[i];
+      items.push(el('li', { 'data-testid': 'stack-item' }, `node ${n} · depth ${depthOf(n)}`));
+    }
+    this.stack.replaceChildren(...items);
+    this.stackEmpty.hidden = items.length > 0;
+  }
+}

@@ -1,0 +1,348 @@
+// Binned SAH builder (Wald 2007), mirroring src/core/build/sah-binned.ts rule by rule (see its "Mirror rules"):
+// B = min(bins, count) bins per axis with k = B / extent, bin(c) = min(B - 1, floor((c - cmin) * k)) in f64; candidates i = 1 .. B-1
+// with cost HA(left) * nLeft + HA(right) * nRight, strict < scanning axes 0..2 then i ascending; leaf when
+// count <= maxLeafSize and ct*... (rule 7); fallback object median by triangle index when no candidate exists.
+//
+// Bin boxes are kept as f32 (their values are f32 vertex coordinates, so min/max are exact) in two v128 per bin.
+// With `simd` = 1 a triangle's box enters a bin with f32x4.pmin / pmax, which compute b < a ? b : a exactly like
+// the TS comparisons `if (x0 < bin) bin = x0`; with simd = 0 the same update is done lane by lane (kept so the
+// benchmark can measure what SIMD buys: bench/wasm-bench.ts).
+//
+// Pass fusion (same result, fewer passes over memory): the partition pass also accumulates both children's node
+// bounds and centroid bounds, handed to the children through a side stack, so a child skips its own scanBounds.
+// Min/max over the same set give the same values in any order, with one exception: +0 and -0 compare equal and
+// the TS scan keeps the first one it meets in slot order. So a child whose fused bounds contain a zero (either
+// sign) rescans in slot order, which reproduces the TS bits exactly. Children deeper than BSTACK_CAP rescan too.
+
+import * as C from './build-common';
+
+const MAX_BINS: i32 = 256;
+// Scratch layout (byte offsets from the `scratch` argument): bins, counts, right costs.
+const BIN_BYTES: usize = 32;
+// Two sets of bins and counts: consecutive records (often in the same bin) alternate between them, so one
+// record's read-modify-write of a bin does not wait for the previous record's; merged before the sweep.
+const BINS2_OFF: usize = <usize>(3 * MAX_BINS) * BIN_BYTES;
+const COUNTS_OFF: usize = 2 * BINS2_OFF;
+const COUNTS2_OFF: usize = COUNTS_OFF + <usize>(3 * MAX_BINS) * 4;
+const RIGHT_OFF: usize = COUNTS2_OFF + <usize>(3 * MAX_BINS) * 4;
+const BSTACK_OFF: usize = RIGHT_OFF + <usize>MAX_BINS * 8;
+// Side stack of precomputed child bounds, one 96 B entry per work-stack slot below BSTACK_CAP:
+//   +0 node min (f32x4, lane 3 unused)  +16 node max  +32 centroid min xy (f64x2)  +48 centroid max xy
+//   +64 centroid min z (f64)  +72 centroid max z  +80 valid flag (u32)
+const BSTACK_CAP: u32 = 4096;
+const BENTRY: usize = 96;
+export const BINNED_SCRATCH_BYTES: usize = BSTACK_OFF + <usize>BSTACK_CAP * BENTRY;
+
+// Fused accumulators of the partition pass (L = left child, R = right child).
+let lMin: v128 = f32x4.splat(0), lMax: v128 = f32x4.splat(0), rMin: v128 = f32x4.splat(0), rMax: v128 = f32x4.splat(0);
+let lcMin: v128 = f64x2.splat(0), lcMax: v128 = f64x2.splat(0), rcMin: v128 = f64x2.splat(0), rcMax: v128 = f64x2.splat(0);
+let lczMin: f64 = 0, lczMax: f64 = 0, rczMin: f64 = 0, rczMax: f64 = 0;
+
+@inline function hasZero4(v: v128): bool {
+  // Lanes 0..2 only (lane 3 of a node-min vector carries the triangle index bits).
+  return f32x4.extract_lane(v, 0) == 0 || f32x4.extract_lane(v, 1) == 0 || f32x4.extract_lane(v, 2) == 0;
+}
+@inline function hasZero2(v: v128): bool {
+  return f64x2.extract_lane(v, 0) == 0 || f64x2.extract_lane(v, 1) == 0;
+}
+
+/** Stores fused child bounds at side-stack slot `slot` (or marks it for a rescan). */
+@inline function storeChildBounds(
+  bstack: usize, slot: u32, mn: v128, mx: v128, cmn: v128, cmx: v128, czmn: f64, czmx: f64,
+): void {
+  if (slot >= BSTACK_CAP) return;
+  const e = bstack + <usize>slot * BENTRY;
+  const ok =
+    !(hasZero4(mn) || hasZero4(mx) || hasZero2(cmn) || hasZero2(cmx) || czmn == 0 || czmx == 0);
+  v128.store(e, mn);
+  v128.store(e, mx, 16);
+  v128.store(e, cmn, 32);
+  v128.store(e, cmx, 48);
+  store<f64>(e, czmn, 64);
+  store<f64>(e, czmx, 72);
+  store<u32>(e, ok ? 1 : 0, 80);
+}
+
+/** Loads the fused bounds of side-stack slot `slot` into the builder globals; false when it must rescan. */
+@inline function loadChildBounds(bstack: usize, slot: u32): bool {
+  if (slot >= BSTACK_CAP) return false;
+  const e = bstack + <usize>slot * BENTRY;
+  if (load<u32>(e, 80) == 0) return false;
+  C.nbx0 = <f64>load<f32>(e);
+  C.nby0 = <f64>load<f32>(e, 4);
+  C.nbz0 = <f64>load<f32>(e, 8);
+  C.nbx1 = <f64>load<f32>(e, 16);
+  C.nby1 = <f64>load<f32>(e, 20);
+  C.nbz1 = <f64>load<f32>(e, 24);
+  C.cbx0 = load<f64>(e, 32);
+  C.cby0 = load<f64>(e, 40);
+  C.cbx1 = load<f64>(e, 48);
+  C.cby1 = load<f64>(e, 56);
+  C.cbz0 = load<f64>(e, 64);
+  C.cbz1 = load<f64>(e, 72);
+  return true;
+}
+
+@inline function halfArea(dx: f64, dy: f64, dz: f64): f64 {
+  return dx * dy + dy * dz + dz * dx;
+}
+
+@inline function binOf(c: f64, cmin: f64, k: f64, B1: i32): i32 {
+  let b = Math.floor((c - cmin) * k);
+  if (b > <f64>B1) b = <f64>B1;
+  return <i32>b;
+}
+
+@inline function addToBin(bin: usize, r: usize, simd: bool): void {
+  if (simd) {
+    v128.store(bin, f32x4.pmin(v128.load(bin), v128.load(r)));
+    v128.store(bin, f32x4.pmax(v128.load(bin, 16), v128.load(r, 16)), 16);
+  } else {
+    let v = load<f32>(r);
+    if (v < load<f32>(bin)) store<f32>(bin, v);
+    v = load<f32>(r, 4);
+    if (v < load<f32>(bin, 4)) store<f32>(bin, v, 4);
+    v = load<f32>(r, 8);
+    if (v < load<f32>(bin, 8)) store<f32>(bin, v, 8);
+    v = load<f32>(r, 16);
+    if (v > load<f32>(bin, 16)) store<f32>(bin, v, 16);
+    v = load<f32>(r, 20);
+    if (v > load<f32>(bin, 20)) store<f32>(bin, v, 20);
+    v = load<f32>(r, 24);
+    if (v > load<f32>(bin, 24)) store<f32>(bin, v, 24);
+  }
+}
+
+/** Builds into the regions set by beginBuild; `scratch` holds BINNED_SCRATCH_BYTES. Returns the node count. */
+export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, scratch: usize, simd: i32): u32 {
+  if (n == 0) return 0;
+  const bins = scratch;
+  const counts = scratch + COUNTS_OFF;
+  const rightCost = scratch + RIGHT_OFF;
+  const bstack = scratch + BSTACK_OFF;
+  const inf = f32x4.splat(Infinity);
+  const ninf = f32x4.splat(-Infinity);
+  store<u32>(bstack, 0, 80); // the root scans its own bounds
+  C.push(0, n, -1, 0);
+  while (C.sp > 0) {
+    C.sp--;
+    const se = C.stack + (<usize>C.sp << 4);
+    const first = load<u32>(se);
+    const count = load<u32>(se, 4);
+    const parent = load<i32>(se, 8);
+    const depth = load<u32>(se, 12);
+    const node = C.allocNode(parent, depth);
+    if (!loadChildBounds(bstack, C.sp)) C.scanBounds(first, count);
+    C.writeNodeBounds(node);
+    if (count == 1) {
+      C.makeLeaf(node, first, count);
+      continue;
+    }
+    const rBegin = C.recs + <usize>first * C.REC_BYTES;
+    const rEnd = rBegin + <usize>count * C.REC_BYTES;
+    const cminX = C.cbx0, cminY = C.cby0, cminZ = C.cbz0;
+    const eX = C.cbx1 - cminX, eY = C.cby1 - cminY, eZ = C.cbz1 - cminZ;
+    // Small nodes use fewer bins (count of them), as the TS core does (its rule 5).
+    const B: i32 = <i32>count < Bmax ? <i32>count : Bmax;
+    const B1 = B - 1;
+    const kX: f64 = eX > 0 ? <f64>B / eX : 0;
+    const kY: f64 = eY > 0 ? <f64>B / eY : 0;
+    const kZ: f64 = eZ > 0 ? <f64>B / eZ : 0;
+    for (let i: i32 = 0; i < 3 * B; i++) {
+      const b = bins + <usize>i * BIN_BYTES;
+      v128.store(b, inf);
+      v128.store(b, ninf, 16);
+      v128.store(b + BINS2_OFF, inf);
+      v128.store(b + BINS2_OFF, ninf, 16);
+      store<u32>(counts + (<usize>i << 2), 0);
+      store<u32>(counts + (COUNTS2_OFF - COUNTS_OFF) + (<usize>i << 2), 0);
+    }
+    if (simd) {
+      // x and y bins in one f64x2 (the same IEEE operations as the scalar path, lane by lane); z scalar.
+      const cmin2 = f64x2(cminX, cminY);
+      const k2 = f64x2(kX, kY);
+      const half = f64x2.splat(0.5);
+      const B1v = i32x4.splat(B1);
+      let set: usize = 0;
+      for (let r = rBegin; r < rEnd; r += C.REC_BYTES) {
+        const v0 = v128.load(r), v1 = v128.load(r, 16);
+        const cxy = f64x2.mul(half, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
+        // Truncation is floor here: the scaled offset is >= 0.
+        const bxy = i32x4.min_s(i32x4.trunc_sat_f64x2_s_zero(f64x2.mul(f64x2.sub(cxy, cmin2), k2)), B1v);
+        const bx = i32x4.extract_lane(bxy, 0);
+        const by = i32x4.extract_lane(bxy, 1) + B;
+        const bz = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1) + 2 * B;
+        const cnt = counts + (set ? COUNTS2_OFF - COUNTS_OFF : 0);
+        const cx = cnt + (<usize>bx << 2), cy = cnt + (<usize>by << 2), cz = cnt + (<usize>bz << 2);
+        store<u32>(cx, load<u32>(cx) + 1);
+        store<u32>(cy, load<u32>(cy) + 1);
+        store<u32>(cz, load<u32>(cz) + 1);
+        const bs = bins + (set ? BINS2_OFF : 0);
+        let b = bs + <usize>bx * BIN_BYTES;
+        v128.store(b, f32x4.pmin(v128.load(b), v0));
+        v128.store(b, f32x4.pmax(v128.load(b, 16), v1), 16);
+        b = bs + <usize>by * BIN_BYTES;
+        v128.store(b, f32x4.pmin(v128.load(b), v0));
+        v128.store(b, f32x4.pmax(v128.load(b, 16), v1), 16);
+        b = bs + <usize>bz * BIN_BYTES;
+        v128.store(b, f32x4.pmin(v128.load(b), v0));
+        v128.store(b, f32x4.pmax(v128.load(b, 16), v1), 16);
+        set ^= 1;
+      }
+      // Merge set 2 into set 1. Only the sweep reads bin boxes, and it uses them for areas, where the sign of a
+      // zero bound cannot change any value, so the merge order does not matter.
+      for (let i: i32 = 0; i < 3 * B; i++) {
+        const b = bins + <usize>i * BIN_BYTES;
+        v128.store(b, f32x4.pmin(v128.load(b), v128.load(b + BINS2_OFF)));
+        v128.store(b, f32x4.pmax(v128.load(b, 16), v128.load(b + BINS2_OFF, 16)), 16);
+        const c = counts + (<usize>i << 2);
+        store<u32>(c, load<u32>(c) + load<u32>(c + (COUNTS2_OFF - COUNTS_OFF)));
+      }
+    } else {
+      for (let r = rBegin; r < rEnd; r += C.REC_BYTES) {
+        const bx = binOf(0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)), cminX, kX, B1);
+        const by = binOf(0.5 * (<f64>load<f32>(r, 4) + <f64>load<f32>(r, 20)), cminY, kY, B1) + B;
+        const bz = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1) + 2 * B;
+        const cx = counts + (<usize>bx << 2), cy = counts + (<usize>by << 2), cz = counts + (<usize>bz << 2);
+        store<u32>(cx, load<u32>(cx) + 1);
+        store<u32>(cy, load<u32>(cy) + 1);
+        store<u32>(cz, load<u32>(cz) + 1);
+        addToBin(bins + <usize>bx * BIN_BYTES, r, false);
+        addToBin(bins + <usize>by * BIN_BYTES, r, false);
+        addToBin(bins + <usize>bz * BIN_BYTES, r, false);
+      }
+    }
+    let bestCost: f64 = Infinity;
+    let bestAxis: i32 = -1;
+    let bestSplit: i32 = 0;
+    for (let a: i32 = 0; a < 3; a++) {
+      const e = a == 0 ? eX : a == 1 ? eY : eZ;
+      if (!(e > 0)) continue;
+      const base = a * B;
+      // Suffix sweep: rightCost[i] = HA(bins [i, B)) * n(bins [i, B)).
+      let rx0: f32 = Infinity, ry0: f32 = Infinity, rz0: f32 = Infinity;
+      let rx1: f32 = -Infinity, ry1: f32 = -Infinity, rz1: f32 = -Infinity;
+      let nr: u32 = 0;
+      for (let i: i32 = B1; i >= 1; i--) {
+        const o = bins + <usize>(base + i) * BIN_BYTES;
+        nr += load<u32>(counts + (<usize>(base + i) << 2));
+        let v = load<f32>(o);
+        if (v < rx0) rx0 = v;
+        v = load<f32>(o, 4);
+        if (v < ry0) ry0 = v;
+        v = load<f32>(o, 8);
+        if (v < rz0) rz0 = v;
+        v = load<f32>(o, 16);
+        if (v > rx1) rx1 = v;
+        v = load<f32>(o, 20);
+        if (v > ry1) ry1 = v;
+        v = load<f32>(o, 24);
+        if (v > rz1) rz1 = v;
+        store<f64>(
+          rightCost + (<usize>i << 3),
+          nr > 0 ? halfArea(<f64>rx1 - <f64>rx0, <f64>ry1 - <f64>ry0, <f64>rz1 - <f64>rz0) * <f64>nr : 0,
+        );
+      }
+      let lx0: f32 = Infinity, ly0: f32 = Infinity, lz0: f32 = Infinity;
+      let lx1: f32 = -Infinity, ly1: f32 = -Infinity, lz1: f32 = -Infinity;
+      let nl: u32 = 0;
+      for (let i: i32 = 1; i <= B1; i++) {
+        const o = bins + <usize>(base + i - 1) * BIN_BYTES;
+        nl += load<u32>(counts + (<usize>(base + i - 1) << 2));
+        let v = load<f32>(o);
+        if (v < lx0) lx0 = v;
+        v = load<f32>(o, 4);
+        if (v < ly0) ly0 = v;
+        v = load<f32>(o, 8);
+        if (v < lz0) lz0 = v;
+        v = load<f32>(o, 16);
+        if (v > lx1) lx1 = v;
+        v = load<f32>(o, 20);
+        if (v > ly1) ly1 = v;
+        v = load<f32>(o, 24);
+        if (v > lz1) lz1 = v;
+        if (nl == 0 || nl == count) continue;
+        const cost =
+          halfArea(<f64>lx1 - <f64>lx0, <f64>ly1 - <f64>ly0, <f64>lz1 - <f64>lz0) * <f64>nl +
+          load<f64>(rightCost + (<usize>i << 3));
+        if (cost < bestCost) {
+          bestCost = cost;
+          bestAxis = a;
+          bestSplit = i;
+        }
+      }
+    }
+    const ha = halfArea(C.nbx1 - C.nbx0, C.nby1 - C.nby0, C.nbz1 - C.nbz0);
+    const leafU = ci * <f64>count * ha;
+    const splitU = ct * ha + ci * bestCost;
+    if (count <= maxLeaf && (bestAxis < 0 || leafU <= splitU)) {
+      C.makeLeaf(node, first, count);
+      continue;
+    }
+    let nLeft: u32;
+    if (bestAxis < 0) {
+      // All centroids coincide: object median by triangle index.
+      C.sortRecords(rBegin, count);
+      nLeft = count >> 1;
+      C.writeInner(node, 0);
+    } else {
+      const cmin = bestAxis == 0 ? cminX : bestAxis == 1 ? cminY : cminZ;
+      const k = bestAxis == 0 ? kX : bestAxis == 1 ? kY : kZ;
+      const aoff = <usize>bestAxis << 2;
+      const inf4 = f32x4.splat(Infinity), ninf4 = f32x4.splat(-Infinity);
+      const inf2 = f64x2.splat(Infinity), ninf2 = f64x2.splat(-Infinity);
+      // Accumulators kept in locals so they live in registers through the loop.
+      let aMinL = inf4, aMaxL = ninf4, aMinR = inf4, aMaxR = ninf4;
+      let cMinL = inf2, cMaxL = ninf2, cMinR = inf2, cMaxR = ninf2;
+      let zMinL: f64 = Infinity, zMaxL: f64 = -Infinity, zMinR: f64 = Infinity, zMaxR: f64 = -Infinity;
+      const half = f64x2.splat(0.5);
+      let i = rBegin;
+      let j = rEnd - C.REC_BYTES;
+      while (i <= j) {
+        const v0 = v128.load(i), v1 = v128.load(i, 16);
+        const czv = 0.5 * (<f64>load<f32>(i, 8) + <f64>load<f32>(i, 24));
+        const cxy = f64x2.mul(half, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
+        const bin = binOf(0.5 * (<f64>load<f32>(i + aoff) + <f64>load<f32>(i + aoff, 16)), cmin, k, B1);
+        if (bin < bestSplit) {
+          aMinL = f32x4.pmin(aMinL, v0);
+          aMaxL = f32x4.pmax(aMaxL, v1);
+          cMinL = f64x2.pmin(cMinL, cxy);
+          cMaxL = f64x2.pmax(cMaxL, cxy);
+          if (czv < zMinL) zMinL = czv;
+          if (czv > zMaxL) zMaxL = czv;
+          i += C.REC_BYTES;
+        } else {
+          // The record moves to j and belongs to the right child; the one from j is examined next.
+          v128.store(i, v128.load(j));
+          v128.store(i, v128.load(j, 16), 16);
+          v128.store(j, v0);
+          v128.store(j, v1, 16);
+          aMinR = f32x4.pmin(aMinR, v0);
+          aMaxR = f32x4.pmax(aMaxR, v1);
+          cMinR = f64x2.pmin(cMinR, cxy);
+          cMaxR = f64x2.pmax(cMaxR, cxy);
+          if (czv < zMinR) zMinR = czv;
+          if (czv > zMaxR) zMaxR = czv;
+          j -= C.REC_BYTES;
+        }
+      }
+      lMin = aMinL; lMax = aMaxL; rMin = aMinR; rMax = aMaxR;
+      lcMin = cMinL; lcMax = cMaxL; rcMin = cMinR; rcMax = cMaxR;
+      lczMin = zMinL; lczMax = zMaxL; rczMin = zMinR; rczMax = zMaxR;
+      nLeft = <u32>((i - rBegin) / C.REC_BYTES);
+      C.writeInner(node, bestAxis);
+      // Right child goes to work-stack slot sp, left child to sp + 1 (pushed below in that order).
+      storeChildBounds(bstack, C.sp, rMin, rMax, rcMin, rcMax, rczMin, rczMax);
+      storeChildBounds(bstack, C.sp + 1, lMin, lMax, lcMin, lcMax, lczMin, lczMax);
+      C.push(first + nLeft, count - nLeft, <i32>node, depth + 1);
+      C.push(first, nLeft, <i32>node, depth + 1);
+      continue;
+    }
+    // Fallback split: the children rescan.
+    if (C.sp < BSTACK_CAP) store<u32>(bstack + <usize>C.sp * BENTRY, 0, 80);
+    if (C.sp + 1 < BSTACK_CAP) store<u32>(bstack + <usize>(C.sp + 1) * BENTRY, 0, 80);
+    C.push(first + nLeft, count - nLeft, <i32>node, depth + 1);
+    C.push(first, nLeft, <i32>node, depth + 1);
+  }
+  return C.nodeCount;
+}

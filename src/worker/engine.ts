@@ -1,0 +1,97 @@
+/**
+ * The engine the worker builds scene trees with: the TypeScript core, or the WASM core (src/wasm/engine.ts, when
+ * present) behind the same interface. 'auto' picks WASM for meshes of at least WASM_TRIANGLE_THRESHOLD triangles;
+ * the user can force either. When WASM is asked for but cannot load, the TS core is used and the reason is given.
+ * Recorded builds and rays always run the instrumented TypeScript core (src/core/record): the trees are identical
+ * by the mirror rules, and only the TS code carries the recorder hooks.
+ *
+ * Contract expected from src/wasm/engine.ts (any one of these exports is accepted):
+ *   export const WASM_TRIANGLE_THRESHOLD: number
+ *   export async function createWasmEngine(): Promise<{ build(mesh: Mesh, options: BuildOptions): BVH | { bvh: BVH } }>
+ *   (or loadWasmEngine / createEngine with the same shape, or an exported object `wasmEngine` with build()).
+ */
+import { buildBVH } from '../core';
+import type { BVH, BuildOptions, Mesh } from '../core/types';
+import type { EngineChoice, EngineName } from './protocol';
+
+export interface Engine {
+  readonly name: EngineName;
+  /** Builds the tree; `builder` says which core really built it (WASM hands strategies it lacks to TS). */
+  build(mesh: Mesh, options: BuildOptions): { bvh: BVH; builder: EngineName };
+}
+
+export const tsEngine: Engine = {
+  name: 'ts',
+  build: (mesh, options) => ({ bvh: buildBVH(mesh, options), builder: 'ts' }),
+};
+
+/** Accepts what a WASM engine's build() returns: a BVH, or a tree object holding one ({ bvh, builder }). */
+function unwrapBuilt(r: unknown): { bvh: BVH; builder: EngineName } {
+  const o = r as { bvh?: BVH; builder?: string; nodeCount?: number };
+  if (o && o.bvh && typeof o.bvh.nodeCount === 'number')
+    return { bvh: o.bvh, builder: o.builder === 'ts' ? 'ts' : 'wasm' };
+  if (o && typeof o.nodeCount === 'number') return { bvh: r as BVH, builder: 'wasm' };
+  throw new Error('the WASM engine returned something that is not a tree');
+}
+
+/** Used when src/wasm/engine.ts does not say. */
+export const DEFAULT_WASM_THRESHOLD = 200_000;
+
+type WasmModule = Record<string, unknown>;
+export type WasmLoader = () => Promise<WasmModule>;
+
+// import.meta.glob (not import()) so the build does not fail while src/wasm/engine.ts does not exist yet.
+const wasmModules = import.meta.glob('../wasm/engine.ts');
+
+function defaultWasmLoader(): WasmLoader | null {
+  const load = wasmModules['../wasm/engine.ts'];
+  return load ? (load as WasmLoader) : null;
+}
+
+export interface EnginePick {
+  engine: Engine;
+  /** Why the choice differs from what was asked (WASM unavailable), or null. */
+  notice: string | null;
+}
+
+/** Picks and loads engines; caches the WASM engine once loaded. */
+export class EngineSelector {
+  private wasm: Promise<{ engine: Engine; threshold: number } | string> | null = null;
+
+  constructor(private readonly loader: WasmLoader | null = defaultWasmLoader()) {}
+
+  private loadWasm(): Promise<{ engine: Engine; threshold: number } | string> {
+    if (this.wasm) return this.wasm;
+    const loader = this.loader;
+    this.wasm = (async () => {
+      if (!loader) return 'the WASM core is not part of this build';
+      try {
+        const mod = await loader();
+        const threshold =
+          typeof mod.WASM_TRIANGLE_THRESHOLD === 'number' ? mod.WASM_TRIANGLE_THRESHOLD : DEFAULT_WASM_THRESHOLD;
+        const factory = (mod.createWasmEngine ?? mod.loadWasmEngine ?? mod.createEngine) as (() => unknown) | undefined;
+        const made = (factory ? await factory() : mod.wasmEngine) as { build?: unknown } | undefined;
+        if (!made || typeof made.build !== 'function')
+          return 'src/wasm/engine.ts exports no engine with a build() method';
+        const raw = made.build.bind(made) as (mesh: Mesh, options: BuildOptions) => unknown;
+        const engine: Engine = { name: 'wasm', build: (mesh, options) => unwrapBuilt(raw(mesh, options)) };
+        return { engine, threshold };
+      } catch (err) {
+        return `the WASM core failed to load (${err instanceof Error ? err.message : String(err)})`;
+      }
+    })();
+    return this.wasm;
+  }
+
+  async pick(choice: EngineChoice, triangles: number): Promise<EnginePick> {
+    if (choice === 'ts') return { engine: tsEngine, notice: null };
+    if (choice === 'auto' && !this.loader) return { engine: tsEngine, notice: null };
+    const w = await this.loadWasm();
+    if (typeof w === 'string') {
+      const wanted = choice === 'wasm' || triangles >= DEFAULT_WASM_THRESHOLD;
+      return { engine: tsEngine, notice: wanted ? `WASM engine unavailable: ${w}; using the TypeScript core.` : null };
+    }
+    if (choice === 'wasm' || triangles >= w.threshold) return { engine: w.engine, notice: null };
+    return { engine: tsEngine, notice: null };
+  }
+}

@@ -1,0 +1,267 @@
+/**
+ * The worker's logic, independent of the worker global so unit tests can drive it in-process: a queue of requests
+ * run one at a time, generation-based cancellation (see protocol.ts), scene loading and building through the
+ * chosen engine, and recorded builds and rays streamed as event batches (event-codec.ts).
+ *
+ * The worker keeps the current tree (with its leaf-ordered triangle copy, which is all a ray query needs); the mesh
+ * itself is transferred to the page for drawing. A recorded rebuild runs on a triangle soup rebuilt from that copy
+ * in input order, which yields the very same tree (the builders read vertex values only).
+ */
+import { closestHit, anyHit, computeMetrics, buildBVH } from '../core';
+import { gatherLeafTriangles } from '../core/build/common';
+import { recordTraversal } from '../core/record/traverse';
+import type { BVH, Mesh } from '../core/types';
+import { triangleCountOf } from '../core/validate';
+import { boxSetOf } from './boxes';
+import { EngineSelector, type Engine } from './engine';
+import { EventWriter, toWire, type EventBatch } from './event-codec';
+import {
+  laneOf,
+  transferablesOf,
+  type EngineChoice,
+  type FromWorker,
+  type Lane,
+  type RayResult,
+  type ToWorker,
+  type TreeStats,
+  type WireBuildOptions,
+} from './protocol';
+
+export type Progress = (fraction: number) => void;
+
+export interface RuntimeDeps {
+  loadSceneMesh(sceneId: string, onProgress?: Progress): Promise<Mesh>;
+  loadMeshFromFile(fileName: string, bytes: ArrayBuffer, onProgress?: Progress): Promise<Mesh>;
+  engines?: EngineSelector;
+  /** Lets queued messages (newer requests, cancels) be handled between phases. */
+  yieldToEvents?: () => Promise<void>;
+}
+
+type Post = (msg: FromWorker, transfer: Transferable[]) => void;
+type Request = Exclude<ToWorker, { type: 'cancel' }>;
+
+interface CurrentScene {
+  sceneId: string;
+  bvh: BVH;
+  triangles: number;
+  soup: Mesh | null;
+}
+
+const EMPTY_MESH: Mesh = { positions: new Float32Array(0), indices: null };
+
+function wallClock(): number {
+  return performance.timeOrigin + performance.now();
+}
+
+/** The input-order triangle soup (non-indexed mesh) of a tree's leaf-ordered triangle copy. */
+export function soupFromTree(bvh: BVH): Mesh {
+  const leaf = bvh.leafTriangles!;
+  const prims = bvh.primIndices;
+  const out = new Float32Array(leaf.length);
+  for (let k = 0; k < prims.length; k++) out.set(leaf.subarray(9 * k, 9 * k + 9), 9 * prims[k]);
+  return { positions: out, indices: null };
+}
+
+export function statsOf(bvh: BVH, buildMs: number, engine: Engine['name']): TreeStats {
+  const m = computeMetrics(bvh);
+  return {
+    triangles: m.triangles,
+    nodes: m.nodes,
+    leaves: m.leaves,
+    maxDepth: m.maxDepth,
+    meanLeafDepth: m.meanLeafDepth,
+    sahCost: m.sahCost,
+    bytes: m.bytes,
+    nodeBytes: bvh.nodeCount * 32,
+    buildMs,
+    strategy: bvh.strategy,
+    engine,
+  };
+}
+
+export interface Runtime {
+  handle(msg: ToWorker): void;
+  /** Resolves when the queue is empty (tests). */
+  idle(): Promise<void>;
+}
+
+export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
+  const engines = deps.engines ?? new EngineSelector();
+  const yieldToEvents = deps.yieldToEvents ?? (() => new Promise<void>((r) => setTimeout(r, 0)));
+  const latest: Record<Lane, number> = { scene: 0, record: 0 };
+  const queue: Request[] = [];
+  let running = false;
+  let scene: CurrentScene | null = null;
+  let idleWaiters: (() => void)[] = [];
+
+  const send = (msg: FromWorker) => post(msg, transferablesOf(msg));
+  const stale = (r: Request) => r.type !== 'debug-crash' && r.gen < latest[laneOf(r.type)];
+
+  function handle(msg: ToWorker): void {
+    if (msg.type === 'cancel') {
+      latest.scene = Math.max(latest.scene, msg.gen + 1);
+      latest.record = Math.max(latest.record, msg.gen + 1);
+      return;
+    }
+    if (msg.type !== 'debug-crash') {
+      const lane = laneOf(msg.type);
+      if (lane === 'scene') latest.scene = Math.max(latest.scene, msg.gen);
+      latest.record = Math.max(latest.record, msg.gen);
+    }
+    queue.push(msg);
+    void pump();
+  }
+
+  async function pump(): Promise<void> {
+    if (running) return;
+    running = true;
+    while (queue.length > 0) {
+      const job = queue.shift()!;
+      if (stale(job)) continue;
+      try {
+        await run(job);
+      } catch (err) {
+        if (!stale(job))
+          send({ type: 'error', gen: job.gen, message: err instanceof Error ? err.message : String(err) });
+      }
+    }
+    running = false;
+    const w = idleWaiters;
+    idleWaiters = [];
+    for (const f of w) f();
+  }
+
+  async function run(job: Request): Promise<void> {
+    switch (job.type) {
+      case 'load-scene': {
+        send({ type: 'progress', gen: job.gen, phase: 'load', fraction: 0 });
+        const mesh = await deps.loadSceneMesh(job.sceneId, (f) => {
+          if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
+        });
+        return buildScene(job, job.sceneId, mesh, job.build, job.engine ?? 'auto');
+      }
+      case 'load-file': {
+        send({ type: 'progress', gen: job.gen, phase: 'load', fraction: 0 });
+        const mesh = await deps.loadMeshFromFile(job.fileName, job.bytes, (f) => {
+          if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
+        });
+        return buildScene(job, `file:${job.fileName}`, mesh, job.build, job.engine ?? 'auto');
+      }
+      case 'record-build':
+        return recordBuild(job);
+      case 'record-ray':
+        return recordRay(job);
+      case 'debug-crash':
+        if (job.how === 'throw') {
+          setTimeout(() => {
+            throw new Error('the worker crashed on purpose (debug-crash request)');
+          }, 0);
+          return;
+        }
+        return new Promise<void>(() => {}); // hang: never answers, never takes another job
+    }
+  }
+
+  async function buildScene(job: Request, sceneId: string, mesh: Mesh, build: WireBuildOptions, choice: EngineChoice) {
+    await yieldToEvents();
+    if (stale(job)) return;
+    const triangles = triangleCountOf(mesh);
+    const pick = await engines.pick(choice, triangles);
+    if (pick.notice) send({ type: 'notice', gen: job.gen, message: pick.notice });
+    if (stale(job)) return;
+    send({ type: 'progress', gen: job.gen, phase: 'build', fraction: 0 });
+    const t0 = performance.now();
+    const { bvh, builder } = pick.engine.build(mesh, {
+      ...build,
+      onProgress: (fraction) => send({ type: 'progress', gen: job.gen, phase: 'build', fraction }),
+    });
+    const buildMs = performance.now() - t0;
+    if (!bvh.leafTriangles || bvh.leafTriangles.length !== 9 * bvh.primIndices.length) {
+      bvh.leafTriangles = gatherLeafTriangles(mesh, bvh.primIndices, new Float32Array(9 * bvh.primIndices.length));
+    }
+    const stats = statsOf(bvh, buildMs, builder);
+    await yieldToEvents();
+    if (stale(job)) return;
+    scene = { sceneId, bvh, triangles, soup: null };
+    let indices = mesh.indices;
+    if (!indices) {
+      indices = new Uint32Array(mesh.positions.length / 3);
+      for (let i = 0; i < indices.length; i++) indices[i] = i;
+    }
+    send({
+      type: 'scene-ready',
+      gen: job.gen,
+      sceneId,
+      positions: mesh.positions,
+      indices,
+      boxes: boxSetOf(bvh),
+      stats,
+    });
+  }
+
+  function requireScene(what: string): CurrentScene {
+    if (!scene) throw new Error(`no scene is loaded yet: load a scene before recording ${what}`);
+    return scene;
+  }
+
+  function postBatch(gen: number, stream: 'build' | 'ray', b: EventBatch): void {
+    send({ type: 'events', gen, stream, batch: toWire(b), sentAt: wallClock() });
+  }
+
+  async function recordBuild(job: Extract<Request, { type: 'record-build' }>): Promise<void> {
+    const sc = requireScene('a build');
+    if (!sc.soup) sc.soup = soupFromTree(sc.bvh);
+    const after = job.deliver === 'after';
+    const held: EventBatch[] = [];
+    let batches = 0;
+    const writer = new EventWriter((b) => {
+      batches++;
+      if (after) held.push(b);
+      else postBatch(job.gen, 'build', b);
+    }, job.maxBatch ?? 65536);
+    send({ type: 'progress', gen: job.gen, phase: 'record', fraction: 0 });
+    const t0 = performance.now();
+    const bvh = buildBVH(sc.soup, {
+      ...job.build,
+      recorder: writer,
+      onProgress: (fraction) => send({ type: 'progress', gen: job.gen, phase: 'record', fraction }),
+    });
+    const buildMs = performance.now() - t0;
+    const stats = statsOf(bvh, buildMs, 'ts');
+    writer.buildDone(stats.nodes, stats.leaves, stats.maxDepth, stats.sahCost, stats.triangles);
+    writer.flush();
+    for (const b of held) postBatch(job.gen, 'build', b);
+    let boxes = null;
+    if (job.commit) {
+      sc.bvh = bvh;
+      boxes = boxSetOf(bvh);
+    }
+    send({ type: 'build-recorded', gen: job.gen, eventCount: writer.eventCount, batches, stats, boxes });
+  }
+
+  async function recordRay(job: Extract<Request, { type: 'record-ray' }>): Promise<void> {
+    const sc = requireScene('a ray');
+    const writer = new EventWriter((b) => postBatch(job.gen, 'ray', b));
+    const counters = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+    const h = { t: Infinity, prim: -1, u: 0, v: 0 };
+    recordTraversal(sc.bvh, EMPTY_MESH, job.ray, h, writer, { triangle: job.triangle, anyHit: job.anyHit, counters });
+    writer.flush();
+    const recorded: RayResult = { hit: h.prim >= 0, prim: h.prim, t: h.t, u: h.u, v: h.v, ...counters };
+    const fc = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+    const fh = { t: Infinity, prim: -1, u: 0, v: 0 };
+    let fast: RayResult;
+    if (job.anyHit) {
+      const any = anyHit(sc.bvh, EMPTY_MESH, job.ray, { triangle: job.triangle, counters: fc });
+      fast = { hit: any, prim: -1, t: NaN, u: 0, v: 0, ...fc };
+    } else {
+      closestHit(sc.bvh, EMPTY_MESH, job.ray, fh, { triangle: job.triangle, counters: fc });
+      fast = { hit: fh.prim >= 0, prim: fh.prim, t: fh.t, u: fh.u, v: fh.v, ...fc };
+    }
+    send({ type: 'ray-recorded', gen: job.gen, eventCount: writer.eventCount, recorded, fast });
+  }
+
+  return {
+    handle,
+    idle: () => (running || queue.length > 0 ? new Promise<void>((r) => idleWaiters.push(r)) : Promise.resolve()),
+  };
+}

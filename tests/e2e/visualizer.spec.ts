@@ -1,0 +1,296 @@
+/**
+ * The visualizer end to end, in Chromium against the production build: a ray placed with the numeric inputs is
+ * recorded by the worker and stepped through with the player; every step's readouts, every prune and the final hit
+ * are checked against the core run here in Node on the same mesh, tree and ray. Also: stepping back, scrubbing,
+ * the tree view's hover link to the 3D view, the heatmap and its legend (its totals checked against the core for
+ * the same camera rays), render-on-demand, and a few golden screenshots of the view.
+ *
+ * Runs with prefers-reduced-motion: reduce, so nothing autoplays and every frame is the result of a step we asked for.
+ */
+import { expect, test, type Page } from '@playwright/test';
+import bunny from 'bunny';
+import { buildBVH, type BVH, type Mesh } from '../../src/core/index';
+import type { TraversalRecorder } from '../../src/core/record/recorder';
+import { recordTraversal } from '../../src/core/record/traverse';
+import { computeHeatmap, type HeatmapRequest } from '../../src/view/heatmap-rays';
+import { BACKGROUND, CLOSEST_HIT_COLOR } from '../../src/view/palette';
+
+test.use({ reducedMotion: 'reduce' });
+
+const RAY = { ox: -8, oy: 1, oz: 6, dx: 0.8, dy: 0, dz: -0.6 };
+
+interface Expected {
+  events: number;
+  /** Box tests after each event (index = event). */
+  boxTestsAfter: number[];
+  triangleTestsAfter: number[];
+  prunes: { node: number; reason: number; skipped: number; at: number }[];
+  boxTests: number;
+  triangleTests: number;
+  hit: { prim: number; t: number };
+}
+
+let cachedMesh: { mesh: Mesh; bvh: BVH } | null = null;
+/** The bunny scene's mesh and tree, built in Node exactly as the worker builds it (median split, 4 per leaf). */
+function bunnyTree(): { mesh: Mesh; bvh: BVH } {
+  if (cachedMesh) return cachedMesh;
+  const b = bunny as unknown as { positions: number[][]; cells: number[][] };
+  const mesh: Mesh = { positions: new Float32Array(b.positions.flat()), indices: new Uint32Array(b.cells.flat()) };
+  cachedMesh = { mesh, bvh: buildBVH(mesh, { strategy: 'median', maxLeafSize: 4 }) };
+  return cachedMesh;
+}
+
+function expectedTraversal(): Expected {
+  const { mesh, bvh } = bunnyTree();
+  let events = 0;
+  let box = 0;
+  let tri = 0;
+  const boxTestsAfter: number[] = [];
+  const triangleTestsAfter: number[] = [];
+  const prunes: Expected['prunes'] = [];
+  const step = () => {
+    boxTestsAfter.push(box);
+    triangleTestsAfter.push(tri);
+    events++;
+  };
+  const rec: TraversalRecorder = {
+    boxTested: () => {
+      box++;
+      step();
+    },
+    childOrder: step,
+    pushed: step,
+    popped: step,
+    pruned: (node, reason, skipped) => {
+      prunes.push({ node, reason, skipped, at: events });
+      step();
+    },
+    nodeEntered: step,
+    leafEntered: step,
+    triangleTested: () => {
+      tri++;
+      step();
+    },
+    closestHitImproved: step,
+    done: step,
+  };
+  const hit = { t: Infinity, prim: -1, u: 0, v: 0 };
+  recordTraversal(bvh, mesh, { ...RAY, tMin: 0, tMax: Infinity }, hit, rec);
+  return { events, boxTestsAfter, triangleTestsAfter, prunes, boxTests: box, triangleTests: tri, hit };
+}
+
+async function open(page: Page) {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  await page.goto('./');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  return errors;
+}
+
+/** Types the ray into the numeric inputs (the non-pointer way) and casts it. */
+async function castRay(page: Page) {
+  await page.locator('details.ray-exact summary').click();
+  for (const [k, v] of Object.entries(RAY)) await page.getByTestId(`ray-${k}`).fill(String(v));
+  await page.getByTestId('ray-apply').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+}
+
+const count = (text: string | null) => Number((text ?? '').split(' of ')[0].replace(/,/g, ''));
+
+/** Pixels near canvas point (x, y) (CSS px, device scale 1) within `tol` of an RGB colour. */
+async function pixelsNear(page: Page, x: number, y: number, radius: number, color: number, tol = 40) {
+  return page.evaluate(
+    ({ x, y, radius, color, tol }) => {
+      const { width, height, data } = window.__bvhlab!.readPixels();
+      const c = [(color >> 16) & 255, (color >> 8) & 255, color & 255];
+      let n = 0;
+      for (let py = Math.max(0, Math.floor(y - radius)); py <= Math.min(height - 1, y + radius); py++) {
+        for (let px = Math.max(0, Math.floor(x - radius)); px <= Math.min(width - 1, x + radius); px++) {
+          const k = ((height - 1 - py) * width + px) * 4;
+          if (Math.abs(data[k] - c[0]) < tol && Math.abs(data[k + 1] - c[1]) < tol && Math.abs(data[k + 2] - c[2]) < tol) n++;
+        }
+      }
+      return n;
+    },
+    { x, y, radius, color, tol },
+  );
+}
+
+test('a ray typed into the inputs is traversed step by step exactly as the core does it', async ({ page }) => {
+  const exp = expectedTraversal();
+  expect(exp.prunes.some((p) => p.reason === 0)).toBe(true);
+  expect(exp.prunes.some((p) => p.reason === 1)).toBe(true);
+  const errors = await open(page);
+  await castRay(page);
+  const n = exp.events;
+  await expect(page.getByTestId('player-step')).toHaveText(`Step 0 / ${n}`);
+  expect(await page.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(false);
+
+  // Step forward with the Right key through every event; the readouts follow the core's counters step by step.
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  const seenPrunes: { text: string; skipped: number }[] = [];
+  for (let k = 0; k < n; k++) {
+    await page.keyboard.press('ArrowRight');
+    const r = await page.evaluate(() => ({
+      step: document.querySelector('[data-testid=player-step]')!.textContent,
+      box: document.querySelector('[data-testid=ray-box-tests]')!.textContent,
+      tri: document.querySelector('[data-testid=ray-triangle-tests]')!.textContent,
+      narration: document.querySelector('[data-testid=narration]')!.textContent!,
+      labels: [...document.querySelectorAll('.view-label')].map((e) => e.textContent!),
+    }));
+    expect(r.step).toBe(`Step ${k + 1} / ${n}`);
+    expect(count(r.box), `box tests after step ${k}`).toBe(exp.boxTestsAfter[k]);
+    expect(count(r.tri), `triangle tests after step ${k}`).toBe(exp.triangleTestsAfter[k]);
+    const prune = exp.prunes.find((p) => p.at === k);
+    if (prune) {
+      expect(r.narration).toContain(`Skip node ${prune.node}`);
+      const label = r.labels.find((l) => l.startsWith('pruned:'));
+      expect(label).toBe(
+        `pruned: ${prune.skipped.toLocaleString('en-US')} triangle${prune.skipped === 1 ? '' : 's'} skipped (${
+          prune.reason === 0 ? 'missed' : 'beyond closest hit'
+        })`,
+      );
+      seenPrunes.push({ text: r.narration, skipped: prune.skipped });
+    } else {
+      expect(r.narration.startsWith('Skip node')).toBe(false);
+    }
+  }
+  expect(seenPrunes.length).toBe(exp.prunes.length);
+
+  // The end: totals, the closest hit, and the hit marker drawn where the core says the ray hits.
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(`${exp.boxTests} of ${exp.boxTests}`);
+  await expect(page.getByTestId('ray-triangle-tests')).toHaveText(`${exp.triangleTests} of ${exp.triangleTests}`);
+  await expect(page.getByTestId('ray-hit')).toHaveText(`triangle ${exp.hit.prim}, t = ${exp.hit.t.toFixed(3)}`);
+  const skipped = exp.prunes.reduce((s, p) => s + p.skipped, 0);
+  await expect(page.getByTestId('ray-skipped')).toHaveText(skipped.toLocaleString('en-US'));
+  await expect(page.getByTestId('ray-brute-force')).toHaveText('3,674 triangle tests');
+  await expect(page.getByTestId('narration')).toContainText(`closest hit is triangle ${exp.hit.prim}`);
+  const p = [RAY.ox + RAY.dx * exp.hit.t, RAY.oy + RAY.dy * exp.hit.t, RAY.oz + RAY.dz * exp.hit.t];
+  const at = (await page.evaluate((q) => window.__bvhlab!.project(q as [number, number, number]), p))!;
+  expect(await pixelsNear(page, at[0], at[1], 6, CLOSEST_HIT_COLOR)).toBeGreaterThan(8);
+
+  // Stepping back is instant and undoes everything: at the start nothing is tested and there is no hit marker.
+  await page.keyboard.press('ArrowLeft');
+  await expect(page.getByTestId('player-step')).toHaveText(`Step ${n - 1} / ${n}`);
+  await page.keyboard.press('Home');
+  await expect(page.getByTestId('player-step')).toHaveText(`Step 0 / ${n}`);
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(`0 of ${exp.boxTests}`);
+  await expect(page.getByTestId('ray-hit')).toHaveText('none yet');
+  expect(await pixelsNear(page, at[0], at[1], 6, CLOSEST_HIT_COLOR)).toBe(0);
+
+  // Scrub to the end.
+  await page.getByTestId('player-scrubber').fill(String(n - 1));
+  await expect(page.getByTestId('player-step')).toHaveText(`Step ${n} / ${n}`);
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(`${exp.boxTests} of ${exp.boxTests}`);
+  await expect(page.getByTestId('ray-hit')).toHaveText(`triangle ${exp.hit.prim}, t = ${exp.hit.t.toFixed(3)}`);
+  expect(errors).toEqual([]);
+});
+
+test('hovering a node in the tree view highlights its box in the 3D view', async ({ page }) => {
+  await open(page);
+  const node = 1;
+  const rect = (await page.evaluate((k) => window.__bvhlab!.boxScreenRect(k), node))!;
+  const white = () =>
+    page.evaluate((r) => {
+      const { width, height, data } = window.__bvhlab!.readPixels();
+      let n = 0;
+      for (let y = Math.max(0, Math.floor(r[1])); y <= Math.min(height - 1, Math.ceil(r[3])); y++) {
+        for (let x = Math.max(0, Math.floor(r[0])); x <= Math.min(width - 1, Math.ceil(r[2])); x++) {
+          const k = ((height - 1 - y) * width + x) * 4;
+          if (data[k] > 245 && data[k + 1] > 245 && data[k + 2] > 245) n++;
+        }
+      }
+      return n;
+    }, rect);
+  const before = await white();
+  await page.locator(`#tree-node-${node}`).hover();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.hoveredNode)).toBe(node);
+  await expect(page.locator(`#tree-node-${node}`)).toHaveClass(/hovered/);
+  await expect(page.locator('.view-label', { hasText: `node ${node}` })).toBeVisible();
+  expect((await white()) - before).toBeGreaterThan(200);
+
+  // The keyboard reaches the same link: focus the tree, go down to the left child of the root.
+  await page.getByTestId('tree-svg').focus();
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowDown');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.hoveredNode)).toBe(1);
+  await page.keyboard.press('Enter');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.selectedNode)).toBe(1);
+  await expect(page.getByTestId('selection-info')).toContainText('Selected: node 1, depth 1');
+});
+
+test('the cost heatmap renders in false colour with a legend, and its totals are the core’s', async ({ page }) => {
+  await open(page);
+  await page.getByTestId('mode-heatmap').check();
+  await expect(page.locator('body')).toHaveAttribute('data-heatmap', 'ready');
+  const snap = (await page.evaluate(() => window.__bvhlab!.app()!.heatmap))!;
+  await expect(page.getByTestId('heatmap-legend')).toBeVisible();
+  expect(Number((await page.getByTestId('heatmap-max').textContent())!.replace(/,/g, ''))).toBe(snap.max);
+
+  // The same camera rays traced by the core in Node give the same per-frame totals.
+  const { mesh, bvh } = bunnyTree();
+  const req: HeatmapRequest = snap.request;
+  const exp = computeHeatmap(bvh, mesh, req);
+  const totals = page.getByTestId('heatmap-totals');
+  await expect(totals).toContainText(`Box tests${exp.totals.boxTests.toLocaleString('en-US')}`);
+  await expect(totals).toContainText(`Triangle tests${exp.totals.triangleTests.toLocaleString('en-US')}`);
+  await expect(totals).toContainText(`Brute force${(exp.totals.rays * 3674).toLocaleString('en-US')}`);
+  let max = 0;
+  for (const c of exp.boxTests) max = Math.max(max, c);
+  expect(snap.max).toBe(max);
+
+  // Most pixels over the mesh are now false-coloured (saturated), not the grey mesh or the background.
+  const saturated = await page.evaluate((bg) => {
+    const { width, height, data } = window.__bvhlab!.readPixels();
+    let n = 0;
+    for (let k = 0; k < width * height * 4; k += 4) {
+      const r = data[k],
+        g = data[k + 1],
+        b = data[k + 2];
+      const isBg = Math.abs(r - ((bg >> 16) & 255)) + Math.abs(g - ((bg >> 8) & 255)) + Math.abs(b - (bg & 255)) < 6;
+      if (!isBg && Math.max(r, g, b) - Math.min(r, g, b) > 60) n++;
+    }
+    return n / (width * height);
+  }, BACKGROUND);
+  expect(saturated).toBeGreaterThan(0.2);
+});
+
+test('a still scene with a ray on screen draws no frames for 2 s', async ({ page }) => {
+  await open(page);
+  await castRay(page);
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForTimeout(300);
+  const before = await page.evaluate(() => window.__bvhlab!.renderCount());
+  await page.waitForTimeout(2000);
+  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(before);
+});
+
+test.describe('golden screenshots of the view', () => {
+  const shot = { maxDiffPixelRatio: 0.02, animations: 'disabled' as const, caret: 'hide' as const };
+
+  test('the bunny and its first levels', async ({ page }) => {
+    await open(page);
+    await expect(page.getByTestId('view')).toHaveScreenshot('view-boxes.png', shot);
+  });
+
+  test('a ray at the end of its traversal', async ({ page }) => {
+    await open(page);
+    await castRay(page);
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    await page.keyboard.press('End');
+    await expect(page.getByTestId('view')).toHaveScreenshot('view-ray-end.png', shot);
+    await expect(page.getByTestId('tree-svg')).toHaveScreenshot('tree-ray-end.png', shot);
+  });
+
+  test('the cost heatmap', async ({ page }) => {
+    await open(page);
+    await page.getByTestId('mode-heatmap').check();
+    await expect(page.locator('body')).toHaveAttribute('data-heatmap', 'ready');
+    await expect(page.getByTestId('view')).toHaveScreenshot('view-heatmap.png', shot);
+  });
+});

@@ -1,0 +1,105 @@
+/**
+ * The message protocol: lanes, the transfer lists (every buffer of a message moves, none is copied, and a buffer
+ * shared by two views is listed once), and the engine choice (auto picks WASM by mesh size, user override, fallback
+ * to TypeScript with a message when WASM cannot load).
+ */
+import { describe, expect, it } from 'vitest';
+import { buildBVH } from '../../src/core';
+import { boxSetOf } from '../../src/worker/boxes';
+import { EngineSelector, tsEngine } from '../../src/worker/engine';
+import { EventWriter, type EventBatch, toWire } from '../../src/worker/event-codec';
+import { laneOf, requestTransferables, transferablesOf, type FromWorker } from '../../src/worker/protocol';
+import { statsOf } from '../../src/worker/runtime';
+import { randomMesh } from './record-fixtures';
+
+describe('protocol', () => {
+  it('assigns requests to lanes', () => {
+    expect(laneOf('load-scene')).toBe('scene');
+    expect(laneOf('load-file')).toBe('scene');
+    expect(laneOf('record-build')).toBe('record');
+    expect(laneOf('record-ray')).toBe('record');
+  });
+
+  it('scene-ready transfers the mesh and every box buffer; structuredClone detaches them all', () => {
+    const mesh = randomMesh(3, 50, false, true);
+    const bvh = buildBVH(mesh);
+    const msg: FromWorker = {
+      type: 'scene-ready',
+      gen: 1,
+      sceneId: 's',
+      positions: mesh.positions,
+      indices: mesh.indices!,
+      boxes: boxSetOf(bvh),
+      stats: statsOf(bvh, 1, 'ts'),
+    };
+    const sent = Array.from(mesh.positions);
+    const transfer = transferablesOf(msg);
+    expect(transfer).toHaveLength(6);
+    const got = structuredClone(msg, { transfer });
+    expect(mesh.positions.byteLength).toBe(0);
+    expect(mesh.indices!.byteLength).toBe(0);
+    if (got.type !== 'scene-ready') throw new Error('wrong message type');
+    expect(Array.from(got.positions)).toEqual(sent);
+    expect(got.indices.length).toBe(150);
+  });
+
+  it('lists a buffer shared by positions and indices once (a double listing throws DataCloneError)', () => {
+    const buf = new ArrayBuffer(48);
+    const mesh = randomMesh(1, 2, false, false);
+    const msg: FromWorker = {
+      type: 'scene-ready',
+      gen: 1,
+      sceneId: 's',
+      positions: new Float32Array(buf, 0, 9),
+      indices: new Uint32Array(buf, 36, 3),
+      boxes: boxSetOf(buildBVH(mesh)),
+      stats: statsOf(buildBVH(mesh), 1, 'ts'),
+    };
+    expect(() => structuredClone(msg, { transfer: transferablesOf(msg) })).not.toThrow();
+  });
+
+  it('event batches transfer their column buffer and their extra pool', () => {
+    const batches: EventBatch[] = [];
+    const w = new EventWriter((b) => batches.push(b));
+    w.nodeCreated(0, -1, 0, [0, 0, 0, 1, 1, 1], 0, 1);
+    w.flush();
+    const msg: FromWorker = { type: 'events', gen: 1, stream: 'build', batch: toWire(batches[0]), sentAt: 0 };
+    expect(transferablesOf(msg)).toEqual([batches[0].x.buffer, batches[0].extra.buffer]);
+    const bytes = new ArrayBuffer(8);
+    expect(
+      requestTransferables({ type: 'load-file', gen: 1, fileName: 'a', bytes, build: { strategy: 'median' } }),
+    ).toEqual([bytes]);
+    expect(requestTransferables({ type: 'cancel', gen: 1 })).toEqual([]);
+  });
+});
+
+describe('engine choice', () => {
+  const fakeWasm = { name: 'wasm-fake', build: tsEngine.build };
+  it('auto picks WASM at or above the threshold, TS below; the user can force either', async () => {
+    const sel = new EngineSelector(async () => ({
+      WASM_TRIANGLE_THRESHOLD: 1000,
+      createWasmEngine: async () => fakeWasm,
+    }));
+    expect((await sel.pick('auto', 999)).engine.name).toBe('ts');
+    expect((await sel.pick('auto', 1000)).engine.name).toBe('wasm');
+    expect((await sel.pick('ts', 1e6)).engine.name).toBe('ts');
+    expect((await sel.pick('wasm', 10)).engine.name).toBe('wasm');
+  });
+
+  it('falls back to TS with a message when WASM fails to load or is missing', async () => {
+    const broken = new EngineSelector(async () => {
+      throw new Error('CompileError: bad magic');
+    });
+    const p = await broken.pick('wasm', 10);
+    expect(p.engine.name).toBe('ts');
+    expect(p.notice).toMatch(
+      /WASM engine unavailable: the WASM core failed to load \(CompileError: bad magic\); using the TypeScript core/,
+    );
+    expect((await broken.pick('auto', 10)).notice).toBeNull();
+    const missing = new EngineSelector(null);
+    expect((await missing.pick('wasm', 10)).notice).toMatch(/not part of this build/);
+    expect((await missing.pick('auto', 10)).notice).toBeNull();
+    const noEngine = new EngineSelector(async () => ({ WASM_TRIANGLE_THRESHOLD: 1 }));
+    expect((await noEngine.pick('wasm', 10)).notice).toMatch(/exports no engine/);
+  });
+});

@@ -1,0 +1,172 @@
+/**
+ * The worker runtime and the page client together (in-process fake worker, real structuredClone transfers):
+ * scene loading, transfer instead of copy, generations (newer cancels older, stale replies and events never
+ * applied), recorded builds and rays, cancellation from the page, errors in words, restart after a crash.
+ */
+import { describe, expect, it } from 'vitest';
+import { Session } from '../../src/app/session';
+import { CANCELLED, SUPERSEDED } from '../../src/worker/client';
+import type { ProgressPhase } from '../../src/worker/protocol';
+import { delay, makeHarness } from './worker-harness';
+
+function newSession() {
+  const h = makeHarness();
+  const errors: string[] = [];
+  const notices: string[] = [];
+  const progress: [ProgressPhase, number][] = [];
+  const session = new Session(
+    {
+      onProgress: (p, f) => progress.push([p, f]),
+      onError: (m) => errors.push(m),
+      onNotice: (m) => notices.push(m),
+    },
+    h.spawn,
+  );
+  return { h, session, errors, notices, progress };
+}
+
+const BUILD = { strategy: 'sah-binned' as const, maxLeafSize: 4 };
+const RAY = { ox: -6, oy: 0.1, oz: 0.2, dx: 1, dy: 0.01, dz: -0.02, tMin: 0, tMax: Infinity };
+
+describe('worker runtime + client', () => {
+  it('loads a scene: mesh and boxes arrive, transferred (the worker keeps no copy of the mesh)', async () => {
+    const { h, session, progress } = newSession();
+    const ready = await session.loadScene('rand-300', BUILD);
+    expect(ready.stats.triangles).toBe(300);
+    expect(ready.stats.engine).toBe('ts');
+    expect(ready.stats.nodeBytes).toBe(32 * ready.stats.nodes);
+    expect(ready.indices.length).toBe(900);
+    expect(ready.boxes.nodeIds.length).toBe(ready.stats.nodes);
+    expect(h.meshes[0].positions.byteLength).toBe(0); // detached in the worker: moved, not copied
+    expect(progress.some(([p]) => p === 'build')).toBe(true);
+    session.dispose();
+  });
+
+  it('a newer load supersedes an older one; the older is rejected and never built', async () => {
+    const { h, session } = newSession();
+    const first = session.loadScene('slow-200', BUILD);
+    const second = session.loadScene('rand-100', BUILD);
+    await expect(first).rejects.toThrow(SUPERSEDED);
+    const r = await second;
+    expect(r.stats.triangles).toBe(100);
+    await h.workers[0].runtime.idle();
+    await delay(60);
+    const ready = h.posted[0].filter((m) => m.type === 'scene-ready');
+    expect(ready.map((m) => m.gen)).toEqual([2]);
+    session.dispose();
+  });
+
+  it('records a build: events stream in batches, the timeline ends with the tree the worker built', async () => {
+    const { session } = newSession();
+    const ready = await session.loadScene('rand-500', BUILD);
+    const rec = session.recordBuild(BUILD, { maxBatch: 256, commit: true });
+    const done = await rec.done;
+    const tl = rec.timeline;
+    expect(tl.complete).toBe(true);
+    expect(tl.length).toBe(done.eventCount);
+    expect(done.batches).toBeGreaterThan(1);
+    expect(rec.stream.batches).toBe(done.batches);
+    const fin = tl.seek(tl.length - 1);
+    expect(fin.nodesCreated).toBe(ready.stats.nodes); // the same tree as the scene's (same options)
+    expect(done.stats.nodes).toBe(ready.stats.nodes);
+    expect(done.stats.sahCost).toBe(ready.stats.sahCost);
+    expect(tl.doneOf(fin)?.nodes).toBe(ready.stats.nodes);
+    expect(done.boxes?.bounds).toEqual(ready.boxes.bounds);
+    session.dispose();
+  });
+
+  it('records a ray: the recorded traversal and the fast path agree, and the timeline ends on that hit', async () => {
+    const { session } = newSession();
+    await session.loadScene('rand-400', BUILD);
+    for (const triangle of ['watertight', 'moller'] as const) {
+      const tl = await session.recordRay(RAY, { triangle });
+      expect(tl.result.recorded).toEqual(tl.result.fast);
+      const fin = tl.seek(tl.length - 1);
+      expect(fin.best?.prim ?? -1).toBe(tl.result.fast.prim);
+      expect(fin.counters).toMatchObject({
+        boxTests: tl.result.fast.boxTests,
+        triangleTests: tl.result.fast.triangleTests,
+        nodesVisited: tl.result.fast.nodesVisited,
+      });
+    }
+    const shadow = await session.recordRay(RAY, { anyHit: true });
+    expect(shadow.result.recorded.hit).toBe(shadow.result.fast.hit);
+    expect(shadow.result.recorded.boxTests).toBe(shadow.result.fast.boxTests);
+    session.dispose();
+  });
+
+  it('events of a superseded recording are never applied', async () => {
+    const { session } = newSession();
+    await session.loadScene('rand-2000', BUILD);
+    const old = session.recordBuild(BUILD, { maxBatch: 128 });
+    const rayTl = session.recordRay(RAY);
+    await expect(old.done).rejects.toThrow(SUPERSEDED);
+    await rayTl;
+    await delay(50);
+    expect(old.timeline.length).toBe(0);
+    expect(old.timeline.complete).toBe(false);
+    session.dispose();
+  });
+
+  it('cancel from the page stops a long build: the worker restarts and rebuilds the scene, the page keeps working', async () => {
+    const { session, errors } = newSession();
+    await session.loadScene('rand-300', BUILD);
+    const rec = session.recordBuild(BUILD);
+    session.cancel();
+    await expect(rec.done).rejects.toThrow(CANCELLED);
+    expect(session.restarts).toBe(1);
+    expect(errors).toEqual([]);
+    const tl = await session.recordRay(RAY); // served by the new worker, which rebuilt the scene first
+    expect(tl.result.recorded).toEqual(tl.result.fast);
+    session.dispose();
+  });
+
+  it('a worker that throws is reported in words and restarted with the scene restored', async () => {
+    const { session, errors } = newSession();
+    await session.loadScene('rand-300', BUILD);
+    session.client.debugCrash('throw');
+    await delay(20);
+    expect(errors).toHaveLength(1);
+    expect(errors[0]).toMatch(/stopped unexpectedly .*restarted/);
+    expect(session.restarts).toBe(1);
+    const tl = await session.recordRay(RAY);
+    expect(tl.result.recorded).toEqual(tl.result.fast);
+    session.dispose();
+  });
+
+  it('a hung worker is replaced when the page cancels, and pending work is rejected', async () => {
+    const { session } = newSession();
+    await session.loadScene('rand-100', BUILD);
+    session.client.debugCrash('hang');
+    const stuck = session.loadScene('rand-120', BUILD);
+    await delay(30);
+    session.cancel();
+    await expect(stuck).rejects.toThrow(CANCELLED);
+    const again = await session.loadScene('rand-130', BUILD);
+    expect(again.stats.triangles).toBe(130);
+    session.dispose();
+  });
+
+  it('failures come back as errors in words, for the request that caused them', async () => {
+    const { session, errors } = newSession();
+    await expect(session.recordRay(RAY)).rejects.toThrow(/no scene is loaded yet/);
+    await expect(session.loadScene('nope', BUILD)).rejects.toThrow('unknown scene "nope"');
+    const bad = new Blob([new TextEncoder().encode('solid cube')]);
+    await expect(session.loadFile(bad, BUILD, 'auto', 'cube.stl')).rejects.toThrow(/cube\.stl: line 1/);
+    expect(errors.length).toBe(3);
+    const good = await session.loadFile(new Blob([new TextEncoder().encode('64')]), BUILD, 'auto', 'n.txt');
+    expect(good.sceneId).toBe('file:n.txt');
+    expect(good.stats.triangles).toBe(64);
+    session.dispose();
+  });
+
+  it('a file load transfers the bytes to the worker', async () => {
+    const { h, session } = newSession();
+    const bytes = new TextEncoder().encode('32').buffer as ArrayBuffer;
+    const p = session.client.loadFile('x.txt', bytes, BUILD);
+    expect(bytes.byteLength).toBe(0);
+    expect((await p).stats.triangles).toBe(32);
+    expect(h.posted.length).toBe(1);
+    session.dispose();
+  });
+});
