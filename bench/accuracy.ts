@@ -112,7 +112,13 @@ interface Config {
  * Measure a group of configurations side by side: builds are timed round-robin (config 1, 2, ..., 1, 2, ...),
  * then traces likewise, so machine load drifts equally over every configuration; each figure is a median.
  */
-function measureGroup(scene: Scene, configs: Config[], repeats: number, medianTree: BVH | null): Row[] {
+function measureGroup(
+  scene: Scene,
+  configs: Config[],
+  repeats: number,
+  medianTree: BVH | null,
+  traceRepeats = repeats,
+): Row[] {
   const buildTimes: number[][] = configs.map(() => []);
   const trees: (BVH | null)[] = configs.map(() => null);
   for (let r = 0; r < repeats; r++)
@@ -141,7 +147,7 @@ function measureGroup(scene: Scene, configs: Config[], repeats: number, medianTr
     return { counters, hits };
   });
   const traceTimes: number[][] = configs.map(() => []);
-  for (let r = 0; r < repeats; r++)
+  for (let r = 0; r < traceRepeats; r++)
     configs.forEach((c, i) => {
       const t0 = performance.now();
       traceClosestBatch(trees[i]!, scene.mesh, scene.flat, outT, outPrim, { triangle: c.triangle });
@@ -228,6 +234,8 @@ function runScene(scene: Scene, args: Args): Row[] {
       ],
       R,
       null,
+      // Traces are cheap next to builds and this ratio is the headline: three times the repeats.
+      3 * R,
     ),
   );
   // 2. Builder (leaf size 4, watertight).

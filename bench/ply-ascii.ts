@@ -20,7 +20,10 @@ export function loadAsciiPly(path: string): LoadedMesh {
   if (!vm || !fm) throw new Error(`${path}: missing vertex or face element`);
   const nv = Number(vm[1]);
   const nf = Number(fm[1]);
-  const vertexProps = header.slice(vm.index, fm.index).split('\n').filter((l) => l.startsWith('property')).length;
+  const vertexProps = header
+    .slice(vm.index, fm.index)
+    .split('\n')
+    .filter((l) => l.startsWith('property')).length;
   let pos = text.indexOf('\n', headerEnd) + 1;
   const len = text.length;
   const nextToken = (): string => {

@@ -86,10 +86,15 @@ const median = (a: number[]) => {
   return s.length % 2 ? s[(s.length - 1) / 2] : 0.5 * (s[s.length / 2 - 1] + s[s.length / 2]);
 };
 
+/**
+ * CPU time of this process in ms (user + system), not wall time: the machine is shared by several engineers, and
+ * CPU time is far less disturbed by other processes taking the cores than the wall clock is.
+ */
 function time(f: () => void): number {
-  const t0 = performance.now();
+  const t0 = process.cpuUsage();
   f();
-  return performance.now() - t0;
+  const d = process.cpuUsage(t0);
+  return (d.user + d.system) / 1000;
 }
 
 async function main() {

@@ -66,7 +66,9 @@ function cameraRays(mesh: Mesh, n: number): Float32Array {
   for (let i = 0; i < n; i++) {
     const px = ((i % side) + 0.5) / side - 0.5;
     const py = (Math.floor(i / side) + 0.5) / side - 0.5;
-    const dx = px * 0.73, dy = py * 0.73, dz = -1;
+    const dx = px * 0.73,
+      dy = py * 0.73,
+      dz = -1;
     const l = Math.hypot(dx, dy, dz);
     rays.set([ctr[0], ctr[1], ctr[2] + 1.2 * diag, dx / l, dy / l, dz / l], 6 * i);
   }
@@ -77,10 +79,12 @@ function cameraRays(mesh: Mesh, n: number): Float32Array {
 function incoherentRays(mesh: Mesh, n: number, seed = 12345): Float32Array {
   const { lo, hi, ctr, diag } = boundsOf(mesh);
   let s = seed;
-  const rnd = (): number => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 4294967296);
+  const rnd = (): number => (s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 4294967296;
   const rays = new Float32Array(6 * n);
   for (let i = 0; i < n; i++) {
-    const z = 2 * rnd() - 1, phi = 2 * Math.PI * rnd(), r = Math.sqrt(1 - z * z);
+    const z = 2 * rnd() - 1,
+      phi = 2 * Math.PI * rnd(),
+      r = Math.sqrt(1 - z * z);
     const o = [ctr[0] + diag * r * Math.cos(phi), ctr[1] + diag * r * Math.sin(phi), ctr[2] + diag * z];
     const d = [0, 1, 2].map((k) => lo[k] + rnd() * (hi[k] - lo[k]) - o[k]);
     const l = Math.hypot(d[0], d[1], d[2]);
@@ -93,7 +97,10 @@ function incoherentRays(mesh: Mesh, n: number, seed = 12345): Float32Array {
 function torusKnot(tubular: number, radial: number, p = 2, q = 3): Mesh {
   const positions = new Float32Array(3 * tubular * radial);
   const curve = (u: number): number[] => {
-    const cu = Math.cos(u), su = Math.sin(u), quOverP = (q / p) * u, cs = Math.cos(quOverP);
+    const cu = Math.cos(u),
+      su = Math.sin(u),
+      quOverP = (q / p) * u,
+      cs = Math.cos(quOverP);
     return [2 * (2 + cs) * 0.5 * cu, 2 * (2 + cs) * su * 0.5, 2 * Math.sin(quOverP) * 0.5];
   };
   for (let i = 0; i < tubular; i++) {
@@ -104,10 +111,12 @@ function torusKnot(tubular: number, radial: number, p = 2, q = 3): Mesh {
     const n = [b[0] + a[0], b[1] + a[1], b[2] + a[2]];
     const bn = [t[1] * n[2] - t[2] * n[1], t[2] * n[0] - t[0] * n[2], t[0] * n[1] - t[1] * n[0]];
     const nn = [bn[1] * t[2] - bn[2] * t[1], bn[2] * t[0] - bn[0] * t[2], bn[0] * t[1] - bn[1] * t[0]];
-    const lb = Math.hypot(bn[0], bn[1], bn[2]), ln = Math.hypot(nn[0], nn[1], nn[2]);
+    const lb = Math.hypot(bn[0], bn[1], bn[2]),
+      ln = Math.hypot(nn[0], nn[1], nn[2]);
     for (let j = 0; j < radial; j++) {
       const v = (j / radial) * Math.PI * 2;
-      const cx = -0.4 * Math.cos(v), cy = 0.4 * Math.sin(v);
+      const cx = -0.4 * Math.cos(v),
+        cy = 0.4 * Math.sin(v);
       for (let k = 0; k < 3; k++) positions[3 * (i * radial + j) + k] = a[k] + cx * (nn[k] / ln) + cy * (bn[k] / lb);
     }
   }
@@ -115,8 +124,10 @@ function torusKnot(tubular: number, radial: number, p = 2, q = 3): Mesh {
   let o = 0;
   for (let i = 0; i < tubular; i++) {
     for (let j = 0; j < radial; j++) {
-      const a = i * radial + j, b = ((i + 1) % tubular) * radial + j;
-      const c = ((i + 1) % tubular) * radial + ((j + 1) % radial), d = i * radial + ((j + 1) % radial);
+      const a = i * radial + j,
+        b = ((i + 1) % tubular) * radial + j;
+      const c = ((i + 1) % tubular) * radial + ((j + 1) % radial),
+        d = i * radial + ((j + 1) % radial);
       indices.set([a, b, d, b, c, d], o);
       o += 6;
     }
@@ -139,7 +150,10 @@ function sphere(n: number): Mesh {
   const idx: number[] = [];
   for (let r = 0; r < rings; r++) {
     for (let s = 0; s < segs; s++) {
-      const a = r * segs + s, b = r * segs + ((s + 1) % segs), c = (r + 1) * segs + s, d = (r + 1) * segs + ((s + 1) % segs);
+      const a = r * segs + s,
+        b = r * segs + ((s + 1) % segs),
+        c = (r + 1) * segs + s,
+        d = (r + 1) * segs + ((s + 1) % segs);
       idx.push(a, c, b, b, c, d);
     }
   }
@@ -175,13 +189,35 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     core.simd = true;
     tb.ts.push(timeIt(() => (tsTree = buildBVH(mesh, { strategy: 'sah-binned' }))));
     tb.three.push(timeIt(() => new MeshBVH(geometry(), { strategy: SAH, maxLeafSize: 4 })));
-    console.log(`  build round ${r}: wasm ${fmt(tb.wasm[r])} scalar ${fmt(tb.wasmScalar[r])} ts ${fmt(tb.ts[r])} three ${fmt(tb.three[r])} ms`);
+    console.log(
+      `  build round ${r}: wasm ${fmt(tb.wasm[r])} scalar ${fmt(tb.wasmScalar[r])} ts ${fmt(tb.ts[r])} three ${fmt(tb.three[r])} ms`,
+    );
   }
-  const mW = median(tb.wasm), mS = median(tb.wasmScalar), mT = median(tb.ts), m3 = median(tb.three);
-  if (dragonPart('build')) row('binned SAH build (16 bins, leaf 4)', `${fmt(mW)} ms`, `TS ${fmt(mT)} ms`, fmt(mW / mT, 2), '<= 0.5');
-  if (dragonPart('build')) row('binned SAH build vs three-mesh-bvh SAH (leaf 4)', `${fmt(mW)} ms`, `three ${fmt(m3)} ms`, fmt(mW / m3, 2), '<= 0.25');
-  if (dragonPart('build')) row('SIMD bin updates: build with / without', `${fmt(mW)} ms`, `scalar ${fmt(mS)} ms`, fmt(mW / mS, 2), '< 1 (gain)');
-  console.log(`  trees identical: ${tsTree.nodeCount === wasmTree.nodeCount && Buffer.from(tsTree.buffer).equals(Buffer.from(wasmTree.buffer))}`);
+  const mW = median(tb.wasm),
+    mS = median(tb.wasmScalar),
+    mT = median(tb.ts),
+    m3 = median(tb.three);
+  if (dragonPart('build'))
+    row('binned SAH build (16 bins, leaf 4)', `${fmt(mW)} ms`, `TS ${fmt(mT)} ms`, fmt(mW / mT, 2), '<= 0.5');
+  if (dragonPart('build'))
+    row(
+      'binned SAH build vs three-mesh-bvh SAH (leaf 4)',
+      `${fmt(mW)} ms`,
+      `three ${fmt(m3)} ms`,
+      fmt(mW / m3, 2),
+      '<= 0.25',
+    );
+  if (dragonPart('build'))
+    row(
+      'SIMD bin updates: build with / without',
+      `${fmt(mW)} ms`,
+      `scalar ${fmt(mS)} ms`,
+      fmt(mW / mS, 2),
+      '< 1 (gain)',
+    );
+  console.log(
+    `  trees identical: ${tsTree.nodeCount === wasmTree.nodeCount && Buffer.from(tsTree.buffer).equals(Buffer.from(wasmTree.buffer))}`,
+  );
 
   // Refit: vertices moved in place, whole engine call (upload positions, refit in WASM, copy the boxes back).
   const moved: Mesh = { positions: mesh.positions.slice(), indices: mesh.indices };
@@ -194,9 +230,19 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     rf.wasm.push(timeIt(() => core.refit(wasmRefitTree, moved)));
     rf.ts.push(timeIt(() => refit(tsRefitTree, moved)));
   }
-  const rW = median(rf.wasm), rT = median(rf.ts);
-  if (dragonPart('refit')) row('refit (engine call incl. upload/copy-back)', `${fmt(rW, 1)} ms`, `TS ${fmt(rT, 1)} ms`, fmt(rW / rT, 2), '<= 20 ms');
-  console.log(`  refit runs wasm [${rf.wasm.map((x) => fmt(x, 1)).join(', ')}] ts [${rf.ts.map((x) => fmt(x, 1)).join(', ')}]`);
+  const rW = median(rf.wasm),
+    rT = median(rf.ts);
+  if (dragonPart('refit'))
+    row(
+      'refit (engine call incl. upload/copy-back)',
+      `${fmt(rW, 1)} ms`,
+      `TS ${fmt(rT, 1)} ms`,
+      fmt(rW / rT, 2),
+      '<= 20 ms',
+    );
+  console.log(
+    `  refit runs wasm [${rf.wasm.map((x) => fmt(x, 1)).join(', ')}] ts [${rf.ts.map((x) => fmt(x, 1)).join(', ')}]`,
+  );
 
   for (const [name, rays] of [
     ['camera', cameraRays(mesh, RAYS)],
@@ -204,17 +250,32 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
   ] as const) {
     if (!dragonPart('trace')) break;
     const n = rays.length / 6;
-    const wT = new Float32Array(n), wP = new Int32Array(n), tT = new Float32Array(n), tP = new Int32Array(n);
+    const wT = new Float32Array(n),
+      wP = new Int32Array(n),
+      tT = new Float32Array(n),
+      tP = new Int32Array(n);
     // Warm-up: uploads the tree to WASM once, gathers the TS leaf-order triangles once.
     core.traceClosest(wasmTree, mesh, rays, wT, wP);
     traceClosestBatch(tsTree, mesh, rays, tT, tP);
-    const tq: Record<string, number[]> = { wasm: [], ts: [] };
+    const tq: Record<string, number[]> = { wasm: [], wasmScalar: [], ts: [] };
     for (let r = 0; r < RUNS; r++) {
       tq.wasm.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
+      core.simdBoxes = false;
+      tq.wasmScalar.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
+      core.simdBoxes = true;
       tq.ts.push(timeIt(() => traceClosestBatch(tsTree, mesh, rays, tT, tP)));
     }
-    const mrW = n / median(tq.wasm) / 1000, mrT = n / median(tq.ts) / 1000;
+    const mrW = n / median(tq.wasm) / 1000,
+      mrT = n / median(tq.ts) / 1000,
+      mrS = n / median(tq.wasmScalar) / 1000;
     row(`closest hit, ${name} rays (Mrays/s)`, fmt(mrW, 2), `TS ${fmt(mrT, 2)}`, `${fmt(mrW / mrT, 2)}x`, '>= 2x');
+    row(
+      `SIMD two-box slab test, ${name} (Mrays/s)`,
+      fmt(mrW, 2),
+      `scalar boxes ${fmt(mrS, 2)}`,
+      `${fmt(mrW / mrS, 2)}x`,
+      '> 1 (gain)',
+    );
     console.log(`  ${name}: hits differing between cores: ${sameHits(wT, wP, tT, tP)} of ${n}`);
   }
 }
@@ -227,34 +288,50 @@ if ((only === 'all' || only === '2m') && !args.includes('--skip-2m')) {
   const times: number[] = [];
   for (let r = 0; r < 3; r++) times.push(timeIt(() => (tree = core.build(knot, { strategy: 'sah-binned' }))));
   const rays = incoherentRays(knot, 100_000, 99);
-  const wT = new Float32Array(100_000), wP = new Int32Array(100_000);
+  const wT = new Float32Array(100_000),
+    wP = new Int32Array(100_000);
   let hits = 0;
   const tt = timeIt(() => (hits = core.traceClosest(tree, knot, rays, wT, wP)));
   // Cross-check a slice of the rays with the TS core on the same tree.
   const k = 5000;
-  const tT = new Float32Array(k), tP = new Int32Array(k);
+  const tT = new Float32Array(k),
+    tP = new Int32Array(k);
   traceClosestBatch(tree, knot, rays.subarray(0, 6 * k), tT, tP);
   const diff = sameHits(wT.subarray(0, k), wP.subarray(0, k), tT, tP);
-  row(`torus knot ${n} tris: WASM build / 100k incoherent rays`, `${fmt(median(times))} ms / ${fmt(tt)} ms`,
-    `${hits} hits, ${diff} of ${k} differ from TS`, '-', 'builds and answers');
+  row(
+    `torus knot ${n} tris: WASM build / 100k incoherent rays`,
+    `${fmt(median(times))} ms / ${fmt(tt)} ms`,
+    `${hits} hits, ${diff} of ${k} differ from TS`,
+    '-',
+    'builds and answers',
+  );
   console.log(`  2M: ${tree.nodeCount} nodes, WASM memory ${fmt(core.memoryBytes / 2 ** 20)} MiB`);
 }
 
 // ---------------- threshold ----------------
 if (only === 'all' || only === 'threshold') {
   console.log('threshold: build (sah-binned) + 4096 incoherent rays, per mesh size (medians of 15 rounds)');
-  for (const target of [128, 512, 2048, 8192, 32768, 131072]) {
+  for (const target of [8, 32, 128, 512, 2048, 8192, 32768, 131072]) {
     const m = sphere(target);
     const n = (m.indices as Uint32Array).length / 3;
     const rays = incoherentRays(m, 4096, 5);
-    const oT = new Float32Array(4096), oP = new Int32Array(4096);
-    const tw: number[] = [], tt: number[] = [];
+    const oT = new Float32Array(4096),
+      oP = new Int32Array(4096);
+    const tw: number[] = [],
+      tt: number[] = [];
     for (let r = 0; r < 15; r++) {
       tw.push(timeIt(() => core.traceClosest(core.build(m), m, rays, oT, oP)));
       tt.push(timeIt(() => traceClosestBatch(buildBVH(m), m, rays, oT, oP)));
     }
-    const w = median(tw.slice(3)), t = median(tt.slice(3));
-    row(`threshold: ${n} tris, build + 4096 rays`, `${fmt(w, 2)} ms`, `TS ${fmt(t, 2)} ms`, fmt(w / t, 2), '< 1 = WASM faster');
+    const w = median(tw.slice(3)),
+      t = median(tt.slice(3));
+    row(
+      `threshold: ${n} tris, build + 4096 rays`,
+      `${fmt(w, 2)} ms`,
+      `TS ${fmt(t, 2)} ms`,
+      fmt(w / t, 2),
+      '< 1 = WASM faster',
+    );
   }
 }
 

@@ -3,12 +3,12 @@
  * bounds, parent, depth, primitive range), the current node, the last split and the SAH candidates evaluated at the
  * current node — computed by the generic Timeline (timeline.ts) from the build event stream.
  *
- * Per-node facts never change once a node exists, so they are stored once, at append time, in flat arrays indexed
- * by creation order (BuildNodes); a state only says how many nodes exist (`nodesCreated`) plus a few scalars, which
+ * Per-node facts never change once a node exists, so they are read from the node-created events through an index
+ * by creation order (BuildNodes, filled when the timeline indexes the events: in the background, or on demand); a state only says how many nodes exist (`nodesCreated`) plus a few scalars, which
  * keeps checkpoints tiny even for the 871k-triangle dragon (about 3 million events).
  */
 import type { BuildEvent } from './events';
-import { Timeline, type StepReducer } from './timeline';
+import { Timeline, type StepReducer, type TimelineOptions } from './timeline';
 import {
   K_BUILD_DONE,
   K_LEAF_MADE,
@@ -40,57 +40,97 @@ export interface BuildStepState {
   done: number;
 }
 
-/** Per-node facts in creation order (grown as events arrive). */
+/**
+ * Per-node facts in creation order. They live in the node-created events themselves; this index only records where
+ * (batch, slot) each node's event is, so a 600k-node build adds 12 bytes per node on the page and nothing is copied.
+ * k = creation order (0 = root); node ids are the tree's node indices.
+ */
 export class BuildNodes {
   count = 0;
-  id = new Int32Array(1024);
-  parent = new Int32Array(1024);
-  depth = new Int32Array(1024);
-  first = new Int32Array(1024);
-  primCount = new Int32Array(1024);
-  /** 6 f64 per node: min xyz, max xyz (the builder's exact bounds, before f32 outward rounding). */
-  bounds = new Float64Array(6 * 1024);
-  /** Event index at which the node became a leaf (-1: inner or not yet decided). Indexed by creation order. */
-  leafStep = new Int32Array(1024);
-  /** Creation order of node id (inverse of `id`), -1 if not created. */
-  orderOf = new Int32Array(1024).fill(-1);
+  private batches: EventBatch[] = [];
+  private batchOf = new Int32Array(1024);
+  private slotOf = new Int32Array(1024);
+  /** Event index at which the k-th node became a leaf (-1: inner or not decided yet). */
+  private leafAt = new Int32Array(1024);
+  /** Creation order + 1 of node id (0: not created), so fresh zeroed arrays need no filling. */
+  private orderById = new Int32Array(1024);
 
-  private grow(): void {
-    const g = <T extends Int32Array | Float64Array>(a: T): T => {
-      const b = new (a.constructor as { new (n: number): T })(a.length * 2);
+  /** Sizes the index once for a build of `triangles` triangles (at most 2n - 1 nodes), so it never regrows. */
+  reserve(nodes: number): void {
+    if (nodes <= this.batchOf.length) return;
+    const grow = (a: Int32Array) => {
+      const b = new Int32Array(nodes);
       b.set(a);
       return b;
     };
-    this.id = g(this.id);
-    this.parent = g(this.parent);
-    this.depth = g(this.depth);
-    this.first = g(this.first);
-    this.primCount = g(this.primCount);
-    this.bounds = g(this.bounds);
-    this.leafStep = g(this.leafStep);
+    this.batchOf = grow(this.batchOf);
+    this.slotOf = grow(this.slotOf);
+    this.leafAt = grow(this.leafAt);
+    this.orderById = grow(this.orderById);
   }
 
-  add(id: number, parent: number, depth: number, first: number, count: number, bounds: Float64Array, off: number) {
-    if (this.count === this.id.length) this.grow();
-    const k = this.count++;
-    this.id[k] = id;
-    this.parent[k] = parent;
-    this.depth[k] = depth;
-    this.first[k] = first;
-    this.primCount[k] = count;
-    this.leafStep[k] = -1;
-    for (let w = 0; w < 6; w++) this.bounds[6 * k + w] = bounds[off + w];
-    while (id >= this.orderOf.length) {
-      const b = new Int32Array(this.orderOf.length * 2).fill(-1);
-      b.set(this.orderOf);
-      this.orderOf = b;
+  add(batch: EventBatch, slot: number): void {
+    const k = this.count;
+    if (k === this.batchOf.length) this.reserve(2 * k);
+    const id = batch.a[slot];
+    if (id >= this.orderById.length) this.reserve(Math.max(2 * this.orderById.length, id + 1));
+    let bi = this.batches.length - 1;
+    if (bi < 0 || this.batches[bi] !== batch) {
+      this.batches.push(batch);
+      bi++;
     }
-    this.orderOf[id] = k;
+    this.batchOf[k] = bi;
+    this.slotOf[k] = slot;
+    this.leafAt[k] = -1;
+    this.orderById[id] = k + 1;
+    this.count = k + 1;
   }
 
-  /** True when the node created k-th is a leaf as of `step`. */
+  markLeaf(id: number, step: number): boolean {
+    const k = id >= 0 && id < this.orderById.length ? this.orderById[id] - 1 : -1;
+    if (k < 0) return false;
+    this.leafAt[k] = step;
+    return true;
+  }
+
+  private col(k: number, c: 'a' | 'b' | 'c' | 'd' | 'e'): number {
+    if (!(k >= 0 && k < this.count)) throw new RangeError(`node ${k} (creation order) is not created yet`);
+    return this.batches[this.batchOf[k]][c][this.slotOf[k]];
+  }
+  /** Node id (tree node index) of the k-th node created. */
+  id(k: number): number {
+    return this.col(k, 'a');
+  }
+  /** Parent node id (-1 for the root). */
+  parent(k: number): number {
+    return this.col(k, 'b');
+  }
+  depth(k: number): number {
+    return this.col(k, 'c');
+  }
+  /** First primitive of the node's range (offset into primIndices). */
+  first(k: number): number {
+    return this.col(k, 'd');
+  }
+  /** Number of primitives under the node. */
+  primCount(k: number): number {
+    return this.col(k, 'e');
+  }
+  /** The builder's exact bounds (min xyz, max xyz; f64, before the tree's f32 outward rounding) into `out`. */
+  bounds(k: number, out: Float64Array | number[] = new Float64Array(6)): Float64Array | number[] {
+    if (!(k >= 0 && k < this.count)) throw new RangeError(`node ${k} (creation order) is not created yet`);
+    const b = this.batches[this.batchOf[k]];
+    const o = b.x[this.slotOf[k]];
+    for (let w = 0; w < 6; w++) out[w] = b.extra[o + w];
+    return out;
+  }
+  /** Creation order of a node id, or -1. */
+  orderOf(id: number): number {
+    return id >= 0 && id < this.orderById.length ? this.orderById[id] - 1 : -1;
+  }
+  /** True when the k-th node created is a leaf as of `step`. */
   isLeafAt(k: number, step: number): boolean {
-    const s = this.leafStep[k];
+    const s = this.leafAt[k];
     return s >= 0 && s <= step;
   }
 }
@@ -143,18 +183,29 @@ export const buildReducer: StepReducer<BuildStepState> = {
 export class BuildTimeline extends Timeline<BuildStepState> {
   readonly nodes: BuildNodes;
 
-  constructor(checkpointEvery = 1024) {
+  constructor(checkpointEvery = 1024, options: TimelineOptions = {}) {
     const nodes = new BuildNodes();
-    super(buildReducer, checkpointEvery, (b, i, index) => {
-      const k = b.kind[i];
-      if (k === K_NODE_CREATED) nodes.add(b.a[i], b.b[i], b.c[i], b.d[i], b.e[i], b.extra, b.x[i]);
-      else if (k === K_LEAF_MADE) {
-        const order = nodes.orderOf[b.a[i]];
-        if (order === undefined || order < 0) throw new Error(`event ${index}: leaf-made for unknown node ${b.a[i]}`);
-        nodes.leafStep[order] = index;
-      }
-    });
+    super(
+      buildReducer,
+      checkpointEvery,
+      (b, i, index) => {
+        const k = b.kind[i];
+        if (k === K_NODE_CREATED) {
+          if (nodes.count === 0) nodes.reserve(Math.max(1, 2 * b.e[i] - 1));
+          nodes.add(b, i);
+        } else if (k === K_LEAF_MADE && !nodes.markLeaf(b.a[i], index)) {
+          throw new Error(`event ${index}: leaf-made for unknown node ${b.a[i]}`);
+        }
+      },
+      options,
+    );
     this.nodes = nodes;
+  }
+
+  /** Per-node facts known so far: complete up to the cursor (indexes on demand up to `step` when asked). */
+  nodesUpTo(step: number): BuildNodes {
+    this.ensureIndexed(step);
+    return this.nodes;
   }
 
   /** The decoded last split of a state (null if none yet). */

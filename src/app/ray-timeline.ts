@@ -4,7 +4,7 @@
  * generic Timeline (timeline.ts) from the traversal event stream (see events.ts for the event order).
  */
 import type { PruneReason } from './events';
-import { Timeline, type StepReducer } from './timeline';
+import { Timeline, type StepReducer, type TimelineOptions } from './timeline';
 import {
   K_BOX_TESTED,
   K_CHILD_ORDER,
@@ -131,7 +131,7 @@ export const rayReducer: StepReducer<RayStepState> = {
 };
 
 export class RayTimeline extends Timeline<RayStepState> {
-  constructor(checkpointEvery = 64) {
-    super(rayReducer, checkpointEvery);
+  constructor(checkpointEvery = 64, options: TimelineOptions = {}) {
+    super(rayReducer, checkpointEvery, null, options);
   }
 }

@@ -22,7 +22,8 @@
  *   // Timelines (timeline.ts, build-timeline.ts, ray-timeline.ts)
  *   tl.length, tl.cursor (-1 = start), tl.seek(k), tl.step(+1 | -1), tl.state(), tl.event(i), tl.events(a, b),
  *   tl.complete, tl.subscribe(fn)
- *   BuildTimeline.nodes: per-node bounds/parent/depth/range in creation order; state.nodesCreated says how many
+ *   BuildTimeline.nodesUpTo(step) -> BuildNodes, per node in creation order k (0 = root): id(k), parent(k), depth(k),
+ *   first(k), primCount(k), bounds(k, out?), orderOf(nodeId), isLeafAt(k, step); state.nodesCreated says how many
  *   exist at the cursor; lastSplitOf(state), candidatesOf(state), doneOf(state) decode the split details.
  *   RayStepState: stack, currentNode, visited, pruned, boxes, tested, best, counters, done.
  *

@@ -4,6 +4,10 @@
  * every `checkpointEvery` events, made as events are appended) by applying at most checkpointEvery events — never by
  * re-running the algorithm. Stepping forward by one applies one event to the current state.
  *
+ * Appending only stores a batch (the page's message handler stays cheap however fast events stream in); the
+ * checkpoints are made by an indexer that runs in short background slices (at most ~6 ms each, so it never makes a
+ * long task) or on demand when a seek needs them.
+ *
  * Cursor -1 is the start (nothing has happened yet); cursor length - 1 is the end.
  * States returned by state()/seek()/step() are owned by the timeline and change on the next cursor move; use
  * stateAt(k) for an independent copy.
@@ -21,6 +25,14 @@ export interface StepReducer<S> {
 /** Per-append hook for data that does not depend on the cursor (e.g. each node's bounds, known once created). */
 export type AppendHook = (batch: EventBatch, i: number, index: number) => void;
 
+export interface TimelineOptions {
+  /** Index in background slices after each append (default true where setTimeout exists). */
+  background?: boolean;
+}
+
+/** Longest background indexing slice, ms. */
+const SLICE_MS = 4;
+
 export class Timeline<S> {
   private readonly batches: EventBatch[] = [];
   private readonly starts: number[] = [];
@@ -31,13 +43,21 @@ export class Timeline<S> {
   private cursorIndex = -1;
   private finished = false;
   private readonly listeners = new Set<() => void>();
+  /** Events applied to `head` (and hooked) so far. */
+  private indexedCount = 0;
+  private indexBatch = 0;
+  private indexSlot = 0;
+  private scheduled = false;
+  private readonly background: boolean;
 
   constructor(
     readonly reducer: StepReducer<S>,
     readonly checkpointEvery = 256,
     private readonly onAppend: AppendHook | null = null,
+    options: TimelineOptions = {},
   ) {
     if (!(checkpointEvery >= 1)) throw new RangeError('checkpointEvery must be >= 1');
+    this.background = options.background ?? typeof setTimeout === 'function';
     this.head = reducer.initial();
     this.checkpoints.push(reducer.clone(this.head));
     this.cur = reducer.initial();
@@ -61,6 +81,11 @@ export class Timeline<S> {
     return () => this.listeners.delete(fn);
   }
 
+  /** Events already indexed (checkpointed); the rest are indexed in the background or on demand. */
+  get indexed(): number {
+    return this.indexedCount;
+  }
+
   /** Appends a batch; its first global index must continue the log (batches arrive in order, none lost). */
   append(batch: EventBatch): void {
     if (this.finished) throw new Error('timeline is complete; no more events can be appended');
@@ -70,17 +95,60 @@ export class Timeline<S> {
     if (batch.count === 0) return;
     this.batches.push(batch);
     this.starts.push(batch.first);
+    this.total += batch.count;
+    this.schedule();
+    this.emit();
+  }
+
+  private schedule(): void {
+    if (!this.background || this.scheduled || this.indexedCount >= this.total) return;
+    this.scheduled = true;
+    setTimeout(() => {
+      this.scheduled = false;
+      const end = performance.now() + SLICE_MS;
+      while (this.indexedCount < this.total && performance.now() < end) {
+        this.indexTo(Math.min(this.total, this.indexedCount + 1024) - 1);
+      }
+      this.schedule();
+    }, 0);
+  }
+
+  /** Applies events indexed .. k (inclusive) to the head state, making checkpoints and calling the hook. */
+  private indexTo(k: number): void {
     const K = this.checkpointEvery;
     const r = this.reducer;
     const hook = this.onAppend;
-    let index = this.total;
-    for (let i = 0; i < batch.count; i++, index++) {
-      if (hook !== null) hook(batch, i, index);
-      r.apply(this.head, batch, i, index);
-      if ((index + 1) % K === 0) this.checkpoints.push(r.clone(this.head));
+    const head = this.head;
+    let index = this.indexedCount;
+    let bi = this.indexBatch;
+    let i = this.indexSlot;
+    while (index <= k) {
+      const b = this.batches[bi];
+      const n = Math.min(b.count, i + (k - index) + 1);
+      for (; i < n; i++, index++) {
+        if (hook !== null) hook(b, i, index);
+        r.apply(head, b, i, index);
+        if ((index + 1) % K === 0) this.checkpoints.push(r.clone(head));
+      }
+      if (i === b.count) {
+        bi++;
+        i = 0;
+      }
     }
-    this.total = index;
-    this.emit();
+    this.indexedCount = index;
+    this.indexBatch = bi;
+    this.indexSlot = i;
+  }
+
+  /** Makes sure events 0..k are indexed (per-event hooks run, checkpoints exist). */
+  ensureIndexed(k: number): void {
+    const kk = Math.min(k, this.total - 1);
+    if (kk >= this.indexedCount) this.indexTo(kk);
+  }
+
+  /** Indexes everything received so far (synchronously). */
+  indexAll(): void {
+    if (this.indexedCount < this.total) this.indexTo(this.total - 1);
   }
 
   /** Marks the log complete. */
@@ -142,6 +210,7 @@ export class Timeline<S> {
   /** A fresh state after events 0..k (k = -1: the start), from the nearest checkpoint at or before k. */
   stateAt(k: number): S {
     const kk = this.clampStep(k);
+    if (kk >= this.indexedCount) this.indexTo(kk);
     const j = Math.floor((kk + 1) / this.checkpointEvery);
     const s = this.reducer.clone(this.checkpoints[j]);
     this.applyRange(s, j * this.checkpointEvery, kk);
@@ -156,6 +225,7 @@ export class Timeline<S> {
   /** Moves the cursor to step k (clamped to -1 .. length - 1) and returns the state there. */
   seek(k: number): S {
     const kk = this.clampStep(k);
+    if (kk >= this.indexedCount) this.indexTo(kk);
     if (kk === this.cursorIndex) return this.cur;
     if (kk > this.cursorIndex && kk - this.cursorIndex <= this.checkpointEvery) {
       this.applyRange(this.cur, this.cursorIndex + 1, kk);
@@ -178,6 +248,7 @@ export class Timeline<S> {
 
   /** The state after every event received so far. */
   final(): S {
+    this.indexAll();
     return this.reducer.clone(this.head);
   }
 }

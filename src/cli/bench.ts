@@ -72,14 +72,6 @@ export function countDisagreements(a: Float32Array, b: Float32Array): number {
   return n;
 }
 
-/** Median time (ms) of `repeat` runs of `run`, after one untimed warm-up on a prefix. */
-function timeTrace(repeat: number, warm: () => void, run: () => void): number {
-  warm();
-  const times: number[] = [];
-  for (let k = 0; k < repeat; k++) times.push(timeMs(run));
-  return median(times);
-}
-
 /** The first `maxTriangles` triangles of a mesh (for warm-up builds). */
 function prefixMesh(mesh: Mesh, maxTriangles: number): Mesh {
   if (triangleCount(mesh) <= maxTriangles) return mesh;
@@ -88,6 +80,74 @@ function prefixMesh(mesh: Mesh, maxTriangles: number): Mesh {
 }
 
 const mrays = (count: number, ms: number) => (ms > 0 ? count / (ms * 1000) : Infinity);
+
+/** One tree builder in the comparison: build (timed), then trace; the last built tree is kept. */
+interface Contender {
+  label: string;
+  builtStrategy?: () => string;
+  warmUp(prefix: Mesh, rays: Float32Array): void;
+  /** Builds a new tree (replacing the previous one); returns the build time in ms (preparation excluded). */
+  build(): number;
+  sahCost(): number;
+  /** Closest hits of `rays` into outT (Infinity on a miss); returns the hit count. */
+  trace(rays: Float32Array, outT: Float32Array): number;
+  dispose(): void;
+}
+
+function oursContender(engine: Engine, mesh: Mesh, strategy: Strategy, leaf: number): Contender {
+  const options: BuildOptions = { strategy, maxLeafSize: leaf };
+  const traceOptions = { triangle: 'watertight' as const, counters: null };
+  let tree: EngineTree | null = null;
+  let outPrim = new Int32Array(0);
+  const current = () => tree as EngineTree;
+  const trace = (t: EngineTree, rays: Float32Array, outT: Float32Array) => {
+    if (outPrim.length < outT.length) outPrim = new Int32Array(outT.length);
+    return engine.traceClosest(t, rays, outT, outPrim, traceOptions);
+  };
+  return {
+    label: `ours ${strategy}`,
+    builtStrategy: () => current().strategy,
+    warmUp(prefix, rays) {
+      const t = engine.build(prefix, options);
+      trace(t, rays, new Float32Array(rays.length / 6));
+      engine.dispose(t);
+    },
+    build() {
+      if (tree) engine.dispose(tree);
+      tree = null;
+      return timeMs(() => (tree = engine.build(mesh, options)));
+    },
+    sahCost: () => engine.metrics(current()).sahCost,
+    trace: (rays, outT) => trace(current(), rays, outT),
+    dispose() {
+      if (tree) engine.dispose(tree);
+      tree = null;
+    },
+  };
+}
+
+function threeContender(mesh: Mesh, strategy: ThreeStrategy, leaf: number): Contender {
+  let bvh: MeshBVH | null = null;
+  const tris = triangleCount(mesh);
+  const current = () => bvh as MeshBVH;
+  return {
+    label: `three-mesh-bvh ${strategy}`,
+    warmUp(prefix, rays) {
+      traceThree(buildThreeBvh(meshGeometry(prefix), strategy, leaf), rays, new Float32Array(rays.length / 6));
+    },
+    build() {
+      bvh = null;
+      // A fresh geometry each time (outside the timing): MeshBVH reorders the index it is given.
+      const geometry: BufferGeometry = meshGeometry(mesh);
+      return timeMs(() => (bvh = buildThreeBvh(geometry, strategy, leaf)));
+    },
+    sahCost: () => threeSahCost(current(), tris),
+    trace: (rays, outT) => traceThree(current(), rays, outT),
+    dispose() {
+      bvh = null;
+    },
+  };
+}
 
 async function benchMesh(
   name: string,
@@ -104,94 +164,62 @@ async function benchMesh(
   };
   const warmCount = Math.min(opts.rays, 2000);
   const traceRepeat = Math.min(opts.repeat, 3);
+  const contenders: Contender[] = [
+    ...STRATEGIES.map((s) => oursContender(engine, mesh, s, opts.leaf)),
+    ...THREE_STRATEGIES.map((s) => threeContender(mesh, s, opts.leaf)),
+  ];
+  const n = contenders.length;
 
-  // three-mesh-bvh first: its SAH hits are the reference for the disagreement counts.
-  const theirs: BuilderResult[] = [];
-  const reference: Record<string, Float32Array> = {};
-  const warmGeometry = meshGeometry(prefixMesh(mesh, 20_000));
-  for (const strategy of THREE_STRATEGIES) {
-    buildThreeBvh(warmGeometry.clone(), strategy, opts.leaf);
-    const times: number[] = [];
-    let bvh: MeshBVH | null = null;
-    for (let k = 0; k < opts.repeat; k++) {
-      log(`bench: ${name}: three-mesh-bvh ${strategy} build ${k + 1}/${opts.repeat}`);
-      const geometry: BufferGeometry = meshGeometry(mesh);
-      times.push(timeMs(() => (bvh = buildThreeBvh(geometry, strategy, opts.leaf))));
-    }
-    const built = bvh as unknown as MeshBVH;
-    const result: BuilderResult = {
-      builder: `three-mesh-bvh ${strategy}`,
-      buildMs: median(times),
-      sahCost: threeSahCost(built, tris),
-      cameraMrays: 0,
-      incoherentMrays: 0,
-      cameraHits: 0,
-      incoherentHits: 0,
-      disagreements: { camera: 0, incoherent: 0 },
-    };
-    for (const kind of ['camera', 'incoherent'] as const) {
-      log(`bench: ${name}: three-mesh-bvh ${strategy} ${kind} rays`);
-      const { rays, count } = sets[kind];
-      const outT = new Float32Array(count);
-      let hits = 0;
-      const ms = timeTrace(
-        traceRepeat,
-        () => traceThree(built, rays.subarray(0, warmCount * 6), outT),
-        () => (hits = traceThree(built, rays, outT)),
-      );
-      result[`${kind}Mrays`] = mrays(count, ms);
-      result[`${kind}Hits`] = hits;
-      if (strategy === 'SAH') reference[kind] = outT;
-      else result.disagreements[kind] = countDisagreements(outT, reference[kind]);
-    }
-    theirs.push(result);
-  }
-
-  // One untimed build of a small prefix per strategy first, so the first strategy measured does not
-  // also pay for JIT compilation of the shared code.
+  // Untimed warm-up on a small prefix, so the first contender measured does not also pay for JIT
+  // compilation of shared code.
   const warmMesh = prefixMesh(mesh, 20_000);
-  const ours: BuilderResult[] = [];
-  for (const strategy of STRATEGIES) {
-    const options: BuildOptions = { strategy, maxLeafSize: opts.leaf };
-    engine.dispose(engine.build(warmMesh, options));
-    const times: number[] = [];
-    let tree: EngineTree | null = null;
-    for (let k = 0; k < opts.repeat; k++) {
-      log(`bench: ${name}: ours ${strategy} build ${k + 1}/${opts.repeat}`);
-      if (tree) engine.dispose(tree);
-      times.push(timeMs(() => (tree = engine.build(mesh, options))));
+  for (const c of contenders) c.warmUp(warmMesh, sets.incoherent.rays.subarray(0, warmCount * 6));
+
+  // Round-robin, starting one contender later each round: on a shared, noisy machine a slow phase
+  // then hits every contender alike instead of whichever happened to run during it.
+  const buildTimes: number[][] = contenders.map(() => []);
+  for (let k = 0; k < opts.repeat; k++) {
+    log(`bench: ${name}: builds, round ${k + 1}/${opts.repeat}`);
+    for (let j = 0; j < n; j++) {
+      const i = (j + k) % n;
+      buildTimes[i].push(contenders[i].build());
     }
-    const built = tree as unknown as EngineTree;
-    const result: BuilderResult = {
-      builder: `ours ${strategy}`,
-      builtStrategy: built.strategy,
-      buildMs: median(times),
-      sahCost: engine.metrics(built).sahCost,
-      cameraMrays: 0,
-      incoherentMrays: 0,
-      cameraHits: 0,
-      incoherentHits: 0,
-      disagreements: { camera: 0, incoherent: 0 },
-    };
-    for (const kind of ['camera', 'incoherent'] as const) {
-      log(`bench: ${name}: ours ${strategy} ${kind} rays`);
-      const { rays, count } = sets[kind];
-      const outT = new Float32Array(count);
-      const outPrim = new Int32Array(count);
-      const traceOptions = { triangle: 'watertight' as const, counters: null };
-      let hits = 0;
-      const ms = timeTrace(
-        traceRepeat,
-        () => engine.traceClosest(built, rays.subarray(0, warmCount * 6), outT, outPrim, traceOptions),
-        () => (hits = engine.traceClosest(built, rays, outT, outPrim, traceOptions)),
-      );
-      result[`${kind}Mrays`] = mrays(count, ms);
-      result[`${kind}Hits`] = hits;
-      result.disagreements[kind] = countDisagreements(outT, reference[kind]);
-    }
-    engine.dispose(built);
-    ours.push(result);
   }
+  const outT = contenders.map(() => ({ camera: new Float32Array(opts.rays), incoherent: new Float32Array(opts.rays) }));
+  const traceTimes = contenders.map(() => ({ camera: [] as number[], incoherent: [] as number[] }));
+  const hits = contenders.map(() => ({ camera: 0, incoherent: 0 }));
+  for (const kind of ['camera', 'incoherent'] as const) {
+    for (const c of contenders) c.trace(sets[kind].rays.subarray(0, warmCount * 6), outT[0][kind]);
+    for (let k = 0; k < traceRepeat; k++) {
+      log(`bench: ${name}: ${kind} rays, round ${k + 1}/${traceRepeat}`);
+      for (let j = 0; j < n; j++) {
+        const i = (j + k) % n;
+        let h = 0;
+        traceTimes[i][kind].push(timeMs(() => (h = contenders[i].trace(sets[kind].rays, outT[i][kind]))));
+        hits[i][kind] = h;
+      }
+    }
+  }
+
+  // three-mesh-bvh SAH's hits are the reference for the disagreement counts.
+  const ref = outT[STRATEGIES.length];
+  const results: BuilderResult[] = contenders.map((c, i) => ({
+    builder: c.label,
+    ...(c.builtStrategy ? { builtStrategy: c.builtStrategy() } : {}),
+    buildMs: median(buildTimes[i]),
+    sahCost: c.sahCost(),
+    cameraMrays: mrays(opts.rays, median(traceTimes[i].camera)),
+    incoherentMrays: mrays(opts.rays, median(traceTimes[i].incoherent)),
+    cameraHits: hits[i].camera,
+    incoherentHits: hits[i].incoherent,
+    disagreements: {
+      camera: countDisagreements(outT[i].camera, ref.camera),
+      incoherent: countDisagreements(outT[i].incoherent, ref.incoherent),
+    },
+  }));
+  for (const c of contenders) c.dispose();
+  const ours = results.slice(0, STRATEGIES.length);
+  const theirs = results.slice(STRATEGIES.length);
 
   const ratios: Ratio[] = [];
   ours.forEach((o, i) => {

@@ -19,7 +19,9 @@ export interface RefitResult {
 export function refit(bvh: BVH, mesh: Mesh): RefitResult {
   validateMesh(mesh);
   if (triangleCountOf(mesh) !== bvh.triangleCount) {
-    throw new RangeError(`refit needs the same triangles: tree has ${bvh.triangleCount}, mesh ${triangleCountOf(mesh)}`);
+    throw new RangeError(
+      `refit needs the same triangles: tree has ${bvh.triangleCount}, mesh ${triangleCountOf(mesh)}`,
+    );
   }
   const tris = gatherLeafTriangles(
     mesh,
@@ -52,12 +54,12 @@ export function refitBounds(bvh: BVH, tris: Float32Array): void {
         const x = tris[v];
         const y = tris[v + 1];
         const z = tris[v + 2];
-        if (x < x0) x0 = x;
-        if (x > x1) x1 = x;
-        if (y < y0) y0 = y;
-        if (y > y1) y1 = y;
-        if (z < z0) z0 = z;
-        if (z > z1) z1 = z;
+        x0 = Math.min(x0, x);
+        x1 = Math.max(x1, x);
+        y0 = Math.min(y0, y);
+        y1 = Math.max(y1, y);
+        z0 = Math.min(z0, z);
+        z1 = Math.max(z1, z);
       }
     } else {
       const l = o + NODE_WORDS;

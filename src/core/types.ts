@@ -58,7 +58,14 @@ export interface BVH {
  * `bounds` is [minX, minY, minZ, maxX, maxY, maxZ]; the array may be reused by the builder after the call.
  */
 export interface BuildRecorder {
-  nodeCreated(node: number, parent: number, depth: number, bounds: ArrayLike<number>, first: number, count: number): void;
+  nodeCreated(
+    node: number,
+    parent: number,
+    depth: number,
+    bounds: ArrayLike<number>,
+    first: number,
+    count: number,
+  ): void;
   /** SAH only: candidate split positions on one axis and their SAH costs (n entries, capped by the builder). */
   splitCandidates(node: number, axis: number, positions: ArrayLike<number>, costs: ArrayLike<number>, n: number): void;
   /** The split made at `node`: axis, plane position, its cost and the cost of making the node a leaf instead. */

@@ -21,7 +21,11 @@ export function validateMesh(mesh: Mesh): void {
       throw new MeshError('index-count', idx.length, `index count ${idx.length} is not divisible by 3`);
     }
   } else if (vertexCount % 3 !== 0) {
-    throw new MeshError('vertex-count', vertexCount, `non-indexed mesh has ${vertexCount} vertices, not divisible by 3`);
+    throw new MeshError(
+      'vertex-count',
+      vertexCount,
+      `non-indexed mesh has ${vertexCount} vertices, not divisible by 3`,
+    );
   }
   for (let i = 0; i < p.length; i++) {
     const x = p[i];
@@ -37,7 +41,11 @@ export function validateMesh(mesh: Mesh): void {
     for (let i = 0; i < idx.length; i++) {
       const k = idx[i];
       if (k !== Math.floor(k) || k < 0) {
-        throw new MeshError('non-integer-index', i, `index ${i} (triangle ${(i / 3) | 0}) is ${k}, not a non-negative integer`);
+        throw new MeshError(
+          'non-integer-index',
+          i,
+          `index ${i} (triangle ${(i / 3) | 0}) is ${k}, not a non-negative integer`,
+        );
       }
       if (k >= vertexCount) {
         throw new MeshError(

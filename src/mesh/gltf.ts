@@ -19,8 +19,8 @@ const CHUNK_JSON = 0x4e4f534a;
 const CHUNK_BIN = 0x004e4942;
 const LOADER_TIMEOUT_MS = 120_000;
 const MAX_ZERO_ACCESSOR_BYTES = 1 << 28;
-/** Extensions that only affect appearance: safe to drop together with the materials. */
-const APPEARANCE_EXTENSION =
+/** Extensions that only affect appearance (dropped with the materials) or need no support code (quantization). */
+const DROPPABLE_EXTENSION =
   /^(KHR_materials_|KHR_texture_|EXT_texture_|KHR_lights_punctual$|MSFT_texture_dds$|KHR_mesh_quantization$)/;
 
 interface GlbParts {
@@ -192,7 +192,7 @@ function sanitizeGltf(fileName: string, text: string, glbBin: Uint8Array | null)
   if (Array.isArray(doc.nodes)) for (const n of doc.nodes) if (isObject(n)) delete n.skin;
   for (const key of ['extensionsRequired', 'extensionsUsed']) {
     const list = doc[key];
-    if (Array.isArray(list)) doc[key] = list.filter((e) => typeof e === 'string' && !APPEARANCE_EXTENSION.test(e));
+    if (Array.isArray(list)) doc[key] = list.filter((e) => typeof e === 'string' && !DROPPABLE_EXTENSION.test(e));
   }
   return buildGlb(JSON.stringify(doc), datas.length > 0 ? combined : null);
 }

@@ -182,6 +182,9 @@ export class Visualizer {
         this.tree.setHovered(this.hoveredNode);
         this.update();
       },
+      onSelectBox: (box) => {
+        this.tree.select(box >= 0 && this.boxes ? this.boxes.nodeIds[box] : -1);
+      },
     });
     this.view.onCamera((moving) => this.cameraChanged(moving));
 
@@ -295,7 +298,16 @@ export class Visualizer {
     const d = [target[0] - origin[0], target[1] - origin[1], target[2] - origin[2]];
     const len = Math.hypot(d[0], d[1], d[2]);
     if (!(len > 0)) return null;
-    return { ox: origin[0], oy: origin[1], oz: origin[2], dx: d[0] / len, dy: d[1] / len, dz: d[2] / len, tMin: 0, tMax: Infinity };
+    return {
+      ox: origin[0],
+      oy: origin[1],
+      oz: origin[2],
+      dx: d[0] / len,
+      dy: d[1] / len,
+      dz: d[2] / len,
+      tMin: 0,
+      tMax: Infinity,
+    };
   }
 
   private aimAt(point: Vec3): void {
@@ -451,8 +463,10 @@ export class Visualizer {
   // ---- drawing the state ----
 
   private describeStep(k: number): string {
-    if (this.mode === 'ray' && this.rayTl && k >= 0) return describeTraversalEvent(this.rayTl.event(k) as TraversalEvent);
-    if (this.mode === 'build' && this.build && k >= 0) return describeBuildEvent(this.build.timeline.event(k) as BuildEvent);
+    if (this.mode === 'ray' && this.rayTl && k >= 0)
+      return describeTraversalEvent(this.rayTl.event(k) as TraversalEvent);
+    if (this.mode === 'build' && this.build && k >= 0)
+      return describeBuildEvent(this.build.timeline.event(k) as BuildEvent);
     return 'start';
   }
 
@@ -501,7 +515,8 @@ export class Visualizer {
   }
 
   private heatNarration(): string {
-    if (!this.heat) return 'Each pixel is one camera ray, coloured by how many tests it cost. Turn the camera to see another view.';
+    if (!this.heat)
+      return 'Each pixel is one camera ray, coloured by how many tests it cost. Turn the camera to see another view.';
     const t = this.heat.result.totals;
     return `One ray per pixel: ${(t.boxTests / Math.max(1, t.rays)).toFixed(1)} box tests and ${(
       t.triangleTests / Math.max(1, t.rays)
@@ -580,7 +595,11 @@ export class Visualizer {
       if (o) overlay.push(o);
       // A missed box that is pruned at this very step gets the prune label instead.
       if (event && event.kind === 'pruned' && event.node === b.node) continue;
-      labels.push({ position: this.labelPoint(b.node), text: b.hit ? '✓ hit' : '✗ miss', kind: b.hit ? 'hit' : 'miss' });
+      labels.push({
+        position: this.labelPoint(b.node),
+        text: b.hit ? '✓ hit' : '✗ miss',
+        kind: b.hit ? 'hit' : 'miss',
+      });
     }
     // The newest prune (this step, or since the current node was entered) gets its label.
     if (event && event.kind === 'pruned') {
@@ -618,9 +637,17 @@ export class Visualizer {
       });
     }
     this.trace.show(s, tl.result.recorded, this.triangles, (n) => topo.depth[n]);
-    this.narration.textContent = event
+    let text = event
       ? describeTraversalEvent(event)
-      : `A ray from (${ray.ox.toFixed(2)}, ${ray.oy.toFixed(2)}, ${ray.oz.toFixed(2)}): ${tl.length} steps recorded. Press ▶ or → to step through it.`;
+      : `A ray from (${ray.ox.toFixed(2)}, ${ray.oy.toFixed(2)}, ${ray.oz.toFixed(2)}): ${tl.length} steps recorded. Press Play, or → to step through it.`;
+    if (event && event.kind === 'done' && this.triangles > 0) {
+      const skipped = s.counters.trianglesSkipped;
+      text += ` ${skipped.toLocaleString('en-US')} of the ${this.triangles.toLocaleString('en-US')} triangles (${(
+        (100 * skipped) /
+        this.triangles
+      ).toFixed(1)}%) were skipped without a test.`;
+    }
+    this.narration.textContent = text;
     return s.currentNode;
   }
 
@@ -653,28 +680,33 @@ export class Visualizer {
     const tl = b.timeline;
     const s = tl.state();
     // Nodes created so far are drawn (box lines filter); the others are marked absent in the tree view.
+    const nodes = tl.nodesUpTo(s.step);
     const mask = this.createdMask!;
     mask.fill(0);
     for (let k = 0; k < s.nodesCreated; k++) {
-      const id = tl.nodes.id[k];
+      const id = nodes.id(k);
       if (id < mask.length) mask[id] = 1;
     }
     for (let n = 0; n < this.marks.length; n++) if (mask[n] === 0) this.marks[n] = MARK_ABSENT;
     this.applyBoxFilter();
     const split = tl.lastSplitOf(s);
     if (split && split.node < this.topo.nodeCount) {
-      const order = tl.nodes.orderOf[split.node];
-      layer.setSplitPlane({ bounds: tl.nodes.bounds.subarray(6 * order, 6 * order + 6), axis: split.axis, position: split.position });
+      const order = nodes.orderOf(split.node);
+      layer.setSplitPlane({
+        bounds: nodes.bounds(order),
+        axis: split.axis,
+        position: split.position,
+      });
       const o = this.boxOverlay(split.node, SPLIT_NODE_COLOR, 0.9, false);
       if (o) overlay.push(o);
     } else layer.setSplitPlane(null);
     if (s.currentNode >= 0 && s.currentNode < this.topo.nodeCount) {
       const o = this.boxOverlay(s.currentNode, CURRENT_COLOR, 1, false);
       if (o) overlay.push(o);
-      const order = tl.nodes.orderOf[s.currentNode];
+      const order = nodes.orderOf(s.currentNode);
       labels.push({
         position: this.labelPoint(s.currentNode),
-        text: `node ${s.currentNode}: ${tl.nodes.primCount[order].toLocaleString('en-US')} triangles`,
+        text: `node ${s.currentNode}: ${nodes.primCount(order).toLocaleString('en-US')} triangles`,
         kind: 'info',
       });
     }
@@ -682,7 +714,7 @@ export class Visualizer {
     this.narration.textContent =
       tl.cursor >= 0
         ? describeBuildEvent(tl.event(tl.cursor) as BuildEvent)
-        : `The ${b.strategy} build: ${tl.length.toLocaleString('en-US')} steps recorded. Press ▶ or → to watch it.`;
+        : `The ${b.strategy} build: ${tl.length.toLocaleString('en-US')} steps recorded. Press Play, or → to watch it step by step.`;
     return s.currentNode;
   }
 
@@ -719,7 +751,9 @@ export class Visualizer {
     for (let c = 0; c < 8; c++) {
       const p = this.view.project([b[o + (c & 1 ? 3 : 0)], b[o + (c & 2 ? 4 : 1)], b[o + (c & 4 ? 5 : 2)]]);
       if (!p) continue;
-      r = r ? [Math.min(r[0], p[0]), Math.min(r[1], p[1]), Math.max(r[2], p[0]), Math.max(r[3], p[1])] : [p[0], p[1], p[0], p[1]];
+      r = r
+        ? [Math.min(r[0], p[0]), Math.min(r[1], p[1]), Math.max(r[2], p[0]), Math.max(r[3], p[1])]
+        : [p[0], p[1], p[0], p[1]];
     }
     return r;
   }

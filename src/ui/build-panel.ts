@@ -21,7 +21,12 @@ const AXIS_STYLE = [
 ];
 const W = 280;
 const H = 130;
-const PAD = { l: 34, r: 8, t: 10, b: 22 };
+const PAD = { l: 40, r: 8, t: 10, b: 22 };
+
+/** Cost axis labels: 3 significant digits, so the chart's narrow margin always fits them. */
+function costLabel(v: number): string {
+  return Math.abs(v) >= 1000 ? `${(v / 1000).toPrecision(3)}k` : v.toPrecision(3);
+}
 
 const STRATEGIES: [Strategy, string][] = [
   ['sah-binned', 'SAH, binned'],
@@ -49,14 +54,30 @@ export class BuildPanel {
     this.strategy = el('select', { id: 'build-strategy', 'data-testid': 'build-strategy' });
     for (const [v, label] of STRATEGIES) this.strategy.append(el('option', { value: v }, label));
     const label = el('label', { for: 'build-strategy', class: 'inline' }, 'Strategy ');
-    this.recordButton = el('button', { type: 'button', class: 'primary', 'data-testid': 'build-record' }, 'Watch the build');
+    this.recordButton = el(
+      'button',
+      { type: 'button', class: 'primary', 'data-testid': 'build-record' },
+      'Watch the build',
+    );
     this.recordButton.addEventListener('click', () => callbacks.onRecord(this.strategy.value as Strategy));
-    this.chart = svg('svg', { viewBox: `0 0 ${W} ${H}`, role: 'img', class: 'split-chart', 'data-testid': 'build-chart' });
+    this.chart = svg('svg', {
+      viewBox: `0 0 ${W} ${H}`,
+      role: 'img',
+      class: 'split-chart',
+      'data-testid': 'build-chart',
+    });
     this.caption = el('p', { class: 'chart-caption', 'data-testid': 'build-chart-caption' });
     this.counts = el('p', { class: 'build-counts', 'data-testid': 'build-counts' });
     const row = el('div', { class: 'button-row' });
     row.append(label, this.strategy);
-    this.root.append(row, this.recordButton, el('h2', {}, 'Split of the current node'), this.chart, this.caption, this.counts);
+    this.root.append(
+      row,
+      this.recordButton,
+      el('h2', {}, 'Split of the current node'),
+      this.chart,
+      this.caption,
+      this.counts,
+    );
     this.clear();
   }
 
@@ -71,17 +92,18 @@ export class BuildPanel {
     this.counts.textContent = `${s.nodesCreated.toLocaleString('en-US')} nodes, ${s.leaves.toLocaleString('en-US')} leaves so far`;
     this.chart.replaceChildren();
     const node = s.currentNode;
-    const order = node >= 0 ? tl.nodes.orderOf[node] : -1;
+    const nodes = tl.nodesUpTo(s.step);
+    const order = node >= 0 ? nodes.orderOf(node) : -1;
     const split = tl.lastSplitOf(s);
     const cands = tl.candidatesOf(s);
-    if (order === undefined || order < 0) {
+    if (order < 0) {
       this.caption.textContent = s.done >= 0 ? 'The build is done.' : 'No node yet.';
       this.chart.setAttribute('aria-label', this.caption.textContent);
       return;
     }
-    const b = tl.nodes.bounds;
-    const lo = (axis: number) => b[6 * order + axis];
-    const hi = (axis: number) => b[6 * order + 3 + axis];
+    const b = nodes.bounds(order);
+    const lo = (axis: number) => b[axis];
+    const hi = (axis: number) => b[3 + axis];
     const xOf = (axis: number, p: number) => {
       const span = hi(axis) - lo(axis);
       const f = span > 0 ? (p - lo(axis)) / span : 0.5;
@@ -113,16 +135,23 @@ export class BuildPanel {
       }
       if (!(cMax > cMin)) cMax = cMin + 1;
       const yOf = (v: number) => PAD.t + (1 - (v - cMin) / (cMax - cMin)) * (H - PAD.t - PAD.b);
-      text(PAD.l - 4, PAD.t + 8, cMax.toFixed(1), 'end');
-      text(PAD.l - 4, H - PAD.b, cMin.toFixed(1), 'end');
+      text(PAD.l - 4, PAD.t + 8, costLabel(cMax), 'end');
+      text(PAD.l - 4, H - PAD.b, costLabel(cMin), 'end');
       for (const c of cands) {
         const st = AXIS_STYLE[c.axis] ?? AXIS_STYLE[0];
         const pts: string[] = [];
         for (let i = 0; i < c.positions.length; i++) {
-          if (Number.isFinite(c.costs[i])) pts.push(`${xOf(c.axis, c.positions[i]).toFixed(1)},${yOf(c.costs[i]).toFixed(1)}`);
+          if (Number.isFinite(c.costs[i]))
+            pts.push(`${xOf(c.axis, c.positions[i]).toFixed(1)},${yOf(c.costs[i]).toFixed(1)}`);
         }
         this.chart.append(
-          svg('polyline', { points: pts.join(' '), fill: 'none', stroke: st.color, 'stroke-width': 1.6, 'stroke-dasharray': st.dash }),
+          svg('polyline', {
+            points: pts.join(' '),
+            fill: 'none',
+            stroke: st.color,
+            'stroke-width': 1.6,
+            'stroke-dasharray': st.dash,
+          }),
         );
         text(W - PAD.r - 2, PAD.t + 10 + 11 * c.axis, AXES[c.axis], 'end');
         this.chart.lastElementChild!.setAttribute('fill', st.color);
@@ -131,7 +160,11 @@ export class BuildPanel {
         const x = xOf(splitHere.axis, splitHere.position);
         const y = yOf(splitHere.cost);
         this.chart.append(
-          svg('path', { d: `M${x - 5},${y - 10} L${x + 5},${y - 10} L${x},${y - 2} Z`, class: 'chosen-mark', 'data-testid': 'build-chosen' }),
+          svg('path', {
+            d: `M${x - 5},${y - 10} L${x + 5},${y - 10} L${x},${y - 2} Z`,
+            class: 'chosen-mark',
+            'data-testid': 'build-chosen',
+          }),
         );
       }
       const best = splitHere
@@ -149,7 +182,7 @@ export class BuildPanel {
           ? `Node ${node} is split at the median of its triangle centres along ${AXES[splitHere.axis]} (${formatT(splitHere.position)}): half the triangles on each side.`
           : `Node ${node} is split along ${AXES[splitHere.axis]} at ${formatT(splitHere.position)} (${splitHere.split}).`;
     } else {
-      this.caption.textContent = `Node ${node}: ${tl.nodes.primCount[order].toLocaleString('en-US')} triangles.`;
+      this.caption.textContent = `Node ${node}: ${nodes.primCount(order).toLocaleString('en-US')} triangles.`;
     }
     this.chart.setAttribute('aria-label', this.caption.textContent);
   }

@@ -35,7 +35,12 @@ export class HeatmapPanel {
     this.midLabel = el('span');
     this.maxLabel = el('span', { 'data-testid': 'heatmap-max' });
     ticks.append(el('span', {}, '1'), this.midLabel, this.maxLabel);
-    this.legend.append(this.title, bar, ticks, el('div', { class: 'hint' }, 'Uncoloured: the ray misses the root box (1 test).'));
+    this.legend.append(
+      this.title,
+      bar,
+      ticks,
+      el('div', { class: 'hint' }, 'Uncoloured: the ray misses the root box (1 test).'),
+    );
     this.totals = el('dl', { class: 'stats', 'data-testid': 'heatmap-totals' });
     this.status = el('p', { class: 'hint', 'data-testid': 'heatmap-status' });
     const row = el('div', { class: 'button-row' });

@@ -42,9 +42,7 @@ export function describeTraversalEvent(e: TraversalEvent): string {
     case 'leaf-entered':
       return `Visit leaf ${e.node}: test its ${e.count} triangle${e.count === 1 ? '' : 's'} one by one.`;
     case 'triangle-tested':
-      return e.hit
-        ? `Test triangle ${e.prim}: hit at t = ${formatT(e.t)}.`
-        : `Test triangle ${e.prim}: miss.`;
+      return e.hit ? `Test triangle ${e.prim}: hit at t = ${formatT(e.t)}.` : `Test triangle ${e.prim}: miss.`;
     case 'closest-hit-improved':
       return `New closest hit: triangle ${e.prim} at t = ${formatT(e.t)}; boxes beyond it can now be skipped.`;
     case 'done':

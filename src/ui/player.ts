@@ -19,6 +19,8 @@ export interface PlayerOptions {
   describe?(cursor: number): string;
 }
 
+const fmt = new Intl.NumberFormat('en-US');
+
 export const SPEEDS: readonly number[] = [1, 2, 4, 8, 16, 32, 64, 256, 1024];
 
 function button(label: string, text: string, testid: string): HTMLButtonElement {
@@ -234,7 +236,7 @@ export class Player {
     this.playBtn.setAttribute('aria-label', this.playingNow ? 'Pause (Space)' : 'Play (Space)');
     this.playBtn.title = this.playBtn.getAttribute('aria-label')!;
     this.playBtn.setAttribute('aria-pressed', String(this.playingNow));
-    this.readout.textContent = none ? 'No steps yet' : `Step ${k + 1} / ${n}`;
+    this.readout.textContent = none ? 'No steps yet' : `Step ${fmt.format(k + 1)} / ${fmt.format(n)}`;
     this.scrubber.setAttribute(
       'aria-valuetext',
       none ? 'no steps' : `step ${k + 1} of ${n}${this.options.describe ? `: ${this.options.describe(k)}` : ''}`,

@@ -27,7 +27,7 @@ export class RayControls {
     const hint = el(
       'p',
       { class: 'hint' },
-      'Or click the mesh or the background to aim the ray there; drag the white dot to move its origin.',
+      'Or click the mesh or the background to aim the ray there; drag the white dot to move its origin. Shift-click selects a box.',
     );
     const form = el('form', { class: 'ray-form', 'data-testid': 'ray-form' });
     const details = el('details', { class: 'ray-exact' });

@@ -77,7 +77,9 @@ export class TracePanel {
     this.put('brute-force', `${fmtInt(triangles)} triangle tests`);
     this.put(
       'ratio',
-      s.done ? `${fmtRatio(triangles, c.triangleTests)} fewer triangle tests` : `${fmtRatio(triangles, final.triangleTests)} at the end`,
+      s.done
+        ? `${fmtRatio(triangles, c.triangleTests)} fewer triangle tests`
+        : `${fmtRatio(triangles, final.triangleTests)} at the end`,
     );
     this.put('skipped', fmtInt(c.trianglesSkipped));
     this.put('nodes-visited', fmtInt(c.nodesVisited));

@@ -43,26 +43,33 @@ export class BoxLines {
     this.boxes = boxes;
     const count = boxes.nodeIds.length;
     const pos = new Float32Array(count * CORNERS_PER_BOX * 3);
-    const col = new Uint8Array(count * CORNERS_PER_BOX * 3);
+    // Float colours through THREE.Color: vertex colours are linear, the palette is sRGB.
+    const col = new Float32Array(count * CORNERS_PER_BOX * 3);
+    const color = new THREE.Color();
     let depth = 0;
     for (let b = 0; b < count; b++) {
       while (b >= boxes.depthStart[depth + 1]) depth++;
-      const hex = depthColor(depth);
+      color.setHex(depthColor(depth));
       writeCorners(boxes.bounds, b, pos, b * CORNERS_PER_BOX * 3);
       for (let c = 0; c < CORNERS_PER_BOX; c++) {
         const k = (b * CORNERS_PER_BOX + c) * 3;
-        col[k] = (hex >> 16) & 255;
-        col[k + 1] = (hex >> 8) & 255;
-        col[k + 2] = hex & 255;
+        col[k] = color.r;
+        col[k + 1] = color.g;
+        col[k + 2] = color.b;
       }
     }
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(pos, 3));
-    geometry.setAttribute('color', new THREE.BufferAttribute(col, 3, true));
+    geometry.setAttribute('color', new THREE.BufferAttribute(col, 3));
     this.index = new THREE.BufferAttribute(new Uint32Array(Math.max(1, count) * INDICES_PER_BOX), 1);
     this.index.setUsage(THREE.DynamicDrawUsage);
     geometry.setIndex(this.index);
-    this.byDepth = new THREE.LineBasicMaterial({ vertexColors: true, transparent: true, opacity: 0.9, depthWrite: false });
+    this.byDepth = new THREE.LineBasicMaterial({
+      vertexColors: true,
+      transparent: true,
+      opacity: 0.9,
+      depthWrite: false,
+    });
     this.dimmed = new THREE.LineBasicMaterial({
       color: DIMMED_BOX_COLOR,
       transparent: true,

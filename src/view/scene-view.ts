@@ -34,6 +34,8 @@ export interface ViewIntents {
   onOriginDrag?(origin: Vec3, final: boolean): void;
   /** The deepest drawn box under the pointer changed (-1: none). Box index into the BoxSet. */
   onHoverBox?(box: number): void;
+  /** Shift-click: select the deepest drawn box under the pointer (-1: none). */
+  onSelectBox?(box: number): void;
 }
 
 export interface HeatmapImage {
@@ -86,7 +88,7 @@ export class SceneView {
     canvas.setAttribute('role', 'img');
     canvas.setAttribute(
       'aria-label',
-      'BVH view: the mesh and its bounding boxes. Click to aim the ray; drag to turn the camera. With focus: arrow keys turn, + and - zoom.',
+      'BVH view: the mesh and its bounding boxes. Click to aim the ray, shift-click to select a box, drag to turn the camera. With focus: arrow keys turn, + and - zoom.',
     );
     canvas.tabIndex = 0;
     container.appendChild(canvas);
@@ -126,7 +128,7 @@ export class SceneView {
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
-    window.matchMedia?.('(resolution: 1dppx)').addEventListener?.('change', () => this.resize());
+    this.watchPixelRatio();
     this.resize();
   }
 
@@ -434,6 +436,10 @@ export class SceneView {
     }
     if (!down || down.id !== e.pointerId) return;
     if (Math.hypot(e.clientX - down.x, e.clientY - down.y) > CLICK_SLOP_PX) return;
+    if (e.shiftKey) {
+      this.intents.onSelectBox?.(this.boxAt(e.clientX, e.clientY));
+      return;
+    }
     const aim = this.aimPoint(e.clientX, e.clientY);
     this.intents.onAim?.(aim.point, aim.onMesh);
   }
@@ -473,6 +479,20 @@ export class SceneView {
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(sphere.center);
     this.controls.update();
+  }
+
+  /** Re-renders at the new pixel ratio when the page moves to a screen of another density (or zooms). */
+  private watchPixelRatio(): void {
+    if (typeof matchMedia !== 'function') return;
+    const mq = matchMedia(`(resolution: ${window.devicePixelRatio || 1}dppx)`);
+    mq.addEventListener(
+      'change',
+      () => {
+        this.resize();
+        this.watchPixelRatio();
+      },
+      { once: true },
+    );
   }
 
   private resize(): void {

@@ -15,9 +15,16 @@ export interface WasmExports {
   extractPrims(recs: number, n: number, prims: number): void;
   beginBuild(recs: number, nodes: number, stack: number): void;
   lastMaxDepth(): number;
+  binnedScratchBytes(): number;
   buildMedian(n: number, maxLeaf: number, keys: number): number;
   buildBinned(
-    n: number, maxLeaf: number, bins: number, costTraversal: number, costTriangle: number, scratch: number, simd: number,
+    n: number,
+    maxLeaf: number,
+    bins: number,
+    costTraversal: number,
+    costTriangle: number,
+    scratch: number,
+    simd: number,
   ): number;
   gatherTriangles(pos: number, idx: number, prims: number, triCount: number, tri: number): void;
   refitNodes(nodes: number, nodeCount: number, tri: number): void;
@@ -27,21 +34,64 @@ export interface WasmExports {
   firstNonFinite(ptr: number, count: number): number;
   sahCostOf(nodes: number, nodeCount: number, costTraversal: number, costTriangle: number): number;
   traceClosest(
-    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
-    outT: number, outPrim: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    rays: number,
+    rayCount: number,
+    outT: number,
+    outPrim: number,
+    stack: number,
+    test: number,
+    tMin: number,
+    tMax: number,
+    sceneScale: number,
   ): void;
   traceClosestCounted(
-    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
-    outT: number, outPrim: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    rays: number,
+    rayCount: number,
+    outT: number,
+    outPrim: number,
+    stack: number,
+    test: number,
+    tMin: number,
+    tMax: number,
+    sceneScale: number,
   ): void;
   traceAny(
-    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
-    outHit: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    rays: number,
+    rayCount: number,
+    outHit: number,
+    stack: number,
+    test: number,
+    tMin: number,
+    tMax: number,
+    sceneScale: number,
   ): void;
   traceAnyCounted(
-    nodes: number, nodeCount: number, prims: number, tri: number, rays: number, rayCount: number,
-    outHit: number, stack: number, test: number, tMin: number, tMax: number, sceneScale: number,
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    rays: number,
+    rayCount: number,
+    outHit: number,
+    stack: number,
+    test: number,
+    tMin: number,
+    tMax: number,
+    sceneScale: number,
   ): void;
+  setSimdBoxes(on: number): void;
   /** 0 = box tests, 1 = triangle tests, 2 = nodes visited; 3 resets all three. */
   counter(i: number): number;
 }

@@ -42,8 +42,6 @@ export interface WasmTraceOptions {
 
 /** Rays per WASM call: bounds the transient memory of a batch (24 + 8 B per ray) whatever the batch size. */
 const RAY_CHUNK = 1 << 16;
-/** Bytes of the binned builder's bin scratch (3 axes x 256 bins x (32 B box + 4 B count) + 256 f64). */
-const BINNED_SCRATCH_BYTES = 3 * 256 * 36 + 256 * 8;
 const MIB = 1024 * 1024;
 
 const align16 = (x: number): number => (x + 15) & ~15;
@@ -53,6 +51,8 @@ interface Scene {
   /** Offsets of the mesh copy (pos 0 when the scene was uploaded from leafTriangles without the mesh). */
   pos: number;
   idx: number;
+  /** False until the leaf-order triangle copy at `tri` has been gathered (done on first trace). */
+  triReady: boolean;
   /** Leaf-order vertex indices for fast refits (0 until the first refit of this scene). */
   lidx: number;
   buffer: ArrayBuffer | null;
@@ -74,6 +74,11 @@ export class WasmCore {
   private scene: Scene | null = null;
   /** Binned builder: SIMD bin updates (default) or the lane-by-lane version, for measuring the gain. */
   simd = true;
+
+  /** Traversal: both children's boxes in one f64x2 slab test (default) or two scalar tests (same results). */
+  set simdBoxes(on: boolean) {
+    this.ex.setSimdBoxes(on ? 1 : 0);
+  }
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
     this.ex = ex;
@@ -111,7 +116,13 @@ export class WasmCore {
   }
 
   /** Places positions and indices at the start of the heap; returns the offsets and the next free byte. */
-  private layoutMesh(mesh: Mesh, n: number, extraPerTri: number, nodeCap: number, extraBytes = 0): {
+  private layoutMesh(
+    mesh: Mesh,
+    n: number,
+    extraPerTri: number,
+    nodeCap: number,
+    extraBytes = 0,
+  ): {
     pos: number;
     idx: number;
     prims: number;
@@ -143,7 +154,7 @@ export class WasmCore {
     const vertexCount = mesh.positions.length / 3;
     this.scene = null;
     // Scratch after the scene: records 32 + work stack 16 + median keys 8 B per triangle, plus the bins.
-    const L = this.layoutMesh(mesh, n, 56, n > 0 ? 2 * n - 1 : 0, BINNED_SCRATCH_BYTES);
+    const L = this.layoutMesh(mesh, n, 56, n > 0 ? 2 * n - 1 : 0, this.ex.binnedScratchBytes() + 64);
     const recs = L.end;
     const stack = align16(recs + n * 32);
     const scratch = align16(stack + (n + 1) * 16);
@@ -156,9 +167,17 @@ export class WasmCore {
       nodeCount =
         opts.strategy === 'median'
           ? ex.buildMedian(n, opts.maxLeafSize, scratch)
-          : ex.buildBinned(n, opts.maxLeafSize, opts.bins, opts.costTraversal, opts.costTriangle, scratch, this.simd ? 1 : 0);
+          : ex.buildBinned(
+              n,
+              opts.maxLeafSize,
+              opts.bins,
+              opts.costTraversal,
+              opts.costTriangle,
+              scratch,
+              this.simd ? 1 : 0,
+            );
       ex.extractPrims(recs, n, L.prims);
-      ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
+      // The leaf-order triangle copy is gathered on first trace (like the TS core's lazy leafTriangles).
     }
     const buffer = new ArrayBuffer(nodeCount * 32);
     new Uint8Array(buffer).set(new Uint8Array(this.memory.buffer, L.nodes, nodeCount * 32));
@@ -182,6 +201,7 @@ export class WasmCore {
       pos: L.pos,
       idx: L.idx,
       lidx: 0,
+      triReady: false,
       buffer,
       positions: mesh.positions,
       indices: mesh.indices,
@@ -207,6 +227,10 @@ export class WasmCore {
       s.indices === mesh.indices &&
       s.nodeCount === bvh.nodeCount
     ) {
+      if (!s.triReady) {
+        this.ex.gatherTriangles(s.pos, s.idx, s.prims, s.triCount, s.tri);
+        s.triReady = true;
+      }
       return s;
     }
     this.scene = null;
@@ -215,9 +239,7 @@ export class WasmCore {
       throw new RangeError(`tree has ${n} triangles but the mesh has ${triangleCountOf(mesh)}`);
     }
     const haveTris = bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n;
-    const L = haveTris
-      ? this.layoutTree(n, bvh.nodeCount)
-      : this.layoutMesh(mesh, n, 0, bvh.nodeCount);
+    const L = haveTris ? this.layoutTree(n, bvh.nodeCount) : this.layoutMesh(mesh, n, 0, bvh.nodeCount);
     new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32).set(
       new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32),
     );
@@ -229,6 +251,7 @@ export class WasmCore {
       pos: L.pos,
       idx: L.idx,
       lidx: 0,
+      triReady: true,
       buffer: bvh.buffer,
       positions: mesh.positions,
       indices: mesh.indices,
@@ -245,7 +268,10 @@ export class WasmCore {
   }
 
   /** Scene layout without the mesh (the tree carries its leaf-order triangles). */
-  private layoutTree(n: number, nodeCount: number): { pos: number; idx: number; prims: number; nodes: number; tri: number; end: number } {
+  private layoutTree(
+    n: number,
+    nodeCount: number,
+  ): { pos: number; idx: number; prims: number; nodes: number; tri: number; end: number } {
     const prims = this.base;
     const nodes = align16(prims + n * 4);
     const tri = align16(nodes + nodeCount * 32);
@@ -267,7 +293,8 @@ export class WasmCore {
     options?: WasmTraceOptions,
   ): number {
     const count = (rays.length / 6) | 0;
-    if (outT.length < count || outPrim.length < count) throw new RangeError(`output arrays hold fewer than ${count} rays`);
+    if (outT.length < count || outPrim.length < count)
+      throw new RangeError(`output arrays hold fewer than ${count} rays`);
     const s = this.useScene(bvh, mesh);
     const test = options?.triangle === 'moller' ? 1 : 0;
     const tMin = options?.tMin ?? 0;
@@ -378,6 +405,7 @@ export class WasmCore {
         pos: L.pos,
         idx: L.idx,
         lidx: 0,
+        triReady: true,
         buffer: bvh.buffer,
         positions: mesh.positions,
         indices: mesh.indices,
@@ -399,6 +427,7 @@ export class WasmCore {
       scene.end = align16(lidx + n * 12);
     }
     ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri);
+    scene.triReady = true;
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(
       new Uint8Array(this.memory.buffer, scene.nodes, bvh.nodeCount * 32),
     );

@@ -145,6 +145,8 @@ export class EventWriter implements BuildRecorder, TraversalRecorder {
   private n = 0;
   private total = 0;
   private nextCapacity: number;
+  /** Extra-pool floats the next batch starts with: what the previous batch needed, so builds rarely regrow it. */
+  private extraHint = 64;
 
   constructor(
     private readonly onBatch: (batch: EventBatch) => void,
@@ -162,7 +164,7 @@ export class EventWriter implements BuildRecorder, TraversalRecorder {
   private newBatch(): EventBatch {
     const cap = this.nextCapacity;
     this.nextCapacity = Math.min(cap * 2, this.maxBatch);
-    return allocBatch(cap, 256, this.total);
+    return allocBatch(cap, this.extraHint, this.total);
   }
 
   /** Sends the current batch if it holds events. */
@@ -170,6 +172,7 @@ export class EventWriter implements BuildRecorder, TraversalRecorder {
     if (this.n === 0) return;
     const b = this.batch;
     b.count = this.n;
+    this.extraHint = Math.max(64, Math.ceil((b.extraCount / b.capacity) * this.nextCapacity * 1.1));
     this.total += this.n;
     this.n = 0;
     this.batch = this.newBatch();

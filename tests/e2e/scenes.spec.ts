@@ -70,6 +70,13 @@ test('a scale scene count out of range is clamped, with a message, and the URL s
   await expect(page.getByTestId('stat-triangles')).toHaveText('1,000');
   expect(new URL(page.url()).search).toBe('?scene=torus-knot-1k');
   await expect(page.getByTestId('scene-triangles')).toHaveValue('1000');
+
+  // Choosing a count in the field loads that tessellation and names it in the URL.
+  await page.getByTestId('scene-triangles').fill('2000');
+  await page.getByTestId('scene-triangles').press('Enter');
+  await expect(page.locator('body')).toHaveAttribute('data-scene', 'torus-knot-2k');
+  await expect(page.getByTestId('stat-triangles')).toHaveText('2,000');
+  expect(new URL(page.url()).search).toBe('?scene=torus-knot&triangles=2000');
 });
 
 test('a file chosen with the picker is parsed in the page and its stats shown; the page says files stay local', async ({

@@ -188,7 +188,13 @@ test('stream throughput: batches sent back to back reach the page timeline (figu
     const rec = s.recordBuild({ strategy: 'sah-binned', maxLeafSize: 4 }, { deliver: 'after' });
     const done = await rec.done;
     const st = rec.stream;
+    // Indexing (checkpoints, per-node facts) normally runs in background slices; time it in one go here.
+    const left = done.eventCount - rec.timeline.indexed;
+    const i0 = performance.now();
+    rec.timeline.indexAll();
+    const indexMs = performance.now() - i0;
     return {
+      indexRate: left > 0 ? left / indexMs / 1000 : NaN,
       events: done.eventCount,
       batches: st.batches,
       receiveMs: st.lastAt - st.firstAt,
@@ -201,7 +207,7 @@ test('stream throughput: batches sent back to back reach the page timeline (figu
   console.log(
     `[streaming] throughput: ${r.events} events, ${r.batches} batches; worker post -> page timeline ${r.endToEndMs.toFixed(0)} ms ` +
       `= ${perSec(r.events, r.endToEndMs)} M events/s; page receive+decode ${perSec(r.events, r.receiveMs)} M events/s; ` +
-      `longest append ${r.maxAppendMs.toFixed(1)} ms`,
+      `longest append ${r.maxAppendMs.toFixed(1)} ms; timeline indexing ${r.indexRate.toFixed(2)} M events/s`,
   );
   expect(r.complete).toBe(true);
   expect(r.batches).toBeGreaterThan(1);

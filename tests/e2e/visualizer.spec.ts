@@ -110,7 +110,12 @@ async function pixelsNear(page: Page, x: number, y: number, radius: number, colo
       for (let py = Math.max(0, Math.floor(y - radius)); py <= Math.min(height - 1, y + radius); py++) {
         for (let px = Math.max(0, Math.floor(x - radius)); px <= Math.min(width - 1, x + radius); px++) {
           const k = ((height - 1 - py) * width + px) * 4;
-          if (Math.abs(data[k] - c[0]) < tol && Math.abs(data[k + 1] - c[1]) < tol && Math.abs(data[k + 2] - c[2]) < tol) n++;
+          if (
+            Math.abs(data[k] - c[0]) < tol &&
+            Math.abs(data[k + 1] - c[1]) < tol &&
+            Math.abs(data[k + 2] - c[2]) < tol
+          )
+            n++;
         }
       }
       return n;

@@ -7,12 +7,15 @@
  */
 import { describe, expect, it } from 'vitest';
 import { anyHit, bruteForceClosestHit, closestHit } from '../../src/core/index';
+import { createRequire } from 'node:module';
 import {
+  closeHoles,
   crossesAtTarget,
   edgeAndVertexRays,
   icosphere,
   isClosedOriented,
   judgePrepared,
+  surfaceAimedRays,
   prepareJudge,
   tessellatedCube,
   torus,
@@ -143,4 +146,46 @@ describe('closed-mesh', () => {
       });
     }
   }
+});
+
+// The npm bunny (3,674 triangles) is already closed and consistently oriented; closeHoles keeps it as it is.
+// Rays: aimed exactly at random interior edges and vertices from random sides (surfaceAimedRays), crossing.
+const require = createRequire(import.meta.url);
+const bunnyData = require('bunny') as { positions: number[][]; cells: number[][] };
+const bunny = closeHoles({
+  positions: Float32Array.from(bunnyData.positions.flat()),
+  indices: Uint32Array.from(bunnyData.cells.flat()),
+});
+
+describe('closed-mesh/bunny', () => {
+  const rays = surfaceAimedRays(bunny, 3000, 17, 0.2);
+  let summaries: JudgeSummary[] | null = null;
+  const JUDGED = 400;
+  it('closed-mesh/bunny/is closed and oriented (patched if needed)', () => {
+    expect(isClosedOriented(bunny)).toBe(true);
+    expect(bunny.indices!.length / 3).toBe(3674);
+    expect(rays.length).toBe(3000);
+  });
+  for (const cfg of CONFIGS)
+    it(`closed-mesh/bunny/edge and vertex rays/${cfg.name}`, () => {
+      summaries ??= rays.slice(0, JUDGED).map((r) => prepareJudge(bunny, r));
+      const bvh = treeFor(bunny, cfg.strategy);
+      const hit = newHit();
+      let leaks = 0;
+      const wrong: string[] = [];
+      for (let i = 0; i < rays.length; i++) {
+        const ok = closestHit(bvh, bunny, rays[i], hit, { triangle: cfg.triangle });
+        if (!ok || hit.t > PASSED_THROUGH) {
+          leaks++;
+          continue;
+        }
+        if (i < JUDGED) {
+          const why = judgePrepared(bunny, rays[i], summaries[i], { hit: ok, t: hit.t, prim: hit.prim });
+          if (why) wrong.push(`${fmtRay(rays[i])}: ${why}`);
+        }
+      }
+      expect(wrong.slice(0, 5)).toEqual([]);
+      if (cfg.triangle === 'watertight') expect(leaks, 'watertight leaks').toBe(0);
+      else console.info(`[measured] closed-mesh/bunny/${cfg.name}: Moller-Trumbore leaks ${leaks} of ${rays.length}`);
+    });
 });

@@ -5,6 +5,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   BORDER,
+  closeHoles,
   DEGENERATE,
   HIT,
   MISS,
@@ -114,6 +115,16 @@ describe('reference/closest hit and judge', () => {
 });
 
 describe('reference/closed mesh generators', () => {
+  it('reference/closeHoles closes a cube with two faces removed, and keeps a closed mesh as is', () => {
+    const cube = tessellatedCube(2);
+    // Drop the -x and +x faces (emitted first, 8 triangles each): two opposite holes of 8 boundary edges.
+    const open = meshFrom(cube.positions, cube.indices!.slice(2 * 8 * 3));
+    expect(isClosedOriented(open)).toBe(false);
+    const closed = closeHoles(open);
+    expect(isClosedOriented(closed)).toBe(true);
+    expect(closed.indices!.length / 3 - open.indices!.length / 3).toBe(2 * 8); // two loops of 8 boundary edges
+    expect(closeHoles(cube).indices).toEqual(cube.indices);
+  });
   for (const [name, mesh] of [
     ['tessellated cube 4', tessellatedCube(4)],
     ['icosphere 2', icosphere(2)],

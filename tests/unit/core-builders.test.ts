@@ -17,7 +17,7 @@ import {
   type Mesh,
   type SplitKind,
 } from '../../src/core/index';
-import { checkInvariants, meshArb, rayArb, rng, STRATEGIES, treeDepth, triangleCount } from './core-helpers';
+import { checkInvariants, meshArb, rayArb, rng, STRATEGIES, treeDepth, triangleCount, vertexOf } from './core-helpers';
 
 const SEED = 4242;
 
@@ -58,6 +58,42 @@ describe('builders: invariants', () => {
       );
     });
   }
+
+  it('median follows its mirror rules: left = first floor(n/2) by (centroid on widest axis, index)', () => {
+    fc.assert(
+      fc.property(meshArb, fc.integer({ min: 1, max: 3 }), (mesh, leaf) => {
+        const bvh = buildBVH(mesh, { strategy: 'median', maxLeafSize: leaf });
+        const centroid = (t: number, k: number): number => {
+          const v = [0, 1, 2].map((i) => vertexOf(mesh, t, i)[k]);
+          return 0.5 * (Math.min(...v) + Math.max(...v));
+        };
+        const trianglesUnder = (node: number): number[] => {
+          const o = node * 8;
+          const count = bvh.u32[o + 7] >>> 2;
+          if (count > 0) return Array.from(bvh.primIndices.subarray(bvh.u32[o + 6], bvh.u32[o + 6] + count));
+          return [...trianglesUnder(node + 1), ...trianglesUnder(bvh.u32[o + 6])];
+        };
+        for (let node = 0; node < bvh.nodeCount; node++) {
+          const o = node * 8;
+          const all = trianglesUnder(node);
+          if (bvh.u32[o + 7] >>> 2 > 0) {
+            expect(all.length).toBeLessThanOrEqual(leaf);
+            continue;
+          }
+          expect(all.length).toBeGreaterThan(leaf);
+          const ext = [0, 1, 2].map(
+            (k) => Math.max(...all.map((t) => centroid(t, k))) - Math.min(...all.map((t) => centroid(t, k))),
+          );
+          const axis = ext[1] > ext[0] ? (ext[2] > ext[1] ? 2 : 1) : ext[2] > ext[0] ? 2 : 0;
+          expect(bvh.u32[o + 7] & 3).toBe(axis);
+          const sorted = [...all].sort((a, b) => centroid(a, axis) - centroid(b, axis) || a - b);
+          const left = trianglesUnder(node + 1).sort((a, b) => a - b);
+          expect(left).toEqual(sorted.slice(0, all.length >> 1).sort((a, b) => a - b));
+        }
+      }),
+      { seed: SEED + 9, numRuns: 150 },
+    );
+  });
 
   it('median splits every inner node into floor(n/2) and ceil(n/2) triangles (balanced)', () => {
     const mesh = randomSoup(1000, 7);
@@ -127,7 +163,9 @@ describe('builders: degenerate input stays bounded', () => {
     for (let k = 0; k < 3000; k++) {
       // Half the triangles in a tiny cluster next to one far outlier: many equal Morton codes.
       const s = k === 0 ? 1e6 : 1e-3;
-      const x = r() * s, y = r() * s, z = r() * s;
+      const x = r() * s,
+        y = r() * s,
+        z = r() * s;
       pos.push(x, y, z, x + 1e-4, y, z, x, y + 1e-4, z);
     }
     const mesh: Mesh = { positions: new Float32Array(pos), indices: null };
@@ -249,9 +287,19 @@ describe('metrics', () => {
     // Half areas: root 11 * 1 = 11, each leaf 1 * 1 = 1. Cost = (1 * 11 + 1 * (1 + 1)) / 11.
     expect(sahCost(bvh)).toBeCloseTo(13 / 11, 14);
     const m = computeMetrics(bvh);
-    expect(m).toMatchObject({ triangles: 2, nodes: 3, leaves: 2, maxDepth: 1, meanLeafDepth: 1, leafSizeHistogram: [0, 2] });
+    expect(m).toMatchObject({
+      triangles: 2,
+      nodes: 3,
+      leaves: 2,
+      maxDepth: 1,
+      meanLeafDepth: 1,
+      leafSizeHistogram: [0, 2],
+    });
     expect(m.bytes).toBe(3 * 32 + 2 * 4 + (bvh.leafTriangles ? bvh.leafTriangles.byteLength : 0));
-    const costly = buildBVH({ positions, indices: null }, { strategy: 'median', maxLeafSize: 1, costTraversal: 2, costTriangle: 3 });
+    const costly = buildBVH(
+      { positions, indices: null },
+      { strategy: 'median', maxLeafSize: 1, costTraversal: 2, costTriangle: 3 },
+    );
     expect(sahCost(costly)).toBeCloseTo((2 * 11 + 3 * 2) / 11, 14);
   });
 
@@ -266,7 +314,9 @@ function randomSoup(n: number, seed: number): Mesh {
   const r = rng(seed);
   const pos = new Float32Array(9 * n);
   for (let t = 0; t < n; t++) {
-    const cx = r() * 10, cy = r() * 10, cz = r() * 10;
+    const cx = r() * 10,
+      cy = r() * 10,
+      cz = r() * 10;
     for (let k = 0; k < 9; k++) pos[9 * t + k] = [cx, cy, cz][k % 3] + (r() - 0.5) * 0.6;
   }
   return { positions: pos, indices: null };

@@ -41,7 +41,10 @@ describe('node format', () => {
   }
 
   it('a leaf of several triangles packs count << 2 | 3 and lists them in index order', () => {
-    const bvh = buildBVH({ positions: new Float32Array([...B, ...A]), indices: null }, { strategy: 'median', maxLeafSize: 4 });
+    const bvh = buildBVH(
+      { positions: new Float32Array([...B, ...A]), indices: null },
+      { strategy: 'median', maxLeafSize: 4 },
+    );
     expect(bvh.nodeCount).toBe(1);
     expect(Array.from(bvh.u32.slice(6, 8))).toEqual([0, (2 << 2) | 3]);
     expect(Array.from(bvh.primIndices)).toEqual([0, 1]);

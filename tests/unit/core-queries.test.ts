@@ -55,7 +55,9 @@ describe('closest hit and any hit equal brute force', () => {
             expect(anyHit(bvh, mesh, ray)).toBe(bruteForceAnyHit(mesh, ray));
             // A segment ending before the closest hit must miss; one ending just at it must hit.
             if (hitR && g.t > 0) {
-              expect(anyHit(bvh, mesh, { ...ray, tMax: g.t * 0.999999 })).toBe(bruteForceAnyHit(mesh, { ...ray, tMax: g.t * 0.999999 }));
+              expect(anyHit(bvh, mesh, { ...ray, tMax: g.t * 0.999999 })).toBe(
+                bruteForceAnyHit(mesh, { ...ray, tMax: g.t * 0.999999 }),
+              );
               expect(anyHit(bvh, mesh, { ...ray, tMax: g.t })).toBe(true);
             }
           }
@@ -68,9 +70,11 @@ describe('closest hit and any hit equal brute force', () => {
   // Moller-Trumbore is neither watertight nor conservative: on ill-conditioned input (subnormal coordinates, rays
   // nearly parallel to a face) it can report a hit a rounding error OUTSIDE the triangle and so outside its own box,
   // which a BVH rightly prunes. So this property uses integer coordinates, where that cannot happen.
-  const intCase = meshArb.filter((m) => m.positions.every((x) => Number.isInteger(x))).chain((mesh) =>
-    fc.record({ mesh: fc.constant(mesh), rays: fc.array(rayArb(mesh), { minLength: 1, maxLength: 24 }) }),
-  );
+  const intCase = meshArb
+    .filter((m) => m.positions.every((x) => Number.isInteger(x)))
+    .chain((mesh) =>
+      fc.record({ mesh: fc.constant(mesh), rays: fc.array(rayArb(mesh), { minLength: 1, maxLength: 24 }) }),
+    );
   const intRays = intCase.map(({ mesh, rays }) => ({
     mesh,
     rays: rays.map((r) => ({ ...r, dx: Math.round(r.dx * 4), dy: Math.round(r.dy * 4), dz: Math.round(r.dz * 4) })),
@@ -82,7 +86,9 @@ describe('closest hit and any hit equal brute force', () => {
         const h = newHit();
         const g = newHit();
         for (const ray of rays) {
-          expect(closestHit(bvh, mesh, ray, h, { triangle: 'moller' })).toBe(bruteForceClosestHit(mesh, ray, g, 'moller'));
+          expect(closestHit(bvh, mesh, ray, h, { triangle: 'moller' })).toBe(
+            bruteForceClosestHit(mesh, ray, g, 'moller'),
+          );
           expectSameClosest(h, g);
           expect(anyHit(bvh, mesh, ray, { triangle: 'moller' })).toBe(bruteForceAnyHit(mesh, ray, 'moller'));
         }
@@ -93,16 +99,21 @@ describe('closest hit and any hit equal brute force', () => {
 
   it('tMin / tMax restrict the interval like brute force', () => {
     fc.assert(
-      fc.property(caseArb, fc.double({ min: 0, max: 6, noNaN: true }), fc.double({ min: 0, max: 12, noNaN: true }), ({ mesh, rays }, a, b) => {
-        const bvh = buildBVH(mesh);
-        const h = newHit();
-        const g = newHit();
-        for (const r of rays) {
-          const ray: Ray = { ...r, tMin: Math.min(a, b), tMax: Math.max(a, b) };
-          expect(closestHit(bvh, mesh, ray, h)).toBe(bruteForceClosestHit(mesh, ray, g));
-          expectSameClosest(h, g);
-        }
-      }),
+      fc.property(
+        caseArb,
+        fc.double({ min: 0, max: 6, noNaN: true }),
+        fc.double({ min: 0, max: 12, noNaN: true }),
+        ({ mesh, rays }, a, b) => {
+          const bvh = buildBVH(mesh);
+          const h = newHit();
+          const g = newHit();
+          for (const r of rays) {
+            const ray: Ray = { ...r, tMin: Math.min(a, b), tMax: Math.max(a, b) };
+            expect(closestHit(bvh, mesh, ray, h)).toBe(bruteForceClosestHit(mesh, ray, g));
+            expectSameClosest(h, g);
+          }
+        },
+      ),
       { seed: SEED + 2, numRuns: 60 },
     );
   });
@@ -120,7 +131,16 @@ describe('closest hit and any hit equal brute force', () => {
         const g = newHit();
         rays.forEach((_, i) => {
           const o = 6 * i;
-          const ray: Ray = { ox: buf[o], oy: buf[o + 1], oz: buf[o + 2], dx: buf[o + 3], dy: buf[o + 4], dz: buf[o + 5], tMin: 0, tMax: Infinity };
+          const ray: Ray = {
+            ox: buf[o],
+            oy: buf[o + 1],
+            oz: buf[o + 2],
+            dx: buf[o + 3],
+            dy: buf[o + 4],
+            dz: buf[o + 5],
+            tMin: 0,
+            tMax: Infinity,
+          };
           bruteForceClosestHit(mesh, ray, g);
           expect(outPrim[i]).toBe(g.prim);
           expect(outT[i]).toBe(g.prim >= 0 ? Math.fround(g.t) : Infinity);
@@ -167,9 +187,13 @@ describe('robustness', () => {
             }
           }
       // Grazing: a ray lying in the plane of the grid misses (edge-on triangles have zero projected area).
-      expect(closestHit(bvh, mesh, { ox: -1, oy: 0.5, oz: 0, dx: 1, dy: 0, dz: 0, tMin: 0, tMax: Infinity }, h)).toBe(false);
+      expect(closestHit(bvh, mesh, { ox: -1, oy: 0.5, oz: 0, dx: 1, dy: 0, dz: 0, tMin: 0, tMax: Infinity }, h)).toBe(
+        false,
+      );
       // Just outside the grid misses.
-      expect(anyHit(bvh, mesh, { ox: 8.0001, oy: 4, oz: 1, dx: 0, dy: -0, dz: -1, tMin: 0, tMax: Infinity })).toBe(false);
+      expect(anyHit(bvh, mesh, { ox: 8.0001, oy: 4, oz: 1, dx: 0, dy: -0, dz: -1, tMin: 0, tMax: Infinity })).toBe(
+        false,
+      );
     }
   });
 
@@ -239,16 +263,54 @@ describe('robustness', () => {
   it('zero-area triangles never report hits', () => {
     // Repeated vertex, exactly collinear vertices, and a point: all zero area; one real triangle behind them.
     const positions = new Float32Array([
-      0, 0, 1, 0, 0, 1, 1, 1, 1, // v0 = v1
-      0, 0, 2, 1, 1, 2, 2, 2, 2, // collinear
-      0.5, 0.5, 3, 0.5, 0.5, 3, 0.5, 0.5, 3, // point
-      -5, -5, 0, 5, -5, 0, 0, 5, 0, // real, at z = 0
+      0,
+      0,
+      1,
+      0,
+      0,
+      1,
+      1,
+      1,
+      1, // v0 = v1
+      0,
+      0,
+      2,
+      1,
+      1,
+      2,
+      2,
+      2,
+      2, // collinear
+      0.5,
+      0.5,
+      3,
+      0.5,
+      0.5,
+      3,
+      0.5,
+      0.5,
+      3, // point
+      -5,
+      -5,
+      0,
+      5,
+      -5,
+      0,
+      0,
+      5,
+      0, // real, at z = 0
     ]);
     const m: Mesh = { positions, indices: null };
     const h = newHit();
     for (const strategy of STRATEGIES) {
       const bvh = buildBVH(m, { strategy, maxLeafSize: 1 });
-      for (const [x, y] of [[0, 0], [0.5, 0.5], [1, 1], [0.25, 0.25], [0.5, 0.4]]) {
+      for (const [x, y] of [
+        [0, 0],
+        [0.5, 0.5],
+        [1, 1],
+        [0.25, 0.25],
+        [0.5, 0.4],
+      ]) {
         for (const triangle of ['watertight', 'moller'] as const) {
           const ray: Ray = { ox: x, oy: y, oz: 10, dx: 0, dy: 0, dz: -1, tMin: 0, tMax: Infinity };
           expect(closestHit(bvh, m, ray, h, { triangle })).toBe(true);

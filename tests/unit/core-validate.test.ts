@@ -67,22 +67,28 @@ describe('validateMesh', () => {
 
   it('property: one corrupted coordinate or index is always reported at its exact position', () => {
     fc.assert(
-      fc.property(meshArb, fc.nat(), fc.boolean(), fc.constantFrom(NaN, Infinity, -Infinity), (mesh, pick, inVertex, bad) => {
-        if (inVertex) {
-          const positions = mesh.positions.slice();
-          const i = pick % positions.length;
-          positions[i] = bad;
-          const e = errorOf({ positions, indices: mesh.indices });
-          expect(e.index).toBe(Math.floor(i / 3));
-          expect(e.kind).toBe(Number.isNaN(bad) ? 'nan-vertex' : 'infinite-vertex');
-        } else {
-          const indices = mesh.indices!.slice();
-          const i = pick % indices.length;
-          indices[i] = mesh.positions.length / 3 + (pick % 5);
-          const e = errorOf({ positions: mesh.positions, indices });
-          expect(e).toMatchObject({ kind: 'index-out-of-range', index: i });
-        }
-      }),
+      fc.property(
+        meshArb,
+        fc.nat(),
+        fc.boolean(),
+        fc.constantFrom(NaN, Infinity, -Infinity),
+        (mesh, pick, inVertex, bad) => {
+          if (inVertex) {
+            const positions = mesh.positions.slice();
+            const i = pick % positions.length;
+            positions[i] = bad;
+            const e = errorOf({ positions, indices: mesh.indices });
+            expect(e.index).toBe(Math.floor(i / 3));
+            expect(e.kind).toBe(Number.isNaN(bad) ? 'nan-vertex' : 'infinite-vertex');
+          } else {
+            const indices = mesh.indices!.slice();
+            const i = pick % indices.length;
+            indices[i] = mesh.positions.length / 3 + (pick % 5);
+            const e = errorOf({ positions: mesh.positions, indices });
+            expect(e).toMatchObject({ kind: 'index-out-of-range', index: i });
+          }
+        },
+      ),
       { seed: 77, numRuns: 200 },
     );
   });

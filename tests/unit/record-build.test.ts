@@ -37,20 +37,23 @@ describe('recorded builds equal the fast path', () => {
         expect(tl.doneOf(s)).toMatchObject({ nodes: fast.nodeCount, leaves: m.leaves });
         const nodes = tl.nodes;
         const seen = new Set<number>();
+        const box = new Float64Array(6);
         for (let k = 0; k < nodes.count; k++) {
-          const id = nodes.id[k];
+          const id = nodes.id(k);
+          nodes.bounds(k, box);
           seen.add(id);
-          // Bounds: the builder's exact box, which the tree stores rounded outward to f32.
+          // Bounds: the builder's exact box, which the tree stores rounded outward to f32 (+0 and -0 alike).
           for (let w = 0; w < 3; w++) {
-            expect(fast.f32[id * NODE_WORDS + w]).toBe(f32Down(nodes.bounds[6 * k + w]));
-            expect(fast.f32[id * NODE_WORDS + 3 + w]).toBe(f32Up(nodes.bounds[6 * k + 3 + w]));
+            expect(fast.f32[id * NODE_WORDS + w] + 0).toBe(f32Down(box[w]) + 0);
+            expect(fast.f32[id * NODE_WORDS + 3 + w] + 0).toBe(f32Up(box[3 + w]) + 0);
           }
           expect(nodes.isLeafAt(k, s.step)).toBe(isLeaf(fast.u32, id));
           if (isLeaf(fast.u32, id)) {
-            expect(nodes.first[k]).toBe(firstPrim(fast.u32, id));
-            expect(nodes.primCount[k]).toBe(primCount(fast.u32, id));
+            expect(nodes.first(k)).toBe(firstPrim(fast.u32, id));
+            expect(nodes.primCount(k)).toBe(primCount(fast.u32, id));
           }
-          if (nodes.parent[k] >= 0) expect(nodes.depth[k]).toBe(nodes.depth[nodes.orderOf[nodes.parent[k]]] + 1);
+          if (nodes.parent(k) >= 0) expect(nodes.depth(k)).toBe(nodes.depth(nodes.orderOf(nodes.parent(k))) + 1);
+          else expect(k).toBe(0);
         }
         expect(seen.size).toBe(fast.nodeCount);
 
@@ -66,8 +69,20 @@ describe('recorded builds equal the fast path', () => {
             const cands = events.filter((c) => c.kind === 'split-candidates' && c.node === e.node);
             expect(cands.length).toBeGreaterThan(0);
             let min = Infinity;
-            for (const c of cands) if (c.kind === 'split-candidates') for (const v of c.costs) min = Math.min(min, v);
-            expect(Math.abs(e.cost - min)).toBeLessThanOrEqual(1e-9 * Math.max(1, Math.abs(min)));
+            let reported = 0;
+            for (const c of cands) {
+              if (c.kind !== 'split-candidates') continue;
+              reported += c.costs.length;
+              for (const v of c.costs) min = Math.min(min, v);
+            }
+            const tol = 1e-9 * Math.max(1, Math.abs(min));
+            // Never worse than a reported candidate; equal to the best one unless the builder thinned the list
+            // (sah-sweep reports at most 64 positions per axis of a big node: 3 * 64 in all).
+            expect(e.cost).toBeLessThanOrEqual(min + tol);
+            const created = events.find((c) => c.kind === 'node-created' && c.node === e.node);
+            const count = created && created.kind === 'node-created' ? created.count : 0;
+            if (mc.strategy !== 'sah-sweep' || count - 1 <= 64) expect(Math.abs(e.cost - min)).toBeLessThanOrEqual(tol);
+            else expect(reported).toBeLessThanOrEqual(3 * 65);
           }
         }
       }),

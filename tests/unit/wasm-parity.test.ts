@@ -98,7 +98,7 @@ function raysThrough(mesh: Mesh, n: number, seed: number): Float32Array {
     hi[i % 3] = Math.max(hi[i % 3], p[i]);
   }
   let s = seed >>> 0 || 1;
-  const rnd = (): number => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
+  const rnd = (): number => (s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32;
   const rays = new Float32Array(6 * n);
   for (let i = 0; i < n; i++) {
     const o = [0, 1, 2].map((k) => lo[k] + (rnd() * 3 - 1) * (hi[k] - lo[k] || 1));
@@ -143,6 +143,17 @@ describe('WASM core: identical trees on the bunny', () => {
     }
   });
 
+  it('the scalar box-test path (SIMD off) gives the same hits and counters too', () => {
+    const rays = raysThrough(bunnyMesh, 2000, 11);
+    core.simdBoxes = false;
+    try {
+      const wasmTree = core.build(bunnyMesh, { strategy: 'sah-binned' });
+      expectSameHits(bunnyMesh, buildBVH(bunnyMesh, { strategy: 'sah-binned' }), wasmTree, rays, 'watertight');
+    } finally {
+      core.simdBoxes = true;
+    }
+  });
+
   it('refit gives the same boxes as the TS refit after the vertices move', () => {
     const moved: Mesh = { positions: bunnyMesh.positions.slice(), indices: bunnyMesh.indices };
     const tsTree = buildBVH(moved, { strategy: 'sah-binned' });
@@ -182,7 +193,10 @@ const meshArb: fc.Arbitrary<Mesh> = fc
     const idx = tris.flatMap(([a, b, c, kind]) => (kind === 0 ? [a % nv, a % nv, c % nv] : [a % nv, b % nv, c % nv]));
     const positions = new Float32Array(verts.flat());
     if (indexed) return { positions, indices: new Uint32Array(idx) };
-    return { positions: new Float32Array(idx.flatMap((v) => [...positions.subarray(3 * v, 3 * v + 3)])), indices: null };
+    return {
+      positions: new Float32Array(idx.flatMap((v) => [...positions.subarray(3 * v, 3 * v + 3)])),
+      indices: null,
+    };
   });
 
 const rayComp = fc.oneof(
@@ -190,7 +204,10 @@ const rayComp = fc.oneof(
   { weight: 3, arbitrary: fc.double({ min: -12, max: 12, noNaN: true }).map((x) => Math.fround(x)) },
   { weight: 1, arbitrary: fc.integer({ min: -4, max: 4 }).map((k) => k / 2) },
 );
-const raysArb = fc.array(fc.tuple(rayComp, rayComp, rayComp, rayComp, rayComp, rayComp), { minLength: 1, maxLength: 40 });
+const raysArb = fc.array(fc.tuple(rayComp, rayComp, rayComp, rayComp, rayComp, rayComp), {
+  minLength: 1,
+  maxLength: 40,
+});
 
 const buildArb = fc.record({
   strategy: fc.constantFrom<Strategy>('median', 'sah-binned'),
@@ -212,12 +229,18 @@ describe('WASM core: property-based parity with the TS core', () => {
 
   it('identical hits (both trees, both cores, both triangle tests) for random meshes and rays', () => {
     fc.assert(
-      fc.property(meshArb, buildArb, raysArb, fc.constantFrom<TriangleTest>('watertight', 'moller'), (mesh, opts, r, test) => {
-        const rays = new Float32Array(r.flat());
-        const tsTree = buildBVH(mesh, opts);
-        const wasmTree = core.build(mesh, opts);
-        expectSameHits(mesh, tsTree, wasmTree, rays, test);
-      }),
+      fc.property(
+        meshArb,
+        buildArb,
+        raysArb,
+        fc.constantFrom<TriangleTest>('watertight', 'moller'),
+        (mesh, opts, r, test) => {
+          const rays = new Float32Array(r.flat());
+          const tsTree = buildBVH(mesh, opts);
+          const wasmTree = core.build(mesh, opts);
+          expectSameHits(mesh, tsTree, wasmTree, rays, test);
+        },
+      ),
       { numRuns: 200 },
     );
   });
@@ -226,7 +249,7 @@ describe('WASM core: property-based parity with the TS core', () => {
     fc.assert(
       fc.property(fc.integer({ min: 200, max: 3000 }), fc.integer({ min: 1, max: 1e9 }), buildArb, (n, seed, opts) => {
         let s = seed;
-        const rnd = (): number => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32);
+        const rnd = (): number => (s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32;
         const positions = new Float32Array(9 * n);
         for (let t = 0; t < n; t++) {
           const c = [rnd() * 10, rnd() * 10, rnd() * 10];

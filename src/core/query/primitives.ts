@@ -2,7 +2,7 @@
  * Ray/box and ray/triangle primitives, exported so instrumented traversals (src/core/record/) share the exact
  * arithmetic of the fast queries.
  */
-import { TWO_GAMMA3, type PreparedRay } from './ray';
+import { setupWatertight, TWO_GAMMA3, type PreparedRay } from './ray';
 
 const FAR_SCALE = 1 + TWO_GAMMA3;
 const NEAR_SCALE = 1 / FAR_SCALE;
@@ -63,6 +63,7 @@ export function intersectRayTriangleWatertight(
   b: number,
   c: number,
 ): boolean {
+  if (!pr.wtReady) setupWatertight(pr);
   const kx = pr.kx;
   const ky = pr.ky;
   const kz = pr.kz;

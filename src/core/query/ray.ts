@@ -46,6 +46,8 @@ export class PreparedRay {
   sx = 0;
   sy = 0;
   sz = 0;
+  /** True once setupWatertight has run for this ray. */
+  wtReady = false;
   /** Origin permuted into the watertight frame. */
   okx = 0;
   oky = 0;
@@ -87,9 +89,10 @@ export function prepareRay(
   // less than one part in 10^18, and the slab and triangle tests then agree exactly (a subnormal component would
   // otherwise overflow 1/d in one test and not in the other).
   const m = Math.max(Math.abs(dx), Math.abs(dy), Math.abs(dz)) * FLUSH;
-  if (Math.abs(dx) < m) dx = dx < 0 || Object.is(dx, -0) ? -0 : 0;
-  if (Math.abs(dy) < m) dy = dy < 0 || Object.is(dy, -0) ? -0 : 0;
-  if (Math.abs(dz) < m) dz = dz < 0 || Object.is(dz, -0) ? -0 : 0;
+  // d * 0 is a zero with the sign of d.
+  if (Math.abs(dx) < m) dx *= 0;
+  if (Math.abs(dy) < m) dy *= 0;
+  if (Math.abs(dz) < m) dz *= 0;
   pr.ox = ox;
   pr.oy = oy;
   pr.oz = oz;
@@ -115,6 +118,19 @@ export function prepareRay(
   pr.ofY = iy < 0 ? oy + pad : oy - pad;
   pr.onZ = iz < 0 ? oz - pad : oz + pad;
   pr.ofZ = iz < 0 ? oz + pad : oz - pad;
+  // The watertight shear/permutation is set up on the first triangle test (most rays of a scene miss early).
+  pr.wtReady = false;
+  return true;
+}
+
+/** Per-ray setup of the watertight test (Woop et al. 2013, section 3): permutation and shear constants. */
+export function setupWatertight(pr: PreparedRay): void {
+  const dx = pr.dx;
+  const dy = pr.dy;
+  const dz = pr.dz;
+  const ox = pr.ox;
+  const oy = pr.oy;
+  const oz = pr.oz;
   const ax = Math.abs(dx);
   const ay = Math.abs(dy);
   const az = Math.abs(dz);
@@ -140,7 +156,7 @@ export function prepareRay(
   pr.okx = kx === 0 ? ox : kx === 1 ? oy : oz;
   pr.oky = ky === 0 ? ox : ky === 1 ? oy : oz;
   pr.okz = kz === 0 ? ox : kz === 1 ? oy : oz;
-  return true;
+  pr.wtReady = true;
 }
 
 /**

@@ -9,7 +9,10 @@
 import { gatherLeafTriangles } from '../build/common';
 import type { BVH, Mesh, TriangleTest } from '../types';
 import { intersectRayAABB, intersectRayTriangleMoller, intersectRayTriangleWatertight } from './primitives';
-import { farLimit, PreparedRay, prepareRay } from './ray';
+import { farLimit, PreparedRay, prepareRay, TWO_GAMMA3 } from './ray';
+
+const FAR_SCALE = 1 + TWO_GAMMA3;
+const NEAR_SCALE = 1 / FAR_SCALE;
 
 export interface Ray {
   ox: number;
@@ -80,6 +83,23 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
   const f32 = bvh.f32;
   const u32 = bvh.u32;
   const prims = bvh.primIndices;
+  // Ray constants in locals: the box tests below are intersectRayAABB inlined by hand (same arithmetic).
+  const tMin = pr.tMin;
+  const idx = pr.idx;
+  const idy = pr.idy;
+  const idz = pr.idz;
+  const onX = pr.onX;
+  const onY = pr.onY;
+  const onZ = pr.onZ;
+  const ofX = pr.ofX;
+  const ofY = pr.ofY;
+  const ofZ = pr.ofZ;
+  const nx = pr.nearX;
+  const ny = pr.nearY + 1;
+  const nz = pr.nearZ + 2;
+  const fx = 3 - pr.nearX;
+  const fy = 4 - pr.nearY;
+  const fz = 5 - pr.nearZ;
   let best = pr.tMax;
   let bestPrim = 0x7fffffff;
   let bestK = -1;
@@ -121,10 +141,7 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
             bu = pr.u;
             bv = pr.v;
             limit = farLimit(best);
-            if (anyHit) {
-              sp = 0;
-              break;
-            }
+            if (anyHit) break;
           }
         }
       }
@@ -132,8 +149,44 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
     } else {
       const left = node + 1;
       const right = u32[o + 6];
-      const tl = intersectRayAABB(pr, f32, left << 3, limit);
-      const tr = intersectRayAABB(pr, f32, right << 3, limit);
+      // Left child box.
+      let b = left << 3;
+      let tn = tMin;
+      let tf = Infinity;
+      let t = (f32[b + nx] - onX) * idx;
+      if (t > tn) tn = t;
+      t = (f32[b + fx] - ofX) * idx;
+      if (t < tf) tf = t;
+      t = (f32[b + ny] - onY) * idy;
+      if (t > tn) tn = t;
+      t = (f32[b + fy] - ofY) * idy;
+      if (t < tf) tf = t;
+      t = (f32[b + nz] - onZ) * idz;
+      if (t > tn) tn = t;
+      t = (f32[b + fz] - ofZ) * idz;
+      if (t < tf) tf = t;
+      tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
+      if (tf > limit) tf = limit;
+      const tl = tn <= tf ? tn : Infinity;
+      // Right child box.
+      b = right << 3;
+      tn = tMin;
+      tf = Infinity;
+      t = (f32[b + nx] - onX) * idx;
+      if (t > tn) tn = t;
+      t = (f32[b + fx] - ofX) * idx;
+      if (t < tf) tf = t;
+      t = (f32[b + ny] - onY) * idy;
+      if (t > tn) tn = t;
+      t = (f32[b + fy] - ofY) * idy;
+      if (t < tf) tf = t;
+      t = (f32[b + nz] - onZ) * idz;
+      if (t > tn) tn = t;
+      t = (f32[b + fz] - ofZ) * idz;
+      if (t < tf) tf = t;
+      tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
+      if (tf > limit) tf = limit;
+      const tr = tn <= tf ? tn : Infinity;
       nBox += 2;
       if (tl !== Infinity) {
         if (tr !== Infinity) {

@@ -211,7 +211,7 @@ export interface AimedRay extends RefRay {
 
 /**
  * Rays from `origin` aimed exactly (float64) at every vertex and at the points of every edge at the
- * given fractions (0.5 = midpoint; 0.25 and 1/3 are not representable points, so they test the
+ * given fractions (0.5 = midpoint; 1/3 is in general not a representable point, so it tests the
  * "between two floats" case). The target sits at t = 1; tMax is Infinity.
  */
 export function edgeAndVertexRays(
@@ -564,4 +564,52 @@ export function surfaceAimedRays(
     rays.push({ ox, oy, oz, dx, dy, dz, tMin: 0, tMax: Infinity, kind: vertexRay ? 'vertex' : 'edge', a, b: bb });
   }
   return rays;
+}
+
+/**
+ * Close the holes of an oriented indexed mesh: every boundary loop (directed edges without a reverse twin)
+ * gets a new vertex at the loop's mean and a fan of triangles over it, wound so the result is closed and
+ * consistently oriented (for the npm bunny: 5 holes in its base). Throws when a boundary vertex starts two
+ * boundary edges (a non-manifold boundary this simple patcher does not handle).
+ */
+export function closeHoles(mesh: Mesh): Mesh {
+  if (!mesh.indices) throw new Error('closeHoles needs an indexed mesh');
+  const ix = mesh.indices;
+  const nv = mesh.positions.length / 3;
+  const directed = new Set<number>();
+  for (let f = 0; f < ix.length; f += 3)
+    for (let k = 0; k < 3; k++) directed.add(ix[f + k] * nv + ix[f + ((k + 1) % 3)]);
+  const next = new Map<number, number>();
+  for (const key of directed) {
+    const a = Math.floor(key / nv),
+      b = key % nv;
+    if (directed.has(b * nv + a)) continue;
+    if (next.has(a)) throw new Error(`closeHoles: vertex ${a} starts two boundary edges`);
+    next.set(a, b);
+  }
+  const pos = Array.from(mesh.positions);
+  const idx = Array.from(ix);
+  const done = new Set<number>();
+  for (const start of next.keys()) {
+    if (done.has(start)) continue;
+    const loop: number[] = [];
+    for (let v = start; !done.has(v); v = next.get(v)!) {
+      if (!next.has(v)) throw new Error(`closeHoles: boundary loop through vertex ${v} is open`);
+      done.add(v);
+      loop.push(v);
+    }
+    let cx = 0,
+      cy = 0,
+      cz = 0;
+    for (const v of loop) {
+      cx += pos[3 * v];
+      cy += pos[3 * v + 1];
+      cz += pos[3 * v + 2];
+    }
+    const c = pos.length / 3;
+    pos.push(cx / loop.length, cy / loop.length, cz / loop.length);
+    // The boundary edge a -> b has no twin; the patch triangle (b, a, c) supplies b -> a.
+    for (const a of loop) idx.push(next.get(a)!, a, c);
+  }
+  return meshFrom(pos, idx);
 }

@@ -34,26 +34,41 @@ const BENTRY: usize = 96;
 export const BINNED_SCRATCH_BYTES: usize = BSTACK_OFF + <usize>BSTACK_CAP * BENTRY;
 
 // Fused accumulators of the partition pass (L = left child, R = right child).
-let lMin: v128 = f32x4.splat(0), lMax: v128 = f32x4.splat(0), rMin: v128 = f32x4.splat(0), rMax: v128 = f32x4.splat(0);
-let lcMin: v128 = f64x2.splat(0), lcMax: v128 = f64x2.splat(0), rcMin: v128 = f64x2.splat(0), rcMax: v128 = f64x2.splat(0);
-let lczMin: f64 = 0, lczMax: f64 = 0, rczMin: f64 = 0, rczMax: f64 = 0;
+let lMin: v128 = f32x4.splat(0),
+  lMax: v128 = f32x4.splat(0),
+  rMin: v128 = f32x4.splat(0),
+  rMax: v128 = f32x4.splat(0);
+let lcMin: v128 = f64x2.splat(0),
+  lcMax: v128 = f64x2.splat(0),
+  rcMin: v128 = f64x2.splat(0),
+  rcMax: v128 = f64x2.splat(0);
+let lczMin: f64 = 0,
+  lczMax: f64 = 0,
+  rczMin: f64 = 0,
+  rczMax: f64 = 0;
 
-@inline function hasZero4(v: v128): bool {
+function hasZero4(v: v128): bool {
   // Lanes 0..2 only (lane 3 of a node-min vector carries the triangle index bits).
   return f32x4.extract_lane(v, 0) == 0 || f32x4.extract_lane(v, 1) == 0 || f32x4.extract_lane(v, 2) == 0;
 }
-@inline function hasZero2(v: v128): bool {
+function hasZero2(v: v128): bool {
   return f64x2.extract_lane(v, 0) == 0 || f64x2.extract_lane(v, 1) == 0;
 }
 
 /** Stores fused child bounds at side-stack slot `slot` (or marks it for a rescan). */
-@inline function storeChildBounds(
-  bstack: usize, slot: u32, mn: v128, mx: v128, cmn: v128, cmx: v128, czmn: f64, czmx: f64,
+function storeChildBounds(
+  bstack: usize,
+  slot: u32,
+  mn: v128,
+  mx: v128,
+  cmn: v128,
+  cmx: v128,
+  czmn: f64,
+  czmx: f64,
 ): void {
   if (slot >= BSTACK_CAP) return;
   const e = bstack + <usize>slot * BENTRY;
-  const ok =
-    !(hasZero4(mn) || hasZero4(mx) || hasZero2(cmn) || hasZero2(cmx) || czmn == 0 || czmx == 0);
+  const ok = !(hasZero4(mn) || hasZero4(mx) || hasZero2(cmn) || hasZero2(cmx) || czmn == 0 || czmx == 0);
   v128.store(e, mn);
   v128.store(e, mx, 16);
   v128.store(e, cmn, 32);
@@ -64,7 +79,7 @@ let lczMin: f64 = 0, lczMax: f64 = 0, rczMin: f64 = 0, rczMax: f64 = 0;
 }
 
 /** Loads the fused bounds of side-stack slot `slot` into the builder globals; false when it must rescan. */
-@inline function loadChildBounds(bstack: usize, slot: u32): bool {
+function loadChildBounds(bstack: usize, slot: u32): bool {
   if (slot >= BSTACK_CAP) return false;
   const e = bstack + <usize>slot * BENTRY;
   if (load<u32>(e, 80) == 0) return false;
@@ -83,17 +98,17 @@ let lczMin: f64 = 0, lczMax: f64 = 0, rczMin: f64 = 0, rczMax: f64 = 0;
   return true;
 }
 
-@inline function halfArea(dx: f64, dy: f64, dz: f64): f64 {
+function halfArea(dx: f64, dy: f64, dz: f64): f64 {
   return dx * dy + dy * dz + dz * dx;
 }
 
-@inline function binOf(c: f64, cmin: f64, k: f64, B1: i32): i32 {
+function binOf(c: f64, cmin: f64, k: f64, B1: i32): i32 {
   let b = Math.floor((c - cmin) * k);
   if (b > <f64>B1) b = <f64>B1;
   return <i32>b;
 }
 
-@inline function addToBin(bin: usize, r: usize, simd: bool): void {
+function addToBin(bin: usize, r: usize, simd: bool): void {
   if (simd) {
     v128.store(bin, f32x4.pmin(v128.load(bin), v128.load(r)));
     v128.store(bin, f32x4.pmax(v128.load(bin, 16), v128.load(r, 16)), 16);
@@ -126,7 +141,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
   C.push(0, n, -1, 0);
   while (C.sp > 0) {
     C.sp--;
-    const se = C.stack + (<usize>C.sp << 4);
+    const se = C.stack + ((<usize>C.sp) << 4);
     const first = load<u32>(se);
     const count = load<u32>(se, 4);
     const parent = load<i32>(se, 8);
@@ -140,8 +155,12 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     }
     const rBegin = C.recs + <usize>first * C.REC_BYTES;
     const rEnd = rBegin + <usize>count * C.REC_BYTES;
-    const cminX = C.cbx0, cminY = C.cby0, cminZ = C.cbz0;
-    const eX = C.cbx1 - cminX, eY = C.cby1 - cminY, eZ = C.cbz1 - cminZ;
+    const cminX = C.cbx0,
+      cminY = C.cby0,
+      cminZ = C.cbz0;
+    const eX = C.cbx1 - cminX,
+      eY = C.cby1 - cminY,
+      eZ = C.cbz1 - cminZ;
     // Small nodes use fewer bins (count of them), as the TS core does (its rule 5).
     const B: i32 = <i32>count < Bmax ? <i32>count : Bmax;
     const B1 = B - 1;
@@ -154,8 +173,8 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
       v128.store(b, ninf, 16);
       v128.store(b + BINS2_OFF, inf);
       v128.store(b + BINS2_OFF, ninf, 16);
-      store<u32>(counts + (<usize>i << 2), 0);
-      store<u32>(counts + (COUNTS2_OFF - COUNTS_OFF) + (<usize>i << 2), 0);
+      store<u32>(counts + ((<usize>i) << 2), 0);
+      store<u32>(counts + (COUNTS2_OFF - COUNTS_OFF) + ((<usize>i) << 2), 0);
     }
     if (simd) {
       // x and y bins in one f64x2 (the same IEEE operations as the scalar path, lane by lane); z scalar.
@@ -165,7 +184,8 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
       const B1v = i32x4.splat(B1);
       let set: usize = 0;
       for (let r = rBegin; r < rEnd; r += C.REC_BYTES) {
-        const v0 = v128.load(r), v1 = v128.load(r, 16);
+        const v0 = v128.load(r),
+          v1 = v128.load(r, 16);
         const cxy = f64x2.mul(half, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
         // Truncation is floor here: the scaled offset is >= 0.
         const bxy = i32x4.min_s(i32x4.trunc_sat_f64x2_s_zero(f64x2.mul(f64x2.sub(cxy, cmin2), k2)), B1v);
@@ -173,7 +193,9 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         const by = i32x4.extract_lane(bxy, 1) + B;
         const bz = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1) + 2 * B;
         const cnt = counts + (set ? COUNTS2_OFF - COUNTS_OFF : 0);
-        const cx = cnt + (<usize>bx << 2), cy = cnt + (<usize>by << 2), cz = cnt + (<usize>bz << 2);
+        const cx = cnt + ((<usize>bx) << 2),
+          cy = cnt + ((<usize>by) << 2),
+          cz = cnt + ((<usize>bz) << 2);
         store<u32>(cx, load<u32>(cx) + 1);
         store<u32>(cy, load<u32>(cy) + 1);
         store<u32>(cz, load<u32>(cz) + 1);
@@ -195,7 +217,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         const b = bins + <usize>i * BIN_BYTES;
         v128.store(b, f32x4.pmin(v128.load(b), v128.load(b + BINS2_OFF)));
         v128.store(b, f32x4.pmax(v128.load(b, 16), v128.load(b + BINS2_OFF, 16)), 16);
-        const c = counts + (<usize>i << 2);
+        const c = counts + ((<usize>i) << 2);
         store<u32>(c, load<u32>(c) + load<u32>(c + (COUNTS2_OFF - COUNTS_OFF)));
       }
     } else {
@@ -203,7 +225,9 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         const bx = binOf(0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)), cminX, kX, B1);
         const by = binOf(0.5 * (<f64>load<f32>(r, 4) + <f64>load<f32>(r, 20)), cminY, kY, B1) + B;
         const bz = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1) + 2 * B;
-        const cx = counts + (<usize>bx << 2), cy = counts + (<usize>by << 2), cz = counts + (<usize>bz << 2);
+        const cx = counts + ((<usize>bx) << 2),
+          cy = counts + ((<usize>by) << 2),
+          cz = counts + ((<usize>bz) << 2);
         store<u32>(cx, load<u32>(cx) + 1);
         store<u32>(cy, load<u32>(cy) + 1);
         store<u32>(cz, load<u32>(cz) + 1);
@@ -220,12 +244,16 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
       if (!(e > 0)) continue;
       const base = a * B;
       // Suffix sweep: rightCost[i] = HA(bins [i, B)) * n(bins [i, B)).
-      let rx0: f32 = Infinity, ry0: f32 = Infinity, rz0: f32 = Infinity;
-      let rx1: f32 = -Infinity, ry1: f32 = -Infinity, rz1: f32 = -Infinity;
+      let rx0: f32 = Infinity,
+        ry0: f32 = Infinity,
+        rz0: f32 = Infinity;
+      let rx1: f32 = -Infinity,
+        ry1: f32 = -Infinity,
+        rz1: f32 = -Infinity;
       let nr: u32 = 0;
       for (let i: i32 = B1; i >= 1; i--) {
         const o = bins + <usize>(base + i) * BIN_BYTES;
-        nr += load<u32>(counts + (<usize>(base + i) << 2));
+        nr += load<u32>(counts + ((<usize>(base + i)) << 2));
         let v = load<f32>(o);
         if (v < rx0) rx0 = v;
         v = load<f32>(o, 4);
@@ -239,16 +267,20 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         v = load<f32>(o, 24);
         if (v > rz1) rz1 = v;
         store<f64>(
-          rightCost + (<usize>i << 3),
+          rightCost + ((<usize>i) << 3),
           nr > 0 ? halfArea(<f64>rx1 - <f64>rx0, <f64>ry1 - <f64>ry0, <f64>rz1 - <f64>rz0) * <f64>nr : 0,
         );
       }
-      let lx0: f32 = Infinity, ly0: f32 = Infinity, lz0: f32 = Infinity;
-      let lx1: f32 = -Infinity, ly1: f32 = -Infinity, lz1: f32 = -Infinity;
+      let lx0: f32 = Infinity,
+        ly0: f32 = Infinity,
+        lz0: f32 = Infinity;
+      let lx1: f32 = -Infinity,
+        ly1: f32 = -Infinity,
+        lz1: f32 = -Infinity;
       let nl: u32 = 0;
       for (let i: i32 = 1; i <= B1; i++) {
         const o = bins + <usize>(base + i - 1) * BIN_BYTES;
-        nl += load<u32>(counts + (<usize>(base + i - 1) << 2));
+        nl += load<u32>(counts + ((<usize>(base + i - 1)) << 2));
         let v = load<f32>(o);
         if (v < lx0) lx0 = v;
         v = load<f32>(o, 4);
@@ -264,7 +296,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         if (nl == 0 || nl == count) continue;
         const cost =
           halfArea(<f64>lx1 - <f64>lx0, <f64>ly1 - <f64>ly0, <f64>lz1 - <f64>lz0) * <f64>nl +
-          load<f64>(rightCost + (<usize>i << 3));
+          load<f64>(rightCost + ((<usize>i) << 3));
         if (cost < bestCost) {
           bestCost = cost;
           bestAxis = a;
@@ -288,18 +320,30 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     } else {
       const cmin = bestAxis == 0 ? cminX : bestAxis == 1 ? cminY : cminZ;
       const k = bestAxis == 0 ? kX : bestAxis == 1 ? kY : kZ;
-      const aoff = <usize>bestAxis << 2;
-      const inf4 = f32x4.splat(Infinity), ninf4 = f32x4.splat(-Infinity);
-      const inf2 = f64x2.splat(Infinity), ninf2 = f64x2.splat(-Infinity);
+      const aoff = (<usize>bestAxis) << 2;
+      const inf4 = f32x4.splat(Infinity),
+        ninf4 = f32x4.splat(-Infinity);
+      const inf2 = f64x2.splat(Infinity),
+        ninf2 = f64x2.splat(-Infinity);
       // Accumulators kept in locals so they live in registers through the loop.
-      let aMinL = inf4, aMaxL = ninf4, aMinR = inf4, aMaxR = ninf4;
-      let cMinL = inf2, cMaxL = ninf2, cMinR = inf2, cMaxR = ninf2;
-      let zMinL: f64 = Infinity, zMaxL: f64 = -Infinity, zMinR: f64 = Infinity, zMaxR: f64 = -Infinity;
+      let aMinL = inf4,
+        aMaxL = ninf4,
+        aMinR = inf4,
+        aMaxR = ninf4;
+      let cMinL = inf2,
+        cMaxL = ninf2,
+        cMinR = inf2,
+        cMaxR = ninf2;
+      let zMinL: f64 = Infinity,
+        zMaxL: f64 = -Infinity,
+        zMinR: f64 = Infinity,
+        zMaxR: f64 = -Infinity;
       const half = f64x2.splat(0.5);
       let i = rBegin;
       let j = rEnd - C.REC_BYTES;
       while (i <= j) {
-        const v0 = v128.load(i), v1 = v128.load(i, 16);
+        const v0 = v128.load(i),
+          v1 = v128.load(i, 16);
         const czv = 0.5 * (<f64>load<f32>(i, 8) + <f64>load<f32>(i, 24));
         const cxy = f64x2.mul(half, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
         const bin = binOf(0.5 * (<f64>load<f32>(i + aoff) + <f64>load<f32>(i + aoff, 16)), cmin, k, B1);
@@ -326,9 +370,18 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
           j -= C.REC_BYTES;
         }
       }
-      lMin = aMinL; lMax = aMaxL; rMin = aMinR; rMax = aMaxR;
-      lcMin = cMinL; lcMax = cMaxL; rcMin = cMinR; rcMax = cMaxR;
-      lczMin = zMinL; lczMax = zMaxL; rczMin = zMinR; rczMax = zMaxR;
+      lMin = aMinL;
+      lMax = aMaxL;
+      rMin = aMinR;
+      rMax = aMaxR;
+      lcMin = cMinL;
+      lcMax = cMaxL;
+      rcMin = cMinR;
+      rcMax = cMaxR;
+      lczMin = zMinL;
+      lczMax = zMaxL;
+      rczMin = zMinR;
+      rczMax = zMaxR;
       nLeft = <u32>((i - rBegin) / C.REC_BYTES);
       C.writeInner(node, bestAxis);
       // Right child goes to work-stack slot sp, left child to sp + 1 (pushed below in that order).
@@ -345,4 +398,9 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     C.push(first, nLeft, <i32>node, depth + 1);
   }
   return C.nodeCount;
+}
+
+/** Scratch bytes buildBinned needs (the glue reserves this much after the work stack). */
+export function binnedScratchBytes(): usize {
+  return BINNED_SCRATCH_BYTES;
 }

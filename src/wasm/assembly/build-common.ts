@@ -29,8 +29,18 @@ export let maxDepth: u32 = 0;
 export let sp: u32 = 0;
 
 // Node box and centroid box of the node being processed (f64, like the TS scratch arrays).
-export let nbx0: f64 = 0, nby0: f64 = 0, nbz0: f64 = 0, nbx1: f64 = 0, nby1: f64 = 0, nbz1: f64 = 0;
-export let cbx0: f64 = 0, cby0: f64 = 0, cbz0: f64 = 0, cbx1: f64 = 0, cby1: f64 = 0, cbz1: f64 = 0;
+export let nbx0: f64 = 0,
+  nby0: f64 = 0,
+  nbz0: f64 = 0,
+  nbx1: f64 = 0,
+  nby1: f64 = 0,
+  nbz1: f64 = 0;
+export let cbx0: f64 = 0,
+  cby0: f64 = 0,
+  cbz0: f64 = 0,
+  cbx1: f64 = 0,
+  cby1: f64 = 0,
+  cbz1: f64 = 0;
 
 /** Depth of the deepest node of the last build (read by the glue for BVH.maxDepth). */
 export function lastMaxDepth(): u32 {
@@ -57,10 +67,14 @@ export function prepareRecords(pos: usize, idx: usize, n: u32, vertexCount: u32,
       b = a + 1;
       c = a + 2;
     }
-    const pa = pos + <usize>a * 12, pb = pos + <usize>b * 12, pc = pos + <usize>c * 12;
+    const pa = pos + <usize>a * 12,
+      pb = pos + <usize>b * 12,
+      pc = pos + <usize>c * 12;
     const r = recsPtr + <usize>t * REC_BYTES;
     for (let k: usize = 0; k < 12; k += 4) {
-      const va = load<f32>(pa + k), vb = load<f32>(pb + k), vc = load<f32>(pc + k);
+      const va = load<f32>(pa + k),
+        vb = load<f32>(pb + k),
+        vc = load<f32>(pc + k);
       let lo = va < vb ? va : vb;
       if (vc < lo) lo = vc;
       let hi = va > vb ? va : vb;
@@ -77,7 +91,7 @@ export function prepareRecords(pos: usize, idx: usize, n: u32, vertexCount: u32,
 /** Copies the record indices out as primIndices (u32 per triangle). */
 export function extractPrims(recsPtr: usize, n: u32, primsPtr: usize): void {
   for (let k: u32 = 0; k < n; k++) {
-    store<u32>(primsPtr + (<usize>k << 2), load<u32>(recsPtr + <usize>k * REC_BYTES, REC_ID));
+    store<u32>(primsPtr + ((<usize>k) << 2), load<u32>(recsPtr + <usize>k * REC_BYTES, REC_ID));
   }
 }
 
@@ -90,8 +104,8 @@ export function beginBuild(recsPtr: usize, nodesPtr: usize, stackPtr: usize): vo
   sp = 0;
 }
 
-@inline export function push(first: u32, count: u32, parent: i32, depth: u32): void {
-  const e = stack + (<usize>sp << 4);
+export function push(first: u32, count: u32, parent: i32, depth: u32): void {
+  const e = stack + ((<usize>sp) << 4);
   store<u32>(e, first);
   store<u32>(e, count, 4);
   store<i32>(e, parent, 8);
@@ -100,7 +114,7 @@ export function beginBuild(recsPtr: usize, nodesPtr: usize, stackPtr: usize): vo
 }
 
 /** Allocates the node of a popped subtree; a right child patches its parent's link word. */
-@inline export function allocNode(parent: i32, depth: u32): u32 {
+export function allocNode(parent: i32, depth: u32): u32 {
   const node = nodeCount++;
   if (parent >= 0 && node != <u32>parent + 1) store<u32>(nodes + <usize>parent * NODE_BYTES, node, W_LINK_OFF);
   if (depth > maxDepth) maxDepth = depth;
@@ -108,8 +122,9 @@ export function beginBuild(recsPtr: usize, nodesPtr: usize, stackPtr: usize): vo
 }
 
 /** Swaps the 32-byte records at a and b. */
-@inline export function swapRecords(a: usize, b: usize): void {
-  const a0 = v128.load(a), a1 = v128.load(a, 16);
+export function swapRecords(a: usize, b: usize): void {
+  const a0 = v128.load(a),
+    a1 = v128.load(a, 16);
   v128.store(a, v128.load(b));
   v128.store(a, v128.load(b, 16), 16);
   v128.store(b, a0);
@@ -118,14 +133,26 @@ export function beginBuild(recsPtr: usize, nodesPtr: usize, stackPtr: usize): vo
 
 /** Node bounds and centroid bounds of records [first, first+count) into nb and cb (same comparisons as scanBounds). */
 export function scanBounds(first: u32, count: u32): void {
-  let bx0: f64 = Infinity, by0: f64 = Infinity, bz0: f64 = Infinity;
-  let bx1: f64 = -Infinity, by1: f64 = -Infinity, bz1: f64 = -Infinity;
-  let cx0: f64 = Infinity, cy0: f64 = Infinity, cz0: f64 = Infinity;
-  let cx1: f64 = -Infinity, cy1: f64 = -Infinity, cz1: f64 = -Infinity;
+  let bx0: f64 = Infinity,
+    by0: f64 = Infinity,
+    bz0: f64 = Infinity;
+  let bx1: f64 = -Infinity,
+    by1: f64 = -Infinity,
+    bz1: f64 = -Infinity;
+  let cx0: f64 = Infinity,
+    cy0: f64 = Infinity,
+    cz0: f64 = Infinity;
+  let cx1: f64 = -Infinity,
+    cy1: f64 = -Infinity,
+    cz1: f64 = -Infinity;
   const end = recs + <usize>(first + count) * REC_BYTES;
   for (let r = recs + <usize>first * REC_BYTES; r < end; r += REC_BYTES) {
-    const x0 = <f64>load<f32>(r), y0 = <f64>load<f32>(r, 4), z0 = <f64>load<f32>(r, 8);
-    const x1 = <f64>load<f32>(r, 16), y1 = <f64>load<f32>(r, 20), z1 = <f64>load<f32>(r, 24);
+    const x0 = <f64>load<f32>(r),
+      y0 = <f64>load<f32>(r, 4),
+      z0 = <f64>load<f32>(r, 8);
+    const x1 = <f64>load<f32>(r, 16),
+      y1 = <f64>load<f32>(r, 20),
+      z1 = <f64>load<f32>(r, 24);
     if (x0 < bx0) bx0 = x0;
     if (y0 < by0) by0 = y0;
     if (z0 < bz0) bz0 = z0;
@@ -142,21 +169,39 @@ export function scanBounds(first: u32, count: u32): void {
     if (v < cz0) cz0 = v;
     if (v > cz1) cz1 = v;
   }
-  nbx0 = bx0; nby0 = by0; nbz0 = bz0; nbx1 = bx1; nby1 = by1; nbz1 = bz1;
-  cbx0 = cx0; cby0 = cy0; cbz0 = cz0; cbx1 = cx1; cby1 = cy1; cbz1 = cz1;
+  nbx0 = bx0;
+  nby0 = by0;
+  nbz0 = bz0;
+  nbx1 = bx1;
+  nby1 = by1;
+  nbz1 = bz1;
+  cbx0 = cx0;
+  cby0 = cy0;
+  cbz0 = cz0;
+  cbx1 = cx1;
+  cby1 = cy1;
+  cbz1 = cz1;
 }
 
 /** Largest f32 <= x. */
-@inline function f32Down(x: f64): f32 {
+function f32Down(x: f64): f32 {
   const f = <f32>x;
   if (<f64>f <= x) return f;
-  return f == 0 ? -1.401298464324817e-45 : f > 0 ? reinterpret<f32>(reinterpret<i32>(f) - 1) : reinterpret<f32>(reinterpret<i32>(f) + 1);
+  return f == 0
+    ? -1.401298464324817e-45
+    : f > 0
+      ? reinterpret<f32>(reinterpret<i32>(f) - 1)
+      : reinterpret<f32>(reinterpret<i32>(f) + 1);
 }
 /** Smallest f32 >= x. */
-@inline function f32Up(x: f64): f32 {
+function f32Up(x: f64): f32 {
   const f = <f32>x;
   if (<f64>f >= x) return f;
-  return f == 0 ? 1.401298464324817e-45 : f > 0 ? reinterpret<f32>(reinterpret<i32>(f) + 1) : reinterpret<f32>(reinterpret<i32>(f) - 1);
+  return f == 0
+    ? 1.401298464324817e-45
+    : f > 0
+      ? reinterpret<f32>(reinterpret<i32>(f) + 1)
+      : reinterpret<f32>(reinterpret<i32>(f) - 1);
 }
 
 /** Writes the current node box (nb*) to `node`, rounded outward to f32. */
@@ -170,7 +215,7 @@ export function writeNodeBounds(node: u32): void {
   store<f32>(o, f32Up(nbz1), 20);
 }
 
-@inline export function writeInner(node: u32, axis: u32): void {
+export function writeInner(node: u32, axis: u32): void {
   const o = nodes + <usize>node * NODE_BYTES;
   store<u32>(o, 0, W_LINK_OFF);
   store<u32>(o, axis & 3, W_META_OFF);
@@ -184,7 +229,7 @@ export function makeLeaf(node: u32, first: u32, count: u32): void {
   store<u32>(o, (count << 2) | LEAF_AXIS, W_META_OFF);
 }
 
-@inline function idAt(base: usize, i: u32): u32 {
+function idAt(base: usize, i: u32): u32 {
   return load<u32>(base + <usize>i * REC_BYTES, REC_ID);
 }
 
@@ -193,7 +238,8 @@ export function sortRecords(base: usize, count: u32): void {
   if (count <= 24) {
     for (let i: u32 = 1; i < count; i++) {
       const p = base + <usize>i * REC_BYTES;
-      const v0 = v128.load(p), v1 = v128.load(p, 16);
+      const v0 = v128.load(p),
+        v1 = v128.load(p, 16);
       const v = load<u32>(p, REC_ID);
       let j: i32 = <i32>i - 1;
       while (j >= 0 && idAt(base, <u32>j) > v) {

@@ -11,7 +11,7 @@ export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
   C.push(0, n, -1, 0);
   while (C.sp > 0) {
     C.sp--;
-    const e = C.stack + (<usize>C.sp << 4);
+    const e = C.stack + ((<usize>C.sp) << 4);
     const first = load<u32>(e);
     const count = load<u32>(e, 4);
     const parent = load<i32>(e, 8);
@@ -38,10 +38,10 @@ export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
     }
     const half = count >> 1;
     const end = first + count;
-    const aoff = <usize>axis << 2;
+    const aoff = (<usize>axis) << 2;
     for (let i = first; i < end; i++) {
       const r = C.recs + <usize>i * C.REC_BYTES + aoff;
-      store<f64>(keys + (<usize>i << 3), 0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)));
+      store<f64>(keys + ((<usize>i) << 3), 0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)));
     }
     selectNth(keys, C.recs, <i32>first, <i32>(end - 1), <i32>(first + half));
     C.writeInner(node, axis);
@@ -51,18 +51,20 @@ export function buildMedian(n: u32, maxLeaf: u32, keys: usize): u32 {
   return C.nodeCount;
 }
 
-@inline function kAt(key: usize, i: i32): f64 {
-  return load<f64>(key + (<usize>i << 3));
+function kAt(key: usize, i: i32): f64 {
+  return load<f64>(key + ((<usize>i) << 3));
 }
-@inline function iAt(recs: usize, i: i32): u32 {
+function iAt(recs: usize, i: i32): u32 {
   return load<u32>(recs + <usize>i * C.REC_BYTES, C.REC_ID);
 }
-@inline function less(key: usize, idx: usize, a: i32, b: i32): bool {
-  const ka = kAt(key, a), kb = kAt(key, b);
+function less(key: usize, idx: usize, a: i32, b: i32): bool {
+  const ka = kAt(key, a),
+    kb = kAt(key, b);
   return ka < kb || (ka == kb && iAt(idx, a) < iAt(idx, b));
 }
-@inline function swap(key: usize, idx: usize, a: i32, b: i32): void {
-  const pa = key + (<usize>a << 3), pb = key + (<usize>b << 3);
+function swap(key: usize, idx: usize, a: i32, b: i32): void {
+  const pa = key + ((<usize>a) << 3),
+    pb = key + ((<usize>b) << 3);
   const tk = load<f64>(pa);
   store<f64>(pa, load<f64>(pb));
   store<f64>(pb, tk);

@@ -2,8 +2,23 @@
 // src/wasm/build/bvh.wasm; the JS glue is src/wasm/wasm-core.ts. Every export works on raw
 // pointers into linear memory laid out by the glue.
 export { heapBase, ensureMemory } from './memory';
-export { gatherTriangles, traceClosest, traceClosestCounted, traceAny, traceAnyCounted, counter } from './trace';
-export { refitNodes, refitFromPositions, refitFromLeafIndices, leafVertexIndices, firstNonFinite, sahCostOf } from './refit';
+export {
+  gatherTriangles,
+  traceClosest,
+  traceClosestCounted,
+  traceAny,
+  traceAnyCounted,
+  counter,
+  setSimdBoxes,
+} from './trace';
+export {
+  refitNodes,
+  refitFromPositions,
+  refitFromLeafIndices,
+  leafVertexIndices,
+  firstNonFinite,
+  sahCostOf,
+} from './refit';
 export { prepareRecords, extractPrims, beginBuild, lastMaxDepth } from './build-common';
 export { buildMedian } from './build-median';
-export { buildBinned } from './build-binned';
+export { buildBinned, binnedScratchBytes } from './build-binned';

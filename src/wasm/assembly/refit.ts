@@ -13,12 +13,18 @@ export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
     const meta = load<u32>(base, W_META_OFF);
     const link = load<u32>(base, W_LINK_OFF);
     const count = meta >>> 2;
-    let mnx: f32 = Infinity, mny: f32 = Infinity, mnz: f32 = Infinity;
-    let mxx: f32 = -Infinity, mxy: f32 = -Infinity, mxz: f32 = -Infinity;
+    let mnx: f32 = Infinity,
+      mny: f32 = Infinity,
+      mnz: f32 = Infinity;
+    let mxx: f32 = -Infinity,
+      mxy: f32 = -Infinity,
+      mxz: f32 = -Infinity;
     if (count != 0) {
       const end = tri + <usize>(link + count) * 36;
       for (let p = tri + <usize>link * 36; p < end; p += 12) {
-        const x = load<f32>(p), y = load<f32>(p, 4), z = load<f32>(p, 8);
+        const x = load<f32>(p),
+          y = load<f32>(p, 4),
+          z = load<f32>(p, 8);
         if (x < mnx) mnx = x;
         if (x > mxx) mxx = x;
         if (y < mny) mny = y;
@@ -29,12 +35,18 @@ export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
     } else {
       const a = base + NODE_BYTES;
       const b = nodes + <usize>link * NODE_BYTES;
-      const amnx = load<f32>(a), bmnx = load<f32>(b);
-      const amny = load<f32>(a, 4), bmny = load<f32>(b, 4);
-      const amnz = load<f32>(a, 8), bmnz = load<f32>(b, 8);
-      const amxx = load<f32>(a, 12), bmxx = load<f32>(b, 12);
-      const amxy = load<f32>(a, 16), bmxy = load<f32>(b, 16);
-      const amxz = load<f32>(a, 20), bmxz = load<f32>(b, 20);
+      const amnx = load<f32>(a),
+        bmnx = load<f32>(b);
+      const amny = load<f32>(a, 4),
+        bmny = load<f32>(b, 4);
+      const amnz = load<f32>(a, 8),
+        bmnz = load<f32>(b, 8);
+      const amxx = load<f32>(a, 12),
+        bmxx = load<f32>(b, 12);
+      const amxy = load<f32>(a, 16),
+        bmxy = load<f32>(b, 16);
+      const amxz = load<f32>(a, 20),
+        bmxz = load<f32>(b, 20);
       mnx = min<f32>(amnx, bmnx);
       mny = min<f32>(amny, bmny);
       mnz = min<f32>(amnz, bmnz);
@@ -56,22 +68,35 @@ export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
  * into the leaf-order copy (tri, 36 B per primitive slot, as trace.ts gatherTriangles) and takes their bounds in the
  * same vertex order as src/core/refit.ts; inner nodes as refitNodes. `idx` = 0 for a non-indexed mesh.
  */
-export function refitFromPositions(nodes: usize, nodeCount: u32, pos: usize, idx: usize, prims: usize, tri: usize): void {
+export function refitFromPositions(
+  nodes: usize,
+  nodeCount: u32,
+  pos: usize,
+  idx: usize,
+  prims: usize,
+  tri: usize,
+): void {
   for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
     const base = nodes + <usize>i * NODE_BYTES;
     const meta = load<u32>(base, W_META_OFF);
     const link = load<u32>(base, W_LINK_OFF);
     const count = meta >>> 2;
-    let mnx: f32 = Infinity, mny: f32 = Infinity, mnz: f32 = Infinity;
-    let mxx: f32 = -Infinity, mxy: f32 = -Infinity, mxz: f32 = -Infinity;
+    let mnx: f32 = Infinity,
+      mny: f32 = Infinity,
+      mnz: f32 = Infinity;
+    let mxx: f32 = -Infinity,
+      mxy: f32 = -Infinity,
+      mxz: f32 = -Infinity;
     if (count != 0) {
       for (let k: u32 = link, e = link + count; k < e; k++) {
-        const p = load<u32>(prims + (<usize>k << 2));
+        const p = load<u32>(prims + ((<usize>k) << 2));
         const dst = tri + <usize>k * 36;
         for (let j: u32 = 0; j < 3; j++) {
           const v = idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j;
           const src = pos + <usize>v * 12;
-          const x = load<f32>(src), y = load<f32>(src, 4), z = load<f32>(src, 8);
+          const x = load<f32>(src),
+            y = load<f32>(src, 4),
+            z = load<f32>(src, 8);
           store<f32>(dst + j * 12, x);
           store<f32>(dst + j * 12, y, 4);
           store<f32>(dst + j * 12, z, 8);
@@ -105,13 +130,13 @@ export function refitFromPositions(nodes: usize, nodeCount: u32, pos: usize, idx
 /** Index of the first NaN or infinite float among `count` f32 at ptr, or -1. */
 export function firstNonFinite(ptr: usize, count: u32): i32 {
   for (let i: u32 = 0; i < count; i++) {
-    const x = load<f32>(ptr + (<usize>i << 2));
+    const x = load<f32>(ptr + ((<usize>i) << 2));
     if (x - x != 0) return <i32>i;
   }
   return -1;
 }
 
-@inline function halfAreaAt(o: usize): f64 {
+function halfAreaAt(o: usize): f64 {
   const dx = <f64>load<f32>(o, 12) - <f64>load<f32>(o);
   const dy = <f64>load<f32>(o, 16) - <f64>load<f32>(o, 4);
   const dz = <f64>load<f32>(o, 20) - <f64>load<f32>(o, 8);
@@ -121,7 +146,10 @@ export function firstNonFinite(ptr: usize, count: u32): i32 {
 /** SAH cost exactly as sahCost() of src/core/metrics.ts (same summation order, same zero-area fallback). */
 export function sahCostOf(nodes: usize, nodeCount: u32, ct: f64, ci: f64): f64 {
   if (nodeCount == 0) return 0;
-  let inner: f64 = 0, leaf: f64 = 0, innerCount: f64 = 0, primSum: f64 = 0;
+  let inner: f64 = 0,
+    leaf: f64 = 0,
+    innerCount: f64 = 0,
+    primSum: f64 = 0;
   for (let i: u32 = 0; i < nodeCount; i++) {
     const o = nodes + <usize>i * NODE_BYTES;
     const count = load<u32>(o, W_META_OFF) >>> 2;
@@ -145,54 +173,66 @@ export function sahCostOf(nodes: usize, nodeCount: u32, ct: f64, ci: f64): f64 {
  */
 export function leafVertexIndices(idx: usize, prims: usize, triCount: u32, lidx: usize): void {
   for (let k: u32 = 0; k < triCount; k++) {
-    const p = load<u32>(prims + (<usize>k << 2));
+    const p = load<u32>(prims + ((<usize>k) << 2));
     const dst = lidx + <usize>k * 12;
     for (let j: u32 = 0; j < 3; j++) {
-      store<u32>(dst + (<usize>j << 2), idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j);
+      store<u32>(dst + ((<usize>j) << 2), idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j);
     }
   }
 }
 
-/** refitFromPositions with the leaf-order vertex indices of leafVertexIndices (one indirection less per vertex). */
+/**
+ * refitFromPositions with the leaf-order vertex indices of leafVertexIndices (one indirection less per vertex), and
+ * SIMD boxes: each vertex becomes one f32x4 (lane 3 unused), leaves accumulate with pmin/pmax
+ * (exactly the TS `if (x < x0) x0 = x` / `if (x > x1) x1 = x`), inner nodes merge with f32x4.min/max (exactly
+ * Math.min/Math.max on each lane: NaN-propagating, -0 below +0).
+ */
 export function refitFromLeafIndices(nodes: usize, nodeCount: u32, pos: usize, lidx: usize, tri: usize): void {
+  const inf = f32x4.splat(Infinity);
+  const ninf = f32x4.splat(-Infinity);
   for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
     const base = nodes + <usize>i * NODE_BYTES;
     const meta = load<u32>(base, W_META_OFF);
     const link = load<u32>(base, W_LINK_OFF);
     const count = meta >>> 2;
-    let mnx: f32 = Infinity, mny: f32 = Infinity, mnz: f32 = Infinity;
-    let mxx: f32 = -Infinity, mxy: f32 = -Infinity, mxz: f32 = -Infinity;
+    let mn: v128, mx: v128;
     if (count != 0) {
+      mn = inf;
+      mx = ninf;
       const vEnd = (link + count) * 3;
       for (let v: u32 = link * 3; v < vEnd; v++) {
-        const src = pos + <usize>load<u32>(lidx + (<usize>v << 2)) * 12;
+        const src = pos + <usize>load<u32>(lidx + ((<usize>v) << 2)) * 12;
         const dst = tri + <usize>v * 12;
-        const x = load<f32>(src), y = load<f32>(src, 4), z = load<f32>(src, 8);
+        const x = load<f32>(src),
+          y = load<f32>(src, 4),
+          z = load<f32>(src, 8);
         store<f32>(dst, x);
         store<f32>(dst, y, 4);
         store<f32>(dst, z, 8);
-        if (x < mnx) mnx = x;
-        if (x > mxx) mxx = x;
-        if (y < mny) mny = y;
-        if (y > mxy) mxy = y;
-        if (z < mnz) mnz = z;
-        if (z > mxz) mxz = z;
+        const p = f32x4(x, y, z, 0);
+        mn = f32x4.pmin(mn, p);
+        mx = f32x4.pmax(mx, p);
       }
     } else {
       const a = base + NODE_BYTES;
       const b = nodes + <usize>link * NODE_BYTES;
-      mnx = min<f32>(load<f32>(a), load<f32>(b));
-      mny = min<f32>(load<f32>(a, 4), load<f32>(b, 4));
-      mnz = min<f32>(load<f32>(a, 8), load<f32>(b, 8));
-      mxx = max<f32>(load<f32>(a, 12), load<f32>(b, 12));
-      mxy = max<f32>(load<f32>(a, 16), load<f32>(b, 16));
-      mxz = max<f32>(load<f32>(a, 20), load<f32>(b, 20));
+      // Lanes 0..2 of the +0 vectors are the minima, lane 3 and lanes 0..1 of the +16 vectors the maxima.
+      const a0 = v128.load(a),
+        b0 = v128.load(b);
+      const a1 = v128.load(a, 16),
+        b1 = v128.load(b, 16);
+      const lo = f32x4.min(a0, b0);
+      const hi0 = f32x4.max(a0, b0);
+      const hi1 = f32x4.max(a1, b1);
+      mn = lo;
+      // mx = (maxX, maxY, maxZ, _) gathered from hi0 lane 3 and hi1 lanes 0, 1.
+      mx = v128.shuffle<f32>(hi0, hi1, 3, 4, 5, 5);
     }
-    store<f32>(base, mnx);
-    store<f32>(base, mny, 4);
-    store<f32>(base, mnz, 8);
-    store<f32>(base, mxx, 12);
-    store<f32>(base, mxy, 16);
-    store<f32>(base, mxz, 20);
+    store<f32>(base, f32x4.extract_lane(mn, 0));
+    store<f32>(base, f32x4.extract_lane(mn, 1), 4);
+    store<f32>(base, f32x4.extract_lane(mn, 2), 8);
+    store<f32>(base, f32x4.extract_lane(mx, 0), 12);
+    store<f32>(base, f32x4.extract_lane(mx, 1), 16);
+    store<f32>(base, f32x4.extract_lane(mx, 2), 20);
   }
 }

@@ -33,24 +33,61 @@ export const TEST_WATERTIGHT: i32 = 0;
 export const TEST_MOLLER: i32 = 1;
 
 // Per-ray state (mirrors PreparedRay in src/core/query/ray.ts), module-level so the loops allocate nothing.
-let ox: f64 = 0, oy: f64 = 0, oz: f64 = 0;
-let dx: f64 = 0, dy: f64 = 0, dz: f64 = 0;
-let idx_: f64 = 0, idy_: f64 = 0, idz_: f64 = 0;
+let ox: f64 = 0,
+  oy: f64 = 0,
+  oz: f64 = 0;
+let dx: f64 = 0,
+  dy: f64 = 0,
+  dz: f64 = 0;
+let idx_: f64 = 0,
+  idy_: f64 = 0,
+  idz_: f64 = 0;
 // Padded origins for the near and far slabs (prepareRay's onX/ofX...).
-let onX: f64 = 0, onY: f64 = 0, onZ: f64 = 0, ofX: f64 = 0, ofY: f64 = 0, ofZ: f64 = 0;
+let onX: f64 = 0,
+  onY: f64 = 0,
+  onZ: f64 = 0,
+  ofX: f64 = 0,
+  ofY: f64 = 0,
+  ofZ: f64 = 0;
+// The same constants splatted for the two-box SIMD slab test: the min plane always pairs with o + pad and the
+// max plane with o - pad (onX/ofX above pick them by the sign of the direction).
+let idX2: v128 = f64x2.splat(0),
+  idY2: v128 = f64x2.splat(0),
+  idZ2: v128 = f64x2.splat(0);
+let loX2: v128 = f64x2.splat(0),
+  loY2: v128 = f64x2.splat(0),
+  loZ2: v128 = f64x2.splat(0);
+let hiX2: v128 = f64x2.splat(0),
+  hiY2: v128 = f64x2.splat(0),
+  hiZ2: v128 = f64x2.splat(0);
+/** 1: inner nodes test both children with one f64x2 slab test; 0: two scalar tests (kept to measure the gain). */
+let simdBoxes: i32 = 1;
+
+export function setSimdBoxes(on: i32): void {
+  simdBoxes = on;
+}
+
 /** Largest coordinate magnitude of the root box, set per batch (sceneScale() of the TS core). */
 let sceneScale: f64 = 0;
 // Byte offsets (0 = min, 12 = max) of the near slab per axis.
-let nearX: usize = 0, nearY: usize = 0, nearZ: usize = 0;
-let kx: i32 = 0, ky: i32 = 1, kz: i32 = 2;
-let sx: f64 = 0, sy: f64 = 0, sz: f64 = 0;
-let okx: f64 = 0, oky: f64 = 0, okz: f64 = 0;
+let nearX: usize = 0,
+  nearY: usize = 0,
+  nearZ: usize = 0;
+let kx: i32 = 0,
+  ky: i32 = 1,
+  kz: i32 = 2;
+let sx: f64 = 0,
+  sy: f64 = 0,
+  sz: f64 = 0;
+let okx: f64 = 0,
+  oky: f64 = 0,
+  okz: f64 = 0;
 let rayTMin: f64 = 0;
 
 /** Copy the 9 vertex floats of each primitive slot k (triangle prims[k]) to tri + 36k (= BVH.leafTriangles). */
 export function gatherTriangles(pos: usize, idx: usize, prims: usize, triCount: u32, tri: usize): void {
   for (let k: u32 = 0; k < triCount; k++) {
-    const p = load<u32>(prims + (<usize>k << 2));
+    const p = load<u32>(prims + ((<usize>k) << 2));
     const dst = tri + <usize>k * 36;
     for (let j: u32 = 0; j < 3; j++) {
       const v = idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j;
@@ -62,7 +99,7 @@ export function gatherTriangles(pos: usize, idx: usize, prims: usize, triCount: 
   }
 }
 
-@inline function comp(x: f64, y: f64, z: f64, k: i32): f64 {
+function comp(x: f64, y: f64, z: f64, k: i32): f64 {
   return k == 0 ? x : k == 1 ? y : z;
 }
 
@@ -97,7 +134,18 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   ofY = idy_ < 0 ? oy + pad : oy - pad;
   onZ = idz_ < 0 ? oz - pad : oz + pad;
   ofZ = idz_ < 0 ? oz + pad : oz - pad;
-  const ax = Math.abs(dx), ay = Math.abs(dy), az = Math.abs(dz);
+  idX2 = f64x2.splat(idx_);
+  idY2 = f64x2.splat(idy_);
+  idZ2 = f64x2.splat(idz_);
+  loX2 = f64x2.splat(ox + pad);
+  loY2 = f64x2.splat(oy + pad);
+  loZ2 = f64x2.splat(oz + pad);
+  hiX2 = f64x2.splat(ox - pad);
+  hiY2 = f64x2.splat(oy - pad);
+  hiZ2 = f64x2.splat(oz - pad);
+  const ax = Math.abs(dx),
+    ay = Math.abs(dy),
+    az = Math.abs(dz);
   kz = 0;
   if (ay > ax) kz = 1;
   if (az > (kz == 0 ? ax : ay)) kz = 2;
@@ -119,25 +167,31 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
 }
 
 /** Mirrors farLimit: best + |best| 2 gamma(3), capped at the largest finite double. */
-@inline function farLimit(best: f64): f64 {
+function farLimit(best: f64): f64 {
   const lim = best + Math.abs(best) * TWO_GAMMA3;
   return lim < MAX_F64 ? lim : MAX_F64;
 }
 
 /** Mirrors isZeroAreaTriangle: the f64 edge cross product is exactly the zero vector. */
-@inline function zeroArea(tri: usize): bool {
-  const v0x = <f64>load<f32>(tri), v0y = <f64>load<f32>(tri, 4), v0z = <f64>load<f32>(tri, 8);
-  const e1x = <f64>load<f32>(tri, 12) - v0x, e1y = <f64>load<f32>(tri, 16) - v0y, e1z = <f64>load<f32>(tri, 20) - v0z;
-  const e2x = <f64>load<f32>(tri, 24) - v0x, e2y = <f64>load<f32>(tri, 28) - v0y, e2z = <f64>load<f32>(tri, 32) - v0z;
+function zeroArea(tri: usize): bool {
+  const v0x = <f64>load<f32>(tri),
+    v0y = <f64>load<f32>(tri, 4),
+    v0z = <f64>load<f32>(tri, 8);
+  const e1x = <f64>load<f32>(tri, 12) - v0x,
+    e1y = <f64>load<f32>(tri, 16) - v0y,
+    e1z = <f64>load<f32>(tri, 20) - v0z;
+  const e2x = <f64>load<f32>(tri, 24) - v0x,
+    e2y = <f64>load<f32>(tri, 28) - v0y,
+    e2z = <f64>load<f32>(tri, 32) - v0z;
   return e1y * e2z - e1z * e2y == 0 && e1z * e2x - e1x * e2z == 0 && e1x * e2y - e1y * e2x == 0;
 }
 
-@inline function vk(tri: usize, k: i32): f64 {
-  return <f64>load<f32>(tri + (<usize>k << 2));
+function vk(tri: usize, k: i32): f64 {
+  return <f64>load<f32>(tri + ((<usize>k) << 2));
 }
 
 /** Watertight distance (mirrors intersectRayTriangleWatertight), or NaN on a miss. */
-@inline function hitWatertight(tri: usize, tMax: f64): f64 {
+function hitWatertight(tri: usize, tMax: f64): f64 {
   const az = vk(tri, kz) - okz;
   const bz = vk(tri + 12, kz) - okz;
   const cz = vk(tri + 24, kz) - okz;
@@ -161,18 +215,30 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
 }
 
 /** Moller-Trumbore distance (mirrors intersectRayTriangleMoller), or NaN on a miss. */
-@inline function hitMoller(tri: usize, tMax: f64): f64 {
-  const v0x = <f64>load<f32>(tri), v0y = <f64>load<f32>(tri, 4), v0z = <f64>load<f32>(tri, 8);
-  const e1x = <f64>load<f32>(tri, 12) - v0x, e1y = <f64>load<f32>(tri, 16) - v0y, e1z = <f64>load<f32>(tri, 20) - v0z;
-  const e2x = <f64>load<f32>(tri, 24) - v0x, e2y = <f64>load<f32>(tri, 28) - v0y, e2z = <f64>load<f32>(tri, 32) - v0z;
-  const px = dy * e2z - dz * e2y, py = dz * e2x - dx * e2z, pz = dx * e2y - dy * e2x;
+function hitMoller(tri: usize, tMax: f64): f64 {
+  const v0x = <f64>load<f32>(tri),
+    v0y = <f64>load<f32>(tri, 4),
+    v0z = <f64>load<f32>(tri, 8);
+  const e1x = <f64>load<f32>(tri, 12) - v0x,
+    e1y = <f64>load<f32>(tri, 16) - v0y,
+    e1z = <f64>load<f32>(tri, 20) - v0z;
+  const e2x = <f64>load<f32>(tri, 24) - v0x,
+    e2y = <f64>load<f32>(tri, 28) - v0y,
+    e2z = <f64>load<f32>(tri, 32) - v0z;
+  const px = dy * e2z - dz * e2y,
+    py = dz * e2x - dx * e2z,
+    pz = dx * e2y - dy * e2x;
   const det = e1x * px + e1y * py + e1z * pz;
   if (det == 0) return NaN;
   const inv = 1.0 / det;
-  const tx = ox - v0x, ty = oy - v0y, tz = oz - v0z;
+  const tx = ox - v0x,
+    ty = oy - v0y,
+    tz = oz - v0z;
   const u = (tx * px + ty * py + tz * pz) * inv;
   if (!(u >= 0 && u <= 1)) return NaN;
-  const qx = ty * e1z - tz * e1y, qy = tz * e1x - tx * e1z, qz = tx * e1y - ty * e1x;
+  const qx = ty * e1z - tz * e1y,
+    qy = tz * e1x - tx * e1z,
+    qz = tx * e1y - ty * e1x;
   const w = (dx * qx + dy * qy + dz * qz) * inv;
   if (!(w >= 0 && u + w <= 1)) return NaN;
   const t = (e2x * qx + e2y * qy + e2z * qz) * inv;
@@ -185,7 +251,7 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
  * Slab test of the node box at byte address `box` (mirrors intersectRayAABB, f64 arithmetic on the f32 bounds).
  * `limit` is the far bound already widened by farLimit(). Entry distance, or Infinity on a miss.
  */
-@inline function boxEntry(box: usize, limit: f64): f64 {
+function boxEntry(box: usize, limit: f64): f64 {
   let tNear = rayTMin;
   let tFar: f64 = Infinity;
   let t = (<f64>load<f32>(box + nearX) - onX) * idx_;
@@ -207,7 +273,9 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
 
 // Traversal counters of the *Counted entry points (same definitions as the TS core's TraversalCounters:
 // box tests, triangle tests, nodes visited). f64 so long batches never overflow.
-let cBox: f64 = 0, cTri: f64 = 0, cNodes: f64 = 0;
+let cBox: f64 = 0,
+  cTri: f64 = 0,
+  cNodes: f64 = 0;
 
 /** Reads (0 = box tests, 1 = triangle tests, 2 = nodes visited) and, for i = 3, resets the counters. */
 export function counter(i: i32): f64 {
@@ -230,15 +298,24 @@ let resT: f64 = Infinity;
  * match the TS core. Ties at equal t go to the lower input triangle index. `anyHit` stops at the first hit.
  * The constant flags are inlined away, giving four specialised loops.
  */
-@inline function traverse(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, stack: usize, test: i32, tMax: f64,
-  anyHit: bool, counting: bool,
+function traverse(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  stack: usize,
+  test: i32,
+  tMax: f64,
+  anyHit: bool,
+  counting: bool,
 ): void {
   let best = tMax;
   let bestPrim: i32 = 0x7fffffff;
   let bestK: i32 = -1;
   let limit = farLimit(best);
-  let nBox: f64 = 1, nTri: f64 = 0, nNodes: f64 = 0;
+  let nBox: f64 = 1,
+    nTri: f64 = 0,
+    nNodes: f64 = 0;
   resK = -1;
   resT = Infinity;
   if (nodeCount == 0 || boxEntry(nodes, limit) == Infinity) {
@@ -260,7 +337,7 @@ let resT: f64 = Infinity;
         const tp = tri + <usize>k * 36;
         const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
         if (t == t) {
-          const prim = load<i32>(prims + (<usize>k << 2));
+          const prim = load<i32>(prims + ((<usize>k) << 2));
           if (t < best || prim < bestPrim) {
             best = t;
             bestPrim = prim;
@@ -276,8 +353,15 @@ let resT: f64 = Infinity;
       if (anyHit && stop) break;
     } else {
       const left = node + 1;
-      const tl = boxEntry(base + NODE_BYTES, limit);
-      const tr = boxEntry(nodes + <usize>link * NODE_BYTES, limit);
+      let tl: f64, tr: f64;
+      if (simdBoxes) {
+        boxEntry2(base + NODE_BYTES, nodes + <usize>link * NODE_BYTES, limit);
+        tl = entryL;
+        tr = entryR;
+      } else {
+        tl = boxEntry(base + NODE_BYTES, limit);
+        tr = boxEntry(nodes + <usize>link * NODE_BYTES, limit);
+      }
       if (counting) nBox += 2;
       if (tl != Infinity) {
         if (tr != Infinity) {
@@ -323,9 +407,20 @@ let resT: f64 = Infinity;
   }
 }
 
-@inline function closestBatch(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64, counting: bool,
+function closestBatch(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outT: usize,
+  outPrim: usize,
+  stack: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  counting: bool,
 ): void {
   for (let r: u32 = 0; r < rayCount; r++) {
     let t: f32 = Infinity;
@@ -334,17 +429,27 @@ let resT: f64 = Infinity;
       traverse(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
       if (resK >= 0) {
         t = <f32>resT;
-        prim = load<i32>(prims + (<usize>resK << 2));
+        prim = load<i32>(prims + ((<usize>resK) << 2));
       }
     }
-    store<f32>(outT + (<usize>r << 2), t);
-    store<i32>(outPrim + (<usize>r << 2), prim);
+    store<f32>(outT + ((<usize>r) << 2), t);
+    store<i32>(outPrim + ((<usize>r) << 2), prim);
   }
 }
 
-@inline function anyBatch(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64, counting: bool,
+function anyBatch(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outHit: usize,
+  stack: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  counting: bool,
 ): void {
   for (let r: u32 = 0; r < rayCount; r++) {
     let hit: u8 = 0;
@@ -356,13 +461,64 @@ let resT: f64 = Infinity;
   }
 }
 
+// Entry distances of the last boxEntry2 call (left, right child).
+let entryL: f64 = Infinity;
+let entryR: f64 = Infinity;
+
+/** [f32 at a, f32 at b] as f64x2. */
+function pair(a: usize, b: usize): v128 {
+  return f64x2.promote_low_f32x4(v128.load32_lane(b, v128.load32_zero(a), 1));
+}
+
+/**
+ * Both children's slab tests in one pass, lane 0 = box at a, lane 1 = box at b; results in entryL/entryR. Same values
+ * as two boxEntry calls: per axis, near = min and far = max of the min-plane and max-plane distances is the
+ * sign-selected pair of boxEntry (the distances are ordered by the sign of the inverse, rounding is monotonic);
+ * when a distance is NaN (0 * inf, only with an infinite inverse) the other one is +-inf and either way the axis
+ * leaves the interval unchanged, exactly as boxEntry ignores it. pmax/pmin are boxEntry's `t > tNear` / `t < tFar`.
+ */
+function boxEntry2(a: usize, b: usize, limit: f64): void {
+  let tA = f64x2.mul(f64x2.sub(pair(a, b), loX2), idX2);
+  let tB = f64x2.mul(f64x2.sub(pair(a + 12, b + 12), hiX2), idX2);
+  let tn = f64x2.pmax(f64x2.splat(rayTMin), f64x2.min(tA, tB));
+  let tf = f64x2.pmin(f64x2.splat(Infinity), f64x2.max(tA, tB));
+  tA = f64x2.mul(f64x2.sub(pair(a + 4, b + 4), loY2), idY2);
+  tB = f64x2.mul(f64x2.sub(pair(a + 16, b + 16), hiY2), idY2);
+  tn = f64x2.pmax(tn, f64x2.min(tA, tB));
+  tf = f64x2.pmin(tf, f64x2.max(tA, tB));
+  tA = f64x2.mul(f64x2.sub(pair(a + 8, b + 8), loZ2), idZ2);
+  tB = f64x2.mul(f64x2.sub(pair(a + 20, b + 20), hiZ2), idZ2);
+  tn = f64x2.pmax(tn, f64x2.min(tA, tB));
+  tf = f64x2.pmin(tf, f64x2.max(tA, tB));
+  tf = v128.bitselect(
+    f64x2.mul(tf, f64x2.splat(FAR_SCALE)),
+    f64x2.mul(tf, f64x2.splat(NEAR_SCALE)),
+    f64x2.ge(tf, f64x2.splat(0)),
+  );
+  tf = f64x2.pmin(tf, f64x2.splat(limit));
+  const hit = v128.bitselect(tn, f64x2.splat(Infinity), f64x2.le(tn, tf));
+  entryL = f64x2.extract_lane(hit, 0);
+  entryR = f64x2.extract_lane(hit, 1);
+}
+
 /**
  * Closest hit for rays [0, rayCount) within [tMin, tMax]: outT[r] = distance as f32 (Infinity on a miss),
  * outPrim[r] = input triangle index (-1 on a miss). `stack` holds maxDepth + 1 entries of 16 B.
  */
 export function traceClosest(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outT: usize,
+  outPrim: usize,
+  stack: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  scale: f64,
 ): void {
   sceneScale = scale;
   closestBatch(nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, stack, test, tMin, tMax, false);
@@ -370,8 +526,19 @@ export function traceClosest(
 
 /** traceClosest that also adds to the traversal counters (see counter()). */
 export function traceClosestCounted(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outT: usize, outPrim: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outT: usize,
+  outPrim: usize,
+  stack: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  scale: f64,
 ): void {
   sceneScale = scale;
   closestBatch(nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, stack, test, tMin, tMax, true);
@@ -379,8 +546,18 @@ export function traceClosestCounted(
 
 /** Any hit within [tMin, tMax] per ray: outHit[r] = 1 or 0 (u8). Same stack as traceClosest. */
 export function traceAny(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outHit: usize,
+  stack: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  scale: f64,
 ): void {
   sceneScale = scale;
   anyBatch(nodes, nodeCount, prims, tri, rays, rayCount, outHit, stack, test, tMin, tMax, false);
@@ -388,8 +565,18 @@ export function traceAny(
 
 /** traceAny that also adds to the traversal counters. */
 export function traceAnyCounted(
-  nodes: usize, nodeCount: u32, prims: usize, tri: usize, rays: usize, rayCount: u32,
-  outHit: usize, stack: usize, test: i32, tMin: f64, tMax: f64, scale: f64,
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outHit: usize,
+  stack: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  scale: f64,
 ): void {
   sceneScale = scale;
   anyBatch(nodes, nodeCount, prims, tri, rays, rayCount, outHit, stack, test, tMin, tMax, true);
