@@ -1,7 +1,7 @@
 /**
  * What accuracy costs in time: each accuracy knob of the core against its time, on real meshes.
  *
- *   npx tsx bench/accuracy.ts [--out FILE.json] [--meshes bunny,dragon-203k,sponza] [--rays N]
+ *   npx tsx [--expose-gc] bench/accuracy.ts [--out FILE.json] [--meshes bunny,dragon-203k,sponza] [--rays N]
  *                             [--leak-rays N] [--repeats R] [--quick]
  *
  * Knobs: triangle test (watertight vs Moller-Trumbore: rays/s and leaks per million edge/vertex rays),
@@ -9,6 +9,7 @@
  * triangle tests per ray), leaf size 1/2/4/8/16 (same figures), and the conservative slab test (the core has no
  * unsafe variant to compare with; the output says so). Every time is the median of `repeats` runs measured
  * side by side in one process (the machine is shared: compare ratios, not absolute figures across runs).
+ * With --expose-gc (as `npm run bench:accuracy` does) garbage is collected between build and trace phases.
  * Prints a table and writes JSON (default bench-results/accuracy.json) for the app to plot build vs trace time.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -134,6 +135,9 @@ function measureGroup(
       buildTimes[i] = buildTimes[c.shareTreeWith];
     }
   });
+  // Builds leave garbage (scratch arrays, earlier repeats' trees): collect it now when we may (--expose-gc),
+  // so a collection does not land inside a timed trace.
+  collectGarbage();
   const n = scene.flat.length / 6;
   const outT = new Float32Array(n);
   const outPrim = new Int32Array(n);
@@ -190,6 +194,11 @@ function measureGroup(
       row.note = `identical to the median tree: '${c.options.strategy}' is not implemented in the core yet (fell back)`;
     return row;
   });
+}
+
+const gc = (globalThis as { gc?: () => void }).gc;
+function collectGarbage(): void {
+  if (gc) gc();
 }
 
 /** Same primIndices and nodes as another tree: the requested strategy fell back to that builder. */
@@ -336,6 +345,7 @@ function main(): void {
     cpu: cpus()[0]?.model ?? 'unknown',
     cpuCount: cpus().length,
     repeats: args.repeats,
+    gcBetweenPhases: gc !== undefined,
     rays:
       'trace rays: random origins on a sphere of one scene diagonal, 80% aimed at random triangle points (f32, batch API); ' +
       'leak rays: aimed exactly (f64) at interior edges/vertices from 5% of the diagonal away, crossing the surface there',

@@ -9,8 +9,10 @@
  * a separate function in src/core/record/), so its overhead is zero by construction; the benchmark also reports
  * what recording a ray costs when it is ON, for information.
  *
- *   npx tsx bench/record-overhead.ts [--runs 9] [--meshes bunny,dragon-203k,dragon-871k]
+ *   npx tsx bench/record-overhead.ts [--runs 9] [--meshes bunny,dragon-203k,dragon-871k] [--strategies median,...]
+ *                                    [--procs 4] [--control] (A/A: neither copy stripped: shows the harness's bias)
  */
+import { spawnSync } from 'node:child_process';
 import { cpSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
@@ -28,7 +30,11 @@ const arg = (name: string, def: string) => {
 };
 const RUNS = Number(arg('runs', '9'));
 const MESHES = arg('meshes', 'bunny,dragon-203k,dragon-871k').split(',');
-const STRATEGIES: Strategy[] = ['median', 'sah-binned', 'sah-sweep', 'lbvh'];
+const STRATEGIES = arg('strategies', 'median,sah-binned,sah-sweep,lbvh').split(',') as Strategy[];
+/** A/A control: both copies keep their hooks, so the ratio shows the harness's own bias (should be ~1). */
+const CONTROL = args.includes('--control');
+/** Processes per variant (each runs --runs timed builds). */
+const PROCS = Number(arg('procs', '4'));
 
 /** Removes `if (rec !== null) <statement or block>` from a source text; counts the removals. */
 export function stripRecorder(src: string): { out: string; removed: number } {
@@ -65,20 +71,41 @@ export function stripRecorder(src: string): { out: string; removed: number } {
   return { out, removed };
 }
 
-async function strippedBuild(): Promise<{ build: (mesh: Mesh, o: BuildOptions) => BVH; removed: number }> {
-  const dir = join(tmpdir(), `bvhlab-stripped-${process.pid}`);
-  rmSync(dir, { recursive: true, force: true });
-  mkdirSync(dir, { recursive: true });
-  cpSync(resolve('src/core'), join(dir, 'core'), { recursive: true });
+type Build = (mesh: Mesh, o: BuildOptions) => BVH;
+
+/** Two copies of src/core in a temp dir: 'hooks' unchanged, 'stripped' with the builders' recorder hooks removed. */
+function prepareCopies(): { root: string; removed: number } {
+  const root = join(tmpdir(), `bvhlab-overhead-${process.pid}`);
+  rmSync(root, { recursive: true, force: true });
   let removed = 0;
-  for (const f of readdirSync(join(dir, 'core/build'))) {
-    const p = join(dir, 'core/build', f);
-    const r = stripRecorder(readFileSync(p, 'utf8'));
-    removed += r.removed;
-    writeFileSync(p, r.out);
+  for (const [name, strip] of [
+    ['hooks', false],
+    ['stripped', !CONTROL],
+  ] as const) {
+    const dir = join(root, name);
+    mkdirSync(dir, { recursive: true });
+    cpSync(resolve('src/core'), join(dir, 'core'), { recursive: true });
+    if (!strip) continue;
+    for (const f of readdirSync(join(dir, 'core/build'))) {
+      const p = join(dir, 'core/build', f);
+      const r = stripRecorder(readFileSync(p, 'utf8'));
+      removed += r.removed;
+      writeFileSync(p, r.out);
+    }
   }
-  const mod = (await import(pathToFileURL(join(dir, 'core/build/index.ts')).href)) as { buildBVH: typeof buildBVH };
-  return { build: mod.buildBVH, removed };
+  return { root, removed };
+}
+
+/** The comparison only means something if both copies build the same tree (checked in the parent, untimed). */
+async function sameTrees(root: string, mesh: Mesh, o: BuildOptions): Promise<boolean> {
+  const load = async (v: string) =>
+    ((await import(pathToFileURL(join(root, v, 'core/build/index.ts')).href)) as { buildBVH: Build }).buildBVH;
+  const a = (await load('hooks'))(mesh, o);
+  const b = (await load('stripped'))(mesh, o);
+  return (
+    Buffer.compare(Buffer.from(a.buffer), Buffer.from(b.buffer)) === 0 &&
+    Buffer.compare(Buffer.from(a.primIndices.buffer), Buffer.from(b.primIndices.buffer)) === 0
+  );
 }
 
 const median = (a: number[]) => {
@@ -97,52 +124,85 @@ function time(f: () => void): number {
   return (d.user + d.system) / 1000;
 }
 
+/** Child mode: times `runs` builds of one copy on one mesh, prints the CPU ms per build as JSON. */
+async function child(copyDir: string, meshFile: string, strategy: Strategy, runs: number): Promise<void> {
+  const mod = (await import(pathToFileURL(join(copyDir, 'core/build/index.ts')).href)) as { buildBVH: Build };
+  const raw = readFileSync(meshFile);
+  const head = new Uint32Array(raw.buffer, raw.byteOffset, 2);
+  const nPos = head[0];
+  const nIdx = head[1];
+  const positions = new Float32Array(raw.buffer.slice(raw.byteOffset + 8, raw.byteOffset + 8 + 4 * nPos));
+  const indices = new Uint32Array(
+    raw.buffer.slice(raw.byteOffset + 8 + 4 * nPos, raw.byteOffset + 8 + 4 * (nPos + nIdx)),
+  );
+  const mesh: Mesh = { positions, indices };
+  const o: BuildOptions = { strategy, maxLeafSize: 4 };
+  for (let w = 0; w < 2; w++) mod.buildBVH(mesh, o); // JIT warm-up
+  const t: number[] = [];
+  for (let r = 0; r < runs; r++) t.push(time(() => mod.buildBVH(mesh, o)));
+  process.stdout.write(JSON.stringify(t) + '\n');
+}
+
 async function main() {
-  const stripped = await strippedBuild();
-  console.log(`recorder hooks removed from the stripped builders: ${stripped.removed}`);
-  console.log(`runs per cell: ${RUNS} (interleaved, order alternating); ratio = with hooks (recorder null) / stripped`);
-  console.log('mesh          strategy     hooks ms   stripped ms   median ratio   (min..max ratio)');
+  if (args[0] === '--child') return child(args[1], args[2], args[3] as Strategy, Number(args[4]));
+  const { root, removed } = prepareCopies();
+  console.log(
+    `recorder hooks removed from the stripped builders: ${removed}${CONTROL ? ' (CONTROL run: nothing removed)' : ''}`,
+  );
+  console.log(
+    `each variant runs in its own process (no shared JIT state), ${PROCS} processes per variant alternating, ` +
+      `${RUNS} timed builds each after 2 warm-ups; CPU time; ratio = median(hooks) / median(stripped)`,
+  );
+  console.log('mesh          strategy     hooks ms   stripped ms   ratio    (per-process median ratios)');
   const all: number[] = [];
   for (const id of MESHES) {
     const mesh = await loadBuiltinMesh(id);
+    const meshFile = join(root, `${id}.bin`);
+    const idx = mesh.indices ?? new Uint32Array(0);
+    const headBuf = Buffer.from(new Uint32Array([mesh.positions.length, idx.length]).buffer);
+    writeFileSync(
+      meshFile,
+      Buffer.concat([
+        headBuf,
+        Buffer.from(mesh.positions.buffer, mesh.positions.byteOffset, mesh.positions.byteLength),
+        Buffer.from(idx.buffer, idx.byteOffset, idx.byteLength),
+      ]),
+    );
     for (const strategy of STRATEGIES) {
       const o: BuildOptions = { strategy, maxLeafSize: 4 };
-      // Same trees, or the comparison is meaningless.
-      const a = buildBVH(mesh, o);
-      const b = stripped.build(mesh, o);
-      if (Buffer.compare(Buffer.from(a.buffer), Buffer.from(b.buffer)) !== 0)
-        throw new Error(`${id} ${strategy}: trees differ`);
-      const ta: number[] = [];
-      const tb: number[] = [];
-      const ratios: number[] = [];
-      // Small meshes: more runs (and the first ones warm the JIT up, untimed).
-      const runs = mesh.positions.length < 3e5 ? RUNS * 5 : RUNS;
-      for (let w = 0; w < (runs > RUNS ? 5 : 1); w++) {
-        buildBVH(mesh, o);
-        stripped.build(mesh, o);
-      }
-      for (let r = 0; r < runs; r++) {
-        let x: number, y: number;
-        if (r % 2 === 0) {
-          x = time(() => buildBVH(mesh, o));
-          y = time(() => stripped.build(mesh, o));
-        } else {
-          y = time(() => stripped.build(mesh, o));
-          x = time(() => buildBVH(mesh, o));
+      if (!(await sameTrees(root, mesh, o)))
+        throw new Error(`${id} ${strategy}: the stripped copy builds a different tree`);
+      const th: number[] = [];
+      const ts: number[] = [];
+      const pairs: number[] = [];
+      for (let p = 0; p < PROCS; p++) {
+        const order = p % 2 === 0 ? ['hooks', 'stripped'] : ['stripped', 'hooks'];
+        const got: Record<string, number[]> = {};
+        for (const v of order) {
+          const r = spawnSync(
+            process.execPath,
+            [...process.execArgv, process.argv[1], '--child', join(root, v), meshFile, strategy, String(RUNS)],
+            {
+              encoding: 'utf8',
+              maxBuffer: 1 << 20,
+            },
+          );
+          if (r.status !== 0) throw new Error(`child failed: ${r.stderr}`);
+          got[v] = JSON.parse(r.stdout.trim().split('\n').pop()!) as number[];
         }
-        ta.push(x);
-        tb.push(y);
-        ratios.push(x / y);
+        th.push(...got.hooks);
+        ts.push(...got.stripped);
+        pairs.push(median(got.hooks) / median(got.stripped));
       }
-      const mr = median(ratios);
-      all.push(mr);
+      const ratio = median(th) / median(ts);
+      all.push(ratio);
       console.log(
-        `${id.padEnd(13)} ${strategy.padEnd(11)} ${median(ta).toFixed(1).padStart(9)} ${median(tb).toFixed(1).padStart(13)} ` +
-          `${mr.toFixed(4).padStart(14)}   (${Math.min(...ratios).toFixed(3)}..${Math.max(...ratios).toFixed(3)})`,
+        `${id.padEnd(13)} ${strategy.padEnd(11)} ${median(th).toFixed(1).padStart(9)} ${median(ts).toFixed(1).padStart(13)} ` +
+          `${ratio.toFixed(4).padStart(7)}    (${pairs.map((x) => x.toFixed(3)).join(' ')})`,
       );
     }
   }
-  console.log(`median of all cells: ${median(all).toFixed(4)} (goal: within 1.03)`);
+  console.log(`median over cells: ${median(all).toFixed(4)} (goal: within 1.03)`);
 
   // Recording ON, for information: a ray recorded vs the fast path, on the bunny.
   const mesh = await loadBuiltinMesh('bunny');

@@ -12,9 +12,13 @@ import { resolveChromium } from '../tests/e2e/browser-path.mjs';
 const outDir = process.argv[2] ?? 'docs/images';
 const dist = mkdtempSync(join(tmpdir(), 'bvhlab-shots-'));
 const PORT = 4197;
-const built = spawnSync('node_modules/.bin/vite', ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'warn'], {
-  stdio: 'inherit',
-});
+const built = spawnSync(
+  'node_modules/.bin/vite',
+  ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'warn'],
+  {
+    stdio: 'inherit',
+  },
+);
 if (built.status !== 0) process.exit(built.status ?? 1);
 const server = spawn(
   'node_modules/.bin/vite',
@@ -26,9 +30,19 @@ try {
   await new Promise((r) => setTimeout(r, 2000));
   const browser = await chromium.launch({
     executablePath: resolveChromium(),
-    args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+    args: [
+      '--no-sandbox',
+      '--disable-quic',
+      '--no-first-run',
+      '--use-angle=swiftshader',
+      '--enable-unsafe-swiftshader',
+    ],
   });
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1, reducedMotion: 'reduce' });
+  const page = await browser.newPage({
+    viewport: { width: 1280, height: 800 },
+    deviceScaleFactor: 1,
+    reducedMotion: 'reduce',
+  });
   const open = async () => {
     await page.goto(`http://127.0.0.1:${PORT}/`);
     await page.waitForSelector('body[data-ready="true"]', { timeout: 60000, state: 'attached' });

@@ -7,14 +7,17 @@
  *                                                  'sah-binned' (default) | 'lbvh'; maxLeafSize (4), bins (16),
  *                                                  costTraversal / costTriangle (1, 1), onProgress, recorder
  *   The tree uses the flat format of format.ts (32 B/node, depth-first, left child = i + 1); primIndices maps leaf
- *   order to input triangle indices; leafTriangles (optional) is a leaf-ordered vertex copy used by the queries.
+ *   order to input triangle indices; leafTriangles (optional) is a leaf-ordered vertex copy the first query makes.
+ *   median and sah-binned follow exact "Mirror rules" (top of build/median.ts, build/sah-binned.ts) for the WASM
+ *   builder. Leaves list their triangles in ascending index order in every builder.
  *
  * Queries (results always report INPUT-order triangle indices; ties at equal t go to the lowest index)
  *   closestHit(bvh, mesh, ray, hit, options?): boolean   fills hit {t, prim, u, v}; prim -1, t Infinity on a miss
  *   anyHit(bvh, mesh, ray, options?): boolean
  *   traceClosestBatch(bvh, mesh, rays, outT, outPrim, options?): number   6 floats per ray, tMin 0, tMax Infinity
  *   options.triangle 'watertight' (default, Woop et al. 2013) | 'moller'; options.counters are ADDED to.
- *   A NaN or infinite ray component, a zero direction or tMin > tMax is a miss.
+ *   A NaN or infinite ray component, a zero direction or tMin > tMax is a miss. Hits have finite t in
+ *   [tMin, tMax]; zero-area triangles never hit.
  *   bruteForceClosestHit / bruteForceAnyHit: the reference the tests compare against.
  *
  * Maintenance and metrics
@@ -24,7 +27,7 @@
  *
  * Primitives (shared with instrumented traversals in src/core/record/)
  *   new PreparedRay(); prepareRay(pr, ox, oy, oz, dx, dy, dz, tMin, tMax, sceneScale(bvh)): boolean; farLimit(best)
- *   intersectRayAABB(pr, f32, wordOffset, limit): entry t or Infinity
+ *   intersectRayAABB(pr, f32, wordOffset, limit): entry t or Infinity (box grown by the ray's pad, see ray.ts)
  *   intersectRayTriangleWatertight / intersectRayTriangleMoller(pr, tMax, verts, a, b, c): boolean (pr.t/u/v)
  */
 export { MeshError } from './errors';

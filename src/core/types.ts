@@ -42,8 +42,8 @@ export interface BVH {
   costTriangle: number;
   /**
    * Optional derived data for fast queries: the triangles' vertices copied in leaf order, 9 f32 per primitive
-   * (v0, v1, v2 of triangle primIndices[k] at offset 9k). Builders fill it; refit keeps it up to date. When absent,
-   * queries read the mesh through primIndices and the mesh's indices.
+   * (v0, v1, v2 of triangle primIndices[k] at offset 9k). The first query on a tree makes it (so a build costs only
+   * the tree); refit keeps it up to date. Memory: 36 bytes per triangle.
    */
   leafTriangles?: Float32Array;
   /** SAH cost (see sahCost) of the tree right after it was built; refit compares against it. */

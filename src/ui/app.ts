@@ -199,7 +199,7 @@ export class Visualizer {
   // ---- scene ----
 
   /** A scene (or the user's file) is on screen: reset everything that belonged to the previous tree. */
-  sceneReady(ready: { boxes: BoxSet; stats: TreeStats }): void {
+  sceneReady(ready: { boxes: BoxSet; stats: TreeStats; positions: Float32Array; indices: Uint32Array }): void {
     this.player.setTimeline(null);
     this.boxes = ready.boxes;
     this.topo = topologyOf(ready.boxes);
@@ -215,7 +215,7 @@ export class Visualizer {
     this.selectedNode = -1;
     this.heat = null;
     this.view.setHeatmap(null);
-    this.defaultRay = this.makeDefaultRay();
+    this.defaultRay = this.makeDefaultRay(this.aimTarget(ready.positions, ready.indices));
     this.ray = null;
     this.aim = null;
     this.rayControls.show(this.defaultRay);
@@ -225,8 +225,39 @@ export class Visualizer {
     if (this.mode === 'heatmap') this.scheduleHeat(0);
   }
 
-  /** A ray from the front left of the scene towards its centre: it crosses the view, so its path reads well. */
-  private makeDefaultRay(): WireRay {
+  /**
+   * What the default ray aims at: the centre of the triangle nearest the scene's centre, so it hits the mesh even
+   * when the centre itself is empty space (a torus, scattered objects).
+   */
+  private aimTarget(positions: Float32Array, indices: Uint32Array): Vec3 {
+    const c = this.view.center;
+    let best: Vec3 = c;
+    let bestD = Infinity;
+    const n = indices.length / 3;
+    for (let t = 0; t < n; t++) {
+      let x = 0;
+      let y = 0;
+      let z = 0;
+      for (let v = 0; v < 3; v++) {
+        const i = 3 * indices[3 * t + v];
+        x += positions[i];
+        y += positions[i + 1];
+        z += positions[i + 2];
+      }
+      x /= 3;
+      y /= 3;
+      z /= 3;
+      const d = (x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2;
+      if (d < bestD) {
+        bestD = d;
+        best = [x, y, z];
+      }
+    }
+    return best;
+  }
+
+  /** A ray from the front left of the scene towards `target`: it crosses the view, so its path reads well. */
+  private makeDefaultRay(target: Vec3): WireRay {
     const c = this.view.center;
     const r = this.view.radius;
     const look = this.view.viewDirection(); // from the camera into the scene
@@ -248,9 +279,9 @@ export class Visualizer {
     const ox = round(o[0]);
     const oy = round(o[1]);
     const oz = round(o[2]);
-    let dx = c[0] - ox;
-    let dy = c[1] - oy;
-    let dz = c[2] - oz;
+    let dx = target[0] - ox;
+    let dy = target[1] - oy;
+    let dz = target[2] - oz;
     const dl = Math.hypot(dx, dy, dz) || 1;
     dx = round(dx / dl);
     dy = round(dy / dl);
@@ -614,6 +645,26 @@ export class Visualizer {
     if (s.currentNode >= 0) {
       const o = this.boxOverlay(s.currentNode, CURRENT_COLOR, 1, false);
       if (o) overlay.push(o);
+      if (topo.left[s.currentNode] < 0 && event?.kind === 'leaf-entered') {
+        labels.push({
+          position: this.labelPoint(s.currentNode),
+          text: `leaf: ${event.count} triangles to test`,
+          kind: 'info',
+        });
+      }
+    }
+    if (event && event.kind === 'popped') {
+      const o = this.boxOverlay(event.node, HIT_COLOR, 1, false);
+      if (o) overlay.push(o);
+      labels.push({ position: this.labelPoint(event.node), text: 'popped from the stack', kind: 'hit' });
+    }
+    // The triangle just tested, at its centre: bunny triangles are too small to see lit up on their own.
+    if (event && event.kind === 'triangle-tested') {
+      labels.push({
+        position: layer.triangleCentre(event.prim),
+        text: event.hit ? `✓ triangle ${event.prim} hit` : `✗ triangle ${event.prim} missed`,
+        kind: event.hit ? 'hit' : 'miss',
+      });
     }
 
     // Entry and exit marks of every box the ray entered, the triangles tested, the closest hit.

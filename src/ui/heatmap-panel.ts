@@ -17,6 +17,7 @@ export class HeatmapPanel {
   private readonly title: HTMLElement;
   private readonly totals: HTMLElement;
   private readonly status: HTMLElement;
+  private readonly hint = el('div', { class: 'hint' });
 
   constructor(onMetric: (m: HeatmapMetric) => void) {
     this.root = el('section', { class: 'heatmap-panel', 'aria-label': 'Cost heatmap' });
@@ -34,13 +35,8 @@ export class HeatmapPanel {
     const ticks = el('div', { class: 'legend-ticks' });
     this.midLabel = el('span');
     this.maxLabel = el('span', { 'data-testid': 'heatmap-max' });
-    ticks.append(el('span', {}, '1'), this.midLabel, this.maxLabel);
-    this.legend.append(
-      this.title,
-      bar,
-      ticks,
-      el('div', { class: 'hint' }, 'Uncoloured: the ray misses the root box (1 test).'),
-    );
+    ticks.append(el('span', {}, '0'), this.midLabel, this.maxLabel);
+    this.legend.append(this.title, bar, ticks, this.hint);
     this.totals = el('dl', { class: 'stats', 'data-testid': 'heatmap-totals' });
     this.status = el('p', { class: 'hint', 'data-testid': 'heatmap-status' });
     const row = el('div', { class: 'button-row' });
@@ -56,6 +52,10 @@ export class HeatmapPanel {
     const what = metric === 'boxTests' ? 'box tests' : 'triangle tests';
     this.title.textContent = `${what[0].toUpperCase()}${what.slice(1)} per camera ray`;
     this.maxLabel.textContent = fmtInt(max);
+    this.hint.textContent =
+      metric === 'boxTests'
+        ? 'Uncoloured: the ray misses the root box (1 box test, nothing else).'
+        : 'Uncoloured: the ray tests no triangle at all.';
     this.midLabel.textContent = fmtInt(Math.round(max / 2));
     this.legend.setAttribute('aria-label', `Colour scale: dark = few ${what}, light = ${fmtInt(max)} ${what}`);
   }

@@ -77,9 +77,11 @@ export class TracePanel {
     this.put('brute-force', `${fmtInt(triangles)} triangle tests`);
     this.put(
       'ratio',
-      s.done
-        ? `${fmtRatio(triangles, c.triangleTests)} fewer triangle tests`
-        : `${fmtRatio(triangles, final.triangleTests)} at the end`,
+      final.triangleTests === 0
+        ? 'no triangle tested at all'
+        : s.done
+          ? `${fmtRatio(triangles, c.triangleTests)} fewer triangle tests`
+          : `${fmtRatio(triangles, final.triangleTests)} at the end`,
     );
     this.put('skipped', fmtInt(c.trianglesSkipped));
     this.put('nodes-visited', fmtInt(c.nodesVisited));

@@ -128,6 +128,9 @@ export class RayLayer {
       o.frustumCulled = false;
     }
     this.triangles.renderOrder = 4;
+    // The closest hit is drawn last, over the entry and exit marks that cluster around it.
+    this.hit.renderOrder = 6;
+    this.handle.renderOrder = 6;
     this.rayGroup.add(this.triangles, this.far, this.near, this.entries, this.exits, this.hit, this.handle);
     this.group.add(this.rayGroup, this.plane);
     this.rayGroup.visible = false;
@@ -139,7 +142,7 @@ export class RayLayer {
     this.positions = positions;
     this.indices = indices;
     this.handle.scale.setScalar(radius * 0.025);
-    this.hit.scale.setScalar(radius * 0.03);
+    this.hit.scale.setScalar(radius * 0.04);
     const m = this.far.material as THREE.LineDashedMaterial;
     m.dashSize = radius * 0.03;
     m.gapSize = radius * 0.025;
@@ -225,6 +228,16 @@ export class RayLayer {
     g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
     g.setAttribute('color', new THREE.BufferAttribute(col, 3));
     this.triangles.visible = n > 0;
+  }
+
+  /** Centre of triangle `prim` (for its label). */
+  triangleCentre(prim: number): Vec3 {
+    const c: Vec3 = [0, 0, 0];
+    for (let v = 0; v < 3; v++) {
+      const vi = this.indices.length ? this.indices[3 * prim + v] : 3 * prim + v;
+      for (let k = 0; k < 3; k++) c[k] += this.positions[3 * vi + k] / 3;
+    }
+    return c;
   }
 
   /** Build animation: the plane splitting `bounds` (min xyz, max xyz) at `position` on `axis`; null hides it. */

@@ -323,7 +323,8 @@ export class SceneView {
   project(p: Vec3): [number, number] | null {
     const v = new THREE.Vector3(...p).project(this.camera);
     if (v.z > 1) return null;
-    const { width, height } = this.cssSize();
+    // The size of the last frame drawn (the container may have been resized since; the next frame follows).
+    const { x: width, y: height } = this.renderer.getSize(new THREE.Vector2());
     return [((v.x + 1) / 2) * width, ((1 - v.y) / 2) * height];
   }
 

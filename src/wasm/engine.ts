@@ -15,14 +15,15 @@ import type { LoadOptions } from './load';
 import { createWasmCore, type WasmCore } from './wasm-core';
 
 /**
- * Mesh size (triangles) from which the WASM engine beats the TypeScript engine on "build (sah-binned) + trace a
- * batch of 4096 incoherent rays". Measured with `npx tsx bench/wasm-bench.ts --threshold` on the 2-core shared
- * machine (noisy; medians of interleaved runs), procedural spheres of 128 .. 65k triangles: WASM was already faster
- * at the smallest size tried (see the bench output table "threshold"), its fixed cost being two memcpy's and one
- * call, so the crossover lies below 128 triangles. The constant keeps a margin above it: below this size both
- * engines take well under a millisecond and the TS engine avoids loading the module at all.
+ * Mesh size (triangles) from which the worker should use the WASM engine: WASM was faster than the TS engine on
+ * "build (sah-binned) + trace 4096 incoherent rays" at every size measured. `npx tsx bench/wasm-bench.ts --only
+ * threshold` (2-core shared machine, load ~10, medians of 12 rounds after 3 warm-up rounds), WASM / TS time:
+ *   12 tris 1.00 / 5.33 ms, 30 tris 1.07 / 2.06 ms, 132 tris 1.57 / 2.87 ms, 506 tris 2.26 / 10.50 ms,
+ *   2070 tris 7.42 / 23.49 ms, 8190 tris 16.0 / 39.3 ms, 32760 tris 69 / 209 ms, 131044 tris 197 / 440 ms.
+ * So the crossover lies below 12 triangles; 32 keeps the tiny teaching scenes (where both take about a millisecond
+ * and the TS core can also record the build) on the TS engine. The one-time module load (13 KB) is not included.
  */
-export const WASM_TRIANGLE_THRESHOLD = 2048;
+export const WASM_TRIANGLE_THRESHOLD = 32;
 
 /** Strategies built inside WASM (the others fall back to the TS builder, see builder). */
 export const WASM_STRATEGIES: readonly Strategy[] = ['median', 'sah-binned'];

@@ -292,6 +292,19 @@ test.describe('golden screenshots of the view', () => {
     await expect(page.getByTestId('tree-svg')).toHaveScreenshot('tree-ray-end.png', shot);
   });
 
+  test('the SAH build a few splits in, with its candidate chart', async ({ page }) => {
+    await open(page);
+    await page.getByTestId('mode-build').check();
+    await page.getByTestId('build-strategy').selectOption('sah-binned');
+    await page.getByTestId('build-record').click();
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(0);
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
+    await expect(page.getByTestId('build-chosen')).toBeVisible();
+    await expect(page.getByTestId('view')).toHaveScreenshot('view-build-sah.png', shot);
+    await expect(page.getByTestId('build-chart')).toHaveScreenshot('chart-build-sah.png', shot);
+  });
+
   test('the cost heatmap', async ({ page }) => {
     await open(page);
     await page.getByTestId('mode-heatmap').check();

@@ -245,6 +245,20 @@ describe('refit', () => {
   });
 });
 
+describe('progress', () => {
+  it('onProgress reports increasing fractions ending at 1, for every builder', () => {
+    const mesh = randomSoup(5000, 12);
+    for (const strategy of STRATEGIES) {
+      const seen: number[] = [];
+      buildBVH(mesh, { strategy, onProgress: (f) => seen.push(f) });
+      expect(seen.length).toBeGreaterThan(2);
+      expect(seen[seen.length - 1]).toBe(1);
+      for (let i = 1; i < seen.length; i++) expect(seen[i]).toBeGreaterThanOrEqual(seen[i - 1]);
+      expect(seen.every((f) => f > 0 && f <= 1)).toBe(true);
+    }
+  });
+});
+
 describe('recorder', () => {
   for (const strategy of STRATEGIES) {
     it(`${strategy}: one nodeCreated per node, one leafMade per leaf, one splitChosen per inner node`, () => {

@@ -1,6 +1,16 @@
 /** Pins the flat node format (src/core/format.ts): exact words of a tiny known tree, for every builder. */
 import { describe, expect, it } from 'vitest';
-import { buildBVH, computeMetrics, NODE_BYTES, sahCost, type Mesh } from '../../src/core/index';
+import {
+  anyHit,
+  buildBVH,
+  closestHit,
+  computeMetrics,
+  NODE_BYTES,
+  refit,
+  sahCost,
+  traceClosestBatch,
+  type Mesh,
+} from '../../src/core/index';
 import { STRATEGIES } from './core-helpers';
 
 // Triangle A spans x 0..1 (centroid x 0.5), triangle B spans x 2..3 (centroid x 2.5): every builder must split on x.
@@ -56,7 +66,22 @@ describe('node format', () => {
       expect(empty.nodeCount).toBe(0);
       expect(empty.buffer.byteLength).toBe(0);
       expect(sahCost(empty)).toBe(0);
+      const none: Mesh = { positions: new Float32Array(0), indices: new Uint32Array(0) };
+      const ray = { ox: 0, oy: 0, oz: 1, dx: 0, dy: 0, dz: -1, tMin: 0, tMax: Infinity };
+      const h = { t: 0, prim: 0, u: 0, v: 0 };
+      expect(closestHit(empty, none, ray, h)).toBe(false);
+      expect(h).toEqual({ t: Infinity, prim: -1, u: 0, v: 0 });
+      expect(anyHit(empty, none, ray)).toBe(false);
+      expect(
+        traceClosestBatch(empty, none, new Float32Array([0, 0, 1, 0, 0, -1]), new Float32Array(1), new Int32Array(1)),
+      ).toBe(0);
+      expect(refit(empty, none)).toEqual({ sahCost: 0, buildSahCost: 0, qualityRatio: 1 });
       const one = buildBVH({ positions: new Float32Array(A), indices: null }, { strategy });
+      expect(
+        closestHit(one, { positions: new Float32Array(A), indices: null }, { ...ray, ox: 0.25, oy: 0.25 }, h),
+      ).toBe(true);
+      expect(h.prim).toBe(0);
+      expect(h.t).toBe(1);
       expect(one.nodeCount).toBe(1);
       expect(Array.from(one.u32)).toEqual([...new Uint32Array(new Float32Array([0, 0, 0, 1, 1, 0]).buffer), 0, 7]);
       expect(computeMetrics(one).leafSizeHistogram).toEqual([0, 1]);

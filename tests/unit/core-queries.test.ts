@@ -16,7 +16,8 @@ import {
   type Mesh,
   type Ray,
 } from '../../src/core/index';
-import { meshArb, rayArb, STRATEGIES } from './core-helpers';
+import bunny from 'bunny';
+import { meshArb, rayArb, rng, STRATEGIES } from './core-helpers';
 
 const SEED = 20261213;
 const newHit = (): Hit => ({ t: 0, prim: 0, u: 0, v: 0 });
@@ -150,6 +151,42 @@ describe('closest hit and any hit equal brute force', () => {
       }),
       { seed: SEED + 3, numRuns: 60 },
     );
+  });
+});
+
+describe('a real mesh (Stanford bunny, 3,674 triangles)', () => {
+  const mesh: Mesh = {
+    positions: new Float32Array((bunny.positions as number[][]).flat()),
+    indices: new Uint32Array((bunny.cells as number[][]).flat()),
+  };
+  it('every builder agrees with brute force on 300 random rays through the bounding box', () => {
+    const r = rng(2026);
+    const rays: Ray[] = [];
+    for (let i = 0; i < 300; i++) {
+      const o = [r() * 40 - 20, r() * 40 - 10, r() * 40 - 20];
+      const tgt = [r() * 16 - 8, r() * 16, r() * 12 - 6];
+      rays.push({
+        ox: o[0],
+        oy: o[1],
+        oz: o[2],
+        dx: tgt[0] - o[0],
+        dy: tgt[1] - o[1],
+        dz: tgt[2] - o[2],
+        tMin: 0,
+        tMax: Infinity,
+      });
+    }
+    const g = newHit();
+    const expected = rays.map((ray) => (bruteForceClosestHit(mesh, ray, g), { ...g }));
+    expect(expected.filter((h) => h.prim >= 0).length).toBeGreaterThan(50);
+    for (const strategy of STRATEGIES) {
+      const bvh = buildBVH(mesh, { strategy });
+      const h = newHit();
+      rays.forEach((ray, i) => {
+        closestHit(bvh, mesh, ray, h);
+        expect(h).toEqual(expected[i]);
+      });
+    }
   });
 });
 

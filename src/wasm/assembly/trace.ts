@@ -478,16 +478,24 @@ function pair(a: usize, b: usize): v128 {
  * leaves the interval unchanged, exactly as boxEntry ignores it. pmax/pmin are boxEntry's `t > tNear` / `t < tFar`.
  */
 function boxEntry2(a: usize, b: usize, limit: f64): void {
-  let tA = f64x2.mul(f64x2.sub(pair(a, b), loX2), idX2);
-  let tB = f64x2.mul(f64x2.sub(pair(a + 12, b + 12), hiX2), idX2);
+  // Four full-vector loads; lanes regrouped by shuffles: a0 = [minX, minY, minZ, maxX], a1 = [maxY, maxZ, link, meta].
+  const a0 = v128.load(a),
+    b0 = v128.load(b);
+  const a1 = v128.load(a, 16),
+    b1 = v128.load(b, 16);
+  const mnXY = v128.shuffle<f32>(a0, b0, 0, 4, 1, 5); // [aMinX, bMinX, aMinY, bMinY]
+  const mnZmxX = v128.shuffle<f32>(a0, b0, 2, 6, 3, 7); // [aMinZ, bMinZ, aMaxX, bMaxX]
+  const mxYZ = v128.shuffle<f32>(a1, b1, 0, 4, 1, 5); // [aMaxY, bMaxY, aMaxZ, bMaxZ]
+  let tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnXY), loX2), idX2);
+  let tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnZmxX, mnZmxX, 2, 3, 2, 3)), hiX2), idX2);
   let tn = f64x2.pmax(f64x2.splat(rayTMin), f64x2.min(tA, tB));
   let tf = f64x2.pmin(f64x2.splat(Infinity), f64x2.max(tA, tB));
-  tA = f64x2.mul(f64x2.sub(pair(a + 4, b + 4), loY2), idY2);
-  tB = f64x2.mul(f64x2.sub(pair(a + 16, b + 16), hiY2), idY2);
+  tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnXY, mnXY, 2, 3, 2, 3)), loY2), idY2);
+  tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mxYZ), hiY2), idY2);
   tn = f64x2.pmax(tn, f64x2.min(tA, tB));
   tf = f64x2.pmin(tf, f64x2.max(tA, tB));
-  tA = f64x2.mul(f64x2.sub(pair(a + 8, b + 8), loZ2), idZ2);
-  tB = f64x2.mul(f64x2.sub(pair(a + 20, b + 20), hiZ2), idZ2);
+  tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnZmxX), loZ2), idZ2);
+  tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mxYZ, mxYZ, 2, 3, 2, 3)), hiZ2), idZ2);
   tn = f64x2.pmax(tn, f64x2.min(tA, tB));
   tf = f64x2.pmin(tf, f64x2.max(tA, tB));
   tf = v128.bitselect(
