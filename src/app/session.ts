@@ -27,6 +27,9 @@
  *   exist at the cursor; lastSplitOf(state), candidatesOf(state), doneOf(state) decode the split details.
  *   RayStepState: stack, currentNode, visited, pruned, boxes, tested, best, counters, done.
  *
+ *   session.heatmap(req)  -> Promise<HeatmapResult> (src/view/heatmap-rays.ts): per-pixel box/triangle tests of camera
+ *       rays on the current tree; a newer heatmap supersedes an older one, never a scene load or a recording
+ *
  *   session.cancel()      stops everything in flight (a busy worker is restarted; the scene is rebuilt in it)
  *   session.restarts      how many times the worker was restarted
  *
@@ -46,7 +49,7 @@ import {
   spawnModuleWorker,
 } from '../worker/client';
 import type { EventBatch } from '../worker/event-codec';
-import type { EngineChoice, WireBuildOptions, WireRay } from '../worker/protocol';
+import type { EngineChoice, HeatmapRequest, HeatmapResult, WireBuildOptions, WireRay } from '../worker/protocol';
 
 export type { SceneReady, BuildRecorded, RayRecorded, WireRay, WireBuildOptions, EngineChoice };
 
@@ -153,6 +156,10 @@ export class Session {
     timeline.finish();
     timeline.result = result;
     return timeline;
+  }
+
+  async heatmap(req: HeatmapRequest): Promise<HeatmapResult> {
+    return (await this.client.heatmap(req)).result;
   }
 
   cancel(): void {

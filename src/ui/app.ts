@@ -76,8 +76,6 @@ export interface VisualizerSnapshot {
 /** Heatmap pixels are this many CSS pixels wide (a coarse image keeps a frame fast on every mesh). */
 const HEAT_PIXEL = 3;
 
-type HeatmapSource = (req: HeatmapRequest) => Promise<HeatmapResult>;
-
 export class Visualizer {
   readonly player: Player;
   readonly tree: TreeView;
@@ -436,11 +434,6 @@ export class Visualizer {
 
   // ---- heatmap ----
 
-  private heatmapSource(): HeatmapSource | null {
-    const s = this.session as Session & { heatmap?: HeatmapSource };
-    return typeof s.heatmap === 'function' ? (req) => s.heatmap!(req) : null;
-  }
-
   private cameraChanged(moving: boolean): void {
     if (this.mode !== 'heatmap') return;
     if (moving && this.view.heatmapShown) this.view.setHeatmap(null);
@@ -454,11 +447,6 @@ export class Visualizer {
   }
 
   private async computeHeat(): Promise<void> {
-    const source = this.heatmapSource();
-    if (!source) {
-      this.heatPanel.setStatus('The heatmap needs the worker’s heatmap request, which this build lacks.');
-      return;
-    }
     const { width, height } = this.view.cssSize();
     const w = Math.max(1, Math.round(width / HEAT_PIXEL));
     const h = Math.max(1, Math.round(height / HEAT_PIXEL));
@@ -466,7 +454,7 @@ export class Visualizer {
     this.heatPanel.setStatus(`Tracing ${(w * h).toLocaleString('en-US')} camera rays…`);
     try {
       const request: HeatmapRequest = { width: w, height: h, ...this.view.cameraRays() };
-      const result = await source(request);
+      const result = await this.session.heatmap(request);
       if (gen !== this.heatGen || this.mode !== 'heatmap') return;
       this.heatPanel.setStatus('');
       this.showHeat(result, this.heatPanel.metric.value as HeatmapMetric, request);

@@ -91,11 +91,13 @@ export class BuildPanel {
   show(s: BuildStepState, tl: BuildTimeline): void {
     this.counts.textContent = `${s.nodesCreated.toLocaleString('en-US')} nodes, ${s.leaves.toLocaleString('en-US')} leaves so far`;
     this.chart.replaceChildren();
-    const node = s.currentNode;
     const nodes = tl.nodesUpTo(s.step);
-    const order = node >= 0 ? nodes.orderOf(node) : -1;
     const split = tl.lastSplitOf(s);
     const cands = tl.candidatesOf(s);
+    // A node not yet evaluated has nothing to plot: keep showing the last split made (usually its parent's).
+    const node =
+      cands.length === 0 && split && (s.currentNode < 0 || split.node !== s.currentNode) ? split.node : s.currentNode;
+    const order = node >= 0 ? nodes.orderOf(node) : -1;
     if (order < 0) {
       this.caption.textContent = s.done >= 0 ? 'The build is done.' : 'No node yet.';
       this.chart.setAttribute('aria-label', this.caption.textContent);

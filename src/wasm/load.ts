@@ -29,7 +29,15 @@ export interface WasmExports {
   gatherTriangles(pos: number, idx: number, prims: number, triCount: number, tri: number): void;
   refitNodes(nodes: number, nodeCount: number, tri: number): void;
   refitFromPositions(nodes: number, nodeCount: number, pos: number, idx: number, prims: number, tri: number): void;
-  refitFromLeafIndices(nodes: number, nodeCount: number, pos: number, lidx: number, tri: number): void;
+  refitFromLeafIndices(
+    nodes: number,
+    nodeCount: number,
+    pos: number,
+    lidx: number,
+    tri: number,
+    map: number,
+    aux: number,
+  ): void;
   leafVertexIndices(idx: number, prims: number, triCount: number, lidx: number): void;
   firstNonFinite(ptr: number, count: number): number;
   sahCostOf(nodes: number, nodeCount: number, costTraversal: number, costTriangle: number): number;
@@ -92,6 +100,8 @@ export interface WasmExports {
     sceneScale: number,
   ): void;
   setSimdBoxes(on: number): void;
+  setAux(ptr: number): void;
+  buildAux(nodes: number, nodeCount: number, map: number, aux: number): number;
   /** 0 = box tests, 1 = triangle tests, 2 = nodes visited; 3 resets all three. */
   counter(i: number): number;
 }

@@ -6,8 +6,10 @@
  *
  * Memory layout (byte offsets from heapBase, every region 16-byte aligned), rebuilt per scene:
  *   scene:      positions (12 B/vertex) | indices (12 B/triangle, absent when non-indexed) | prims (4 B/tri)
- *               | nodes (32 B/node; capacity 2n - 1 while building) | leaf-order triangles (36 B/tri)
- *   transient:  build scratch (boxes 24 B/tri, centroids 24 B/tri, work stack 16 B/tri, keys/bins)
+ *               | nodes (32 B/node; capacity 2n - 1 while building) | leaf-order triangles (36 B/tri, gathered
+ *               on first trace) | then, added on first use: traversal entries (node map 4 B/node + 64 B per
+ *               inner node, assembly/aux.ts) and leaf-order vertex indices for refit (12 B/tri)
+ *   transient:  build scratch (records 32 B/tri, work stack 16 B/tri, median keys 8 B/tri, bins + side stack)
  *               or a ray chunk (rays 24 B, outT 4 B, outPrim 4 B per ray) and the traversal stack.
  * The scene stays resident: tracing the tree that was last built, traced or refitted uploads nothing.
  * That cache is keyed on object identity (the BVH, its buffer, the mesh arrays); after changing a tree or
@@ -53,6 +55,9 @@ interface Scene {
   idx: number;
   /** False until the leaf-order triangle copy at `tri` has been gathered (done on first trace). */
   triReady: boolean;
+  /** Traversal entries of assembly/aux.ts and their node -> entry map (0 until the first SIMD trace). */
+  aux: number;
+  map: number;
   /** Leaf-order vertex indices for fast refits (0 until the first refit of this scene). */
   lidx: number;
   buffer: ArrayBuffer | null;
@@ -75,9 +80,36 @@ export class WasmCore {
   /** Binned builder: SIMD bin updates (default) or the lane-by-lane version, for measuring the gain. */
   simd = true;
 
-  /** Traversal: both children's boxes in one f64x2 slab test (default) or two scalar tests (same results). */
+  private simdTraversal = true;
+  /** SIMD traversal reads the per-inner-node entries (default) or the children's nodes (for measuring the layout). */
+  useAuxEntries = true;
+
+  /**
+   * Traversal: SIMD (default: both children's boxes in one f64x2 slab test, read from the per-inner-node entries of
+   * assembly/aux.ts) or the scalar loop over the nodes (same results; kept to measure the gain).
+   */
   set simdBoxes(on: boolean) {
+    this.simdTraversal = on;
     this.ex.setSimdBoxes(on ? 1 : 0);
+  }
+
+  /** Selects the traversal for scene `s`, building its aux entries on first use. */
+  private prepareTraversal(s: Scene): void {
+    if (!this.simdTraversal || !this.useAuxEntries) {
+      this.ex.setAux(0);
+      return;
+    }
+    if (s.aux === 0) {
+      const map = s.end;
+      const aux = align16(map + s.nodeCount * 4);
+      const end = align16(aux + ((s.nodeCount + 1) >> 1) * 64);
+      this.reserve(end + 4096);
+      this.ex.buildAux(s.nodes, s.nodeCount, map, aux);
+      s.map = map;
+      s.aux = aux;
+      s.end = end;
+    }
+    this.ex.setAux(s.aux);
   }
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
@@ -201,6 +233,8 @@ export class WasmCore {
       pos: L.pos,
       idx: L.idx,
       lidx: 0,
+      aux: 0,
+      map: 0,
       triReady: false,
       buffer,
       positions: mesh.positions,
@@ -251,6 +285,8 @@ export class WasmCore {
       pos: L.pos,
       idx: L.idx,
       lidx: 0,
+      aux: 0,
+      map: 0,
       triReady: true,
       buffer: bvh.buffer,
       positions: mesh.positions,
@@ -296,6 +332,7 @@ export class WasmCore {
     if (outT.length < count || outPrim.length < count)
       throw new RangeError(`output arrays hold fewer than ${count} rays`);
     const s = this.useScene(bvh, mesh);
+    this.prepareTraversal(s);
     const test = options?.triangle === 'moller' ? 1 : 0;
     const tMin = options?.tMin ?? 0;
     const tMax = options?.tMax ?? Infinity;
@@ -335,6 +372,7 @@ export class WasmCore {
     const count = (rays.length / 6) | 0;
     if (outHit.length < count) throw new RangeError(`output array holds fewer than ${count} rays`);
     const s = this.useScene(bvh, mesh);
+    this.prepareTraversal(s);
     const test = options?.triangle === 'moller' ? 1 : 0;
     const tMin = options?.tMin ?? 0;
     const tMax = options?.tMax ?? Infinity;
@@ -405,6 +443,8 @@ export class WasmCore {
         pos: L.pos,
         idx: L.idx,
         lidx: 0,
+        aux: 0,
+        map: 0,
         triReady: true,
         buffer: bvh.buffer,
         positions: mesh.positions,
@@ -426,7 +466,7 @@ export class WasmCore {
       scene.lidx = lidx;
       scene.end = align16(lidx + n * 12);
     }
-    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri);
+    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, scene.map, scene.aux);
     scene.triReady = true;
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(
       new Uint8Array(this.memory.buffer, scene.nodes, bvh.nodeCount * 32),

@@ -10,6 +10,8 @@ import { fromWire, type EventBatch } from './event-codec';
 import {
   laneOf,
   requestTransferables,
+  supersedes,
+  type HeatmapRequest,
   type EngineChoice,
   type FromWorker,
   type ProgressPhase,
@@ -23,6 +25,7 @@ import type { TriangleTest } from '../core/types';
 export type SceneReady = Extract<FromWorker, { type: 'scene-ready' }>;
 export type BuildRecorded = Extract<FromWorker, { type: 'build-recorded' }>;
 export type RayRecorded = Extract<FromWorker, { type: 'ray-recorded' }>;
+export type HeatmapReady = Extract<FromWorker, { type: 'heatmap-ready' }>;
 
 export interface WorkerClientEvents {
   onProgress(phase: ProgressPhase, fraction: number): void;
@@ -170,7 +173,7 @@ export class BVHWorkerClient {
     const msg = make(gen);
     const lane = laneOf(msg.type);
     for (const [g, p] of this.pending) {
-      if (lane === 'scene' || laneOf(p.type) === 'record') {
+      if (supersedes(lane, laneOf(p.type))) {
         this.pending.delete(g);
         if (g === this.restoreGen) this.restoreGen = -1;
         p.reject(new Error(SUPERSEDED));
@@ -228,6 +231,11 @@ export class BVHWorkerClient {
     return this.request<RayRecorded>((gen) => ({ type: 'record-ray', gen, ray, ...options }), onBatch);
   }
 
+  /** Per-pixel traversal cost of camera rays on the current tree; a newer heatmap supersedes an older one only. */
+  heatmap(req: HeatmapRequest): Promise<HeatmapReady> {
+    return this.request<HeatmapReady>((gen) => ({ type: 'heatmap', gen, req }));
+  }
+
   /** True while a request (other than an internal restore) is in flight. */
   get busy(): boolean {
     for (const g of this.pending.keys()) if (g !== this.restoreGen) return true;
@@ -239,7 +247,9 @@ export class BVHWorkerClient {
    * (scene loads, recorded builds) is stopped by restarting the worker, which then rebuilds the last loaded scene.
    */
   cancel(): void {
-    const long = [...this.pending.values()].some((p) => p.gen !== this.restoreGen && p.type !== 'record-ray');
+    const long = [...this.pending.values()].some(
+      (p) => p.gen !== this.restoreGen && p.type !== 'record-ray' && p.type !== 'heatmap',
+    );
     if (long) {
       this.restart(null, CANCELLED);
       return;

@@ -3,12 +3,16 @@
  * sides. Every request carries a generation id (increasing); replies echo it. Requests belong to a lane:
  *   scene lane:  load-scene, load-file         (a newer one cancels every older request of both lanes)
  *   record lane: record-build, record-ray      (a newer one cancels older record requests)
+ *   heatmap lane: heatmap                      (a newer one cancels the older heatmap only)
  * The worker skips or abandons cancelled work at its phase boundaries; the page drops every reply, progress report
  * and event batch of a cancelled generation, so they are never applied.
  * Buffers (mesh, boxes, event batches, file bytes) are transferred, never copied: see transferablesOf.
  */
 import type { BuildOptions, Strategy, TriangleTest } from '../core/types';
 import { wireTransferables, type WireBatch } from './event-codec';
+import type { HeatmapRequest, HeatmapResult } from '../view/heatmap-rays';
+
+export type { HeatmapRequest, HeatmapResult };
 
 /** Build settings that can cross the worker boundary (no callbacks). */
 export type WireBuildOptions = Omit<BuildOptions, 'onProgress' | 'recorder'> & { strategy: Strategy };
@@ -52,15 +56,23 @@ export type ToWorker =
       commit?: boolean;
     }
   | { type: 'record-ray'; gen: number; ray: WireRay; triangle?: TriangleTest; anyHit?: boolean }
+  /** Per-pixel traversal cost of camera rays on the current tree (src/view/heatmap-rays.ts). */
+  | { type: 'heatmap'; gen: number; req: HeatmapRequest }
   | { type: 'cancel'; gen: number }
   /** Test aid: makes the worker fail the way a bug would ('throw': an uncaught exception; 'hang' never answers). */
   | { type: 'debug-crash'; gen: number; how: 'throw' | 'hang' };
 
 export type RequestType = Exclude<ToWorker['type'], 'cancel'>;
-export type Lane = 'scene' | 'record';
+export type Lane = 'scene' | 'record' | 'heatmap';
 
 export function laneOf(type: RequestType): Lane {
-  return type === 'load-scene' || type === 'load-file' ? 'scene' : 'record';
+  if (type === 'load-scene' || type === 'load-file') return 'scene';
+  return type === 'heatmap' ? 'heatmap' : 'record';
+}
+
+/** True when a new request of lane `incoming` cancels a pending request of lane `pending`. */
+export function supersedes(incoming: Lane, pending: Lane): boolean {
+  return incoming === 'scene' || incoming === pending;
 }
 
 /** What the view needs to draw a tree's boxes, without knowing the node format. */
@@ -140,6 +152,7 @@ export type FromWorker =
       /** What the fast path (closestHit / anyHit with counters) found for the same ray on the same tree. */
       fast: RayResult;
     }
+  | { type: 'heatmap-ready'; gen: number; result: HeatmapResult }
   /** Something the user should know that is not an error (e.g. WASM unavailable, TS used instead). */
   | { type: 'notice'; gen: number; message: string }
   | { type: 'error'; gen: number; message: string };
@@ -160,6 +173,8 @@ export function transferablesOf(msg: FromWorker): Transferable[] {
       return wireTransferables(msg.batch);
     case 'build-recorded':
       return msg.boxes ? boxTransferables(msg.boxes) : [];
+    case 'heatmap-ready':
+      return [msg.result.boxTests.buffer, msg.result.triangleTests.buffer, msg.result.hit.buffer] as Transferable[];
     default:
       return [];
   }

@@ -12,11 +12,13 @@ import { gatherLeafTriangles } from '../core/build/common';
 import { recordTraversal } from '../core/record/traverse';
 import type { BVH, Mesh } from '../core/types';
 import { triangleCountOf } from '../core/validate';
+import { computeHeatmap } from '../view/heatmap-rays';
 import { boxSetOf } from './boxes';
 import { EngineSelector, type Engine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';
 import {
   laneOf,
+  supersedes,
   transferablesOf,
   type EngineChoice,
   type FromWorker,
@@ -47,6 +49,9 @@ interface CurrentScene {
   soup: Mesh | null;
 }
 
+const LANES: readonly Lane[] = ['scene', 'record', 'heatmap'];
+
+/** Queries read the tree's leaf-ordered triangle copy; the mesh itself has been transferred to the page. */
 const EMPTY_MESH: Mesh = { positions: new Float32Array(0), indices: null };
 
 function wallClock(): number {
@@ -88,7 +93,7 @@ export interface Runtime {
 export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
   const engines = deps.engines ?? new EngineSelector();
   const yieldToEvents = deps.yieldToEvents ?? (() => new Promise<void>((r) => setTimeout(r, 0)));
-  const latest: Record<Lane, number> = { scene: 0, record: 0 };
+  const latest: Record<Lane, number> = { scene: 0, record: 0, heatmap: 0 };
   const queue: Request[] = [];
   let running = false;
   let scene: CurrentScene | null = null;
@@ -99,14 +104,12 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
 
   function handle(msg: ToWorker): void {
     if (msg.type === 'cancel') {
-      latest.scene = Math.max(latest.scene, msg.gen + 1);
-      latest.record = Math.max(latest.record, msg.gen + 1);
+      for (const l of LANES) latest[l] = Math.max(latest[l], msg.gen + 1);
       return;
     }
     if (msg.type !== 'debug-crash') {
       const lane = laneOf(msg.type);
-      if (lane === 'scene') latest.scene = Math.max(latest.scene, msg.gen);
-      latest.record = Math.max(latest.record, msg.gen);
+      for (const l of LANES) if (supersedes(lane, l)) latest[l] = Math.max(latest[l], msg.gen);
     }
     queue.push(msg);
     void pump();
@@ -151,6 +154,11 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
         return recordBuild(job);
       case 'record-ray':
         return recordRay(job);
+      case 'heatmap': {
+        const sc = requireScene('a heatmap');
+        send({ type: 'heatmap-ready', gen: job.gen, result: computeHeatmap(sc.bvh, EMPTY_MESH, job.req) });
+        return;
+      }
       case 'debug-crash':
         if (job.how === 'throw') {
           setTimeout(() => {

@@ -8,7 +8,7 @@ import { buildBVH } from '../../src/core';
 import { boxSetOf } from '../../src/worker/boxes';
 import { EngineSelector, tsEngine } from '../../src/worker/engine';
 import { EventWriter, type EventBatch, toWire } from '../../src/worker/event-codec';
-import { laneOf, requestTransferables, transferablesOf, type FromWorker } from '../../src/worker/protocol';
+import { laneOf, requestTransferables, supersedes, transferablesOf, type FromWorker } from '../../src/worker/protocol';
 import { statsOf } from '../../src/worker/runtime';
 import { randomMesh } from './record-fixtures';
 
@@ -18,6 +18,13 @@ describe('protocol', () => {
     expect(laneOf('load-file')).toBe('scene');
     expect(laneOf('record-build')).toBe('record');
     expect(laneOf('record-ray')).toBe('record');
+    expect(laneOf('heatmap')).toBe('heatmap');
+    expect(supersedes('scene', 'record')).toBe(true);
+    expect(supersedes('scene', 'heatmap')).toBe(true);
+    expect(supersedes('record', 'record')).toBe(true);
+    expect(supersedes('record', 'scene')).toBe(false);
+    expect(supersedes('heatmap', 'record')).toBe(false);
+    expect(supersedes('record', 'heatmap')).toBe(false);
   });
 
   it('scene-ready transfers the mesh and every box buffer; structuredClone detaches them all', () => {

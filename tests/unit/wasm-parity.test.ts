@@ -158,6 +158,9 @@ describe('WASM core: identical trees on the bunny', () => {
     const moved: Mesh = { positions: bunnyMesh.positions.slice(), indices: bunnyMesh.indices };
     const tsTree = buildBVH(moved, { strategy: 'sah-binned' });
     const wasmTree = core.build(moved, { strategy: 'sah-binned' });
+    // Trace once first, so the resident traversal data exists and the refit has to update it.
+    const before = raysThrough(moved, 500, 3);
+    expectSameHits(moved, tsTree, wasmTree, before, 'watertight');
     for (let i = 0; i < moved.positions.length; i++) moved.positions[i] += 0.01 * Math.sin(i * 0.37);
     const a = refit(tsTree, moved);
     const b = core.refit(wasmTree, moved);
@@ -169,6 +172,7 @@ describe('WASM core: identical trees on the bunny', () => {
     }
     // The resident scene was refitted too: hits after the move still agree.
     expectSameHits(moved, tsTree, wasmTree, raysThrough(moved, 500, 3), 'watertight');
+    expectSameHits(moved, tsTree, wasmTree, raysThrough(moved, 500, 4), 'moller');
   });
 });
 

@@ -7,6 +7,9 @@ import { describe, expect, it } from 'vitest';
 import { Session } from '../../src/app/session';
 import { CANCELLED, SUPERSEDED } from '../../src/worker/client';
 import type { ProgressPhase } from '../../src/worker/protocol';
+import { buildBVH } from '../../src/core';
+import { computeHeatmap } from '../../src/view/heatmap-rays';
+import { randomMesh } from './record-fixtures';
 import { delay, makeHarness } from './worker-harness';
 
 function newSession() {
@@ -167,6 +170,38 @@ describe('worker runtime + client', () => {
     expect(bytes.byteLength).toBe(0);
     expect((await p).stats.triangles).toBe(32);
     expect(h.posted.length).toBe(1);
+    session.dispose();
+  });
+
+  it('heatmaps: own lane (a newer heatmap supersedes an older one, never a recording); counts match the core', async () => {
+    const { session } = newSession();
+    const ready = await session.loadScene('rand-600', BUILD);
+    const req = {
+      width: 6,
+      height: 5,
+      origin: [0, 0, 6] as [number, number, number],
+      corners: [-1, 1, -3, 1, 1, -3, -1, -1, -3, 1, -1, -3],
+    };
+    const recording = session.recordBuild(BUILD);
+    const older = session.heatmap(req);
+    const newer = session.heatmap({ ...req, width: 4 });
+    await expect(older).rejects.toThrow(SUPERSEDED);
+    const [rec, heat] = await Promise.all([recording.done, newer]);
+    expect(rec.stats.nodes).toBe(ready.stats.nodes);
+    expect(heat.width).toBe(4);
+    expect(heat.boxTests.length).toBe(20);
+    // The same rays through the fast path on a tree built the same way give the same per-pixel counts.
+    const mesh = randomMesh(600, 600, false, true);
+    const expected = computeHeatmap(buildBVH(mesh, BUILD), mesh, { ...req, width: 4 });
+    expect(heat.boxTests).toEqual(expected.boxTests);
+    expect(heat.triangleTests).toEqual(expected.triangleTests);
+    expect(heat.hit).toEqual(expected.hit);
+    expect(heat.totals.hits).toBeGreaterThan(0);
+    // A scene load supersedes a pending heatmap (the tree it was for is going away).
+    const stale = session.heatmap(req);
+    const next = session.loadScene('rand-50', BUILD);
+    await expect(stale).rejects.toThrow(SUPERSEDED);
+    await next;
     session.dispose();
   });
 });

@@ -9,6 +9,7 @@ export {
   traceAny,
   traceAnyCounted,
   counter,
+  setAux,
   setSimdBoxes,
 } from './trace';
 export {
@@ -22,3 +23,4 @@ export {
 export { prepareRecords, extractPrims, beginBuild, lastMaxDepth } from './build-common';
 export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';
+export { buildAux } from './aux';

@@ -6,6 +6,7 @@
 // inner nodes use f32.min/f32.max (same -0/NaN behaviour as Math.min/max), exactly like src/core/refit.ts.
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF } from './layout';
+import { AUX_BYTES, writeAuxBoxes } from './aux';
 
 export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
   for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
@@ -187,7 +188,15 @@ export function leafVertexIndices(idx: usize, prims: usize, triCount: u32, lidx:
  * (exactly the TS `if (x < x0) x0 = x` / `if (x > x1) x1 = x`), inner nodes merge with f32x4.min/max (exactly
  * Math.min/Math.max on each lane: NaN-propagating, -0 below +0).
  */
-export function refitFromLeafIndices(nodes: usize, nodeCount: u32, pos: usize, lidx: usize, tri: usize): void {
+export function refitFromLeafIndices(
+  nodes: usize,
+  nodeCount: u32,
+  pos: usize,
+  lidx: usize,
+  tri: usize,
+  map: usize,
+  aux: usize,
+): void {
   const inf = f32x4.splat(Infinity);
   const ninf = f32x4.splat(-Infinity);
   for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
@@ -227,6 +236,8 @@ export function refitFromLeafIndices(nodes: usize, nodeCount: u32, pos: usize, l
       mn = lo;
       // mx = (maxX, maxY, maxZ, _) gathered from hi0 lane 3 and hi1 lanes 0, 1.
       mx = v128.shuffle<f32>(hi0, hi1, 3, 4, 5, 5);
+      // Keep the traversal entries (aux.ts) in step: the children's boxes are final here.
+      if (aux != 0) writeAuxBoxes(aux + <usize>load<u32>(map + ((<usize>i) << 2)) * AUX_BYTES, a0, a1, b0, b1);
     }
     store<f32>(base, f32x4.extract_lane(mn, 0));
     store<f32>(base, f32x4.extract_lane(mn, 1), 4);

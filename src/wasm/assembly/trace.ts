@@ -3,18 +3,21 @@
 // (closest) or outHit (any): one call per batch, no per-ray JS call.
 //
 // Robustness (same rules as the TypeScript core):
-// - Box test: slab test in f64 on the f32 bounds, origin padded by 2^-40 of the origin + scene magnitude and the
-//   far distance scaled by 1 + 2*gamma(3) (Ize 2013), so rounding never culls a box the ray really enters. Axis-parallel rays get an infinite inverse; a NaN
-//   slab distance (0 * inf, origin on the slab plane) is ignored by the comparisons, never a false hit.
+// - Box test: slab test in f64 on the f32 bounds, origin padded by 2^-40 of the origin + scene magnitude and
+//   the far distance scaled by 1 + 2*gamma(3) (Ize 2013), so rounding never culls a box the ray really enters.
+//   Axis-parallel rays get an infinite inverse; a NaN slab distance (0 * inf, origin on the slab plane) is
+//   ignored by the comparisons, never a false hit. Both children are tested at once in f64x2 lanes.
 // - Triangle test: f64 arithmetic from the f32 vertices, watertight (Woop, Benthin, Wald 2013, JCGT 2(1))
 //   by default, Moller-Trumbore (1997) selectable. det == 0 (zero-area or edge-on) never hits.
 // - Ties in t go to the lower input triangle index, so the answer does not depend on traversal order
 //   and matches the TypeScript core exactly.
 //
 // Triangle vertices are gathered in leaf order (9 f32 per primitive slot, see gatherTriangles) so a leaf
-// reads one contiguous run of memory instead of chasing indices.
+// reads one contiguous run of memory instead of chasing indices; the default traversal (traverseAux) reads
+// both children's boxes from one 64-byte entry per inner node (aux.ts).
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF } from './layout';
+import { AUX_BYTES } from './aux';
 
 // f32 unit roundoff and gamma(3) = 3u / (1 - 3u); the far slab distance is widened by 1 + 2 gamma(3)
 // (Ize 2013, "Robust BVH Ray Traversal"), exactly as src/core/query/primitives.ts does.
@@ -407,6 +410,148 @@ function traverse(
   }
 }
 
+/** Entries of aux.ts for the current batch (0: traverse the nodes directly). */
+let auxBase: usize = 0;
+
+export function setAux(ptr: usize): void {
+  auxBase = ptr;
+}
+
+/**
+ * traverse() over the aux.ts entries: the same visits in the same order (a visit is an inner entry or a leaf given
+ * by (first, count)), the same f64x2 slab test on the same f32 bounds, so hits and counters are identical.
+ */
+function traverseAux(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  stack: usize,
+  test: i32,
+  tMax: f64,
+  anyHit: bool,
+  counting: bool,
+): void {
+  let best = tMax;
+  let bestPrim: i32 = 0x7fffffff;
+  let bestK: i32 = -1;
+  let limit = farLimit(best);
+  let nBox: f64 = 1,
+    nTri: f64 = 0,
+    nNodes: f64 = 0;
+  resK = -1;
+  resT = Infinity;
+  if (nodeCount == 0 || boxEntry(nodes, limit) == Infinity) {
+    if (counting && nodeCount != 0) cBox += 1;
+    return;
+  }
+  const aux = auxBase;
+  let meta = load<u32>(nodes, W_META_OFF);
+  let ref: u32 = meta >>> 2 != 0 ? load<u32>(nodes, W_LINK_OFF) : 0;
+  let sp: usize = 0;
+  while (true) {
+    if (counting) nNodes += 1;
+    if (meta >= 4) {
+      const end = ref + (meta >>> 2);
+      let stop = false;
+      for (let k: u32 = ref; k < end; k++) {
+        if (counting) nTri += 1;
+        const tp = tri + <usize>k * 36;
+        const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
+        if (t == t) {
+          const prim = load<i32>(prims + ((<usize>k) << 2));
+          if (t < best || prim < bestPrim) {
+            best = t;
+            bestPrim = prim;
+            bestK = <i32>k;
+            limit = farLimit(best);
+            if (anyHit) {
+              stop = true;
+              break;
+            }
+          }
+        }
+      }
+      if (anyHit && stop) break;
+    } else {
+      const e = aux + <usize>ref * AUX_BYTES;
+      const mnXY = v128.load(e);
+      const mnZmxX = v128.load(e, 16);
+      const mxYZ = v128.load(e, 32);
+      let tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnXY), loX2), idX2);
+      let tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnZmxX, mnZmxX, 2, 3, 2, 3)), hiX2), idX2);
+      let tn = f64x2.pmax(f64x2.splat(rayTMin), f64x2.min(tA, tB));
+      let tf = f64x2.pmin(f64x2.splat(Infinity), f64x2.max(tA, tB));
+      tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnXY, mnXY, 2, 3, 2, 3)), loY2), idY2);
+      tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mxYZ), hiY2), idY2);
+      tn = f64x2.pmax(tn, f64x2.min(tA, tB));
+      tf = f64x2.pmin(tf, f64x2.max(tA, tB));
+      tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnZmxX), loZ2), idZ2);
+      tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mxYZ, mxYZ, 2, 3, 2, 3)), hiZ2), idZ2);
+      tn = f64x2.pmax(tn, f64x2.min(tA, tB));
+      tf = f64x2.pmin(tf, f64x2.max(tA, tB));
+      tf = v128.bitselect(
+        f64x2.mul(tf, f64x2.splat(FAR_SCALE)),
+        f64x2.mul(tf, f64x2.splat(NEAR_SCALE)),
+        f64x2.ge(tf, f64x2.splat(0)),
+      );
+      tf = f64x2.pmin(tf, f64x2.splat(limit));
+      const hit = v128.bitselect(tn, f64x2.splat(Infinity), f64x2.le(tn, tf));
+      const tl = f64x2.extract_lane(hit, 0);
+      const tr = f64x2.extract_lane(hit, 1);
+      if (counting) nBox += 2;
+      if (tl != Infinity) {
+        if (tr != Infinity) {
+          const s = stack + (sp << 4);
+          if (tr < tl) {
+            store<u32>(s, load<u32>(e, 48));
+            store<u32>(s, load<u32>(e, 52), 4);
+            store<f64>(s, tl, 8);
+            ref = load<u32>(e, 56);
+            meta = load<u32>(e, 60);
+          } else {
+            store<u32>(s, load<u32>(e, 56));
+            store<u32>(s, load<u32>(e, 60), 4);
+            store<f64>(s, tr, 8);
+            ref = load<u32>(e, 48);
+            meta = load<u32>(e, 52);
+          }
+          sp++;
+        } else {
+          ref = load<u32>(e, 48);
+          meta = load<u32>(e, 52);
+        }
+        continue;
+      } else if (tr != Infinity) {
+        ref = load<u32>(e, 56);
+        meta = load<u32>(e, 60);
+        continue;
+      }
+    }
+    let found = false;
+    while (sp > 0) {
+      sp--;
+      const s = stack + (sp << 4);
+      if (load<f64>(s, 8) <= limit) {
+        ref = load<u32>(s);
+        meta = load<u32>(s, 4);
+        found = true;
+        break;
+      }
+    }
+    if (!found) break;
+  }
+  if (counting) {
+    cBox += nBox;
+    cTri += nTri;
+    cNodes += nNodes;
+  }
+  if (bestK >= 0) {
+    resK = bestK;
+    resT = best;
+  }
+}
+
 function closestBatch(
   nodes: usize,
   nodeCount: u32,
@@ -426,7 +571,8 @@ function closestBatch(
     let t: f32 = Infinity;
     let prim: i32 = -1;
     if (setupRay(rays, r, tMin, tMax)) {
-      traverse(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
+      if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
+      else traverse(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
       if (resK >= 0) {
         t = <f32>resT;
         prim = load<i32>(prims + ((<usize>resK) << 2));
@@ -454,7 +600,8 @@ function anyBatch(
   for (let r: u32 = 0; r < rayCount; r++) {
     let hit: u8 = 0;
     if (setupRay(rays, r, tMin, tMax)) {
-      traverse(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
+      if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
+      else traverse(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
       if (resK >= 0) hit = 1;
     }
     store<u8>(outHit + <usize>r, hit);
