@@ -10,6 +10,7 @@ export default defineConfig({
   test: {
     include: ['tests/unit/**/*.test.ts', 'tests/numerics/**/*.test.ts'],
     environment: 'node',
+    globalSetup: ['src/wasm/vitest-global-setup.mjs'],
     testTimeout: 60_000,
     hookTimeout: 60_000,
   },

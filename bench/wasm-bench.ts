@@ -188,7 +188,7 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     tb.wasmScalar.push(timeIt(() => core.build(mesh, { strategy: 'sah-binned' })));
     core.simd = true;
     tb.ts.push(timeIt(() => (tsTree = buildBVH(mesh, { strategy: 'sah-binned' }))));
-    tb.three.push(timeIt(() => new MeshBVH(geometry(), { strategy: SAH, maxLeafSize: 4 })));
+    tb.three.push(timeIt(() => new MeshBVH(geometry(), { strategy: SAH, targetLeafSize: 4 })));
     console.log(
       `  build round ${r}: wasm ${fmt(tb.wasm[r])} scalar ${fmt(tb.wasmScalar[r])} ts ${fmt(tb.ts[r])} three ${fmt(tb.three[r])} ms`,
     );

@@ -34,6 +34,9 @@
  *   session.restarts      how many times the worker was restarted
  *
  * Events of a cancelled or superseded recording are never appended to any timeline.
+ * Size: a recorded build is about 4.5 events per node (the 871k dragon: 3.9 million events, ~250 MB with the SAH
+ * candidate lists), so keep only the timelines you show. Appending a batch only stores it; tl.indexed says how far
+ * the background indexer (checkpoints, per-node facts) has got; a seek beyond it indexes on demand.
  */
 import { BuildTimeline } from './build-timeline';
 import { RayTimeline } from './ray-timeline';

@@ -476,6 +476,7 @@ export class Visualizer {
     this.view.setHeatmap({ width: result.width, height: result.height, rgba });
     this.heatPanel.showLegend(metric, max);
     this.heatPanel.showTotals(result.totals);
+    this.update();
     document.body.dataset.heatmap = 'ready';
   }
 

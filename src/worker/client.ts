@@ -131,7 +131,11 @@ export class BVHWorkerClient {
         }
       });
     } else {
+      // The bytes were transferred to the dead worker and no Blob was given to re-read them.
       this.pending.delete(gen);
+      this.restoreGen = -1;
+      this.committed = null;
+      this.events.onError(`The worker was restarted and no longer holds "${r.fileName}": open the file again.`);
     }
   }
 

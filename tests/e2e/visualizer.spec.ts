@@ -186,12 +186,62 @@ test('a ray typed into the inputs is traversed step by step exactly as the core 
   await expect(page.getByTestId('ray-hit')).toHaveText('none yet');
   expect(await pixelsNear(page, at[0], at[1], 6, CLOSEST_HIT_COLOR)).toBe(0);
 
+  // Space plays and pauses (reduced motion only stops the automatic start).
+  await page.keyboard.press('Space');
+  expect(await page.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(true);
+  await page.keyboard.press('Space');
+  expect(await page.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(false);
+
   // Scrub to the end.
   await page.getByTestId('player-scrubber').fill(String(n - 1));
   await expect(page.getByTestId('player-step')).toHaveText(`Step ${n} / ${n}`);
   await expect(page.getByTestId('ray-box-tests')).toHaveText(`${exp.boxTests} of ${exp.boxTests}`);
   await expect(page.getByTestId('ray-hit')).toHaveText(`triangle ${exp.hit.prim}, t = ${exp.hit.t.toFixed(3)}`);
   expect(errors).toEqual([]);
+});
+
+test('a click on the mesh aims the ray there, and dragging the origin keeps it aimed', async ({ page }) => {
+  await open(page);
+  const canvas = (await page.getByTestId('view-canvas').boundingBox())!;
+  // The middle of the view is the bunny's body.
+  await page.mouse.click(canvas.x + canvas.width * 0.5, canvas.y + canvas.height * 0.55);
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+  const first = (await page.evaluate(() => window.__bvhlab!.app()!.ray))!;
+  await page.keyboard.press('End');
+  await expect(page.getByTestId('ray-hit')).toHaveText(/^triangle \d+, t = /);
+  const hitText = await page.getByTestId('ray-hit').textContent();
+
+  // Drag the origin handle 60 px down and right: the origin moves, the ray is re-aimed and recorded again.
+  const o = (await page.evaluate((r) => window.__bvhlab!.project([r.ox, r.oy, r.oz]), first))!;
+  await page.mouse.move(canvas.x + o[0], canvas.y + o[1]);
+  await page.mouse.down();
+  await page.mouse.move(canvas.x + o[0] + 60, canvas.y + o[1] + 60, { steps: 6 });
+  await page.mouse.up();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.ray!.ox)).not.toBe(first.ox);
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+  const moved = (await page.evaluate(() => window.__bvhlab!.app()!.ray))!;
+  expect(Math.hypot(moved.dx, moved.dy, moved.dz)).toBeCloseTo(1, 6);
+  await page.keyboard.press('End');
+  // Still aimed at the same surface point, so the same triangle is hit, from a new distance.
+  const prim = hitText!.split(',')[0];
+  await expect(page.getByTestId('ray-hit')).toContainText(prim);
+  await expect(page.getByTestId('ray-hit')).not.toHaveText(hitText!);
+});
+
+test('without reduced motion a cast ray plays by itself and stops at the end', async ({ browser }) => {
+  const context = await browser.newContext({ reducedMotion: 'no-preference' });
+  const page = await context.newPage();
+  await open(page);
+  await page.getByTestId('ray-cast').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+  expect(await page.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(true);
+  await page.getByTestId('player-speed').selectOption('256');
+  await expect
+    .poll(() => page.evaluate(() => window.__bvhlab!.app()!))
+    .toMatchObject({ playing: false, cursor: expect.any(Number) });
+  const s = (await page.evaluate(() => window.__bvhlab!.app()))!;
+  expect(s.cursor).toBe(s.length - 1);
+  await context.close();
 });
 
 test('hovering a node in the tree view highlights its box in the 3D view', async ({ page }) => {
@@ -269,10 +319,18 @@ test('a still scene with a ray on screen draws no frames for 2 s', async ({ page
   await page.locator('body').click({ position: { x: 5, y: 5 } });
   await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowRight');
-  await page.waitForTimeout(300);
-  const before = await page.evaluate(() => window.__bvhlab!.renderCount());
+  // Let the frames those steps asked for land (software rendering on a busy machine can take a while), then watch.
+  const frames = () => page.evaluate(() => window.__bvhlab!.renderCount());
+  await expect
+    .poll(async () => {
+      const a = await frames();
+      await page.waitForTimeout(300);
+      return (await frames()) - a;
+    })
+    .toBe(0);
+  const before = await frames();
   await page.waitForTimeout(2000);
-  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(before);
+  expect(await frames()).toBe(before);
 });
 
 test.describe('golden screenshots of the view', () => {

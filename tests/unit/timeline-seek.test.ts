@@ -192,4 +192,29 @@ describe('timeline seek', () => {
     expect(lengths[lengths.length - 1]).toBe(tl.length);
     expect(tl.complete).toBe(true);
   });
+
+  it('appending only stores batches; indexing runs in background slices or on demand', async () => {
+    const { batches } = recordBuild({
+      seed: 3,
+      n: 400,
+      grid: false,
+      indexed: true,
+      strategy: 'median' as never,
+      maxLeafSize: 1,
+    });
+    const lazy = new BuildTimeline(64, { background: false });
+    for (const b of batches) lazy.append(b);
+    expect(lazy.length).toBeGreaterThan(1000);
+    expect(lazy.indexed).toBe(0);
+    lazy.seek(500);
+    expect(lazy.indexed).toBe(501);
+    expect(lazy.nodesUpTo(700).count).toBe(lazy.stateAt(700).nodesCreated);
+    const eager = new BuildTimeline(64);
+    for (const b of batches) eager.append(b);
+    expect(eager.indexed).toBe(0);
+    for (let i = 0; i < 50 && eager.indexed < eager.length; i++) await new Promise((r) => setTimeout(r, 5));
+    expect(eager.indexed).toBe(eager.length);
+    expect(eager.state()).toEqual(buildReducer.initial());
+    expect(eager.final()).toEqual(lazy.final());
+  });
 });

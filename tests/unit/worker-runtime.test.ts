@@ -163,6 +163,17 @@ describe('worker runtime + client', () => {
     session.dispose();
   });
 
+  it('after a crash, a file given as bytes cannot be rebuilt: the user is told to open it again', async () => {
+    const { session, errors } = newSession();
+    await session.client.loadFile('x.txt', new TextEncoder().encode('40').buffer as ArrayBuffer, BUILD);
+    session.client.debugCrash('throw');
+    await delay(20);
+    expect(errors).toHaveLength(2);
+    expect(errors[1]).toBe('The worker was restarted and no longer holds "x.txt": open the file again.');
+    await expect(session.recordRay(RAY)).rejects.toThrow(/no scene is loaded yet/);
+    session.dispose();
+  });
+
   it('a file load transfers the bytes to the worker', async () => {
     const { h, session } = newSession();
     const bytes = new TextEncoder().encode('32').buffer as ArrayBuffer;
