@@ -31,11 +31,16 @@ const median = (xs: number[]): number => {
   return s.length % 2 ? s[m] : 0.5 * (s[m - 1] + s[m]);
 };
 const fmt = (x: number, d = 0): string => x.toFixed(d);
-const now = (): number => performance.now();
+// CPU time of this process (user + system), not wall time: the machine is shared, so another engineer's job
+// running on the other core does not inflate the figures (single-threaded code, so CPU time ~ work done).
+const cpuMs = (): number => {
+  const u = process.cpuUsage();
+  return (u.user + u.system) / 1000;
+};
 const timeIt = (fn: () => void): number => {
-  const t = now();
+  const t = cpuMs();
   fn();
-  return now() - t;
+  return cpuMs() - t;
 };
 
 const core = await createWasmCore();

@@ -11,6 +11,7 @@ import {
   SCENES,
   USER_FILE_BUILD,
   USER_FILE_CAMERA,
+  USER_FILE_EFFECTS,
   type SceneDescription,
 } from './scenes/registry';
 import { parseSceneQuery, sceneSearch } from './scenes/url';
@@ -65,6 +66,7 @@ function boot(): void {
     title: string,
     purpose: string,
     id: string,
+    effects: SceneDescription['effects'],
   ) {
     view.setData({ positions: ready.positions, indices: ready.indices, boxes: ready.boxes, camera });
     const maxDepth = view.maxDepth;
@@ -73,7 +75,7 @@ function boot(): void {
     view.setDepthRange(0, hi);
     panel.setScene(title, purpose);
     panel.setStats(ready.stats);
-    visualizer.sceneReady(ready);
+    visualizer.sceneReady(ready, effects);
     shown = { triangles: ready.stats.triangles };
     panel.setStatus(readyStatus());
     document.body.dataset.scene = id;
@@ -100,7 +102,7 @@ function boot(): void {
     panel.setStatus(`${loadingLabel}…`, 0);
     client
       .loadScene(scene.id, scene.build)
-      .then((ready) => showReady(ready, scene.camera, scene.title, scene.purpose, scene.id))
+      .then((ready) => showReady(ready, scene.camera, scene.title, scene.purpose, scene.id, scene.effects))
       .catch(loadFailed);
   }
 
@@ -133,6 +135,7 @@ function boot(): void {
             fileName,
             `Your file (${size}, ${n} triangles), parsed in this browser.`,
             `file:${fileName}`,
+            USER_FILE_EFFECTS,
           );
           gallery.setFile(fileName);
         })

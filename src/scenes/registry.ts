@@ -89,6 +89,8 @@ function scene(d: Declared): SceneDescription {
 }
 
 const STILL: readonly SceneEffect[] = ['build', 'rays'];
+/** A scene about the build alone: no ray, no heatmap is offered or computed. */
+const BUILD_ONLY: readonly SceneEffect[] = ['build'];
 const FRONT: SceneDescription['camera'] = { direction: [0.35, 0.45, 1], up: [0, 1, 0] };
 
 function dragon(id: string, file: DragonFile, triangles: number, purpose: string): SceneDescription {
@@ -112,6 +114,7 @@ function teaching(
   purpose: string,
   build: WireBuildOptions,
   camera: SceneDescription['camera'] = { direction: [0.6, 0.5, 1], up: [0, 1, 0] },
+  effects: readonly SceneEffect[] = STILL,
 ): SceneDescription {
   return scene({
     id,
@@ -120,7 +123,7 @@ function teaching(
     category: 'teaching',
     triangles: TEACHING_TRIANGLES[generator],
     source: { kind: 'teaching', generator, seed: 7 },
-    effects: STILL,
+    effects,
     build,
     camera,
   });
@@ -219,6 +222,8 @@ export const SCENES: readonly SceneDescription[] = [
     'Triangles sharing one centroid',
     '32 triangles through one point: every centroid-based split sees a single point and has to fall back.',
     { strategy: 'median', maxLeafSize: 2 },
+    undefined,
+    BUILD_ONLY,
   ),
   teaching(
     'slivers',
@@ -235,6 +240,7 @@ export const DEFAULT_SCENE_ID = 'bunny';
 /** How the user's own files are built and framed (no description comes with them). */
 export const USER_FILE_BUILD: WireBuildOptions = { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 };
 export const USER_FILE_CAMERA: SceneDescription['camera'] = FRONT;
+export const USER_FILE_EFFECTS: readonly SceneEffect[] = STILL;
 
 /** Other names that resolve to a scene (the npm package's name, a short name). */
 export const SCENE_ALIASES: Readonly<Record<string, string>> = {

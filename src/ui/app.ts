@@ -12,6 +12,7 @@ import type { RayStepState } from '../app/ray-timeline';
 import type { RecordedRay, Session } from '../app/session';
 import { CANCELLED, SUPERSEDED } from '../worker/client';
 import type { Strategy } from '../core/types';
+import type { SceneEffect } from '../scenes/registry';
 import { paintCounts } from '../view/colormap';
 import type { HeatmapRequest, HeatmapResult } from '../view/heatmap-rays';
 import type { OverlayBox } from '../view/overlay-boxes';
@@ -108,6 +109,8 @@ export class Visualizer {
   private heat: { result: HeatmapResult; metric: HeatmapMetric; max: number; request: HeatmapRequest } | null = null;
   private heatTimer = 0;
   private heatGen = 0;
+  /** The effects the current scene declares: modes it does not call for are hidden and never run. */
+  private effects: ReadonlySet<SceneEffect> = new Set<SceneEffect>(['build', 'rays']);
 
   constructor(parts: VisualizerParts) {
     this.view = parts.view;
@@ -197,7 +200,11 @@ export class Visualizer {
   // ---- scene ----
 
   /** A scene (or the user's file) is on screen: reset everything that belonged to the previous tree. */
-  sceneReady(ready: { boxes: BoxSet; stats: TreeStats; positions: Float32Array; indices: Uint32Array }): void {
+  sceneReady(
+    ready: { boxes: BoxSet; stats: TreeStats; positions: Float32Array; indices: Uint32Array },
+    effects: readonly SceneEffect[] = ['build', 'rays'],
+  ): void {
+    this.setEffects(effects);
     this.player.setTimeline(null);
     this.boxes = ready.boxes;
     this.topo = topologyOf(ready.boxes);
@@ -289,8 +296,29 @@ export class Visualizer {
 
   // ---- modes ----
 
+  /** Which modes a scene's effects allow: rays (and the per-ray heatmap) only where the scene declares 'rays'. */
+  private modeAllowed(mode: Mode): boolean {
+    return mode === 'build' ? this.effects.has('build') : this.effects.has('rays');
+  }
+
+  private setEffects(effects: readonly SceneEffect[]): void {
+    this.effects = new Set(effects);
+    for (const [m, input] of this.modeInputs) {
+      const allowed = this.modeAllowed(m);
+      input.disabled = !allowed;
+      (input.parentElement as HTMLElement).hidden = !allowed;
+    }
+    if (!this.modeAllowed(this.mode)) {
+      const fallback = (['ray', 'build', 'heatmap'] as const).find((m) => this.modeAllowed(m));
+      if (fallback) {
+        this.mode = fallback;
+        this.modeInputs.get(fallback)!.checked = true;
+      }
+    }
+  }
+
   setMode(mode: Mode): void {
-    if (this.mode === mode) return;
+    if (this.mode === mode || !this.modeAllowed(mode)) return;
     this.mode = mode;
     this.modeInputs.get(mode)!.checked = true;
     this.showMode();
@@ -340,6 +368,7 @@ export class Visualizer {
   }
 
   private aimAt(point: Vec3): void {
+    if (!this.effects.has('rays')) return;
     const base = this.ray ?? this.defaultRay;
     if (!base) return;
     const ray = this.rayAimedAt([base.ox, base.oy, base.oz], point);
@@ -369,6 +398,7 @@ export class Visualizer {
 
   /** Records the ray's traversal in the worker and plays it (paused at the start under reduced motion). */
   async cast(ray: WireRay): Promise<void> {
+    if (!this.effects.has('rays')) return;
     if (this.mode !== 'ray') this.setMode('ray');
     this.ray = ray;
     this.rayControls.show(ray);

@@ -8,8 +8,8 @@
  */
 import { gatherLeafTriangles } from '../build/common';
 import type { BVH, Mesh, TriangleTest } from '../types';
-import { intersectRayAABB, intersectRayTriangleMoller, intersectRayTriangleWatertight } from './primitives';
-import { farLimit, PreparedRay, prepareRay, TWO_GAMMA3 } from './ray';
+import { intersectRayAABB, intersectRayTriangleMoller, isZeroAreaTriangle } from './primitives';
+import { farLimit, PreparedRay, prepareRay, setupWatertight, TWO_GAMMA3 } from './ray';
 
 const FAR_SCALE = 1 + TWO_GAMMA3;
 const NEAR_SCALE = 1 / FAR_SCALE;
@@ -106,6 +106,8 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
   let bu = 0;
   let bv = 0;
   let limit = farLimit(best);
+  let wt = false;
+  let kx = 0, ky = 0, kz = 0, okx = 0, oky = 0, okz = 0, sx = 0, sy = 0, sz = 0;
   let nBox = 1;
   let nTri = 0;
   let nNodes = 0;
@@ -126,20 +128,71 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
     if (meta >= 4) {
       const first = u32[o + 6];
       const end = first + (meta >>> 2);
-      for (let k = first; k < end; k++) {
-        nTri++;
-        const a = 9 * k;
-        const hit = moller
-          ? intersectRayTriangleMoller(pr, best, tris, a, a + 3, a + 6)
-          : intersectRayTriangleWatertight(pr, best, tris, a, a + 3, a + 6);
-        if (hit) {
+      if (moller) {
+        for (let k = first; k < end; k++) {
+          nTri++;
+          const a = 9 * k;
+          if (intersectRayTriangleMoller(pr, best, tris, a, a + 3, a + 6)) {
+            const prim = prims[k];
+            if (pr.t < best || prim < bestPrim) {
+              best = pr.t;
+              bestPrim = prim;
+              bestK = k;
+              bu = pr.u;
+              bv = pr.v;
+              limit = farLimit(best);
+              if (anyHit) break;
+            }
+          }
+        }
+      } else {
+        if (!wt) {
+          // The watertight shear constants, set up once per ray at its first leaf (most rays miss early).
+          if (!pr.wtReady) setupWatertight(pr);
+          kx = pr.kx;
+          ky = pr.ky;
+          kz = pr.kz;
+          okx = pr.okx;
+          oky = pr.oky;
+          okz = pr.okz;
+          sx = pr.sx;
+          sy = pr.sy;
+          sz = pr.sz;
+          wt = true;
+        }
+        // intersectRayTriangleWatertight inlined by hand (same arithmetic, ray constants in locals).
+        for (let k = first; k < end; k++) {
+          nTri++;
+          const a = 9 * k;
+          const b3 = a + 3;
+          const c6 = a + 6;
+          const az = tris[a + kz] - okz;
+          const bz = tris[b3 + kz] - okz;
+          const cz = tris[c6 + kz] - okz;
+          const ax = tris[a + kx] - okx - sx * az;
+          const ay = tris[a + ky] - oky - sy * az;
+          const bx = tris[b3 + kx] - okx - sx * bz;
+          const by = tris[b3 + ky] - oky - sy * bz;
+          const cx = tris[c6 + kx] - okx - sx * cz;
+          const cy = tris[c6 + ky] - oky - sy * cz;
+          const U = cx * by - cy * bx;
+          const V = ax * cy - ay * cx;
+          const W = bx * ay - by * ax;
+          if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) continue;
+          const det = U + V + W;
+          if (det === 0) continue;
+          const T = sz * (U * az + V * bz + W * cz);
+          const t = T / det;
+          // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
+          if (!(t >= tMin && t <= best && t < Infinity)) continue;
+          if (isZeroAreaTriangle(tris, a, b3, c6)) continue;
           const prim = prims[k];
-          if (pr.t < best || prim < bestPrim) {
-            best = pr.t;
+          if (t < best || prim < bestPrim) {
+            best = t;
             bestPrim = prim;
             bestK = k;
-            bu = pr.u;
-            bv = pr.v;
+            bu = V / det;
+            bv = W / det;
             limit = farLimit(best);
             if (anyHit) break;
           }
