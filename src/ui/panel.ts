@@ -13,10 +13,11 @@ export interface PanelCallbacks {
   onBoxSwitches?(leavesOnly: boolean, touchedOnly: boolean): void;
 }
 
-const STAT_ROWS: [keyof TreeStats | 'bytesPerNode', string][] = [
+const STAT_ROWS: [keyof TreeStats | 'bytesPerNode' | 'twoLeavesMinusOne', string][] = [
   ['triangles', 'Triangles'],
   ['nodes', 'Nodes'],
   ['leaves', 'Leaves'],
+  ['twoLeavesMinusOne', '2 · leaves − 1'],
   ['maxDepth', 'Depth'],
   ['sahCost', 'SAH cost'],
   ['bytes', 'Tree bytes'],
@@ -155,6 +156,12 @@ export class Panel {
     put('triangles', fmt.format(s.triangles));
     put('nodes', fmt.format(s.nodes));
     put('leaves', fmt.format(s.leaves));
+    // The article's "about 2n - 1 nodes": every inner node has two children, so nodes = 2 * leaves - 1 exactly.
+    const expected = 2 * s.leaves - 1;
+    put(
+      'twoLeavesMinusOne',
+      s.leaves ? `${fmt.format(expected)} ${expected === s.nodes ? '= nodes' : '≠ nodes'}` : '–',
+    );
     put('maxDepth', String(s.maxDepth));
     put('sahCost', s.sahCost.toFixed(2));
     put('bytes', fmt.format(s.bytes));

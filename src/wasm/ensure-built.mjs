@@ -14,7 +14,7 @@ const ENTRY = join(WASM_SOURCE_DIR, 'index.ts');
 
 // -O3, SIMD on, the stub runtime (the glue manages linear memory itself), no abort import, and memory
 // imported from the glue so it can cap the maximum (tests use that to check the out-of-memory error).
-const ASC_FLAGS = ['-O3', '--converge', '--runtime', 'stub', '--noAssert', '--enable', 'simd', '--use', 'abort=', '--importMemory'];
+const ASC_FLAGS = ['-O3', '--runtime', 'stub', '--noAssert', '--enable', 'simd', '--use', 'abort=', '--importMemory'];
 
 function newestSourceMtime() {
   let newest = 0;

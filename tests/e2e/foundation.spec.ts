@@ -103,6 +103,12 @@ test('the stats readout matches the bunny: 3,674 triangles', async ({ page }) =>
   expect(nodes).toBeLessThanOrEqual(2 * 3674 - 1);
   expect(Number(await page.getByTestId('stat-maxDepth').textContent())).toBeGreaterThan(5);
   await expect(page.getByTestId('stat-bytesPerNode')).toHaveText('32.0');
+  // A binary tree: nodes = 2 * leaves - 1, shown live.
+  const leaves = Number((await page.getByTestId('stat-leaves').textContent())!.replace(/,/g, ''));
+  expect(nodes).toBe(2 * leaves - 1);
+  await expect(page.getByTestId('stat-twoLeavesMinusOne')).toHaveText(
+    `${(2 * leaves - 1).toLocaleString('en-US')} = nodes`,
+  );
   await expect(page.getByTestId('stat-buildMs')).toContainText('ms');
 });
 

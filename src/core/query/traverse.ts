@@ -107,7 +107,15 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
   let bv = 0;
   let limit = farLimit(best);
   let wt = false;
-  let kx = 0, ky = 0, kz = 0, okx = 0, oky = 0, okz = 0, sx = 0, sy = 0, sz = 0;
+  let kx = 0,
+    ky = 0,
+    kz = 0,
+    okx = 0,
+    oky = 0,
+    okz = 0,
+    sx = 0,
+    sy = 0,
+    sz = 0;
   let nBox = 1;
   let nTri = 0;
   let nNodes = 0;

@@ -4,19 +4,23 @@
 // count <= maxLeafSize and ct*... (rule 7); fallback object median by triangle index when no candidate exists.
 //
 // Bin boxes are kept as f32 (their values are f32 vertex coordinates, so min/max are exact) in two v128 per bin.
-// With `simd` = 1 a triangle's box enters a bin with f32x4.pmin / pmax, which compute b < a ? b : a exactly like
-// the TS comparisons `if (x0 < bin) bin = x0`; with simd = 0 the same update is done lane by lane (kept so the
-// benchmark can measure what SIMD buys: bench/wasm-bench.ts).
+// With `simd` = 1 a triangle's box enters a bin with f32x4.pmin / pmax; with simd = 0 the same update is done lane
+// by lane (kept so the benchmark can measure what SIMD buys: bench/wasm-bench.ts).
+// Signed zeros: values that end up in the tree (node bounds) use f32x4.min / max, which order -0 below +0 like the
+// TS core's Math.min/max (its rule 1), so they do not depend on the order records are visited in. Bin boxes and
+// centroid bounds only feed areas, extents and (c - cmin) * k, where the sign of a zero changes no result, so
+// they use pmin / pmax (one instruction each on x86; f32x4.min is a multi-instruction sequence there).
 //
-// Pass fusion (same result, fewer passes over memory): the partition pass also accumulates both children's node
-// bounds and centroid bounds, handed to the children through a side stack, so a child skips its own scanBounds.
-// Min/max over the same set give the same values in any order, with one exception: +0 and -0 compare equal and
-// the TS scan keeps the first one it meets in slot order. So a child whose fused bounds contain a zero (either
-// sign) rescans in slot order, which reproduces the TS bits exactly. Children deeper than BSTACK_CAP rescan too.
+// Pass fusion (same result, fewer passes over memory): the binning pass stores each record's three bin indices
+// (one byte per axis) in the record's spare word, so the partition pass reads the chosen axis's bin instead of
+// recomputing it; the partition pass also accumulates both children's node bounds and centroid bounds, handed to
+// the children through a side stack, so a child skips its own scanBounds. Children deeper than BSTACK_CAP rescan.
 
 import * as C from './build-common';
 
-const MAX_BINS: i32 = 256;
+const MAX_BINS: i32 = 256; // bin indices must fit one byte each (packed in record word 7)
+/** Byte offset of the packed bin indices (x | y << 8 | z << 16) in a record (its otherwise unused word 7). */
+const REC_BINS: usize = 28;
 // Scratch layout (byte offsets from the `scratch` argument): bins, counts, right costs.
 const BIN_BYTES: usize = 32;
 // Two sets of bins and counts: consecutive records (often in the same bin) alternate between them, so one
@@ -47,15 +51,7 @@ let lczMin: f64 = 0,
   rczMin: f64 = 0,
   rczMax: f64 = 0;
 
-function hasZero4(v: v128): bool {
-  // Lanes 0..2 only (lane 3 of a node-min vector carries the triangle index bits).
-  return f32x4.extract_lane(v, 0) == 0 || f32x4.extract_lane(v, 1) == 0 || f32x4.extract_lane(v, 2) == 0;
-}
-function hasZero2(v: v128): bool {
-  return f64x2.extract_lane(v, 0) == 0 || f64x2.extract_lane(v, 1) == 0;
-}
-
-/** Stores fused child bounds at side-stack slot `slot` (or marks it for a rescan). */
+/** Stores fused child bounds at side-stack slot `slot` (beyond BSTACK_CAP the child rescans). */
 function storeChildBounds(
   bstack: usize,
   slot: u32,
@@ -68,14 +64,13 @@ function storeChildBounds(
 ): void {
   if (slot >= BSTACK_CAP) return;
   const e = bstack + <usize>slot * BENTRY;
-  const ok = !(hasZero4(mn) || hasZero4(mx) || hasZero2(cmn) || hasZero2(cmx) || czmn == 0 || czmx == 0);
   v128.store(e, mn);
   v128.store(e, mx, 16);
   v128.store(e, cmn, 32);
   v128.store(e, cmx, 48);
   store<f64>(e, czmn, 64);
   store<f64>(e, czmx, 72);
-  store<u32>(e, ok ? 1 : 0, 80);
+  store<u32>(e, 1, 80);
 }
 
 /** Loads the fused bounds of side-stack slot `slot` into the builder globals; false when it must rescan. */
@@ -102,6 +97,17 @@ function halfArea(dx: f64, dy: f64, dz: f64): f64 {
   return dx * dy + dy * dz + dz * dx;
 }
 
+/** HA(box) * n for a box given as f32x4 min and max (lanes 0..2), extents in f64 (rule 3 of the TS core). */
+// @ts-ignore: decorator
+@inline
+function boxCost(mn: v128, mx: v128, n: u32): f64 {
+  const dxy = f64x2.sub(f64x2.promote_low_f32x4(mx), f64x2.promote_low_f32x4(mn));
+  const dx = f64x2.extract_lane(dxy, 0),
+    dy = f64x2.extract_lane(dxy, 1);
+  const dz = <f64>f32x4.extract_lane(mx, 2) - <f64>f32x4.extract_lane(mn, 2);
+  return (dx * dy + dy * dz + dz * dx) * <f64>n;
+}
+
 function binOf(c: f64, cmin: f64, k: f64, B1: i32): i32 {
   let b = Math.floor((c - cmin) * k);
   if (b > <f64>B1) b = <f64>B1;
@@ -113,18 +119,12 @@ function addToBin(bin: usize, r: usize, simd: bool): void {
     v128.store(bin, f32x4.pmin(v128.load(bin), v128.load(r)));
     v128.store(bin, f32x4.pmax(v128.load(bin, 16), v128.load(r, 16)), 16);
   } else {
-    let v = load<f32>(r);
-    if (v < load<f32>(bin)) store<f32>(bin, v);
-    v = load<f32>(r, 4);
-    if (v < load<f32>(bin, 4)) store<f32>(bin, v, 4);
-    v = load<f32>(r, 8);
-    if (v < load<f32>(bin, 8)) store<f32>(bin, v, 8);
-    v = load<f32>(r, 16);
-    if (v > load<f32>(bin, 16)) store<f32>(bin, v, 16);
-    v = load<f32>(r, 20);
-    if (v > load<f32>(bin, 20)) store<f32>(bin, v, 20);
-    v = load<f32>(r, 24);
-    if (v > load<f32>(bin, 24)) store<f32>(bin, v, 24);
+    store<f32>(bin, min<f32>(load<f32>(bin), load<f32>(r)));
+    store<f32>(bin, min<f32>(load<f32>(bin, 4), load<f32>(r, 4)), 4);
+    store<f32>(bin, min<f32>(load<f32>(bin, 8), load<f32>(r, 8)), 8);
+    store<f32>(bin, max<f32>(load<f32>(bin, 16), load<f32>(r, 16)), 16);
+    store<f32>(bin, max<f32>(load<f32>(bin, 20), load<f32>(r, 20)), 20);
+    store<f32>(bin, max<f32>(load<f32>(bin, 24), load<f32>(r, 24)), 24);
   }
 }
 
@@ -190,8 +190,11 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         // Truncation is floor here: the scaled offset is >= 0.
         const bxy = i32x4.min_s(i32x4.trunc_sat_f64x2_s_zero(f64x2.mul(f64x2.sub(cxy, cmin2), k2)), B1v);
         const bx = i32x4.extract_lane(bxy, 0);
-        const by = i32x4.extract_lane(bxy, 1) + B;
-        const bz = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1) + 2 * B;
+        const byRaw = i32x4.extract_lane(bxy, 1);
+        const bzRaw = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1);
+        store<u32>(r, <u32>bx | (<u32>byRaw << 8) | (<u32>bzRaw << 16), REC_BINS);
+        const by = byRaw + B;
+        const bz = bzRaw + 2 * B;
         const cnt = counts + (set ? COUNTS2_OFF - COUNTS_OFF : 0);
         const cx = cnt + ((<usize>bx) << 2),
           cy = cnt + ((<usize>by) << 2),
@@ -211,8 +214,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         v128.store(b, f32x4.pmax(v128.load(b, 16), v1), 16);
         set ^= 1;
       }
-      // Merge set 2 into set 1. Only the sweep reads bin boxes, and it uses them for areas, where the sign of a
-      // zero bound cannot change any value, so the merge order does not matter.
+      // Merge set 2 into set 1.
       for (let i: i32 = 0; i < 3 * B; i++) {
         const b = bins + <usize>i * BIN_BYTES;
         v128.store(b, f32x4.pmin(v128.load(b), v128.load(b + BINS2_OFF)));
@@ -223,8 +225,11 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     } else {
       for (let r = rBegin; r < rEnd; r += C.REC_BYTES) {
         const bx = binOf(0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)), cminX, kX, B1);
-        const by = binOf(0.5 * (<f64>load<f32>(r, 4) + <f64>load<f32>(r, 20)), cminY, kY, B1) + B;
-        const bz = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1) + 2 * B;
+        const byRaw = binOf(0.5 * (<f64>load<f32>(r, 4) + <f64>load<f32>(r, 20)), cminY, kY, B1);
+        const bzRaw = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1);
+        store<u32>(r, <u32>bx | (<u32>byRaw << 8) | (<u32>bzRaw << 16), REC_BINS);
+        const by = byRaw + B;
+        const bz = bzRaw + 2 * B;
         const cx = counts + ((<usize>bx) << 2),
           cy = counts + ((<usize>by) << 2),
           cz = counts + ((<usize>bz) << 2);
@@ -242,61 +247,30 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     for (let a: i32 = 0; a < 3; a++) {
       const e = a == 0 ? eX : a == 1 ? eY : eZ;
       if (!(e > 0)) continue;
-      const base = a * B;
-      // Suffix sweep: rightCost[i] = HA(bins [i, B)) * n(bins [i, B)).
-      let rx0: f32 = Infinity,
-        ry0: f32 = Infinity,
-        rz0: f32 = Infinity;
-      let rx1: f32 = -Infinity,
-        ry1: f32 = -Infinity,
-        rz1: f32 = -Infinity;
+      const base = bins + <usize>(a * B) * BIN_BYTES;
+      const cbase = counts + ((<usize>(a * B)) << 2);
+      // Suffix sweep: rightCost[i] = HA(bins [i, B)) * n(bins [i, B)). The running box is one f32x4 pair (lane 3
+      // unused); min/max of f32 values are exact and the extents are taken in f64, as the TS core does.
+      let rMn = f32x4.splat(Infinity),
+        rMx = f32x4.splat(-Infinity);
       let nr: u32 = 0;
       for (let i: i32 = B1; i >= 1; i--) {
-        const o = bins + <usize>(base + i) * BIN_BYTES;
-        nr += load<u32>(counts + ((<usize>(base + i)) << 2));
-        let v = load<f32>(o);
-        if (v < rx0) rx0 = v;
-        v = load<f32>(o, 4);
-        if (v < ry0) ry0 = v;
-        v = load<f32>(o, 8);
-        if (v < rz0) rz0 = v;
-        v = load<f32>(o, 16);
-        if (v > rx1) rx1 = v;
-        v = load<f32>(o, 20);
-        if (v > ry1) ry1 = v;
-        v = load<f32>(o, 24);
-        if (v > rz1) rz1 = v;
-        store<f64>(
-          rightCost + ((<usize>i) << 3),
-          nr > 0 ? halfArea(<f64>rx1 - <f64>rx0, <f64>ry1 - <f64>ry0, <f64>rz1 - <f64>rz0) * <f64>nr : 0,
-        );
+        const o = base + <usize>i * BIN_BYTES;
+        nr += load<u32>(cbase + ((<usize>i) << 2));
+        rMn = f32x4.pmin(rMn, v128.load(o));
+        rMx = f32x4.pmax(rMx, v128.load(o, 16));
+        store<f64>(rightCost + ((<usize>i) << 3), nr > 0 ? boxCost(rMn, rMx, nr) : 0);
       }
-      let lx0: f32 = Infinity,
-        ly0: f32 = Infinity,
-        lz0: f32 = Infinity;
-      let lx1: f32 = -Infinity,
-        ly1: f32 = -Infinity,
-        lz1: f32 = -Infinity;
+      let lMn = f32x4.splat(Infinity),
+        lMx = f32x4.splat(-Infinity);
       let nl: u32 = 0;
       for (let i: i32 = 1; i <= B1; i++) {
-        const o = bins + <usize>(base + i - 1) * BIN_BYTES;
-        nl += load<u32>(counts + ((<usize>(base + i - 1)) << 2));
-        let v = load<f32>(o);
-        if (v < lx0) lx0 = v;
-        v = load<f32>(o, 4);
-        if (v < ly0) ly0 = v;
-        v = load<f32>(o, 8);
-        if (v < lz0) lz0 = v;
-        v = load<f32>(o, 16);
-        if (v > lx1) lx1 = v;
-        v = load<f32>(o, 20);
-        if (v > ly1) ly1 = v;
-        v = load<f32>(o, 24);
-        if (v > lz1) lz1 = v;
+        const o = base + <usize>(i - 1) * BIN_BYTES;
+        nl += load<u32>(cbase + ((<usize>(i - 1)) << 2));
+        lMn = f32x4.pmin(lMn, v128.load(o));
+        lMx = f32x4.pmax(lMx, v128.load(o, 16));
         if (nl == 0 || nl == count) continue;
-        const cost =
-          halfArea(<f64>lx1 - <f64>lx0, <f64>ly1 - <f64>ly0, <f64>lz1 - <f64>lz0) * <f64>nl +
-          load<f64>(rightCost + ((<usize>i) << 3));
+        const cost = boxCost(lMn, lMx, nl) + load<f64>(rightCost + ((<usize>i) << 3));
         if (cost < bestCost) {
           bestCost = cost;
           bestAxis = a;
@@ -318,9 +292,8 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
       nLeft = count >> 1;
       C.writeInner(node, 0);
     } else {
-      const cmin = bestAxis == 0 ? cminX : bestAxis == 1 ? cminY : cminZ;
-      const k = bestAxis == 0 ? kX : bestAxis == 1 ? kY : kZ;
-      const aoff = (<usize>bestAxis) << 2;
+      const shift = <u32>bestAxis << 3;
+      const split = <u32>bestSplit;
       const inf4 = f32x4.splat(Infinity),
         ninf4 = f32x4.splat(-Infinity);
       const inf2 = f64x2.splat(Infinity),
@@ -346,10 +319,10 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
           v1 = v128.load(i, 16);
         const czv = 0.5 * (<f64>load<f32>(i, 8) + <f64>load<f32>(i, 24));
         const cxy = f64x2.mul(half, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
-        const bin = binOf(0.5 * (<f64>load<f32>(i + aoff) + <f64>load<f32>(i + aoff, 16)), cmin, k, B1);
-        if (bin < bestSplit) {
-          aMinL = f32x4.pmin(aMinL, v0);
-          aMaxL = f32x4.pmax(aMaxL, v1);
+        const bin = (load<u32>(i, REC_BINS) >>> shift) & 255;
+        if (bin < split) {
+          aMinL = f32x4.min(aMinL, v0);
+          aMaxL = f32x4.max(aMaxL, v1);
           cMinL = f64x2.pmin(cMinL, cxy);
           cMaxL = f64x2.pmax(cMaxL, cxy);
           if (czv < zMinL) zMinL = czv;
@@ -361,8 +334,8 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
           v128.store(i, v128.load(j, 16), 16);
           v128.store(j, v0);
           v128.store(j, v1, 16);
-          aMinR = f32x4.pmin(aMinR, v0);
-          aMaxR = f32x4.pmax(aMaxR, v1);
+          aMinR = f32x4.min(aMinR, v0);
+          aMaxR = f32x4.max(aMaxR, v1);
           cMinR = f64x2.pmin(cMinR, cxy);
           cMaxR = f64x2.pmax(cMaxR, cxy);
           if (czv < zMinR) zMinR = czv;

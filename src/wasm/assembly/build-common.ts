@@ -75,10 +75,8 @@ export function prepareRecords(pos: usize, idx: usize, n: u32, vertexCount: u32,
       const va = load<f32>(pa + k),
         vb = load<f32>(pb + k),
         vc = load<f32>(pc + k);
-      let lo = va < vb ? va : vb;
-      if (vc < lo) lo = vc;
-      let hi = va > vb ? va : vb;
-      if (vc > hi) hi = vc;
+      const lo = min<f32>(min<f32>(va, vb), vc);
+      const hi = max<f32>(max<f32>(va, vb), vc);
       store<f32>(r + k, lo);
       store<f32>(r + 16 + k, hi);
     }
@@ -131,7 +129,7 @@ export function swapRecords(a: usize, b: usize): void {
   v128.store(b, a1, 16);
 }
 
-/** Node bounds and centroid bounds of records [first, first+count) into nb and cb (same comparisons as scanBounds). */
+/** Node bounds and centroid bounds of records [first, first+count) into nb and cb (min/max order -0 below +0, as scanBounds). */
 export function scanBounds(first: u32, count: u32): void {
   let bx0: f64 = Infinity,
     by0: f64 = Infinity,
@@ -153,21 +151,21 @@ export function scanBounds(first: u32, count: u32): void {
     const x1 = <f64>load<f32>(r, 16),
       y1 = <f64>load<f32>(r, 20),
       z1 = <f64>load<f32>(r, 24);
-    if (x0 < bx0) bx0 = x0;
-    if (y0 < by0) by0 = y0;
-    if (z0 < bz0) bz0 = z0;
-    if (x1 > bx1) bx1 = x1;
-    if (y1 > by1) by1 = y1;
-    if (z1 > bz1) bz1 = z1;
+    bx0 = min<f64>(bx0, x0);
+    by0 = min<f64>(by0, y0);
+    bz0 = min<f64>(bz0, z0);
+    bx1 = max<f64>(bx1, x1);
+    by1 = max<f64>(by1, y1);
+    bz1 = max<f64>(bz1, z1);
     let v = 0.5 * (x0 + x1);
-    if (v < cx0) cx0 = v;
-    if (v > cx1) cx1 = v;
+    cx0 = min<f64>(cx0, v);
+    cx1 = max<f64>(cx1, v);
     v = 0.5 * (y0 + y1);
-    if (v < cy0) cy0 = v;
-    if (v > cy1) cy1 = v;
+    cy0 = min<f64>(cy0, v);
+    cy1 = max<f64>(cy1, v);
     v = 0.5 * (z0 + z1);
-    if (v < cz0) cz0 = v;
-    if (v > cz1) cz1 = v;
+    cz0 = min<f64>(cz0, v);
+    cz1 = max<f64>(cz1, v);
   }
   nbx0 = bx0;
   nby0 = by0;
