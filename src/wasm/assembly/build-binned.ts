@@ -6,7 +6,7 @@
 // Bin boxes are kept as f32 (their values are f32 vertex coordinates, so min/max are exact) in two v128 per bin.
 // With `simd` = 1 a triangle's box enters a bin with f32x4.pmin / pmax; with simd = 0 the same update is done lane
 // by lane (kept so the benchmark can measure what SIMD buys: bench/wasm-bench.ts).
-// Signed zeros: values that end up in the tree (node bounds) use f32x4.min / max, which order -0 below +0 like the
+// Signed zeros: values that end up in the tree (node bounds) use minSignedZero / maxSignedZero, which order -0 below +0 like the
 // TS core's Math.min/max (its rule 1), so they do not depend on the order records are visited in. Bin boxes and
 // centroid bounds only feed areas, extents and (c - cmin) * k, where the sign of a zero changes no result, so
 // they use pmin / pmax (one instruction each on x86; f32x4.min is a multi-instruction sequence there).
@@ -321,8 +321,8 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         const cxy = f64x2.mul(half, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
         const bin = (load<u32>(i, REC_BINS) >>> shift) & 255;
         if (bin < split) {
-          aMinL = f32x4.min(aMinL, v0);
-          aMaxL = f32x4.max(aMaxL, v1);
+          aMinL = C.minSignedZero(aMinL, v0);
+          aMaxL = C.maxSignedZero(aMaxL, v1);
           cMinL = f64x2.pmin(cMinL, cxy);
           cMaxL = f64x2.pmax(cMaxL, cxy);
           if (czv < zMinL) zMinL = czv;
@@ -334,8 +334,8 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
           v128.store(i, v128.load(j, 16), 16);
           v128.store(j, v0);
           v128.store(j, v1, 16);
-          aMinR = f32x4.min(aMinR, v0);
-          aMaxR = f32x4.max(aMaxR, v1);
+          aMinR = C.minSignedZero(aMinR, v0);
+          aMaxR = C.maxSignedZero(aMaxR, v1);
           cMinR = f64x2.pmin(cMinR, cxy);
           cMaxR = f64x2.pmax(cMaxR, cxy);
           if (czv < zMinR) zMinR = czv;

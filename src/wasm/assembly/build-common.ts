@@ -67,23 +67,33 @@ export function prepareRecords(pos: usize, idx: usize, n: u32, vertexCount: u32,
       b = a + 1;
       c = a + 2;
     }
-    const pa = pos + <usize>a * 12,
-      pb = pos + <usize>b * 12,
-      pc = pos + <usize>c * 12;
+    // One f32x4 per vertex (lane 3 is the next float in memory, ignored: overwritten below; the last vertex's
+    // load reads 4 bytes of the region the glue always places after the positions). Positions are validated
+    // finite, so the signed-zero min/max below are exactly Math.min/Math.max per axis (TS computePrimData).
+    const va = v128.load(pos + <usize>a * 12),
+      vb = v128.load(pos + <usize>b * 12),
+      vc = v128.load(pos + <usize>c * 12);
     const r = recsPtr + <usize>t * REC_BYTES;
-    for (let k: usize = 0; k < 12; k += 4) {
-      const va = load<f32>(pa + k),
-        vb = load<f32>(pb + k),
-        vc = load<f32>(pc + k);
-      const lo = min<f32>(min<f32>(va, vb), vc);
-      const hi = max<f32>(max<f32>(va, vb), vc);
-      store<f32>(r + k, lo);
-      store<f32>(r + 16 + k, hi);
-    }
-    store<u32>(r, t, REC_ID);
-    store<u32>(r, 0, 28);
+    v128.store(r, i32x4.replace_lane(minSignedZero(minSignedZero(va, vb), vc), 3, <i32>t));
+    v128.store(r, i32x4.replace_lane(maxSignedZero(maxSignedZero(va, vb), vc), 3, 0), 16);
   }
   return -1;
+}
+
+/**
+ * f32x4.min / max for NaN-free lanes in three instructions instead of V8's longer f32x4.min sequence:
+ * pmin(a, b) and pmin(b, a) differ only when a and b are zeros of opposite sign, and OR of the two then gives -0
+ * (AND of the two pmax gives +0), exactly Math.min / Math.max.
+ */
+// @ts-ignore: decorator
+@inline
+export function minSignedZero(a: v128, b: v128): v128 {
+  return v128.or(f32x4.pmin(a, b), f32x4.pmin(b, a));
+}
+// @ts-ignore: decorator
+@inline
+export function maxSignedZero(a: v128, b: v128): v128 {
+  return v128.and(f32x4.pmax(a, b), f32x4.pmax(b, a));
 }
 
 /** Copies the record indices out as primIndices (u32 per triangle). */

@@ -446,6 +446,28 @@ function traverseAux(
     return;
   }
   const aux = auxBase;
+  // The per-ray slab constants as locals: V8 keeps them in registers through the loop (globals are reloaded).
+  const idX = idX2,
+    idY = idY2,
+    idZ = idZ2;
+  const loX = loX2,
+    loY = loY2,
+    loZ = loZ2;
+  const hiX = hiX2,
+    hiY = hiY2,
+    hiZ = hiZ2;
+  const tMin2 = f64x2.splat(rayTMin);
+  const inf2 = f64x2.splat(Infinity);
+  const zero2 = f64x2.splat(0);
+  const farScale2 = f64x2.splat(FAR_SCALE);
+  const nearScale2 = f64x2.splat(NEAR_SCALE);
+  let limit2 = f64x2.splat(limit);
+  // Near/far plane per axis chosen by the sign of the inverse direction, as boxEntry does (all ones when < 0;
+  // 1 / -0 = -inf counts as negative). Picking instead of f64x2.min/max keeps boxEntry's NaN rule exactly: a NaN
+  // distance (0 * inf) is dropped by the pmax/pmin that follow, and V8's f64x2.min/max are long sequences.
+  const negX = f64x2.lt(idX, zero2),
+    negY = f64x2.lt(idY, zero2),
+    negZ = f64x2.lt(idZ, zero2);
   let meta = load<u32>(nodes, W_META_OFF);
   let ref: u32 = meta >>> 2 != 0 ? load<u32>(nodes, W_LINK_OFF) : 0;
   let sp: usize = 0;
@@ -465,6 +487,7 @@ function traverseAux(
             bestPrim = prim;
             bestK = <i32>k;
             limit = farLimit(best);
+            limit2 = f64x2.splat(limit);
             if (anyHit) {
               stop = true;
               break;
@@ -478,25 +501,21 @@ function traverseAux(
       const mnXY = v128.load(e);
       const mnZmxX = v128.load(e, 16);
       const mxYZ = v128.load(e, 32);
-      let tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnXY), loX2), idX2);
-      let tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnZmxX, mnZmxX, 2, 3, 2, 3)), hiX2), idX2);
-      let tn = f64x2.pmax(f64x2.splat(rayTMin), f64x2.min(tA, tB));
-      let tf = f64x2.pmin(f64x2.splat(Infinity), f64x2.max(tA, tB));
-      tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnXY, mnXY, 2, 3, 2, 3)), loY2), idY2);
-      tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mxYZ), hiY2), idY2);
-      tn = f64x2.pmax(tn, f64x2.min(tA, tB));
-      tf = f64x2.pmin(tf, f64x2.max(tA, tB));
-      tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnZmxX), loZ2), idZ2);
-      tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mxYZ, mxYZ, 2, 3, 2, 3)), hiZ2), idZ2);
-      tn = f64x2.pmax(tn, f64x2.min(tA, tB));
-      tf = f64x2.pmin(tf, f64x2.max(tA, tB));
-      tf = v128.bitselect(
-        f64x2.mul(tf, f64x2.splat(FAR_SCALE)),
-        f64x2.mul(tf, f64x2.splat(NEAR_SCALE)),
-        f64x2.ge(tf, f64x2.splat(0)),
-      );
-      tf = f64x2.pmin(tf, f64x2.splat(limit));
-      const hit = v128.bitselect(tn, f64x2.splat(Infinity), f64x2.le(tn, tf));
+      let tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnXY), loX), idX);
+      let tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnZmxX, mnZmxX, 2, 3, 2, 3)), hiX), idX);
+      let tn = f64x2.pmax(tMin2, v128.bitselect(tB, tA, negX));
+      let tf = f64x2.pmin(inf2, v128.bitselect(tA, tB, negX));
+      tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mnXY, mnXY, 2, 3, 2, 3)), loY), idY);
+      tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mxYZ), hiY), idY);
+      tn = f64x2.pmax(tn, v128.bitselect(tB, tA, negY));
+      tf = f64x2.pmin(tf, v128.bitselect(tA, tB, negY));
+      tA = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(mnZmxX), loZ), idZ);
+      tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mxYZ, mxYZ, 2, 3, 2, 3)), hiZ), idZ);
+      tn = f64x2.pmax(tn, v128.bitselect(tB, tA, negZ));
+      tf = f64x2.pmin(tf, v128.bitselect(tA, tB, negZ));
+      tf = v128.bitselect(f64x2.mul(tf, farScale2), f64x2.mul(tf, nearScale2), f64x2.ge(tf, zero2));
+      tf = f64x2.pmin(tf, limit2);
+      const hit = v128.bitselect(tn, inf2, f64x2.le(tn, tf));
       const tl = f64x2.extract_lane(hit, 0);
       const tr = f64x2.extract_lane(hit, 1);
       if (counting) nBox += 2;
