@@ -27,7 +27,7 @@
  *   exist at the cursor; lastSplitOf(state), candidatesOf(state), doneOf(state) decode the split details.
  *   RayStepState: stack, currentNode, visited, pruned, boxes, tested, best, counters, done.
  *
- *   session.heatmap(req)  -> Promise<HeatmapResult> (src/view/heatmap-rays.ts): per-pixel box/triangle tests of camera
+ *   session.heatmap(req)  -> Promise<HeatmapResult> (src/core/heatmap.ts): per-pixel box/triangle tests of camera
  *       rays on the current tree; a newer heatmap supersedes an older one, never a scene load or a recording
  *
  *   session.cancel()      stops everything in flight (a busy worker is restarted; the scene is rebuilt in it)

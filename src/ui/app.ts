@@ -14,7 +14,7 @@ import { CANCELLED, SUPERSEDED } from '../worker/client';
 import type { Strategy } from '../core/types';
 import type { SceneEffect } from '../scenes/registry';
 import { paintCounts } from '../view/colormap';
-import type { HeatmapRequest, HeatmapResult } from '../view/heatmap-rays';
+import type { HeatmapRequest, HeatmapResult } from '../core/heatmap';
 import type { OverlayBox } from '../view/overlay-boxes';
 import {
   BEYOND_COLOR,

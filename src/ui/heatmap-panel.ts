@@ -3,7 +3,7 @@
  * of the false-colour scale, and the frame's totals against brute force.
  */
 import { rampGradientCss } from '../view/colormap';
-import type { HeatmapTotals } from '../view/heatmap-rays';
+import type { HeatmapTotals } from '../core/heatmap';
 import { el, fmtInt, fmtRatio } from './dom';
 
 export type HeatmapMetric = 'boxTests' | 'triangleTests';

@@ -10,7 +10,7 @@
  */
 import type { BuildOptions, Strategy, TriangleTest } from '../core/types';
 import { wireTransferables, type WireBatch } from './event-codec';
-import type { HeatmapRequest, HeatmapResult } from '../view/heatmap-rays';
+import type { HeatmapRequest, HeatmapResult } from '../core/heatmap';
 
 export type { HeatmapRequest, HeatmapResult };
 
@@ -56,7 +56,7 @@ export type ToWorker =
       commit?: boolean;
     }
   | { type: 'record-ray'; gen: number; ray: WireRay; triangle?: TriangleTest; anyHit?: boolean }
-  /** Per-pixel traversal cost of camera rays on the current tree (src/view/heatmap-rays.ts). */
+  /** Per-pixel traversal cost of camera rays on the current tree (src/core/heatmap.ts). */
   | { type: 'heatmap'; gen: number; req: HeatmapRequest }
   | { type: 'cancel'; gen: number }
   /** Test aid: makes the worker fail the way a bug would ('throw': an uncaught exception; 'hang' never answers). */

@@ -12,7 +12,7 @@ import { gatherLeafTriangles } from '../core/build/common';
 import { recordTraversal } from '../core/record/traverse';
 import type { BVH, Mesh } from '../core/types';
 import { triangleCountOf } from '../core/validate';
-import { computeHeatmap } from '../view/heatmap-rays';
+import { computeHeatmap } from '../core/heatmap';
 import { boxSetOf } from './boxes';
 import { EngineSelector, type Engine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';

@@ -12,7 +12,7 @@ import bunny from 'bunny';
 import { buildBVH, type BVH, type Mesh } from '../../src/core/index';
 import type { TraversalRecorder } from '../../src/core/record/recorder';
 import { recordTraversal } from '../../src/core/record/traverse';
-import { computeHeatmap, type HeatmapRequest } from '../../src/view/heatmap-rays';
+import { computeHeatmap, type HeatmapRequest } from '../../src/core/heatmap';
 import { BACKGROUND, CLOSEST_HIT_COLOR } from '../../src/view/palette';
 
 test.use({ reducedMotion: 'reduce' });

@@ -8,7 +8,7 @@ import { Session } from '../../src/app/session';
 import { CANCELLED, SUPERSEDED } from '../../src/worker/client';
 import type { ProgressPhase } from '../../src/worker/protocol';
 import { buildBVH } from '../../src/core';
-import { computeHeatmap } from '../../src/view/heatmap-rays';
+import { computeHeatmap } from '../../src/core/heatmap';
 import { randomMesh } from './record-fixtures';
 import { delay, makeHarness } from './worker-harness';
 

@@ -7,8 +7,8 @@
  * direction through a pixel centre is their bilinear blend, which is exact for a pinhole camera because the image
  * plane is planar.
  */
-import { closestHit, type Hit, type Ray, type TraversalCounters } from '../core';
-import type { BVH, Mesh } from '../core/types';
+import { closestHit, type Hit, type Ray, type TraversalCounters } from './index';
+import type { BVH, Mesh } from './types';
 
 export interface HeatmapRequest {
   width: number;

@@ -7,7 +7,7 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { bruteForceClosestHit, buildBVH, closestHit, type Mesh } from '../../src/core';
 import { icosphere, torus, transformMesh, mergeMeshes } from '../../src/core/testing';
-import { checkHeatmapRequest, computeHeatmap, type HeatmapRequest } from '../../src/view/heatmap-rays';
+import { checkHeatmapRequest, computeHeatmap, type HeatmapRequest } from '../../src/core/heatmap';
 
 const mesh: Mesh = mergeMeshes([icosphere(2, 1), transformMesh(torus(16, 8), 1, 2.5, 0, 0)]);
 const bvh = buildBVH(mesh, { strategy: 'sah-binned' });
