@@ -3,6 +3,7 @@
  * camera framing the mesh, and seeded incoherent rays from a surrounding sphere into the box).
  * Rays are 6 floats (origin, direction) per ray in one Float32Array, the layout the engines take.
  */
+import { mulberry32 } from '../core/random';
 import type { Mesh } from '../core/types';
 import { CliError } from './errors';
 
@@ -32,16 +33,7 @@ export function packRaysJson(fileName: string, doc: unknown): Float32Array {
 }
 
 /** mulberry32: a small, fast, seeded 32-bit PRNG (uniform in [0, 1)). */
-export function seededRandom(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+export const seededRandom = mulberry32;
 
 export interface Box {
   min: [number, number, number];

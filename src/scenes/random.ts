@@ -3,20 +3,12 @@
  * on every machine and every run (the gallery's pictures and the tests' counts never drift).
  * The mixing is the well-known "mulberry32" construction: 32-bit state, Weyl increment, xor-shift-multiply.
  */
+import { mulberry32 } from '../core/random';
 
 export type Random = () => number;
 
 /** Returns a generator of floats in [0, 1), fully determined by `seed`. */
-export function seededRandom(seed: number): Random {
-  let state = seed >>> 0;
-  return () => {
-    state = (state + 0x6d2b79f5) >>> 0;
-    let t = state;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+export const seededRandom = mulberry32;
 
 /** A float in [lo, hi). */
 export function between(rand: Random, lo: number, hi: number): number {

@@ -3,6 +3,7 @@
  * stats --json keys, trace --json shape checked against brute force (prim in file order), --any,
  * one-line errors with non-zero exit codes, and the bench --json shape.
  */
+import { mulberry32 } from '../../src/core/random';
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -25,16 +26,7 @@ function bvhlab(...args: string[]): Run {
 }
 
 /** mulberry32 */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+const rng = mulberry32;
 
 // A scene of scattered triangles (overlapping along many rays, so "closest" matters), then a box of quads.
 const r = rng(2024);

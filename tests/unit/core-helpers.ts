@@ -1,4 +1,5 @@
 /** Shared arbitraries and invariant checks for the core's property-based tests (tests/unit/core-*.test.ts). */
+import { mulberry32 } from '../../src/core/random';
 import fc from 'fast-check';
 import { NODE_WORDS, type BVH, type Mesh, type Ray, type Strategy } from '../../src/core/index';
 
@@ -134,13 +135,4 @@ export function treeDepth(bvh: BVH): number {
 }
 
 /** Deterministic PRNG (mulberry32) for non-fast-check randomness in tests. */
-export function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+export const rng = mulberry32;

@@ -2,6 +2,7 @@
  * Seeded fuzzing of src/mesh: thousands of truncated and mutated files of every format must either
  * parse to a valid mesh or reject with a MeshFileError (never another exception, never a hang).
  */
+import { mulberry32 } from '../../src/core/random';
 import { gzipSync } from 'node:zlib';
 import { describe, expect, it } from 'vitest';
 import { validateMesh } from '../../src/core/validate';
@@ -18,16 +19,7 @@ import {
 } from './mesh-fixtures';
 
 /** mulberry32 */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+const rng = mulberry32;
 
 /** A small wavy grid: (n+1)^2 vertices, n^2 quads. */
 function grid(n: number): { vertices: Vec3[]; quads: number[][] } {

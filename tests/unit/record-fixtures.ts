@@ -3,6 +3,7 @@
  * vertices on a coarse grid so ties in t and axis-aligned faces happen, duplicate and zero-area triangles) and rays
  * (outside and inside, axis-parallel, finite tMax), plus an in-memory event sink.
  */
+import { mulberry32 } from '../../src/core/random';
 import fc from 'fast-check';
 import type { Mesh, Strategy, TriangleTest } from '../../src/core/types';
 import type { Ray } from '../../src/core';
@@ -11,16 +12,7 @@ import { EventWriter, type EventBatch } from '../../src/worker/event-codec';
 export const STRATEGIES: readonly Strategy[] = ['median', 'sah-sweep', 'sah-binned', 'lbvh'];
 export const TESTS: readonly TriangleTest[] = ['watertight', 'moller'];
 
-export function rng(seed: number): () => number {
-  let s = seed >>> 0;
-  return () => {
-    s = (s + 0x6d2b79f5) >>> 0;
-    let t = s;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+export const rng = mulberry32;
 
 /** A random mesh of n triangles; `grid` snaps coordinates to multiples of 1/4 (ties, flat boxes). */
 export function randomMesh(seed: number, n: number, grid: boolean, indexed: boolean): Mesh {

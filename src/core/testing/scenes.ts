@@ -5,20 +5,12 @@
  * Pure TypeScript, deterministic (seeded PRNG), no DOM and no three.js.
  */
 
+import { mulberry32 } from '../random';
 import type { Mesh } from '../types';
 import type { RefRay } from './reference';
 
 /** Small seeded PRNG (mulberry32): deterministic scenes across runs and machines. */
-export function makeRng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+export const makeRng = mulberry32;
 
 export function meshFrom(positions: ArrayLike<number>, indices: ArrayLike<number> | null): Mesh {
   return { positions: Float32Array.from(positions), indices: indices ? Uint32Array.from(indices) : null };
