@@ -72,13 +72,6 @@ describe('bad-input/mesh', () => {
   });
 });
 
-/**
- * Open core bug (reported in /tmp/team/core-bugs.md, bug 2): the watertight test drops the finite hit of the
- * "tiny direction 1e-307" ray (its T overflows). While true, that case runs as `it.fails` for watertight (it
- * must fail); when the core is fixed those it.fails turn red: set this to false.
- */
-const TINY_DIRECTION_BUG_OPEN = true;
-
 // The fuzz counterexample for "tiny direction 1e-307": triangle (0,16,0), (0,-16,-16), (-16,0,16) seen from the origin.
 const tinyMesh = meshFrom([0, 16, 0, 0, -16, -16, -16, 0, 16], null);
 
@@ -100,48 +93,44 @@ describe('bad-input/rays', () => {
     ['subnormal direction', ray(0.25, 0.25, 0.5, 0, 0, -5e-324)],
     ['tiny direction 1e-300', ray(0.25, 0.25, -1, 0, 0, 1e-300)],
     // Found by the fuzz: t = 16 / 1.1366e-307 = 4.69e307 is finite, but the watertight test's T = sz (U az + ...)
-    // scales as L^3 / |d| and overflows to Infinity, so the hit was dropped (Moller-Trumbore finds it).
+    // scales as L^3 / |d| and overflowed to Infinity, so the hit was dropped (fixed: the test divides first then).
     ['tiny direction 1e-307', ray(0, 0, 0, -1.1366168736917388e-307, 0, 0)],
   ];
   for (const cfg of CONFIGS)
     for (const [name, r] of bad)
-      // The open core bug (see TINY_DIRECTION_BUG_OPEN) runs as it.fails, so CI stays green and it turns red when fixed.
-      (name === 'tiny direction 1e-307' && cfg.triangle === 'watertight' && TINY_DIRECTION_BUG_OPEN ? it.fails : it)(
-        `bad-input/${name} is a defined result/${cfg.name}`,
-        () => {
-          const bvh = treeFor(mesh, cfg.strategy);
-          const hit = { t: 123, prim: 7, u: 9, v: 9 };
-          const ok = closestHit(bvh, mesh, r, hit, cfg);
-          if (name === 'tiny direction 1e-300') {
-            // Not bad input: a valid tiny direction; the hit is at t = 1e300 (1/d overflows nowhere).
-            expect(ok).toBe(true);
-            expect(hit.prim).toBe(0);
-            expect(Math.abs(hit.t - 1e300) / 1e300).toBeLessThan(1e-12);
-            return;
-          }
-          if (name === 'tiny direction 1e-307') {
-            // CORE BUG (reported in /tmp/team/core-bugs.md): not bad input either; the float64 reference finds a
-            // definite hit on triangle 0 at t = 4.692287662429851e307 (tinyMesh, above).
-            const okTiny = closestHit(treeFor(tinyMesh, cfg.strategy), tinyMesh, r, hit, cfg);
-            expect(judgeClosestHit(tinyMesh, r, { hit: okTiny, t: hit.t, prim: hit.prim }, F64_TOLERANCE)).toBeNull();
-            expect(okTiny).toBe(true);
-            return;
-          }
-          if (name === 'subnormal direction') {
-            // Regression test (bug found by the fuzz, reported in /tmp/team/core-bugs.md, fixed by the core): the true
-            // t = 1 / 5e-324 overflows the double range, and the core used to report a hit with t = Infinity, its own
-            // miss sentinel ("prim -1, t Infinity on a miss"). A query must never return true with a non-finite t:
-            // the defined result here is a miss (a finite t does not exist for this ray).
-            expect(ok, `hit prim ${hit.prim} at t=${hit.t}`).toBe(false);
-            expect(hit.prim).toBe(-1);
-            return;
-          }
-          expect(ok).toBe(false);
+      it(`bad-input/${name} is a defined result/${cfg.name}`, () => {
+        const bvh = treeFor(mesh, cfg.strategy);
+        const hit = { t: 123, prim: 7, u: 9, v: 9 };
+        const ok = closestHit(bvh, mesh, r, hit, cfg);
+        if (name === 'tiny direction 1e-300') {
+          // Not bad input: a valid tiny direction; the hit is at t = 1e300 (1/d overflows nowhere).
+          expect(ok).toBe(true);
+          expect(hit.prim).toBe(0);
+          expect(Math.abs(hit.t - 1e300) / 1e300).toBeLessThan(1e-12);
+          return;
+        }
+        if (name === 'tiny direction 1e-307') {
+          // Not bad input either: the float64 reference finds a definite hit on triangle 0 at
+          // t = 4.692287662429851e307 (tinyMesh, above).
+          const okTiny = closestHit(treeFor(tinyMesh, cfg.strategy), tinyMesh, r, hit, cfg);
+          expect(judgeClosestHit(tinyMesh, r, { hit: okTiny, t: hit.t, prim: hit.prim }, F64_TOLERANCE)).toBeNull();
+          expect(okTiny).toBe(true);
+          return;
+        }
+        if (name === 'subnormal direction') {
+          // Regression test (bug found by the fuzz, reported in /tmp/team/core-bugs.md, fixed by the core): the true
+          // t = 1 / 5e-324 overflows the double range, and the core used to report a hit with t = Infinity, its own
+          // miss sentinel ("prim -1, t Infinity on a miss"). A query must never return true with a non-finite t:
+          // the defined result here is a miss (a finite t does not exist for this ray).
+          expect(ok, `hit prim ${hit.prim} at t=${hit.t}`).toBe(false);
           expect(hit.prim).toBe(-1);
-          expect(hit.t).toBe(Infinity);
-          expect(anyHit(bvh, mesh, r, cfg)).toBe(false);
-        },
-      );
+          return;
+        }
+        expect(ok).toBe(false);
+        expect(hit.prim).toBe(-1);
+        expect(hit.t).toBe(Infinity);
+        expect(anyHit(bvh, mesh, r, cfg)).toBe(false);
+      });
   for (const cfg of CONFIGS)
     it(`bad-input/batch with NaN, zero and infinite rays/${cfg.name}`, () => {
       const bvh = treeFor(mesh, cfg.strategy);

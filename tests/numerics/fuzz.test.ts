@@ -54,8 +54,10 @@ const dirComp = fc.oneof(
   fc.integer({ min: -8, max: 8 }),
   fc
     .double({ min: -1, max: 1, noNaN: true })
-    // Components below 1e-100 are flushed to 0: directions that tiny have their own named tests in
-    // bad-input.test.ts ("subnormal direction", "tiny direction 1e-307"), both found by this fuzz.
+    // Components below 1e-100 are flushed to 0. This fuzz found the "subnormal direction" and "tiny direction
+    // 1e-307" cases, now named tests in bad-input.test.ts (both fixed in the core). Unflushed, it next stops on
+    // the node-visit bound below: with a subnormal origin and direction the core's documented box padding
+    // (2^-40 of the scene scale) admits a node that this oracle's own padding (2^-148 absolute) excludes.
     .map((x) => (Math.abs(x) < 1e-100 ? 0 : x)),
 );
 const rayArb = fc.record({

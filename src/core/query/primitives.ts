@@ -88,8 +88,10 @@ export function intersectRayTriangleWatertight(
   const det = U + V + W;
   if (det === 0) return false;
   const sz = pr.sz;
-  const T = sz * (U * az + V * bz + W * cz);
-  const t = T / det;
+  let t = (sz * (U * az + V * bz + W * cz)) / det;
+  // For a tiny direction sz = 1/d[kz] is huge and the product overflows although t ~ |edge| / |d| is finite:
+  // divide first on that rare path only (ordinary rays keep the exact arithmetic of Woop et al.).
+  if (t - t !== 0) t = sz * ((U * az + V * bz + W * cz) / det);
   // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
   if (!(t >= pr.tMin && t <= tMax && t < Infinity)) return false;
   if (isZeroAreaTriangle(v, a, b, c)) return false;

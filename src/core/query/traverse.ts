@@ -189,8 +189,10 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
           if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) continue;
           const det = U + V + W;
           if (det === 0) continue;
-          const T = sz * (U * az + V * bz + W * cz);
-          const t = T / det;
+          let t = (sz * (U * az + V * bz + W * cz)) / det;
+          // For a tiny direction sz = 1/d[kz] is huge and the product overflows although t ~ |edge| / |d| is finite:
+          // divide first on that rare path only (ordinary rays keep the exact arithmetic of Woop et al.).
+          if (t - t !== 0) t = sz * ((U * az + V * bz + W * cz) / det);
           // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
           if (!(t >= tMin && t <= best && t < Infinity)) continue;
           if (isZeroAreaTriangle(tris, a, b3, c6)) continue;
