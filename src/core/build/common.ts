@@ -44,7 +44,8 @@ export function resolveOptions(options: BuildOptions | undefined): ResolvedOptio
     throw new RangeError(`unknown BVH strategy '${String(strategy)}'`);
   }
   const bins = o.bins ?? DEFAULT_BINS;
-  if (!Number.isInteger(bins) || bins < 2 || bins > 256) throw new RangeError(`bins must be an integer 2..256, got ${bins}`);
+  if (!Number.isInteger(bins) || bins < 2 || bins > 256)
+    throw new RangeError(`bins must be an integer 2..256, got ${bins}`);
   const maxLeafSize = o.maxLeafSize ?? DEFAULT_MAX_LEAF_SIZE;
   if (!Number.isInteger(maxLeafSize) || maxLeafSize < 1 || maxLeafSize > MAX_LEAF_COUNT) {
     throw new RangeError(`maxLeafSize must be an integer >= 1, got ${maxLeafSize}`);
@@ -157,8 +158,18 @@ export function writeBounds(f32: Float32Array, node: number, b: ArrayLike<number
  * bounds into cb[0..6) (min xyz, max xyz).
  */
 export function scanBounds(wb: Float32Array, first: number, count: number, nb: Float64Array, cb: Float64Array): void {
-  let bx0 = Infinity, by0 = Infinity, bz0 = Infinity, bx1 = -Infinity, by1 = -Infinity, bz1 = -Infinity;
-  let cx0 = Infinity, cy0 = Infinity, cz0 = Infinity, cx1 = -Infinity, cy1 = -Infinity, cz1 = -Infinity;
+  let bx0 = Infinity,
+    by0 = Infinity,
+    bz0 = Infinity,
+    bx1 = -Infinity,
+    by1 = -Infinity,
+    bz1 = -Infinity;
+  let cx0 = Infinity,
+    cy0 = Infinity,
+    cz0 = Infinity,
+    cx1 = -Infinity,
+    cy1 = -Infinity,
+    cz1 = -Infinity;
   const end = 6 * (first + count);
   for (let o = 6 * first; o < end; o += 6) {
     const x0 = wb[o];

@@ -28,7 +28,12 @@ export function buildLbvh(mesh: Mesh, opts: ResolvedOptions, primData?: PrimData
   const n = pd.n;
   if (n === 0) return emptyBVH(opts);
   const b = pd.bounds;
-  let c0x = Infinity, c0y = Infinity, c0z = Infinity, c1x = -Infinity, c1y = -Infinity, c1z = -Infinity;
+  let c0x = Infinity,
+    c0y = Infinity,
+    c0z = Infinity,
+    c1x = -Infinity,
+    c1y = -Infinity,
+    c1z = -Infinity;
   for (let t = 0; t < n; t++) {
     const o = 6 * t;
     const cx = 0.5 * (b[o] + b[o + 3]);

@@ -76,7 +76,12 @@ export function buildMedian(mesh: Mesh, opts: ResolvedOptions, primData?: PrimDa
     }
     // Centroid extents (rule 4). Only differences are compared, so plain comparisons are exact here.
     const end = first + count;
-    let x0 = c0[first], x1 = x0, y0 = c1[first], y1 = y0, z0 = c2[first], z1 = z0;
+    let x0 = c0[first],
+      x1 = x0,
+      y0 = c1[first],
+      y1 = y0,
+      z0 = c2[first],
+      z1 = z0;
     for (let i = first + 1; i < end; i++) {
       const x = c0[i];
       const y = c1[i];

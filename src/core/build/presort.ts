@@ -129,7 +129,12 @@ export function boundsBottomUp(bvh: Pick<BVH, 'f32' | 'u32' | 'nodeCount' | 'pri
     if (meta >= 4) {
       const first = u32[o + 6];
       const end = first + (meta >>> 2);
-      let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+      let x0 = Infinity,
+        y0 = Infinity,
+        z0 = Infinity,
+        x1 = -Infinity,
+        y1 = -Infinity,
+        z1 = -Infinity;
       for (let k = first; k < end; k++) {
         const p = 6 * prims[k];
         x0 = Math.min(x0, b[p]);
@@ -161,7 +166,12 @@ export function boundsBottomUp(bvh: Pick<BVH, 'f32' | 'u32' | 'nodeCount' | 'pri
 /** Exact bounds of the triangles list[first .. first+count) (for the recorder), into out (min xyz, max xyz). */
 export function boundsOfList(pd: PrimData, list: Uint32Array, first: number, count: number, out: Float64Array): void {
   const b = pd.bounds;
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity,
+    z1 = -Infinity;
   for (let k = first; k < first + count; k++) {
     const p = 6 * list[k];
     x0 = Math.min(x0, b[p]);

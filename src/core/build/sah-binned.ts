@@ -117,7 +117,12 @@ export function buildSahBinned(mesh: Mesh, opts: ResolvedOptions, primData?: Pri
       if (!(e > 0)) continue;
       const base = a * B;
       // Suffix sweep: rightCost[i] = HA(bins [i, B)) * n(bins [i, B)).
-      let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
+      let rx0 = Infinity,
+        ry0 = Infinity,
+        rz0 = Infinity,
+        rx1 = -Infinity,
+        ry1 = -Infinity,
+        rz1 = -Infinity;
       let nr = 0;
       for (let i = B1; i >= 1; i--) {
         const o = 6 * (base + i);
@@ -130,7 +135,12 @@ export function buildSahBinned(mesh: Mesh, opts: ResolvedOptions, primData?: Pri
         if (binBounds[o + 5] > rz1) rz1 = binBounds[o + 5];
         rightCost[i] = nr > 0 ? halfArea(rx1 - rx0, ry1 - ry0, rz1 - rz0) * nr : 0;
       }
-      let lx0 = Infinity, ly0 = Infinity, lz0 = Infinity, lx1 = -Infinity, ly1 = -Infinity, lz1 = -Infinity;
+      let lx0 = Infinity,
+        ly0 = Infinity,
+        lz0 = Infinity,
+        lx1 = -Infinity,
+        ly1 = -Infinity,
+        lz1 = -Infinity;
       let nl = 0;
       let nCand = 0;
       for (let i = 1; i <= B1; i++) {
@@ -168,7 +178,8 @@ export function buildSahBinned(mesh: Mesh, opts: ResolvedOptions, primData?: Pri
       // All centroids coincide: object median by triangle index; both children keep the node's boxes' centroid.
       const nLeft = splitByIndexMedian(idx, wb, first, count);
       st.makeInner(node, 0);
-      if (rec !== null) rec.splitChosen(node, 0, centroidBox[0], NaN, normalize(leafU, ha, count * ci), 'fallback-median');
+      if (rec !== null)
+        rec.splitChosen(node, 0, centroidBox[0], NaN, normalize(leafU, ha, count * ci), 'fallback-median');
       pushWithScan(st, wb, first + nLeft, count - nLeft, node, depth + 1);
       pushWithScan(st, wb, first, nLeft, node, depth + 1);
       continue;
@@ -278,7 +289,14 @@ function binTriangles(
   }
 }
 
-function pushWithScan(st: BuildState, wb: Float32Array, first: number, count: number, parent: number, depth: number): void {
+function pushWithScan(
+  st: BuildState,
+  wb: Float32Array,
+  first: number,
+  count: number,
+  parent: number,
+  depth: number,
+): void {
   const s = st.push(first, count, parent, depth);
   scanBounds(wb, first, count, nodeBox, centroidBox);
   st.stBox.set(nodeBox, 12 * s);
@@ -307,8 +325,18 @@ function partitionByBin(
 ): void {
   const B1 = B - 1;
   const ax = axis;
-  let lcx0 = Infinity, lcy0 = Infinity, lcz0 = Infinity, lcx1 = -Infinity, lcy1 = -Infinity, lcz1 = -Infinity;
-  let rcx0 = Infinity, rcy0 = Infinity, rcz0 = Infinity, rcx1 = -Infinity, rcy1 = -Infinity, rcz1 = -Infinity;
+  let lcx0 = Infinity,
+    lcy0 = Infinity,
+    lcz0 = Infinity,
+    lcx1 = -Infinity,
+    lcy1 = -Infinity,
+    lcz1 = -Infinity;
+  let rcx0 = Infinity,
+    rcy0 = Infinity,
+    rcz0 = Infinity,
+    rcx1 = -Infinity,
+    rcy1 = -Infinity,
+    rcz1 = -Infinity;
   let i = first;
   let j = first + count - 1;
   // Invariant: slots < i are left, slots > j are right. Centroid bounds are updated as in binTriangles (Math.min /
@@ -381,8 +409,18 @@ function partitionByBin(
   const nLeft = i - first;
   // Child node boxes: unions of the bins [0, split) and [split, B) on the split axis.
   const bb = binBounds;
-  let lx0 = Infinity, ly0 = Infinity, lz0 = Infinity, lx1 = -Infinity, ly1 = -Infinity, lz1 = -Infinity;
-  let rx0 = Infinity, ry0 = Infinity, rz0 = Infinity, rx1 = -Infinity, ry1 = -Infinity, rz1 = -Infinity;
+  let lx0 = Infinity,
+    ly0 = Infinity,
+    lz0 = Infinity,
+    lx1 = -Infinity,
+    ly1 = -Infinity,
+    lz1 = -Infinity;
+  let rx0 = Infinity,
+    ry0 = Infinity,
+    rz0 = Infinity,
+    rx1 = -Infinity,
+    ry1 = -Infinity,
+    rz1 = -Infinity;
   const base = axis * B;
   for (let q = 0; q < B; q++) {
     if (binCount[base + q] === 0) continue;

@@ -76,7 +76,12 @@ export function buildSahSweep(mesh: Mesh, opts: ResolvedOptions, primData?: Prim
     for (let a = 0; a < 3; a++) {
       const list = ords[a];
       if (!(centroidOf(b, list[last], a) - centroidOf(b, list[first], a) > 0)) continue;
-      let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+      let x0 = Infinity,
+        y0 = Infinity,
+        z0 = Infinity,
+        x1 = -Infinity,
+        y1 = -Infinity,
+        z1 = -Infinity;
       for (let i = count - 1; i >= 1; i--) {
         const p = 6 * list[first + i];
         if (b[p] < x0) x0 = b[p];
@@ -142,10 +147,25 @@ export function buildSahSweep(mesh: Mesh, opts: ResolvedOptions, primData?: Prim
     for (let a = 0; a < 3; a++) if (a !== axis) stablePartition(ords[a], first, count, mark, stamp, tmp);
     st.makeInner(node, axis);
     if (rec !== null) {
-      if (bestAxis < 0) rec.splitChosen(node, 0, centroidOf(b, split[first], 0), NaN, ha > 0 ? leafU / ha : ci * count, 'fallback-median');
+      if (bestAxis < 0)
+        rec.splitChosen(
+          node,
+          0,
+          centroidOf(b, split[first], 0),
+          NaN,
+          ha > 0 ? leafU / ha : ci * count,
+          'fallback-median',
+        );
       else {
         const pos = 0.5 * (centroidOf(b, split[first + nLeft - 1], axis) + centroidOf(b, split[first + nLeft], axis));
-        rec.splitChosen(node, axis, pos, ha > 0 ? splitU / ha : ct + ci * bestCost, ha > 0 ? leafU / ha : ci * count, 'sah');
+        rec.splitChosen(
+          node,
+          axis,
+          pos,
+          ha > 0 ? splitU / ha : ct + ci * bestCost,
+          ha > 0 ? leafU / ha : ci * count,
+          'sah',
+        );
       }
     }
     st.push(first + nLeft, count - nLeft, node, depth + 1);
