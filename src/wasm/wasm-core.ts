@@ -47,6 +47,7 @@ const RAY_CHUNK = 1 << 16;
 const MIB = 1024 * 1024;
 
 const align16 = (x: number): number => (x + 15) & ~15;
+const align64 = (x: number): number => (x + 63) & ~63;
 
 interface Scene {
   bvh: BVH | null;
@@ -79,6 +80,13 @@ export class WasmCore {
   private scene: Scene | null = null;
   /** Binned builder: SIMD bin updates (default) or the lane-by-lane version, for measuring the gain. */
   simd = true;
+  /**
+   * Optional clock (ms) for profiling: when set, refit() records in lastRefitKernelMs the time of the WASM refit
+   * kernel alone, so a benchmark can separate it from the glue (position upload, box copy-back, SAH cost).
+   */
+  profileClock: (() => number) | null = null;
+  /** Time of the last refit's WASM kernel by profileClock (0 while profileClock is null). */
+  lastRefitKernelMs = 0;
 
   private simdTraversal = true;
   /** SIMD traversal reads the per-inner-node entries (default) or the children's nodes (for measuring the layout). */
@@ -101,7 +109,9 @@ export class WasmCore {
     }
     if (s.aux === 0) {
       const map = s.end;
-      const aux = align16(map + s.nodeCount * 4);
+      // Cache-line aligned (linear memory starts page-aligned): each 64-byte entry is then exactly one line, where a
+      // 16-byte alignment splits three entries in four across two lines (two misses per visit on incoherent rays).
+      const aux = align64(map + s.nodeCount * 4);
       const end = align16(aux + ((s.nodeCount + 1) >> 1) * 64);
       this.reserve(end + 4096);
       this.ex.buildAux(s.nodes, s.nodeCount, map, aux);
@@ -466,7 +476,10 @@ export class WasmCore {
       scene.lidx = lidx;
       scene.end = align16(lidx + n * 12);
     }
+    const clock = this.profileClock;
+    const t0 = clock !== null ? clock() : 0;
     ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, scene.map, scene.aux);
+    this.lastRefitKernelMs = clock !== null ? clock() - t0 : 0;
     scene.triReady = true;
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(
       new Uint8Array(this.memory.buffer, scene.nodes, bvh.nodeCount * 32),

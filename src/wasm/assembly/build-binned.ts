@@ -28,6 +28,8 @@ const BIN_BYTES: usize = 32;
 const BINS2_OFF: usize = <usize>(3 * MAX_BINS) * BIN_BYTES;
 const COUNTS_OFF: usize = 2 * BINS2_OFF;
 const COUNTS2_OFF: usize = COUNTS_OFF + <usize>(3 * MAX_BINS) * 4;
+/** Nodes with at least this many triangles bin into two alternating sets. */
+const TWO_SET_MIN: u32 = 64;
 const RIGHT_OFF: usize = COUNTS2_OFF + <usize>(3 * MAX_BINS) * 4;
 const BSTACK_OFF: usize = RIGHT_OFF + <usize>MAX_BINS * 8;
 // Side stack of precomputed child bounds, one 96 B entry per work-stack slot below BSTACK_CAP:
@@ -98,8 +100,6 @@ function halfArea(dx: f64, dy: f64, dz: f64): f64 {
 }
 
 /** HA(box) * n for a box given as f32x4 min and max (lanes 0..2), extents in f64 (rule 3 of the TS core). */
-// @ts-ignore: decorator
-@inline
 function boxCost(mn: v128, mx: v128, n: u32): f64 {
   const dxy = f64x2.sub(f64x2.promote_low_f32x4(mx), f64x2.promote_low_f32x4(mn));
   const dx = f64x2.extract_lane(dxy, 0),
@@ -167,14 +167,22 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     const kX: f64 = eX > 0 ? <f64>B / eX : 0;
     const kY: f64 = eY > 0 ? <f64>B / eY : 0;
     const kZ: f64 = eZ > 0 ? <f64>B / eZ : 0;
+    // The second bin set pays off only on long runs; small nodes (most of them) use one set and skip its
+    // clearing and merge.
+    const twoSets = simd && count >= TWO_SET_MIN;
     for (let i: i32 = 0; i < 3 * B; i++) {
       const b = bins + <usize>i * BIN_BYTES;
       v128.store(b, inf);
       v128.store(b, ninf, 16);
-      v128.store(b + BINS2_OFF, inf);
-      v128.store(b + BINS2_OFF, ninf, 16);
       store<u32>(counts + ((<usize>i) << 2), 0);
-      store<u32>(counts + (COUNTS2_OFF - COUNTS_OFF) + ((<usize>i) << 2), 0);
+    }
+    if (twoSets) {
+      for (let i: i32 = 0; i < 3 * B; i++) {
+        const b = bins + BINS2_OFF + <usize>i * BIN_BYTES;
+        v128.store(b, inf);
+        v128.store(b, ninf, 16);
+        store<u32>(counts + (COUNTS2_OFF - COUNTS_OFF) + ((<usize>i) << 2), 0);
+      }
     }
     if (simd) {
       // x and y bins in one f64x2 (the same IEEE operations as the scalar path, lane by lane); z scalar.
@@ -192,7 +200,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         const bx = i32x4.extract_lane(bxy, 0);
         const byRaw = i32x4.extract_lane(bxy, 1);
         const bzRaw = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1);
-        store<u32>(r, <u32>bx | (<u32>byRaw << 8) | (<u32>bzRaw << 16), REC_BINS);
+        store<u32>(r, (<u32>bx) | ((<u32>byRaw) << 8) | ((<u32>bzRaw) << 16), REC_BINS);
         const by = byRaw + B;
         const bz = bzRaw + 2 * B;
         const cnt = counts + (set ? COUNTS2_OFF - COUNTS_OFF : 0);
@@ -212,10 +220,10 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         b = bs + <usize>bz * BIN_BYTES;
         v128.store(b, f32x4.pmin(v128.load(b), v0));
         v128.store(b, f32x4.pmax(v128.load(b, 16), v1), 16);
-        set ^= 1;
+        set ^= <usize>twoSets;
       }
       // Merge set 2 into set 1.
-      for (let i: i32 = 0; i < 3 * B; i++) {
+      for (let i: i32 = 0; twoSets && i < 3 * B; i++) {
         const b = bins + <usize>i * BIN_BYTES;
         v128.store(b, f32x4.pmin(v128.load(b), v128.load(b + BINS2_OFF)));
         v128.store(b, f32x4.pmax(v128.load(b, 16), v128.load(b + BINS2_OFF, 16)), 16);
@@ -227,7 +235,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
         const bx = binOf(0.5 * (<f64>load<f32>(r) + <f64>load<f32>(r, 16)), cminX, kX, B1);
         const byRaw = binOf(0.5 * (<f64>load<f32>(r, 4) + <f64>load<f32>(r, 20)), cminY, kY, B1);
         const bzRaw = binOf(0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24)), cminZ, kZ, B1);
-        store<u32>(r, <u32>bx | (<u32>byRaw << 8) | (<u32>bzRaw << 16), REC_BINS);
+        store<u32>(r, (<u32>bx) | ((<u32>byRaw) << 8) | ((<u32>bzRaw) << 16), REC_BINS);
         const by = byRaw + B;
         const bz = bzRaw + 2 * B;
         const cx = counts + ((<usize>bx) << 2),
@@ -292,7 +300,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
       nLeft = count >> 1;
       C.writeInner(node, 0);
     } else {
-      const shift = <u32>bestAxis << 3;
+      const shift = (<u32>bestAxis) << 3;
       const split = <u32>bestSplit;
       const inf4 = f32x4.splat(Infinity),
         ninf4 = f32x4.splat(-Infinity);

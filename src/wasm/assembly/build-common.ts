@@ -17,6 +17,8 @@
 //   stack     16 B per entry (first, count, parent, depth), capacity n + 1
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF, LEAF_AXIS } from './layout';
+import { minSignedZero, maxSignedZero } from './minmax';
+export { minSignedZero, maxSignedZero };
 
 export const REC_BYTES: usize = 32;
 export const REC_ID: usize = 12;
@@ -78,22 +80,6 @@ export function prepareRecords(pos: usize, idx: usize, n: u32, vertexCount: u32,
     v128.store(r, i32x4.replace_lane(maxSignedZero(maxSignedZero(va, vb), vc), 3, 0), 16);
   }
   return -1;
-}
-
-/**
- * f32x4.min / max for NaN-free lanes in three instructions instead of V8's longer f32x4.min sequence:
- * pmin(a, b) and pmin(b, a) differ only when a and b are zeros of opposite sign, and OR of the two then gives -0
- * (AND of the two pmax gives +0), exactly Math.min / Math.max.
- */
-// @ts-ignore: decorator
-@inline
-export function minSignedZero(a: v128, b: v128): v128 {
-  return v128.or(f32x4.pmin(a, b), f32x4.pmin(b, a));
-}
-// @ts-ignore: decorator
-@inline
-export function maxSignedZero(a: v128, b: v128): v128 {
-  return v128.and(f32x4.pmax(a, b), f32x4.pmax(b, a));
 }
 
 /** Copies the record indices out as primIndices (u32 per triangle). */

@@ -7,6 +7,7 @@
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF } from './layout';
 import { AUX_BYTES, writeAuxBoxes } from './aux';
+import { minSignedZero, maxSignedZero } from './minmax';
 
 export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
   for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
@@ -184,9 +185,9 @@ export function leafVertexIndices(idx: usize, prims: usize, triCount: u32, lidx:
 
 /**
  * refitFromPositions with the leaf-order vertex indices of leafVertexIndices (one indirection less per vertex), and
- * SIMD boxes: each vertex becomes one f32x4 (lane 3 unused), leaves accumulate with pmin/pmax
- * (exactly the TS `if (x < x0) x0 = x` / `if (x > x1) x1 = x`), inner nodes merge with f32x4.min/max (exactly
- * Math.min/Math.max on each lane: NaN-propagating, -0 below +0).
+ * SIMD boxes: each vertex is one f32x4 load (lane 3 = the next float in memory, never used), leaves and inner nodes
+ * accumulate with minSignedZero / maxSignedZero (exactly Math.min / Math.max per lane, as src/core/refit.ts; the
+ * glue has checked the positions are finite). Each node box is written with one 16-byte and one 8-byte store.
  */
 export function refitFromLeafIndices(
   nodes: usize,
@@ -210,17 +211,13 @@ export function refitFromLeafIndices(
       mx = ninf;
       const vEnd = (link + count) * 3;
       for (let v: u32 = link * 3; v < vEnd; v++) {
-        const src = pos + <usize>load<u32>(lidx + ((<usize>v) << 2)) * 12;
+        // Reads 4 bytes past the vertex (inside linear memory: the glue places more regions after positions).
+        const p = v128.load(pos + <usize>load<u32>(lidx + ((<usize>v) << 2)) * 12);
         const dst = tri + <usize>v * 12;
-        const x = load<f32>(src),
-          y = load<f32>(src, 4),
-          z = load<f32>(src, 8);
-        store<f32>(dst, x);
-        store<f32>(dst, y, 4);
-        store<f32>(dst, z, 8);
-        const p = f32x4(x, y, z, 0);
-        mn = f32x4.pmin(mn, p);
-        mx = f32x4.pmax(mx, p);
+        v128.store64_lane(dst, p, 0);
+        v128.store32_lane(dst, p, 2, 8);
+        mn = minSignedZero(mn, p);
+        mx = maxSignedZero(mx, p);
       }
     } else {
       const a = base + NODE_BYTES;
@@ -230,20 +227,16 @@ export function refitFromLeafIndices(
         b0 = v128.load(b);
       const a1 = v128.load(a, 16),
         b1 = v128.load(b, 16);
-      const lo = f32x4.min(a0, b0);
-      const hi0 = f32x4.max(a0, b0);
-      const hi1 = f32x4.max(a1, b1);
-      mn = lo;
+      mn = minSignedZero(a0, b0);
+      const hi0 = maxSignedZero(a0, b0);
+      const hi1 = maxSignedZero(a1, b1);
       // mx = (maxX, maxY, maxZ, _) gathered from hi0 lane 3 and hi1 lanes 0, 1.
       mx = v128.shuffle<f32>(hi0, hi1, 3, 4, 5, 5);
       // Keep the traversal entries (aux.ts) in step: the children's boxes are final here.
       if (aux != 0) writeAuxBoxes(aux + <usize>load<u32>(map + ((<usize>i) << 2)) * AUX_BYTES, a0, a1, b0, b1);
     }
-    store<f32>(base, f32x4.extract_lane(mn, 0));
-    store<f32>(base, f32x4.extract_lane(mn, 1), 4);
-    store<f32>(base, f32x4.extract_lane(mn, 2), 8);
-    store<f32>(base, f32x4.extract_lane(mx, 0), 12);
-    store<f32>(base, f32x4.extract_lane(mx, 1), 16);
-    store<f32>(base, f32x4.extract_lane(mx, 2), 20);
+    // Words 0..3 = minX, minY, minZ, maxX; words 4..5 = maxY, maxZ (words 6..7, link and meta, untouched).
+    v128.store(base, v128.shuffle<f32>(mn, mx, 0, 1, 2, 4));
+    v128.store64_lane(base, v128.shuffle<f32>(mx, mx, 1, 2, 1, 2), 0, 16);
   }
 }

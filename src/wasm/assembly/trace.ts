@@ -210,8 +210,10 @@ function hitWatertight(tri: usize, tMax: f64): f64 {
   if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return NaN;
   const det = U + V + W;
   if (det == 0) return NaN;
-  const T = sz * (U * az + V * bz + W * cz);
-  const t = T / det;
+  let t = (sz * (U * az + V * bz + W * cz)) / det;
+  // Mirrors the TS core: for a tiny direction sz = 1/d[kz] is huge and the product overflows although t is
+  // finite, so on that rare path only divide first.
+  if (t - t != 0) t = sz * ((U * az + V * bz + W * cz) / det);
   if (!(t >= rayTMin && t <= tMax && t < Infinity)) return NaN;
   if (zeroArea(tri)) return NaN;
   return t;
@@ -522,19 +524,22 @@ function traverseAux(
       if (tl != Infinity) {
         if (tr != Infinity) {
           const s = stack + (sp << 4);
+          let farRef: u32, farMeta: u32;
           if (tr < tl) {
-            store<u32>(s, load<u32>(e, 48));
-            store<u32>(s, load<u32>(e, 52), 4);
+            farRef = load<u32>(e, 48);
+            farMeta = load<u32>(e, 52);
             store<f64>(s, tl, 8);
             ref = load<u32>(e, 56);
             meta = load<u32>(e, 60);
           } else {
-            store<u32>(s, load<u32>(e, 56));
-            store<u32>(s, load<u32>(e, 60), 4);
+            farRef = load<u32>(e, 56);
+            farMeta = load<u32>(e, 60);
             store<f64>(s, tr, 8);
             ref = load<u32>(e, 48);
             meta = load<u32>(e, 52);
           }
+          store<u32>(s, farRef);
+          store<u32>(s, farMeta, 4);
           sp++;
         } else {
           ref = load<u32>(e, 48);
