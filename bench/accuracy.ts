@@ -18,7 +18,7 @@ import { cpus } from 'node:os';
 import { buildBVH, closestHit, computeMetrics, sahCost, traceClosestBatch } from '../src/core/index';
 import { randomRays, surfaceAimedRays, type AimedRay } from '../src/core/testing';
 import type { BuildOptions, BVH, Mesh, TriangleTest } from '../src/core/types';
-import { KNOWN_MESHES, loadNamed } from './accuracy-meshes';
+import { KNOWN_MESHES, loadNamed } from './meshes';
 
 interface Args {
   out: string;

@@ -1,13 +1,17 @@
 /**
- * Mesh loading for the accuracy benchmark (Node only): the npm bunny, the npm Stanford dragon
- * (gzipped ASCII PLY) and binary little-endian PLY files (/work/shared/meshes). Small and fast on
+ * Mesh loading for the benchmarks (Node only): the npm bunny, the npm Stanford dragon
+ * (gzipped ASCII PLY) and binary little-endian PLY files (../shared/meshes). Small and fast on
  * purpose: it reads the simple PLY layouts those files use (float x, y, z first; one list of
  * vertex indices per face, fan-triangulated), and fails with the file name and what it did not expect.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { gunzipSync } from 'node:zlib';
 import { createRequire } from 'node:module';
+import { resolve } from 'node:path';
 import type { Mesh } from '../src/core/types';
+
+/** What these PLY files always give: an indexed mesh. */
+export type IndexedMesh = Mesh & { indices: Uint32Array };
 
 export interface NamedMesh {
   name: string;
@@ -84,7 +88,7 @@ function findHeaderEnd(bytes: Uint8Array): number {
 }
 
 /** Parse an ASCII PLY already decompressed. Faces with n > 3 vertices are fan-triangulated. */
-function parseAsciiBody(text: string, h: PlyHeader, file: string): Mesh {
+function parseAsciiBody(text: string, h: PlyHeader, file: string): IndexedMesh {
   const positions = new Float32Array(h.vertexCount * 3);
   const indices: number[] = [];
   let pos = 0;
@@ -160,7 +164,7 @@ function readScalar(dv: DataView, off: number, type: string): number {
   }
 }
 
-function parseBinaryBody(bytes: Uint8Array, h: PlyHeader, file: string): Mesh {
+function parseBinaryBody(bytes: Uint8Array, h: PlyHeader, file: string): IndexedMesh {
   const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
   const offsets: number[] = [];
   let stride = 0;
@@ -191,7 +195,7 @@ function parseBinaryBody(bytes: Uint8Array, h: PlyHeader, file: string): Mesh {
 }
 
 /** Load a .ply or .ply.gz file (ASCII or binary little-endian). */
-export function loadPly(file: string): Mesh {
+export function loadPly(file: string): IndexedMesh {
   let bytes: Uint8Array = readFileSync(file);
   if (file.endsWith('.gz')) bytes = gunzipSync(bytes);
   const h = parseHeader(bytes, file);
@@ -213,7 +217,8 @@ const DRAGONS: Record<string, string> = {
   'dragon-203k': 'dragon_vrip_res2.ply.gz',
   'dragon-871k': 'dragon_vrip.ply.gz',
 };
-const SHARED = '/work/shared/meshes';
+// ../shared/meshes beside the repository (where CI and the team keep it); override with BVHLAB_SHARED_MESHES.
+const SHARED = process.env.BVHLAB_SHARED_MESHES ?? resolve('..', 'shared', 'meshes');
 const SHARED_FILES: Record<string, string> = {
   sponza: 'sponza_dabrovic.ply',
   'cad-slivers': 'diff_ring_cad_slivers.ply',
