@@ -23,6 +23,12 @@ import { installTestHooks } from './ui/test-hooks';
 import { SceneView } from './view/scene-view';
 import { BVHWorkerClient, CANCELLED, SUPERSEDED, type SceneReady } from './worker/client';
 import { exposeSessionForTests, Session } from './app/session';
+import type { EngineChoice } from './worker/protocol';
+
+/** Reads ?engine=; anything but ts or wasm means auto. */
+function parseEngine(value: string | null): EngineChoice {
+  return value === 'ts' || value === 'wasm' ? value : 'auto';
+}
 
 const DEFAULT_VISIBLE_LEVELS = 6;
 
@@ -38,7 +44,24 @@ function boot(): void {
   viewEl.setAttribute('data-testid', 'view');
 
   const view = new SceneView(viewEl);
-  const panel = new Panel({ onDepthRange: (min, max) => view.setDepthRange(min, max) });
+  /** Which core builds trees: ?engine=auto|ts|wasm, or the panel's choice (auto picks WASM for bigger meshes). */
+  let engine: EngineChoice = parseEngine(new URLSearchParams(location.search).get('engine'));
+  /** The gallery scene on screen (null for the user's file, which cannot be re-read once handed to the worker). */
+  let currentSceneId: string | null = null;
+  const panel = new Panel({
+    onDepthRange: (min, max) => view.setDepthRange(min, max),
+    onEngine(choice) {
+      engine = choice;
+      const params = new URLSearchParams(location.search);
+      if (choice === 'auto') params.delete('engine');
+      else params.set('engine', choice);
+      const q = params.toString();
+      window.history.replaceState(null, '', q ? `?${q}` : location.pathname);
+      if (currentSceneId) openScene(currentSceneId, 'none');
+      else panel.setStatus('The engine choice applies to the next file you open.');
+    },
+  });
+  panel.setEngine(engine);
   app.append(header, viewEl, panel.root);
 
   /** What the page shows now (null until the first load); a failed load leaves it as it was. */
@@ -101,8 +124,11 @@ function boot(): void {
     loadingLabel = `Loading ${scene.title}`;
     panel.setStatus(`${loadingLabel}…`, 0);
     client
-      .loadScene(scene.id, scene.build)
-      .then((ready) => showReady(ready, scene.camera, scene.title, scene.purpose, scene.id, scene.effects))
+      .loadScene(scene.id, scene.build, engine)
+      .then((ready) => {
+        currentSceneId = scene.id;
+        showReady(ready, scene.camera, scene.title, scene.purpose, scene.id, scene.effects);
+      })
       .catch(loadFailed);
   }
 
@@ -126,8 +152,9 @@ function boot(): void {
       loadingLabel = `Parsing ${fileName}`;
       panel.setStatus(`${loadingLabel}…`, 0);
       client
-        .loadFile(fileName, bytes, USER_FILE_BUILD)
+        .loadFile(fileName, bytes, USER_FILE_BUILD, engine)
         .then((ready) => {
+          currentSceneId = null;
           const n = ready.stats.triangles.toLocaleString('en-US');
           showReady(
             ready,

@@ -3,7 +3,7 @@
  * filters (depth range, leaves only, only the boxes the ray touched) and the tree's stats.
  * It renders what the app state says and reports user input through callbacks; it owns no state.
  */
-import type { TreeStats } from '../worker/protocol';
+import type { EngineChoice, TreeStats } from '../worker/protocol';
 
 import { el } from './dom';
 
@@ -11,7 +11,16 @@ export interface PanelCallbacks {
   onDepthRange(min: number, max: number): void;
   /** The "leaves only" / "only boxes the ray touched" switches changed. */
   onBoxSwitches?(leavesOnly: boolean, touchedOnly: boolean): void;
+  /** The user picked which core builds the tree (auto: by mesh size). */
+  onEngine?(engine: EngineChoice): void;
 }
+
+/** The engine choices the panel offers, with their labels. */
+const ENGINE_OPTIONS: [EngineChoice, string][] = [
+  ['auto', 'Auto (by mesh size)'],
+  ['ts', 'TypeScript core'],
+  ['wasm', 'WebAssembly core'],
+];
 
 const STAT_ROWS: [keyof TreeStats | 'bytesPerNode' | 'twoLeavesMinusOne', string][] = [
   ['triangles', 'Triangles'],
@@ -42,6 +51,7 @@ export class Panel {
   readonly modeSlot: HTMLElement;
   readonly leavesOnly: HTMLInputElement;
   readonly touchedOnly: HTMLInputElement;
+  readonly engineSelect: HTMLSelectElement;
 
   constructor(callbacks: PanelCallbacks) {
     this.root = el('aside', { 'aria-label': 'Controls and statistics' });
@@ -115,6 +125,12 @@ export class Panel {
     this.touchedOnly.addEventListener('change', switches);
     this.modeSlot = el('div', { class: 'mode-slot' });
 
+    this.engineSelect = el('select', { id: 'engine-select', 'data-testid': 'engine-select' }) as HTMLSelectElement;
+    for (const [value, label] of ENGINE_OPTIONS) this.engineSelect.append(el('option', { value }, label));
+    this.engineSelect.addEventListener('change', () => callbacks.onEngine?.(this.engineSelect.value as EngineChoice));
+    const engineRow = el('label', { class: 'engine', for: 'engine-select' });
+    engineRow.append(el('span', {}, 'Built by '), this.engineSelect);
+
     this.root.append(
       this.title,
       this.purpose,
@@ -128,8 +144,13 @@ export class Panel {
       leaves.wrap,
       touched.wrap,
       el('h2', {}, 'Tree'),
+      engineRow,
       stats,
     );
+  }
+
+  setEngine(engine: EngineChoice): void {
+    this.engineSelect.value = engine;
   }
 
   setScene(title: string, purpose: string): void {
