@@ -7,6 +7,38 @@
  * out-of-memory error path is then testable with a small cap.
  */
 
+/** A closest-hit batch kernel: rays in (6 f32 each), t and triangle index out, all by pointer. */
+type ClosestKernel = (
+  nodes: number,
+  nodeCount: number,
+  prims: number,
+  tri: number,
+  rays: number,
+  rayCount: number,
+  outT: number,
+  outPrim: number,
+  stack: number,
+  test: number,
+  tMin: number,
+  tMax: number,
+  sceneScale: number,
+) => void;
+/** An any-hit batch kernel: like ClosestKernel, with one hit flag out per ray. */
+type AnyKernel = (
+  nodes: number,
+  nodeCount: number,
+  prims: number,
+  tri: number,
+  rays: number,
+  rayCount: number,
+  outHit: number,
+  stack: number,
+  test: number,
+  tMin: number,
+  tMax: number,
+  sceneScale: number,
+) => void;
+
 /** Raw exports of bvh.wasm. Pointers are byte offsets into `memory`. */
 export interface WasmExports {
   heapBase(): number;
@@ -41,64 +73,10 @@ export interface WasmExports {
   leafVertexIndices(idx: number, prims: number, triCount: number, lidx: number): void;
   firstNonFinite(ptr: number, count: number): number;
   sahCostOf(nodes: number, nodeCount: number, costTraversal: number, costTriangle: number): number;
-  traceClosest(
-    nodes: number,
-    nodeCount: number,
-    prims: number,
-    tri: number,
-    rays: number,
-    rayCount: number,
-    outT: number,
-    outPrim: number,
-    stack: number,
-    test: number,
-    tMin: number,
-    tMax: number,
-    sceneScale: number,
-  ): void;
-  traceClosestCounted(
-    nodes: number,
-    nodeCount: number,
-    prims: number,
-    tri: number,
-    rays: number,
-    rayCount: number,
-    outT: number,
-    outPrim: number,
-    stack: number,
-    test: number,
-    tMin: number,
-    tMax: number,
-    sceneScale: number,
-  ): void;
-  traceAny(
-    nodes: number,
-    nodeCount: number,
-    prims: number,
-    tri: number,
-    rays: number,
-    rayCount: number,
-    outHit: number,
-    stack: number,
-    test: number,
-    tMin: number,
-    tMax: number,
-    sceneScale: number,
-  ): void;
-  traceAnyCounted(
-    nodes: number,
-    nodeCount: number,
-    prims: number,
-    tri: number,
-    rays: number,
-    rayCount: number,
-    outHit: number,
-    stack: number,
-    test: number,
-    tMin: number,
-    tMax: number,
-    sceneScale: number,
-  ): void;
+  traceClosest: ClosestKernel;
+  traceClosestCounted: ClosestKernel;
+  traceAny: AnyKernel;
+  traceAnyCounted: AnyKernel;
   setSimdBoxes(on: number): void;
   setAux(ptr: number): void;
   buildAux(nodes: number, nodeCount: number, map: number, aux: number): number;

@@ -290,7 +290,19 @@ export class WasmCore {
     this.u32(L.prims, n).set(bvh.primIndices);
     if (haveTris) this.f32(L.tri, 9 * n).set(bvh.leafTriangles as Float32Array);
     else this.ex.gatherTriangles(L.pos, L.idx, L.prims, n, L.tri);
-    const scene: Scene = {
+    const scene = this.residentScene(bvh, mesh, L, n);
+    this.scene = scene;
+    return scene;
+  }
+
+  /** The record of a tree made resident in linear memory at layout L (its nodes and prims already copied there). */
+  private residentScene(
+    bvh: BVH,
+    mesh: Mesh,
+    L: { pos: number; idx: number; prims: number; nodes: number; tri: number; end: number },
+    n: number,
+  ): Scene {
+    return {
       bvh,
       pos: L.pos,
       idx: L.idx,
@@ -309,8 +321,6 @@ export class WasmCore {
       maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
       end: L.end,
     };
-    this.scene = scene;
-    return scene;
   }
 
   /** Scene layout without the mesh (the tree carries its leaf-order triangles). */
@@ -448,25 +458,7 @@ export class WasmCore {
         new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32),
       );
       this.u32(L.prims, n).set(bvh.primIndices);
-      scene = {
-        bvh,
-        pos: L.pos,
-        idx: L.idx,
-        lidx: 0,
-        aux: 0,
-        map: 0,
-        triReady: true,
-        buffer: bvh.buffer,
-        positions: mesh.positions,
-        indices: mesh.indices,
-        nodes: L.nodes,
-        nodeCount: bvh.nodeCount,
-        prims: L.prims,
-        tri: L.tri,
-        triCount: n,
-        maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
-        end: L.end,
-      };
+      scene = this.residentScene(bvh, mesh, L, n);
     }
     if (scene.lidx === 0) {
       // First refit of this scene: keep leaf-order vertex indices resident (12 B/triangle) for the next ones.
