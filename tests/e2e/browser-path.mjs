@@ -6,7 +6,3 @@ export function resolveChromium() {
   if (existsSync('/usr/bin/chromium')) return '/usr/bin/chromium';
   return undefined; // let Playwright use its own download, if any
 }
-
-export function playwrightOwnChromium() {
-  return undefined;
-}
