@@ -1,8 +1,10 @@
-// Fails fast, with instructions, when no Chromium can be found for the e2e tests.
+// Fails fast, with instructions, when no Chromium can be found for the e2e tests:
+// CHROMIUM_PATH, else /usr/bin/chromium, else the browser Playwright downloaded itself.
 import { existsSync } from 'node:fs';
+import { chromium } from '@playwright/test';
 import { resolveChromium } from './browser-path.mjs';
 
-const path = resolveChromium();
+const path = resolveChromium() ?? chromium.executablePath();
 if (!path || !existsSync(path)) {
   console.error(
     'No Chromium found for the e2e tests.\n' +
