@@ -9,6 +9,7 @@ import { gunzipSync } from 'node:zlib';
 import { createRequire } from 'node:module';
 import { resolve } from 'node:path';
 import type { Mesh } from '../src/core/types';
+import { PLY_TYPE_SIZES, readPlyScalar } from '../src/mesh/ply-types';
 
 /** What these PLY files always give: an indexed mesh. */
 export type IndexedMesh = Mesh & { indices: Uint32Array };
@@ -117,51 +118,11 @@ function parseAsciiBody(text: string, h: PlyHeader, file: string): IndexedMesh {
   return { positions, indices: Uint32Array.from(indices) };
 }
 
-const SIZES: Record<string, number> = {
-  char: 1,
-  uchar: 1,
-  int8: 1,
-  uint8: 1,
-  short: 2,
-  ushort: 2,
-  int16: 2,
-  uint16: 2,
-  int: 4,
-  uint: 4,
-  int32: 4,
-  uint32: 4,
-  float: 4,
-  float32: 4,
-  double: 8,
-  float64: 8,
-};
+const SIZES = PLY_TYPE_SIZES;
 
+/** Binary little-endian PLY only (parseHeader rejects the others). */
 function readScalar(dv: DataView, off: number, type: string): number {
-  switch (type) {
-    case 'char':
-    case 'int8':
-      return dv.getInt8(off);
-    case 'uchar':
-    case 'uint8':
-      return dv.getUint8(off);
-    case 'short':
-    case 'int16':
-      return dv.getInt16(off, true);
-    case 'ushort':
-    case 'uint16':
-      return dv.getUint16(off, true);
-    case 'int':
-    case 'int32':
-      return dv.getInt32(off, true);
-    case 'uint':
-    case 'uint32':
-      return dv.getUint32(off, true);
-    case 'float':
-    case 'float32':
-      return dv.getFloat32(off, true);
-    default:
-      return dv.getFloat64(off, true);
-  }
+  return readPlyScalar(dv, off, type, true);
 }
 
 function parseBinaryBody(bytes: Uint8Array, h: PlyHeader, file: string): IndexedMesh {

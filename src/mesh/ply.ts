@@ -11,26 +11,10 @@ import type { Mesh } from '../core/types';
 import { MeshFileError, describeThrown } from './errors';
 import { checkMesh, mergeGeometryParts } from './geometry';
 import { withQuietConsole } from './quiet';
+import { PLY_TYPE_SIZES, readPlyScalar } from './ply-types';
 import { firstNonTextByte } from './sniff';
 
-const TYPE_SIZES: Record<string, number> = {
-  char: 1,
-  uchar: 1,
-  int8: 1,
-  uint8: 1,
-  short: 2,
-  ushort: 2,
-  int16: 2,
-  uint16: 2,
-  int: 4,
-  uint: 4,
-  int32: 4,
-  uint32: 4,
-  float: 4,
-  float32: 4,
-  double: 8,
-  float64: 8,
-};
+const TYPE_SIZES = PLY_TYPE_SIZES;
 const FLOAT_TYPES = new Set(['float', 'float32', 'double', 'float64']);
 /** Position property names PLYLoader accepts (see its getAttributeDescriptor). */
 const POSITION_NAMES = [
@@ -359,19 +343,7 @@ function scanBinaryBody(fileName: string, bytes: Uint8Array, h: PlyHeader): Body
         byteOffset: n,
       },
     );
-  const readInt = (type: string, at: number): number => {
-    switch (TYPE_SIZES[type]) {
-      case 1:
-        return type === 'char' || type === 'int8' ? view.getInt8(at) : view.getUint8(at);
-      case 2:
-        return type === 'short' || type === 'int16' ? view.getInt16(at, little) : view.getUint16(at, little);
-      case 4:
-        if (type === 'float' || type === 'float32') return view.getFloat32(at, little);
-        return type === 'int' || type === 'int32' ? view.getInt32(at, little) : view.getUint32(at, little);
-      default:
-        return view.getFloat64(at, little);
-    }
-  };
+  const readInt = (type: string, at: number): number => readPlyScalar(view, at, type, little);
   let at = h.bodyStart;
   let triangles = 0;
   let vertexStart = 0;
