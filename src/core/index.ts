@@ -9,7 +9,8 @@
  *   The tree uses the flat format of format.ts (32 B/node, depth-first, left child = i + 1); primIndices maps leaf
  *   order to input triangle indices; leafTriangles (optional) is a leaf-ordered vertex copy the first query makes.
  *   median and sah-binned follow exact "Mirror rules" (top of build/median.ts, build/sah-binned.ts) for the WASM
- *   builder. Leaves list their triangles in ascending index order in every builder.
+ *   builders; lbvh is mirrored step by step (src/wasm/assembly/build-lbvh.ts). Leaves list their triangles in
+ *   ascending index order in every builder.
  *
  * Queries (results always report INPUT-order triangle indices; ties at equal t go to the lowest index)
  *   closestHit(bvh, mesh, ray, hit, options?): boolean   fills hit {t, prim, u, v}; prim -1, t Infinity on a miss

@@ -6,6 +6,7 @@
 import { gatherLeafTriangles } from './build/common';
 import { NODE_WORDS } from './format';
 import { sahCost } from './metrics';
+import { invalidateTraversalCache } from './query/traverse';
 import type { BVH, Mesh } from './types';
 import { triangleCountOf, validateMesh } from './validate';
 
@@ -32,6 +33,7 @@ export function refit(bvh: BVH, mesh: Mesh): RefitResult {
   );
   bvh.leafTriangles = tris;
   refitBounds(bvh, tris);
+  invalidateTraversalCache(bvh);
   const cost = sahCost(bvh);
   const buildCost = bvh.buildSahCost ?? cost;
   return { sahCost: cost, buildSahCost: buildCost, qualityRatio: buildCost > 0 ? cost / buildCost : 1 };

@@ -33,6 +33,7 @@ const STAT_ROWS: [keyof TreeStats | 'bytesPerNode' | 'twoLeavesMinusOne', string
   ['bytesPerNode', 'Bytes / node'],
   ['buildMs', 'Build time'],
   ['strategy', 'Strategy'],
+  ['rays', 'Rays answered by'],
 ];
 
 export class Panel {
@@ -189,6 +190,8 @@ export class Panel {
     put('bytesPerNode', s.nodes ? (s.nodeBytes / s.nodes).toFixed(1) : '–');
     put('buildMs', `${s.buildMs.toFixed(1)} ms (${s.engine})`);
     put('strategy', s.strategy);
+    // The heatmap and the fast answer of a recorded ray run on the core that built the tree.
+    put('rays', s.rays);
   }
 
   /** Sets the depth sliders' bounds to the tree's depth and selects [min, max]. */

@@ -1,18 +1,21 @@
 /**
  * The WASM core as an Engine (src/cli/engine.ts): what `bvhlab stats|trace|bench --core wasm` and the worker use.
- * Builds ('median', 'sah-binned'), refits and batch traces run in WebAssembly (src/wasm/wasm-core.ts); the trees
- * are plain BVH objects in the shared node format, so they interoperate with the TypeScript core.
+ * Builds ('median', 'sah-binned'), refits, batch traces, and the worker's exact per-ray queries and heatmaps (rays)
+ * run in WebAssembly (src/wasm/wasm-core.ts); the trees are plain BVH objects in the shared node format, so they
+ * interoperate with the TypeScript core.
  *
- * Strategies the WASM core does not build ('sah-sweep', 'lbvh') are built by the TypeScript core and then traced
+ * The strategy the WASM core does not build ('sah-sweep') is built by the TypeScript core and then traced
  * in WASM; such a tree reports builder = 'ts'.
  */
 import { buildBVH } from '../core/build/index';
+import type { HeatmapRequest, HeatmapResult } from '../core/heatmap';
 import { computeMetrics } from '../core/metrics';
+import type { Hit, Ray } from '../core/query/traverse';
 import type { RefitResult } from '../core/refit';
 import type { BuildOptions, BVH, Mesh, Strategy } from '../core/types';
 import type { Engine, EngineMetrics, EngineTree, TraceOptions } from '../cli/engine';
 import type { LoadOptions } from './load';
-import { createWasmCore, type WasmCore } from './wasm-core';
+import { createWasmCore, type WasmCore, type WasmQueryOptions } from './wasm-core';
 
 /**
  * Mesh size (triangles) from which the worker should use the WASM engine: WASM was faster than the TS engine on
@@ -26,7 +29,7 @@ import { createWasmCore, type WasmCore } from './wasm-core';
 export const WASM_TRIANGLE_THRESHOLD = 32;
 
 /** Strategies built inside WASM (the others fall back to the TS builder, see builder). */
-export const WASM_STRATEGIES: readonly Strategy[] = ['median', 'sah-binned'];
+export const WASM_STRATEGIES: readonly Strategy[] = ['median', 'sah-binned', 'lbvh'];
 
 export class WasmTree implements EngineTree {
   constructor(
@@ -48,19 +51,40 @@ function asWasmTree(tree: EngineTree): WasmTree {
   return tree;
 }
 
+/**
+ * Exact single-ray queries and heatmaps in WASM on trees that carry their leaf-order triangles (bvh.leafTriangles),
+ * so no mesh is needed: what the worker answers the page's rays with when WASM built the scene's tree. Same answers
+ * and counters as the TS core's closestHit / anyHit / computeHeatmap (src/wasm/assembly/rays.ts).
+ */
+export interface WasmRays {
+  readonly name: 'wasm';
+  closestHit(bvh: BVH, ray: Ray, hit: Hit, options?: WasmQueryOptions): boolean;
+  anyHit(bvh: BVH, ray: Ray, options?: WasmQueryOptions): boolean;
+  heatmap(bvh: BVH, req: HeatmapRequest): HeatmapResult;
+}
+
 export interface WasmEngine extends Engine {
   readonly name: 'wasm';
   /** The core underneath, for BVH-level calls (build/trace/refit any BVH object, TS-built ones included). */
   readonly core: WasmCore;
+  /** Per-ray queries and heatmaps for the worker (see WasmRays). */
+  readonly rays: WasmRays;
   /** Refit the tree after mesh.positions changed in place (same triangles). */
   refit(tree: EngineTree): RefitResult;
 }
 
 export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngine> {
   const core = await createWasmCore(options);
+  const rays: WasmRays = {
+    name: 'wasm',
+    closestHit: (bvh, ray, hit, options) => core.closestHit(bvh, null, ray, hit, options),
+    anyHit: (bvh, ray, options) => core.anyHit(bvh, null, ray, options),
+    heatmap: (bvh, req) => core.heatmap(bvh, null, req),
+  };
   return {
     name: 'wasm',
     core,
+    rays,
     build(mesh: Mesh, buildOptions: BuildOptions): EngineTree {
       const strategy = buildOptions.strategy ?? 'sah-binned';
       if (WASM_STRATEGIES.includes(strategy)) return new WasmTree(core.build(mesh, buildOptions), mesh, 'wasm');

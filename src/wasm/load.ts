@@ -49,6 +49,9 @@ export interface WasmExports {
   lastMaxDepth(): number;
   binnedScratchBytes(): number;
   buildMedian(n: number, maxLeaf: number, keys: number): number;
+  /** LBVH build; writes the leaf-order triangle indices to prims. Scratch: lbvhScratchBytes(n). */
+  buildLbvh(n: number, maxLeaf: number, scratch: number, prims: number): number;
+  lbvhScratchBytes(n: number): number;
   buildBinned(
     n: number,
     maxLeaf: number,

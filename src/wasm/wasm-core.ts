@@ -19,11 +19,97 @@
  * cannot get them the call throws "mesh too large for WASM memory: needs N MiB" instead of trapping later.
  */
 import { resolveOptions } from '../core/build/common';
+import { checkHeatmapRequest, type HeatmapRequest, type HeatmapResult } from '../core/heatmap';
 import type { RefitResult } from '../core/refit';
 import type { BuildOptions, BVH, Mesh, TriangleTest } from '../core/types';
-import { sceneScale } from '../core/query/traverse';
+import { invalidateTraversalCache, sceneScale, type Hit, type Ray } from '../core/query/traverse';
 import { triangleCountOf, validateMesh } from '../core/validate';
 import { loadWasm, type LoadOptions, type WasmExports } from './load';
+
+/** The exact per-ray kernels of assembly/rays.ts (declared here, next to their only caller). */
+interface RayExports {
+  traceRays(
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    rays: number,
+    rayCount: number,
+    outT: number,
+    outPrim: number,
+    outU: number,
+    outV: number,
+    outBox: number,
+    outTri: number,
+    outNodes: number,
+    stack: number,
+    test: number,
+    anyHit: number,
+    scale: number,
+  ): number;
+  heatmapRows(
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    stack: number,
+    test: number,
+    scale: number,
+    cam: number,
+    width: number,
+    height: number,
+    row0: number,
+    rows: number,
+    outBox: number,
+    outTri: number,
+    outHit: number,
+  ): number;
+}
+
+/**
+ * Per-ray answers of traceRays, one entry per ray: the hit (t Infinity, prim -1, u = v = 0 on a miss; prim is the
+ * input triangle index, u and v weight vertices 1 and 2 as the TS core's Hit) and that ray's own traversal counters.
+ */
+export interface RayAnswers {
+  t: Float64Array;
+  prim: Int32Array;
+  u: Float64Array;
+  v: Float64Array;
+  boxTests: Uint32Array;
+  triangleTests: Uint32Array;
+  nodesVisited: Uint32Array;
+}
+
+/** Room for the answers of n rays. */
+export function createRayAnswers(n: number): RayAnswers {
+  return {
+    t: new Float64Array(n),
+    prim: new Int32Array(n),
+    u: new Float64Array(n),
+    v: new Float64Array(n),
+    boxTests: new Uint32Array(n),
+    triangleTests: new Uint32Array(n),
+    nodesVisited: new Uint32Array(n),
+  };
+}
+
+export interface WasmRayOptions {
+  /** 'watertight' (default) or 'moller'. */
+  triangle?: TriangleTest;
+  /** Stop at the first accepted hit (shadow rays); the answer is then that hit, not the closest. */
+  anyHit?: boolean;
+}
+
+/** Options of the single-ray queries: those of the TS core's closestHit / anyHit (counters are ADDED to). */
+export interface WasmQueryOptions {
+  triangle?: TriangleTest;
+  counters?: WasmCounters | null;
+}
+
+/** Doubles per ray of traceRays: origin, direction, tMin, tMax. */
+export const RAY64_FLOATS = 8;
+/** Heatmap pixels per WASM call (bounds the transient output memory, 9 B per pixel). */
+const HEATMAP_CHUNK_PIXELS = 1 << 16;
 
 /** Traversal counters (same meaning as the TS core's TraversalCounters); counts are ADDED to it. */
 export interface WasmCounters {
@@ -73,11 +159,24 @@ interface Scene {
   end: number;
 }
 
+/** The single-ray region of a resident scene (see WasmCore.oneRegion), with its views. */
+interface OneRay {
+  scene: Scene;
+  /** scene.end when the region was placed (the scene grows when traversal entries or refit data are added). */
+  end: number;
+  ptr: number;
+  /** ray (0..7), t (8), u (9), v (10). */
+  f64: Float64Array;
+  /** prim (0), box tests (1), triangle tests (2), nodes visited (3). */
+  i32: Int32Array;
+}
+
 export class WasmCore {
-  private readonly ex: WasmExports;
+  private readonly ex: WasmExports & RayExports;
   private readonly memory: WebAssembly.Memory;
   private readonly base: number;
   private scene: Scene | null = null;
+  private one: OneRay | null = null;
   /** Binned builder: SIMD bin updates (default) or the lane-by-lane version, for measuring the gain. */
   simd = true;
   /**
@@ -123,7 +222,7 @@ export class WasmCore {
   }
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
-    this.ex = ex;
+    this.ex = ex as WasmExports & RayExports;
     this.memory = memory;
     this.base = ex.heapBase();
   }
@@ -184,19 +283,27 @@ export class WasmCore {
     return { pos, idx: mesh.indices ? idx : 0, prims, nodes, tri, end };
   }
 
-  /** Builds a tree with the median or binned-SAH builder (same trees as the TypeScript core). */
+  /** Builds a tree with the median, binned-SAH or LBVH builder (same trees as the TypeScript core). */
   build(mesh: Mesh, options?: BuildOptions): BVH {
     validateMesh(mesh);
     const opts = resolveOptions(options);
     if (opts.recorder !== null) throw new Error('the WASM core does not record builds: use the TypeScript core');
-    if (opts.strategy !== 'median' && opts.strategy !== 'sah-binned') {
-      throw new Error(`the WASM core builds 'median' and 'sah-binned' trees, not '${opts.strategy}'`);
+    if (opts.strategy !== 'median' && opts.strategy !== 'sah-binned' && opts.strategy !== 'lbvh') {
+      throw new Error(`the WASM core builds 'median', 'sah-binned' and 'lbvh' trees, not '${opts.strategy}'`);
     }
     const n = triangleCountOf(mesh);
     const vertexCount = mesh.positions.length / 3;
     this.scene = null;
-    // Scratch after the scene: records 32 + work stack 16 + median keys 8 B per triangle, plus the bins.
-    const L = this.layoutMesh(mesh, n, 56, n > 0 ? 2 * n - 1 : 0, this.ex.binnedScratchBytes() + 64);
+    // Scratch after the scene: records 32 + work stack 16 + median keys 8 B per triangle, plus the bins (binned,
+    // median); LBVH: codes and indices twice, 16 B per triangle, plus its histogram.
+    const lbvh = opts.strategy === 'lbvh';
+    const L = this.layoutMesh(
+      mesh,
+      n,
+      lbvh ? 64 : 56,
+      n > 0 ? 2 * n - 1 : 0,
+      (lbvh ? this.ex.lbvhScratchBytes(n) - n * 16 : this.ex.binnedScratchBytes()) + 64,
+    );
     const recs = L.end;
     const stack = align16(recs + n * 32);
     const scratch = align16(stack + (n + 1) * 16);
@@ -206,19 +313,24 @@ export class WasmCore {
       const bad = ex.prepareRecords(L.pos, L.idx, n, vertexCount, recs);
       if (bad >= 0) throw new RangeError(`index ${bad} (triangle ${(bad / 3) | 0}) is out of range`);
       ex.beginBuild(recs, L.nodes, stack);
-      nodeCount =
-        opts.strategy === 'median'
-          ? ex.buildMedian(n, opts.maxLeafSize, scratch)
-          : ex.buildBinned(
-              n,
-              opts.maxLeafSize,
-              opts.bins,
-              opts.costTraversal,
-              opts.costTriangle,
-              scratch,
-              this.simd ? 1 : 0,
-            );
-      ex.extractPrims(recs, n, L.prims);
+      if (lbvh) {
+        // Writes the leaf-order triangle indices itself (its records stay in triangle order).
+        nodeCount = ex.buildLbvh(n, opts.maxLeafSize, scratch, L.prims);
+      } else {
+        nodeCount =
+          opts.strategy === 'median'
+            ? ex.buildMedian(n, opts.maxLeafSize, scratch)
+            : ex.buildBinned(
+                n,
+                opts.maxLeafSize,
+                opts.bins,
+                opts.costTraversal,
+                opts.costTriangle,
+                scratch,
+                this.simd ? 1 : 0,
+              );
+        ex.extractPrims(recs, n, L.prims);
+      }
       // The leaf-order triangle copy is gathered on first trace (like the TS core's lazy leafTriangles).
     }
     const buffer = new ArrayBuffer(nodeCount * 32);
@@ -260,15 +372,18 @@ export class WasmCore {
     return bvh;
   }
 
-  /** Makes (bvh, mesh) the resident scene, uploading it unless it already is. */
-  private useScene(bvh: BVH, mesh: Mesh): Scene {
+  /**
+   * Makes (bvh, mesh) the resident scene, uploading it unless it already is. mesh null: the tree carries its
+   * leaf-order triangles (bvh.leafTriangles, as in the worker, whose mesh went to the page), and a resident scene of
+   * this very tree is used as it is.
+   */
+  private useScene(bvh: BVH, mesh: Mesh | null): Scene {
     const s = this.scene;
     if (
       s !== null &&
       s.bvh === bvh &&
       s.buffer === bvh.buffer &&
-      s.positions === mesh.positions &&
-      s.indices === mesh.indices &&
+      (mesh === null || (s.positions === mesh.positions && s.indices === mesh.indices)) &&
       s.nodeCount === bvh.nodeCount
     ) {
       if (!s.triReady) {
@@ -279,11 +394,14 @@ export class WasmCore {
     }
     this.scene = null;
     const n = bvh.primIndices.length;
-    if (bvh.nodeCount > 0 && n !== triangleCountOf(mesh)) {
+    if (mesh !== null && bvh.nodeCount > 0 && n !== triangleCountOf(mesh)) {
       throw new RangeError(`tree has ${n} triangles but the mesh has ${triangleCountOf(mesh)}`);
     }
     const haveTris = bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n;
-    const L = haveTris ? this.layoutTree(n, bvh.nodeCount) : this.layoutMesh(mesh, n, 0, bvh.nodeCount);
+    if (!haveTris && mesh === null) {
+      throw new Error('a query without the mesh needs the tree to carry its leaf-order triangles (bvh.leafTriangles)');
+    }
+    const L = haveTris ? this.layoutTree(n, bvh.nodeCount) : this.layoutMesh(mesh as Mesh, n, 0, bvh.nodeCount);
     new Uint8Array(this.memory.buffer, L.nodes, bvh.nodeCount * 32).set(
       new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32),
     );
@@ -298,7 +416,7 @@ export class WasmCore {
   /** The record of a tree made resident in linear memory at layout L (its nodes and prims already copied there). */
   private residentScene(
     bvh: BVH,
-    mesh: Mesh,
+    mesh: Mesh | null,
     L: { pos: number; idx: number; prims: number; nodes: number; tri: number; end: number },
     n: number,
   ): Scene {
@@ -311,8 +429,8 @@ export class WasmCore {
       map: 0,
       triReady: true,
       buffer: bvh.buffer,
-      positions: mesh.positions,
-      indices: mesh.indices,
+      positions: mesh !== null ? mesh.positions : null,
+      indices: mesh !== null ? mesh.indices : null,
       nodes: L.nodes,
       nodeCount: bvh.nodeCount,
       prims: L.prims,
@@ -420,6 +538,230 @@ export class WasmCore {
   }
 
   /**
+   * Exact per-ray queries: `rays` holds 8 doubles per ray (origin, direction, tMin, tMax), never rounded to f32.
+   * Fills `out` (see RayAnswers) with what the TS core's closestHit (or anyHit, options.anyHit) answers for each ray,
+   * counters included, bit for bit. mesh may be null when the tree carries its leafTriangles. Returns the hits.
+   */
+  traceRays(bvh: BVH, mesh: Mesh | null, rays: Float64Array, out: RayAnswers, options?: WasmRayOptions): number {
+    const count = (rays.length / RAY64_FLOATS) | 0;
+    if (out.t.length < count || out.prim.length < count || out.u.length < count || out.v.length < count) {
+      throw new RangeError(`output arrays hold fewer than ${count} rays`);
+    }
+    if (out.boxTests.length < count || out.triangleTests.length < count || out.nodesVisited.length < count) {
+      throw new RangeError(`counter arrays hold fewer than ${count} rays`);
+    }
+    const s = this.useScene(bvh, mesh);
+    this.prepareTraversal(s);
+    const test = options?.triangle === 'moller' ? 1 : 0;
+    const anyHit = options?.anyHit === true ? 1 : 0;
+    const chunk = Math.min(RAY_CHUNK, Math.max(count, 1));
+    // Chunk layout: rays 64 B, then t, u, v (8 B each), prim, box, tri, nodes (4 B each) per ray.
+    const raysPtr = align16(s.end);
+    const tPtr = align16(raysPtr + chunk * 64);
+    const uPtr = align16(tPtr + chunk * 8);
+    const vPtr = align16(uPtr + chunk * 8);
+    const primPtr = align16(vPtr + chunk * 8);
+    const boxPtr = align16(primPtr + chunk * 4);
+    const triPtr = align16(boxPtr + chunk * 4);
+    const nodesPtr = align16(triPtr + chunk * 4);
+    const stackPtr = align16(nodesPtr + chunk * 4);
+    this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    const scale = sceneScale(bvh);
+    const buf = this.memory.buffer;
+    let hits = 0;
+    for (let r0 = 0; r0 < count; r0 += chunk) {
+      const m = Math.min(chunk, count - r0);
+      new Float64Array(buf, raysPtr, m * RAY64_FLOATS).set(rays.subarray(r0 * RAY64_FLOATS, (r0 + m) * RAY64_FLOATS));
+      hits += this.ex.traceRays(
+        s.nodes,
+        s.nodeCount,
+        s.prims,
+        s.tri,
+        raysPtr,
+        m,
+        tPtr,
+        primPtr,
+        uPtr,
+        vPtr,
+        boxPtr,
+        triPtr,
+        nodesPtr,
+        stackPtr,
+        test,
+        anyHit,
+        scale,
+      );
+      out.t.set(new Float64Array(buf, tPtr, m), r0);
+      out.u.set(new Float64Array(buf, uPtr, m), r0);
+      out.v.set(new Float64Array(buf, vPtr, m), r0);
+      out.prim.set(new Int32Array(buf, primPtr, m), r0);
+      out.boxTests.set(new Uint32Array(buf, boxPtr, m), r0);
+      out.triangleTests.set(new Uint32Array(buf, triPtr, m), r0);
+      out.nodesVisited.set(new Uint32Array(buf, nodesPtr, m), r0);
+    }
+    return hits;
+  }
+
+  /**
+   * The single-ray region after scene `s` (set up once per scene layout, so a query creates no views):
+   *   +0 ray (8 f64) | +64 t, +72 u, +80 v (f64) | +88 prim, +92 box, +96 tri, +100 nodes (32-bit) | +112 stack.
+   */
+  private oneRegion(s: Scene): OneRay {
+    const o = this.one;
+    if (o !== null && o.scene === s && o.end === s.end && o.f64.buffer === this.memory.buffer) return o;
+    const ptr = align16(s.end);
+    this.reserve(ptr + 112 + (s.maxDepth + 2) * 16);
+    const buf = this.memory.buffer;
+    const made: OneRay = {
+      scene: s,
+      end: s.end,
+      ptr,
+      f64: new Float64Array(buf, ptr, 11),
+      i32: new Int32Array(buf, ptr + 88, 4),
+    };
+    this.one = made;
+    return made;
+  }
+
+  /** One ray through the traceRays kernel; the answer is left in the single-ray region (returned). */
+  private traceOne(bvh: BVH, mesh: Mesh | null, ray: Ray, options: WasmQueryOptions | undefined, any: boolean): OneRay {
+    const s = this.useScene(bvh, mesh);
+    this.prepareTraversal(s);
+    const o = this.oneRegion(s);
+    const r = o.f64;
+    r[0] = ray.ox;
+    r[1] = ray.oy;
+    r[2] = ray.oz;
+    r[3] = ray.dx;
+    r[4] = ray.dy;
+    r[5] = ray.dz;
+    r[6] = ray.tMin;
+    r[7] = ray.tMax;
+    const p = o.ptr;
+    const test = options?.triangle === 'moller' ? 1 : 0;
+    this.ex.traceRays(
+      s.nodes,
+      s.nodeCount,
+      s.prims,
+      s.tri,
+      p,
+      1,
+      p + 64,
+      p + 88,
+      p + 72,
+      p + 80,
+      p + 92,
+      p + 96,
+      p + 100,
+      p + 112,
+      test,
+      any ? 1 : 0,
+      sceneScale(bvh),
+    );
+    const c = options?.counters;
+    if (c !== null && c !== undefined) {
+      // Counts are small non-negative integers: the i32 view reads the u32 words unchanged.
+      c.boxTests += o.i32[1];
+      c.triangleTests += o.i32[2];
+      c.nodesVisited += o.i32[3];
+    }
+    return o;
+  }
+
+  /**
+   * Closest hit of one ray, in WASM: the same contract and the same answer (t, prim, u, v and counters) as the TS
+   * core's closestHit. mesh may be null when the tree carries its leafTriangles.
+   */
+  closestHit(bvh: BVH, mesh: Mesh | null, ray: Ray, hit: Hit, options?: WasmQueryOptions): boolean {
+    const o = this.traceOne(bvh, mesh, ray, options, false);
+    hit.t = o.f64[8];
+    hit.u = o.f64[9];
+    hit.v = o.f64[10];
+    hit.prim = o.i32[0];
+    return hit.prim >= 0;
+  }
+
+  /** Any hit of one ray within [tMin, tMax], in WASM (same answer and counters as the TS core's anyHit). */
+  anyHit(bvh: BVH, mesh: Mesh | null, ray: Ray, options?: WasmQueryOptions): boolean {
+    return this.traceOne(bvh, mesh, ray, options, true).i32[0] >= 0;
+  }
+
+  /**
+   * The per-pixel cost heatmap of src/core/heatmap.ts computed in WASM: the camera rays are generated inside WASM
+   * (the same f64 expressions, so the same rays), one call per chunk of rows; same HeatmapResult, counts and totals
+   * as computeHeatmap. mesh may be null when the tree carries its leafTriangles.
+   */
+  heatmap(
+    bvh: BVH,
+    mesh: Mesh | null,
+    req: HeatmapRequest,
+    onProgress?: (fraction: number) => void,
+    triangle: TriangleTest = 'watertight',
+  ): HeatmapResult {
+    checkHeatmapRequest(req);
+    const { width: w, height: h } = req;
+    const boxTests = new Uint32Array(w * h);
+    const triangleTests = new Uint32Array(w * h);
+    const hitMask = new Uint8Array(w * h);
+    const s = this.useScene(bvh, mesh);
+    this.prepareTraversal(s);
+    const rowsPerCall = Math.max(1, Math.min(h, Math.floor(HEATMAP_CHUNK_PIXELS / w)));
+    const px = rowsPerCall * w;
+    const camPtr = align16(s.end);
+    const boxPtr = align16(camPtr + 15 * 8);
+    const triPtr = align16(boxPtr + px * 4);
+    const hitPtr = align16(triPtr + px * 4);
+    const stackPtr = align16(hitPtr + px);
+    this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    const buf = this.memory.buffer;
+    const cam = new Float64Array(buf, camPtr, 15);
+    cam.set(req.origin, 0);
+    cam.set(req.corners, 3);
+    const test = triangle === 'moller' ? 1 : 0;
+    const scale = sceneScale(bvh);
+    let hits = 0;
+    for (let j0 = 0; j0 < h; j0 += rowsPerCall) {
+      const rows = Math.min(rowsPerCall, h - j0);
+      const m = rows * w;
+      hits += this.ex.heatmapRows(
+        s.nodes,
+        s.nodeCount,
+        s.prims,
+        s.tri,
+        stackPtr,
+        test,
+        scale,
+        camPtr,
+        w,
+        h,
+        j0,
+        rows,
+        boxPtr,
+        triPtr,
+        hitPtr,
+      );
+      boxTests.set(new Uint32Array(buf, boxPtr, m), j0 * w);
+      triangleTests.set(new Uint32Array(buf, triPtr, m), j0 * w);
+      hitMask.set(new Uint8Array(buf, hitPtr, m), j0 * w);
+      if (onProgress) onProgress((j0 + rows) / h);
+    }
+    let sumBox = 0;
+    let sumTri = 0;
+    for (let k = 0; k < w * h; k++) {
+      sumBox += boxTests[k];
+      sumTri += triangleTests[k];
+    }
+    return {
+      width: w,
+      height: h,
+      boxTests,
+      triangleTests,
+      hit: hitMask,
+      totals: { rays: w * h, hits, boxTests: sumBox, triangleTests: sumTri, triangles: bvh.triangleCount },
+    };
+  }
+
+  /**
    * Refit after the vertices moved (same triangles): recomputes every box in WASM and writes the boxes and the
    * leaf-order triangles back into `bvh` in place, like refit() of the TypeScript core.
    */
@@ -476,6 +818,8 @@ export class WasmCore {
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(
       new Uint8Array(this.memory.buffer, scene.nodes, bvh.nodeCount * 32),
     );
+    // The boxes changed in place: the TS core's batch traversal must not reuse its copy of them.
+    invalidateTraversalCache(bvh);
     // The leaf-order triangle copy lives in WASM memory; a JS copy is refreshed only when the tree carries one
     // (the TS core gathers it on first use otherwise), which keeps refit free of a 36 B/triangle copy-out.
     if (bvh.leafTriangles !== undefined && bvh.leafTriangles.length === 9 * n) {

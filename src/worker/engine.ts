@@ -3,27 +3,69 @@
  * present) behind the same interface. 'auto' picks WASM for meshes of at least WASM_TRIANGLE_THRESHOLD triangles;
  * the user can force either. When WASM is asked for but cannot load, the TS core is used and the reason is given.
  * Recorded builds and rays always run the instrumented TypeScript core (src/core/record): the trees are identical
- * by the mirror rules, and only the TS code carries the recorder hooks.
+ * by the mirror rules, and only the TS code carries the recorder hooks. The scene's other rays (the fast answer of a
+ * recorded ray, the heatmap) are answered by the engine that built the tree (Engine.rays): WASM when WASM built it.
  *
  * Contract expected from src/wasm/engine.ts (any one of these exports is accepted):
  *   export const WASM_TRIANGLE_THRESHOLD: number
  *   export async function createWasmEngine(): Promise<{ build(mesh: Mesh, options: BuildOptions): BVH | { bvh: BVH } }>
  *   (or loadWasmEngine / createEngine with the same shape, or an exported object `wasmEngine` with build()).
+ * Optionally the engine has `rays` (see RayEngine: closestHit, anyHit, heatmap on a tree carrying leafTriangles);
+ * without it the TS core answers the rays of WASM-built trees too.
  */
-import { buildBVH } from '../core';
+import { anyHit, buildBVH, closestHit, type Hit, type QueryOptions, type Ray } from '../core';
+import { computeHeatmap, type HeatmapRequest, type HeatmapResult } from '../core/heatmap';
 import type { BVH, BuildOptions, Mesh } from '../core/types';
 import type { EngineChoice, EngineName } from './protocol';
+
+/**
+ * Answers rays on a tree that carries its leaf-order triangles (bvh.leafTriangles; the worker's mesh has gone to
+ * the page). Every implementation gives the TS core's answers and counters exactly.
+ */
+export interface RayEngine {
+  readonly name: EngineName;
+  closestHit(bvh: BVH, ray: Ray, hit: Hit, options: QueryOptions): boolean;
+  anyHit(bvh: BVH, ray: Ray, options: QueryOptions): boolean;
+  heatmap(bvh: BVH, req: HeatmapRequest): HeatmapResult;
+}
 
 export interface Engine {
   readonly name: EngineName;
   /** Builds the tree; `builder` says which core really built it (WASM hands strategies it lacks to TS). */
   build(mesh: Mesh, options: BuildOptions): { bvh: BVH; builder: EngineName };
+  /** Answers the rays of the trees this engine built itself (builder === name). */
+  readonly rays: RayEngine;
 }
+
+/** Queries read the tree's leaf-ordered triangle copy; the mesh itself has been transferred to the page. */
+const EMPTY_MESH: Mesh = { positions: new Float32Array(0), indices: null };
+
+export const tsRays: RayEngine = {
+  name: 'ts',
+  closestHit: (bvh, ray, hit, options) => closestHit(bvh, EMPTY_MESH, ray, hit, options),
+  anyHit: (bvh, ray, options) => anyHit(bvh, EMPTY_MESH, ray, options),
+  heatmap: (bvh, req) => computeHeatmap(bvh, EMPTY_MESH, req),
+};
 
 export const tsEngine: Engine = {
   name: 'ts',
   build: (mesh, options) => ({ bvh: buildBVH(mesh, options), builder: 'ts' }),
+  rays: tsRays,
 };
+
+/** The engine's `rays` when it has the three query methods, else null. */
+function raysOf(made: { rays?: unknown }): RayEngine | null {
+  const r = made.rays as Partial<RayEngine> | undefined;
+  if (!r || typeof r.closestHit !== 'function' || typeof r.anyHit !== 'function' || typeof r.heatmap !== 'function')
+    return null;
+  const q = r as RayEngine;
+  return {
+    name: 'wasm',
+    closestHit: (bvh, ray, hit, options) => q.closestHit(bvh, ray, hit, options),
+    anyHit: (bvh, ray, options) => q.anyHit(bvh, ray, options),
+    heatmap: (bvh, req) => q.heatmap(bvh, req),
+  };
+}
 
 /** Accepts what a WASM engine's build() returns: a BVH, or a tree object holding one ({ bvh, builder }). */
 function unwrapBuilt(r: unknown): { bvh: BVH; builder: EngineName } {
@@ -70,11 +112,15 @@ export class EngineSelector {
         const threshold =
           typeof mod.WASM_TRIANGLE_THRESHOLD === 'number' ? mod.WASM_TRIANGLE_THRESHOLD : DEFAULT_WASM_THRESHOLD;
         const factory = (mod.createWasmEngine ?? mod.loadWasmEngine ?? mod.createEngine) as (() => unknown) | undefined;
-        const made = (factory ? await factory() : mod.wasmEngine) as { build?: unknown } | undefined;
+        const made = (factory ? await factory() : mod.wasmEngine) as { build?: unknown; rays?: unknown } | undefined;
         if (!made || typeof made.build !== 'function')
           return 'src/wasm/engine.ts exports no engine with a build() method';
         const raw = made.build.bind(made) as (mesh: Mesh, options: BuildOptions) => unknown;
-        const engine: Engine = { name: 'wasm', build: (mesh, options) => unwrapBuilt(raw(mesh, options)) };
+        const engine: Engine = {
+          name: 'wasm',
+          build: (mesh, options) => unwrapBuilt(raw(mesh, options)),
+          rays: raysOf(made) ?? tsRays,
+        };
         return { engine, threshold };
       } catch (err) {
         return `the WASM core failed to load (${err instanceof Error ? err.message : String(err)})`;

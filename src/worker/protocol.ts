@@ -99,7 +99,10 @@ export interface TreeStats {
   nodeBytes: number;
   buildMs: number;
   strategy: Strategy;
+  /** The core that built the tree. */
   engine: EngineName;
+  /** The core that answers the tree's rays (heatmap, the fast answer of a recorded ray): the builder. */
+  rays: EngineName;
 }
 
 export type ProgressPhase = 'load' | 'build' | 'record';

@@ -4,17 +4,19 @@
  * chosen engine, and recorded builds and rays streamed as event batches (event-codec.ts).
  *
  * The worker keeps the current tree (with its leaf-ordered triangle copy, which is all a ray query needs); the mesh
- * itself is transferred to the page for drawing. A recorded rebuild runs on a triangle soup rebuilt from that copy
+ * itself is transferred to the page for drawing. Rays (the heatmap, the fast answer of a recorded ray) are answered
+ * by the engine that built the tree: WASM when WASM built it (same answers and counters as the TS core, checked by
+ * tests/unit/wasm-rays.test.ts); the recorded traversal itself is always the instrumented TS core. A recorded rebuild runs on a triangle soup rebuilt from that copy
  * in input order, which yields the very same tree (the builders read vertex values only).
  */
-import { closestHit, anyHit, computeMetrics, buildBVH } from '../core';
+import { computeMetrics, buildBVH } from '../core';
 import { gatherLeafTriangles } from '../core/build/common';
 import { recordTraversal } from '../core/record/traverse';
 import type { BVH, Mesh } from '../core/types';
 import { triangleCountOf } from '../core/validate';
-import { computeHeatmap } from '../core/heatmap';
+import { checkHeatmapRequest } from '../core/heatmap';
 import { boxSetOf } from './boxes';
-import { EngineSelector, type Engine } from './engine';
+import { EngineSelector, tsRays, type Engine, type RayEngine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';
 import {
   laneOf,
@@ -47,6 +49,8 @@ interface CurrentScene {
   bvh: BVH;
   triangles: number;
   soup: Mesh | null;
+  /** Answers the tree's rays: the engine that built it (WASM rays for a WASM-built tree). */
+  rays: RayEngine;
 }
 
 const LANES: readonly Lane[] = ['scene', 'record', 'heatmap'];
@@ -67,7 +71,8 @@ export function soupFromTree(bvh: BVH): Mesh {
   return { positions: out, indices: null };
 }
 
-export function statsOf(bvh: BVH, buildMs: number, engine: Engine['name']): TreeStats {
+/** `engine` built the tree; `rays` answers its rays (the builder by default). */
+export function statsOf(bvh: BVH, buildMs: number, engine: Engine['name'], rays: Engine['name'] = engine): TreeStats {
   const m = computeMetrics(bvh);
   return {
     triangles: m.triangles,
@@ -81,6 +86,7 @@ export function statsOf(bvh: BVH, buildMs: number, engine: Engine['name']): Tree
     buildMs,
     strategy: bvh.strategy,
     engine,
+    rays,
   };
 }
 
@@ -156,7 +162,9 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
         return recordRay(job);
       case 'heatmap': {
         const sc = requireScene('a heatmap');
-        send({ type: 'heatmap-ready', gen: job.gen, result: computeHeatmap(sc.bvh, EMPTY_MESH, job.req) });
+        checkHeatmapRequest(job.req); // a bad request is the page's error, not a reason to leave the WASM rays
+        const result = answerRays(sc, job.gen, (rays) => rays.heatmap(sc.bvh, job.req));
+        send({ type: 'heatmap-ready', gen: job.gen, result });
         return;
       }
       case 'debug-crash':
@@ -187,10 +195,11 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     if (!bvh.leafTriangles || bvh.leafTriangles.length !== 9 * bvh.primIndices.length) {
       bvh.leafTriangles = gatherLeafTriangles(mesh, bvh.primIndices, new Float32Array(9 * bvh.primIndices.length));
     }
-    const stats = statsOf(bvh, buildMs, builder);
+    const rays = builder === pick.engine.name ? pick.engine.rays : tsRays;
+    const stats = statsOf(bvh, buildMs, builder, rays.name);
     await yieldToEvents();
     if (stale(job)) return;
-    scene = { sceneId, bvh, triangles, soup: null };
+    scene = { sceneId, bvh, triangles, soup: null, rays };
     let indices = mesh.indices;
     if (!indices) {
       indices = new Uint32Array(mesh.positions.length / 3);
@@ -205,6 +214,23 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       boxes: boxSetOf(bvh),
       stats,
     });
+  }
+
+  /**
+   * Runs a query with the scene's ray engine. Should the WASM one fail (e.g. the page cannot give it the memory to
+   * make the tree resident again), the scene's rays move to the TS core for good, the user is told, and the query is
+   * answered by TS (same answers: only the speed differs).
+   */
+  function answerRays<T>(sc: CurrentScene, gen: number, query: (rays: RayEngine) => T): T {
+    if (sc.rays === tsRays) return query(tsRays);
+    try {
+      return query(sc.rays);
+    } catch (err) {
+      sc.rays = tsRays;
+      const why = err instanceof Error ? err.message : String(err);
+      send({ type: 'notice', gen, message: `WASM rays failed (${why}); the TypeScript core answers rays now.` });
+      return query(tsRays);
+    }
   }
 
   function requireScene(what: string): CurrentScene {
@@ -241,7 +267,9 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     for (const b of held) postBatch(job.gen, 'build', b);
     let boxes = null;
     if (job.commit) {
+      // The recorded tree (built by the TS core) becomes the scene's tree; the TS core answers its rays.
       sc.bvh = bvh;
+      sc.rays = tsRays;
       boxes = boxSetOf(bvh);
     }
     send({ type: 'build-recorded', gen: job.gen, eventCount: writer.eventCount, batches, stats, boxes });
@@ -257,12 +285,19 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     const recorded: RayResult = { hit: h.prim >= 0, prim: h.prim, t: h.t, u: h.u, v: h.v, ...counters };
     const fc = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
     const fh = { t: Infinity, prim: -1, u: 0, v: 0 };
+    const opts = { triangle: job.triangle, counters: fc };
     let fast: RayResult;
     if (job.anyHit) {
-      const any = anyHit(sc.bvh, EMPTY_MESH, job.ray, { triangle: job.triangle, counters: fc });
+      const any = answerRays(sc, job.gen, (rays) => {
+        fc.boxTests = fc.triangleTests = fc.nodesVisited = 0;
+        return rays.anyHit(sc.bvh, job.ray, opts);
+      });
       fast = { hit: any, prim: -1, t: NaN, u: 0, v: 0, ...fc };
     } else {
-      closestHit(sc.bvh, EMPTY_MESH, job.ray, fh, { triangle: job.triangle, counters: fc });
+      answerRays(sc, job.gen, (rays) => {
+        fc.boxTests = fc.triangleTests = fc.nodesVisited = 0;
+        return rays.closestHit(sc.bvh, job.ray, fh, opts);
+      });
       fast = { hit: fh.prim >= 0, prim: fh.prim, t: fh.t, u: fh.u, v: fh.v, ...fc };
     }
     send({ type: 'ray-recorded', gen: job.gen, eventCount: writer.eventCount, recorded, fast });

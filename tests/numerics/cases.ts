@@ -12,8 +12,9 @@
  *   'judge'    ambiguous by construction (boundary edge, t exactly at a limit): any answer the judge
  *              accepts (see judgeClosestHit) is right, but the core must not throw or report nonsense.
  */
-import { describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { closestHit, anyHit, traceClosestBatch } from '../../src/core/index';
+import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
 import { judgeClosestHit, referenceOutcome, F32_TOLERANCE, type RefRay, type Tolerance } from '../../src/core/testing';
 import type { BuildOptions, Mesh } from '../../src/core/types';
 import { CONFIGS, fmtRay, newHit, treeFor } from './harness';
@@ -30,9 +31,15 @@ export interface RayCase {
   tol?: Tolerance;
 }
 
+// The WASM core (built by Vitest's globalSetup), for the batch checks below.
+let wasmCore: WasmCore | null = null;
+
 /** Register one `it` per (case, strategy, triangle test). */
 export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: BuildOptions = {}): void {
   describe(group, () => {
+    beforeAll(async () => {
+      wasmCore ??= await createWasmCore();
+    }, 120_000);
     for (const c of cases) {
       // Validate the case itself once: a wrong expectation must fail loudly, not silently pass.
       it(`${group}/${c.name}/reference`, () => {
@@ -93,6 +100,30 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
           expect(outT[i], `${c.name}: batch t`).toBe(ok ? Math.fround(hit.t) : Infinity);
         });
         expect(hits).toBe(expectedHits);
+      });
+      // The WASM batch kernels (their uncounted walk tests boxes in f32, see traverseAux32) on the same f32 rays
+      // and the same tree: exactly the TS core's answers, closest and any hit.
+      it(`${group}/WASM batch agrees with closestHit on f32 rays/${cfg.name}`, () => {
+        const core = wasmCore!;
+        const bvh = treeFor(mesh, cfg.strategy, build);
+        const flat = new Float32Array(batchable.length * 6);
+        batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
+        const outT = new Float32Array(batchable.length);
+        const outPrim = new Int32Array(batchable.length);
+        const outAny = new Uint8Array(batchable.length);
+        core.traceClosest(bvh, mesh, flat, outT, outPrim, { triangle: cfg.triangle });
+        core.traceAny(bvh, mesh, flat, outAny, { triangle: cfg.triangle });
+        const hit = newHit();
+        batchable.forEach((c, i) => {
+          const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
+          const f32Ray = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
+          const ok = closestHit(bvh, mesh, f32Ray, hit, { triangle: cfg.triangle });
+          expect(outPrim[i], `${c.name}: WASM batch prim`).toBe(ok ? hit.prim : -1);
+          expect(outT[i], `${c.name}: WASM batch t`).toBe(ok ? Math.fround(hit.t) : Infinity);
+          expect(outAny[i], `${c.name}: WASM any hit`).toBe(
+            anyHit(bvh, mesh, f32Ray, { triangle: cfg.triangle }) ? 1 : 0,
+          );
+        });
       });
     }
   });

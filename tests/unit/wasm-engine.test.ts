@@ -31,7 +31,7 @@ describe('WASM engine', () => {
     const ts = createTsEngine();
     const rays = new Float32Array(6 * 64);
     for (let i = 0; i < 64; i++) rays.set([-0.2 + i * 0.006, 0.1, 1, 0, 0, -1], 6 * i);
-    for (const strategy of ['median', 'sah-binned', 'sah-sweep'] as const) {
+    for (const strategy of ['median', 'sah-binned', 'sah-sweep', 'lbvh'] as const) {
       const wt = engine.build(bunnyMesh, { strategy });
       const tt = ts.build(bunnyMesh, { strategy });
       expect(wt.strategy).toBe(strategy);

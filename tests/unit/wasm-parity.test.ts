@@ -114,7 +114,7 @@ function raysThrough(mesh: Mesh, n: number, seed: number): Float32Array {
   return rays;
 }
 
-const STRATEGIES: Strategy[] = ['median', 'sah-binned'];
+const STRATEGIES: Strategy[] = ['median', 'sah-binned', 'lbvh'];
 
 describe('WASM core: identical trees on the bunny', () => {
   const params: BuildOptions[] = [
@@ -214,7 +214,7 @@ const raysArb = fc.array(fc.tuple(rayComp, rayComp, rayComp, rayComp, rayComp, r
 });
 
 const buildArb = fc.record({
-  strategy: fc.constantFrom<Strategy>('median', 'sah-binned'),
+  strategy: fc.constantFrom<Strategy>('median', 'sah-binned', 'lbvh'),
   bins: fc.integer({ min: 2, max: 24 }),
   maxLeafSize: fc.integer({ min: 1, max: 6 }),
   costTraversal: fc.constantFrom(0, 0.5, 1, 3),
@@ -290,6 +290,8 @@ describe('WASM core: edge cases', () => {
   });
 
   it('strategies the WASM core does not build are refused with a clear error', () => {
-    expect(() => core.build(bunnyMesh, { strategy: 'lbvh' })).toThrow(/WASM core builds 'median' and 'sah-binned'/);
+    expect(() => core.build(bunnyMesh, { strategy: 'sah-sweep' })).toThrow(
+      /WASM core builds 'median', 'sah-binned' and 'lbvh' trees, not 'sah-sweep'/,
+    );
   });
 });

@@ -6,11 +6,14 @@
 import { describe, expect, it } from 'vitest';
 import { Session } from '../../src/app/session';
 import { CANCELLED, SUPERSEDED } from '../../src/worker/client';
-import type { ProgressPhase } from '../../src/worker/protocol';
-import { buildBVH } from '../../src/core';
+import type { FromWorker, ProgressPhase } from '../../src/worker/protocol';
+import { anyHit, buildBVH, closestHit } from '../../src/core';
 import { computeHeatmap } from '../../src/core/heatmap';
-import { randomMesh } from './record-fixtures';
-import { delay, makeHarness } from './worker-harness';
+import type { Mesh } from '../../src/core/types';
+import { EngineSelector } from '../../src/worker/engine';
+import type { RuntimeDeps } from '../../src/worker/runtime';
+import { randomMesh, randomRays } from './record-fixtures';
+import { delay, FakeWorker, makeHarness } from './worker-harness';
 
 function newSession() {
   const h = makeHarness();
@@ -213,6 +216,145 @@ describe('worker runtime + client', () => {
     const next = session.loadScene('rand-50', BUILD);
     await expect(stale).rejects.toThrow(SUPERSEDED);
     await next;
+    session.dispose();
+  });
+});
+
+/**
+ * A session whose worker has the real WASM engine, with its ray queries counted (to see which core answered), and
+ * scenes 'rand-N' as in the harness.
+ */
+function wasmSession(failRays = false) {
+  const calls = { closestHit: 0, anyHit: 0, heatmap: 0 };
+  const loader = async () => {
+    const mod = await import('../../src/wasm/engine');
+    return {
+      ...mod,
+      createWasmEngine: async () => {
+        const e = await mod.createWasmEngine();
+        const rays = {
+          ...e.rays,
+          closestHit: (...a: Parameters<typeof e.rays.closestHit>) => (calls.closestHit++, e.rays.closestHit(...a)),
+          anyHit: (...a: Parameters<typeof e.rays.anyHit>) => (calls.anyHit++, e.rays.anyHit(...a)),
+          heatmap: (...a: Parameters<typeof e.rays.heatmap>) => {
+            calls.heatmap++;
+            if (failRays) throw new Error('mesh too large for WASM memory: needs 9999 MiB');
+            return e.rays.heatmap(...a);
+          },
+        };
+        return { ...e, rays };
+      },
+    };
+  };
+  const deps: RuntimeDeps = {
+    loadSceneMesh: async (id: string): Promise<Mesh> =>
+      randomMesh(Number(/^rand-(\d+)$/.exec(id)![1]), Number(id.slice(5)), false, true),
+    loadMeshFromFile: () => Promise.reject(new Error('no files here')),
+    engines: new EngineSelector(loader),
+  };
+  const posted: FromWorker[] = [];
+  const notices: string[] = [];
+  const errors: string[] = [];
+  const session = new Session(
+    { onProgress: () => {}, onError: (m) => errors.push(m), onNotice: (m) => notices.push(m) },
+    () => new FakeWorker(deps, posted),
+  );
+  return { session, calls, notices, errors };
+}
+
+describe('worker runtime: a scene built by the WASM engine answers its rays with WASM', () => {
+  const req = {
+    width: 23,
+    height: 17,
+    origin: [0.3, -0.2, 6] as [number, number, number],
+    corners: [-1, 1, -3, 1, 1, -3, -1, -1, -3, 1, -1, -3],
+  };
+
+  it('heatmap and the fast answer of recorded rays come from WASM and equal the TS core', async () => {
+    const { session, calls, notices } = wasmSession();
+    const ready = await session.loadScene('rand-700', BUILD, 'wasm');
+    expect(ready.stats.engine).toBe('wasm');
+    expect(ready.stats.rays).toBe('wasm');
+    expect(notices).toEqual([]);
+    const mesh = randomMesh(700, 700, false, true);
+    const tsTree = buildBVH(mesh, BUILD); // the same tree (mirror rules), traced by the TS core
+
+    const heat = await session.heatmap(req);
+    expect(calls.heatmap).toBe(1);
+    const expected = computeHeatmap(tsTree, mesh, req);
+    expect(heat.boxTests).toEqual(expected.boxTests);
+    expect(heat.triangleTests).toEqual(expected.triangleTests);
+    expect(heat.hit).toEqual(expected.hit);
+    expect(heat.totals).toEqual(expected.totals);
+    expect(heat.totals.hits).toBeGreaterThan(0);
+
+    let hits = 0;
+    for (const ray of randomRays(31, 12)) {
+      for (const triangle of ['watertight', 'moller'] as const) {
+        const tl = await session.recordRay(ray, { triangle });
+        expect(tl.result.recorded).toEqual(tl.result.fast);
+        const h = { t: Infinity, prim: -1, u: 0, v: 0 };
+        const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+        closestHit(tsTree, mesh, ray, h, { triangle, counters: c });
+        expect(tl.result.fast).toEqual({ hit: h.prim >= 0, ...h, ...c });
+        if (h.prim >= 0) hits++;
+      }
+      const shadow = await session.recordRay(ray, { anyHit: true });
+      const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+      expect(shadow.result.fast.hit).toBe(anyHit(tsTree, mesh, ray, { counters: c }));
+      expect(shadow.result.recorded.hit).toBe(shadow.result.fast.hit);
+      expect(shadow.result.fast).toMatchObject(c);
+      expect(shadow.result.recorded).toMatchObject(c);
+    }
+    expect(hits).toBeGreaterThan(0);
+    expect(calls.closestHit).toBe(24);
+    expect(calls.anyHit).toBe(12);
+    session.dispose();
+  });
+
+  it('a committed recorded build (a TS-built tree) is answered by the TS core, and the stats say so', async () => {
+    const { session, calls } = wasmSession();
+    await session.loadScene('rand-300', BUILD, 'wasm');
+    const rec = session.recordBuild(BUILD, { commit: true });
+    const done = await rec.done;
+    expect(done.stats.engine).toBe('ts');
+    expect(done.stats.rays).toBe('ts');
+    const tl = await session.recordRay(RAY);
+    expect(tl.result.recorded).toEqual(tl.result.fast);
+    await session.heatmap(req);
+    expect(calls).toEqual({ closestHit: 0, anyHit: 0, heatmap: 0 });
+    session.dispose();
+  });
+
+  it('a bad heatmap request is an error and the WASM rays stay; a failing WASM query moves the rays to TS, told', async () => {
+    const good = wasmSession();
+    await good.session.loadScene('rand-300', BUILD, 'wasm');
+    await expect(good.session.heatmap({ ...req, width: 0 })).rejects.toThrow(/positive integers/);
+    await good.session.heatmap(req);
+    expect(good.calls.heatmap).toBe(1);
+    expect(good.notices).toEqual([]);
+    good.session.dispose();
+
+    const { session, calls, notices, errors } = wasmSession(true);
+    await session.loadScene('rand-300', BUILD, 'wasm');
+    const heat = await session.heatmap(req);
+    const mesh = randomMesh(300, 300, false, true);
+    expect(heat.boxTests).toEqual(computeHeatmap(buildBVH(mesh, BUILD), mesh, req).boxTests);
+    expect(notices).toHaveLength(1);
+    expect(notices[0]).toMatch(/WASM rays failed \(mesh too large.*TypeScript core answers rays now/);
+    await session.heatmap(req);
+    expect(calls.heatmap).toBe(1); // the second one went straight to TS
+    expect(errors).toEqual([]);
+    session.dispose();
+  });
+
+  it('a strategy WASM does not build (handed to the TS builder) is answered by the TS core', async () => {
+    const { session, calls } = wasmSession();
+    const ready = await session.loadScene('rand-200', { strategy: 'sah-sweep' }, 'wasm');
+    expect(ready.stats.engine).toBe('ts');
+    expect(ready.stats.rays).toBe('ts');
+    await session.heatmap(req);
+    expect(calls.heatmap).toBe(0);
     session.dispose();
   });
 });

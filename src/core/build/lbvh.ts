@@ -6,6 +6,9 @@
  * Equal codes (coincident or very close centroids) are split at the middle of the range: index order, as the sort
  * is stable. Depth is bounded by 30 + log2(n / maxLeafSize). Sequential here; Karras' formulation builds every
  * inner node independently, which is what makes it the GPU builder of choice.
+ *
+ * The WASM core mirrors every step (src/wasm/assembly/build-lbvh.ts: same f64 quantization, same stable sort, same
+ * splits), so both cores build the same tree word for word (tests/unit/wasm-parity.test.ts).
  */
 import type { BVH, Mesh } from '../types';
 import { BuildState, computePrimData, emptyBVH, type PrimData, type ResolvedOptions } from './common';

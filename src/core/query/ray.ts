@@ -13,28 +13,31 @@ const PAD = 2 ** -40;
 
 /** A ray prepared for traversal; one module-level instance is reused by the queries (no allocation per ray). */
 export class PreparedRay {
-  ox = 0;
-  oy = 0;
-  oz = 0;
-  dx = 0;
-  dy = 0;
-  dz = 0;
-  tMin = 0;
-  tMax = 0;
+  // The number fields start as -0 (not a small integer) so V8 gives them a double representation from the start:
+  // a field that starts as 0 is kept as a small integer while only 0 is stored (the batch's tMin), and optimized
+  // code then converts it to a double at every use in the box tests.
+  ox = -0;
+  oy = -0;
+  oz = -0;
+  dx = -0;
+  dy = -0;
+  dz = -0;
+  tMin = -0;
+  tMax = -0;
   /** 1/d per axis: +-Infinity for a zero component (the sign of -0 is kept). */
-  idx = 0;
-  idy = 0;
-  idz = 0;
+  idx = -0;
+  idy = -0;
+  idz = -0;
   /**
    * Origins used against the near and far slab planes: the origin shifted by `pad` so each box is tested as if
    * grown by pad on every side (see prepareRay). Near plane distance = (plane - on) * id, far = (plane - of) * id.
    */
-  onX = 0;
-  onY = 0;
-  onZ = 0;
-  ofX = 0;
-  ofY = 0;
-  ofZ = 0;
+  onX = -0;
+  onY = -0;
+  onZ = -0;
+  ofX = -0;
+  ofY = -0;
+  ofZ = -0;
   /** Word offsets (0 = min, 3 = max) of the near slab per axis; the far slab is the other one. */
   nearX = 0;
   nearY = 0;
@@ -43,19 +46,19 @@ export class PreparedRay {
   kx = 0;
   ky = 0;
   kz = 0;
-  sx = 0;
-  sy = 0;
-  sz = 0;
+  sx = -0;
+  sy = -0;
+  sz = -0;
   /** True once setupWatertight has run for this ray. */
   wtReady = false;
   /** Origin permuted into the watertight frame. */
-  okx = 0;
-  oky = 0;
-  okz = 0;
+  okx = -0;
+  oky = -0;
+  okz = -0;
   /** Output of the triangle tests: distance and barycentrics (u for v1, v for v2). */
-  t = 0;
-  u = 0;
-  v = 0;
+  t = -0;
+  u = -0;
+  v = -0;
 }
 
 /**

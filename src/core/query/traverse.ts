@@ -5,14 +5,22 @@
  *
  * Ties: among triangles hit at exactly the same t, the lowest input triangle index wins (as in brute force), so
  * results do not depend on the tree.
+ *
+ * Two walks with identical results and counts, sharing testLeaf: traverseNodes over the node format (closestHit,
+ * anyHit) and traversePairs over the child-pair entries (traceClosestBatch; child-pairs.ts), which reads one cache
+ * line per inner node instead of two nodes but keeps a copy of the boxes that an in-place refit must drop
+ * (invalidateTraversalCache; both refits call it). See docs/performance.md for what was measured.
  */
 import { gatherLeafTriangles } from '../build/common';
 import type { BVH, Mesh, TriangleTest } from '../types';
+import { buildChildPairs, type ChildPairs } from './child-pairs';
 import { intersectRayAABB, intersectRayTriangleMoller, isZeroAreaTriangle } from './primitives';
-import { farLimit, PreparedRay, prepareRay, setupWatertight, TWO_GAMMA3 } from './ray';
+import { PreparedRay, prepareRay, setupWatertight, TWO_GAMMA3 } from './ray';
 
 const FAR_SCALE = 1 + TWO_GAMMA3;
 const NEAR_SCALE = 1 / FAR_SCALE;
+/** Number.MAX_VALUE as a literal: farLimit's cap, inlined below so `limit` stays an unboxed double in V8. */
+const MAX_FINITE = 1.7976931348623157e308;
 
 export interface Ray {
   ox: number;
@@ -41,25 +49,32 @@ export interface QueryOptions {
   triangle?: TriangleTest;
   /** When given, the counts of this query are ADDED to it. */
   counters?: TraversalCounters | null;
+  /**
+   * Batch queries only: walk the child-pair entries (default true; child-pairs.ts, made once per tree) or the nodes
+   * themselves (false; same results and counts, kept to measure what the entries buy).
+   */
+  childPairs?: boolean;
 }
 
 const pr = new PreparedRay();
-let stackNode = new Int32Array(256);
+// Pending subtrees: a node index (node walk) or a child-pair slot (pair walk), and its entry distance.
+let stackRef = new Int32Array(256);
 let stackT = new Float64Array(256);
-// Results of the last traversal.
-let resT = Infinity;
-let resK = -1;
-let resU = 0;
-let resV = 0;
+// State of the ray being traced and results of the last traversal, in typed arrays rather than module-level `let`
+// numbers: V8 boxes a double held in a module variable, so every write of one would allocate.
+// hitF = [t, u, v, limit] of the closest hit so far (limit = farLimit(t)); hitI = [leaf-order primitive or -1,
+// its input-order triangle index (the tie-break)].
+const hitF = new Float64Array(4);
+const hitI = new Int32Array(2);
 // Counts of the last traversal.
 let cBox = 0;
 let cTri = 0;
 let cNodes = 0;
 
 function growStack(): void {
-  const n = new Int32Array(stackNode.length * 2);
-  n.set(stackNode);
-  stackNode = n;
+  const n = new Int32Array(stackRef.length * 2);
+  n.set(stackRef);
+  stackRef = n;
   const t = new Float64Array(stackT.length * 2);
   t.set(stackT);
   stackT = t;
@@ -75,15 +90,144 @@ function trianglesOf(bvh: BVH, mesh: Mesh): Float32Array {
   return tris;
 }
 
+// Child-pair entries (child-pairs.ts) of the trees traced in batches. A WeakMap: a dropped tree drops its entries.
+const pairCache = new WeakMap<BVH, ChildPairs>();
+
+/** The child-pair entries of a tree, made on its first child-pair batch (one lookup per batch, not per ray). */
+function pairsOf(bvh: BVH): ChildPairs {
+  let p = pairCache.get(bvh);
+  if (p === undefined || p.source !== bvh.f32 || p.nodeCount !== bvh.nodeCount) {
+    p = buildChildPairs(bvh);
+    pairCache.set(bvh, p);
+  }
+  return p;
+}
+
 /**
- * Closest hit of the prepared ray `pr`; sets resT/resK/resU/resV (resK = leaf-order primitive, -1 on a miss)
- * and the counts. `anyHit` stops at the first accepted hit.
+ * Drops the copy of a tree's boxes that traceClosestBatch keeps (child-pairs.ts). Code that rewrites the boxes of an
+ * existing tree in place must call it (both refits do), or later batches would trace the old boxes; the next batch
+ * then copies the new ones. The single-ray queries read the nodes directly and need nothing.
  */
-function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean): void {
+export function invalidateTraversalCache(bvh: BVH): void {
+  pairCache.delete(bvh);
+}
+
+/** Starts a ray: no hit yet (hitF, hitI), limit = farLimit(tMax). */
+function resetHit(tMax: number): void {
+  let limit = tMax + Math.abs(tMax) * TWO_GAMMA3; // farLimit(tMax), inlined
+  if (!(limit < MAX_FINITE)) limit = MAX_FINITE;
+  hitF[0] = tMax;
+  hitF[1] = 0;
+  hitF[2] = 0;
+  hitF[3] = limit;
+  hitI[0] = -1;
+  hitI[1] = 0x7fffffff;
+}
+
+/**
+ * Triangle tests of the leaf-order primitives [first, end) against `pr`, updating the closest hit (hitF, hitI).
+ * Returns the number of triangles tested (`anyHit` stops at the first accepted hit). A function of its own so the
+ * traversal loops keep only the box-test constants live. The watertight test is intersectRayTriangleWatertight
+ * inlined by hand (same arithmetic, ray constants in locals).
+ */
+function testLeaf(
+  tris: Float32Array,
+  prims: Uint32Array,
+  first: number,
+  end: number,
+  moller: boolean,
+  anyHit: boolean,
+): number {
+  let best = hitF[0];
+  let bestPrim = hitI[1];
+  if (moller) {
+    for (let k = first; k < end; k++) {
+      const a = 9 * k;
+      if (intersectRayTriangleMoller(pr, best, tris, a, a + 3, a + 6)) {
+        const prim = prims[k];
+        if (pr.t < best || prim < bestPrim) {
+          best = pr.t;
+          bestPrim = prim;
+          acceptHit(k, prim, best, pr.u, pr.v);
+          if (anyHit) return k - first + 1;
+        }
+      }
+    }
+    return end - first;
+  }
+  // The watertight shear constants, set up once per ray at its first leaf (most rays miss early).
+  if (!pr.wtReady) setupWatertight(pr);
+  const kx = pr.kx;
+  const ky = pr.ky;
+  const kz = pr.kz;
+  const okx = pr.okx;
+  const oky = pr.oky;
+  const okz = pr.okz;
+  const sx = pr.sx;
+  const sy = pr.sy;
+  const sz = pr.sz;
+  const tMin = pr.tMin;
+  for (let k = first; k < end; k++) {
+    const a = 9 * k;
+    const b3 = a + 3;
+    const c6 = a + 6;
+    const az = tris[a + kz] - okz;
+    const bz = tris[b3 + kz] - okz;
+    const cz = tris[c6 + kz] - okz;
+    const ax = tris[a + kx] - okx - sx * az;
+    const ay = tris[a + ky] - oky - sy * az;
+    const bx = tris[b3 + kx] - okx - sx * bz;
+    const by = tris[b3 + ky] - oky - sy * bz;
+    const cx = tris[c6 + kx] - okx - sx * cz;
+    const cy = tris[c6 + ky] - oky - sy * cz;
+    const U = cx * by - cy * bx;
+    const V = ax * cy - ay * cx;
+    const W = bx * ay - by * ax;
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) continue;
+    const det = U + V + W;
+    if (det === 0) continue;
+    let t = (sz * (U * az + V * bz + W * cz)) / det;
+    // For a tiny direction sz = 1/d[kz] is huge and the product overflows although t ~ |edge| / |d| is finite:
+    // divide first on that rare path only (ordinary rays keep the exact arithmetic of Woop et al.).
+    if (t - t !== 0) t = sz * ((U * az + V * bz + W * cz) / det);
+    // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
+    if (!(t >= tMin && t <= best && t < Infinity)) continue;
+    if (isZeroAreaTriangle(tris, a, b3, c6)) continue;
+    const prim = prims[k];
+    if (t < best || prim < bestPrim) {
+      best = t;
+      bestPrim = prim;
+      acceptHit(k, prim, t, V / det, W / det);
+      if (anyHit) return k - first + 1;
+    }
+  }
+  return end - first;
+}
+
+/** Records a new closest hit: leaf-order primitive k (input triangle prim) at t, barycentrics u, v. */
+function acceptHit(k: number, prim: number, t: number, u: number, v: number): void {
+  let limit = t + Math.abs(t) * TWO_GAMMA3; // farLimit(t), inlined
+  if (!(limit < MAX_FINITE)) limit = MAX_FINITE;
+  hitF[0] = t;
+  hitF[1] = u;
+  hitF[2] = v;
+  hitF[3] = limit;
+  hitI[0] = k;
+  hitI[1] = prim;
+}
+
+/**
+ * Closest hit of the prepared ray `pr` over the node format; sets hitF/hitI and the counts. `anyHit` stops at the
+ * first accepted hit. Used by the single-ray queries (no derived copy of the boxes, so nothing can go stale).
+ */
+function traverseNodes(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean): void {
   const f32 = bvh.f32;
   const u32 = bvh.u32;
   const prims = bvh.primIndices;
-  // Ray constants in locals: the box tests below are intersectRayAABB inlined by hand (same arithmetic).
+  let sRef = stackRef;
+  let sT = stackT;
+  // Ray constants in locals: the box tests below are intersectRayAABB inlined by hand (same arithmetic). A node's
+  // words are its first word (a multiple of 8) OR the word number: no overflow-checked additions in V8.
   const tMin = pr.tMin;
   const idx = pr.idx;
   const idy = pr.idy;
@@ -100,27 +244,11 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
   const fx = 3 - pr.nearX;
   const fy = 4 - pr.nearY;
   const fz = 5 - pr.nearZ;
-  let best = pr.tMax;
-  let bestPrim = 0x7fffffff;
-  let bestK = -1;
-  let bu = 0;
-  let bv = 0;
-  let limit = farLimit(best);
-  let wt = false;
-  let kx = 0,
-    ky = 0,
-    kz = 0,
-    okx = 0,
-    oky = 0,
-    okz = 0,
-    sx = 0,
-    sy = 0,
-    sz = 0;
-  let nBox = 1;
+  resetHit(pr.tMax);
+  let limit = hitF[3];
+  let nInner = 0;
+  let nLeaf = 0;
   let nTri = 0;
-  let nNodes = 0;
-  resK = -1;
-  resT = Infinity;
   if (bvh.nodeCount === 0 || intersectRayAABB(pr, f32, 0, limit) === Infinity) {
     cBox = bvh.nodeCount === 0 ? 0 : 1;
     cTri = 0;
@@ -130,103 +258,33 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
   let node = 0;
   let sp = 0;
   for (;;) {
-    nNodes++;
     const o = node << 3;
-    const meta = u32[o + 7];
+    const meta = u32[o | 7];
     if (meta >= 4) {
-      const first = u32[o + 6];
-      const end = first + (meta >>> 2);
-      if (moller) {
-        for (let k = first; k < end; k++) {
-          nTri++;
-          const a = 9 * k;
-          if (intersectRayTriangleMoller(pr, best, tris, a, a + 3, a + 6)) {
-            const prim = prims[k];
-            if (pr.t < best || prim < bestPrim) {
-              best = pr.t;
-              bestPrim = prim;
-              bestK = k;
-              bu = pr.u;
-              bv = pr.v;
-              limit = farLimit(best);
-              if (anyHit) break;
-            }
-          }
-        }
-      } else {
-        if (!wt) {
-          // The watertight shear constants, set up once per ray at its first leaf (most rays miss early).
-          if (!pr.wtReady) setupWatertight(pr);
-          kx = pr.kx;
-          ky = pr.ky;
-          kz = pr.kz;
-          okx = pr.okx;
-          oky = pr.oky;
-          okz = pr.okz;
-          sx = pr.sx;
-          sy = pr.sy;
-          sz = pr.sz;
-          wt = true;
-        }
-        // intersectRayTriangleWatertight inlined by hand (same arithmetic, ray constants in locals).
-        for (let k = first; k < end; k++) {
-          nTri++;
-          const a = 9 * k;
-          const b3 = a + 3;
-          const c6 = a + 6;
-          const az = tris[a + kz] - okz;
-          const bz = tris[b3 + kz] - okz;
-          const cz = tris[c6 + kz] - okz;
-          const ax = tris[a + kx] - okx - sx * az;
-          const ay = tris[a + ky] - oky - sy * az;
-          const bx = tris[b3 + kx] - okx - sx * bz;
-          const by = tris[b3 + ky] - oky - sy * bz;
-          const cx = tris[c6 + kx] - okx - sx * cz;
-          const cy = tris[c6 + ky] - oky - sy * cz;
-          const U = cx * by - cy * bx;
-          const V = ax * cy - ay * cx;
-          const W = bx * ay - by * ax;
-          if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) continue;
-          const det = U + V + W;
-          if (det === 0) continue;
-          let t = (sz * (U * az + V * bz + W * cz)) / det;
-          // For a tiny direction sz = 1/d[kz] is huge and the product overflows although t ~ |edge| / |d| is finite:
-          // divide first on that rare path only (ordinary rays keep the exact arithmetic of Woop et al.).
-          if (t - t !== 0) t = sz * ((U * az + V * bz + W * cz) / det);
-          // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
-          if (!(t >= tMin && t <= best && t < Infinity)) continue;
-          if (isZeroAreaTriangle(tris, a, b3, c6)) continue;
-          const prim = prims[k];
-          if (t < best || prim < bestPrim) {
-            best = t;
-            bestPrim = prim;
-            bestK = k;
-            bu = V / det;
-            bv = W / det;
-            limit = farLimit(best);
-            if (anyHit) break;
-          }
-        }
-      }
-      if (anyHit && bestK >= 0) break;
+      nLeaf++;
+      const first = u32[o | 6];
+      nTri += testLeaf(tris, prims, first, first + (meta >>> 2), moller, anyHit);
+      limit = hitF[3];
+      if (anyHit && hitI[0] >= 0) break;
     } else {
+      nInner++;
       const left = node + 1;
-      const right = u32[o + 6];
+      const right = u32[o | 6];
       // Left child box.
       let b = left << 3;
       let tn = tMin;
       let tf = Infinity;
-      let t = (f32[b + nx] - onX) * idx;
+      let t = (f32[b | nx] - onX) * idx;
       if (t > tn) tn = t;
-      t = (f32[b + fx] - ofX) * idx;
+      t = (f32[b | fx] - ofX) * idx;
       if (t < tf) tf = t;
-      t = (f32[b + ny] - onY) * idy;
+      t = (f32[b | ny] - onY) * idy;
       if (t > tn) tn = t;
-      t = (f32[b + fy] - ofY) * idy;
+      t = (f32[b | fy] - ofY) * idy;
       if (t < tf) tf = t;
-      t = (f32[b + nz] - onZ) * idz;
+      t = (f32[b | nz] - onZ) * idz;
       if (t > tn) tn = t;
-      t = (f32[b + fz] - ofZ) * idz;
+      t = (f32[b | fz] - ofZ) * idz;
       if (t < tf) tf = t;
       tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
       if (tf > limit) tf = limit;
@@ -235,32 +293,35 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
       b = right << 3;
       tn = tMin;
       tf = Infinity;
-      t = (f32[b + nx] - onX) * idx;
+      t = (f32[b | nx] - onX) * idx;
       if (t > tn) tn = t;
-      t = (f32[b + fx] - ofX) * idx;
+      t = (f32[b | fx] - ofX) * idx;
       if (t < tf) tf = t;
-      t = (f32[b + ny] - onY) * idy;
+      t = (f32[b | ny] - onY) * idy;
       if (t > tn) tn = t;
-      t = (f32[b + fy] - ofY) * idy;
+      t = (f32[b | fy] - ofY) * idy;
       if (t < tf) tf = t;
-      t = (f32[b + nz] - onZ) * idz;
+      t = (f32[b | nz] - onZ) * idz;
       if (t > tn) tn = t;
-      t = (f32[b + fz] - ofZ) * idz;
+      t = (f32[b | fz] - ofZ) * idz;
       if (t < tf) tf = t;
       tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
       if (tf > limit) tf = limit;
       const tr = tn <= tf ? tn : Infinity;
-      nBox += 2;
       if (tl !== Infinity) {
         if (tr !== Infinity) {
-          if (sp === stackNode.length) growStack();
+          if (sp === sRef.length) {
+            growStack();
+            sRef = stackRef;
+            sT = stackT;
+          }
           if (tr < tl) {
-            stackNode[sp] = left;
-            stackT[sp++] = tl;
+            sRef[sp] = left;
+            sT[sp++] = tl;
             node = right;
           } else {
-            stackNode[sp] = right;
-            stackT[sp++] = tr;
+            sRef[sp] = right;
+            sT[sp++] = tr;
             node = left;
           }
         } else node = left;
@@ -274,23 +335,153 @@ function traverse(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean
     let found = false;
     while (sp > 0) {
       sp--;
-      if (stackT[sp] <= limit) {
-        node = stackNode[sp];
+      if (sT[sp] <= limit) {
+        node = sRef[sp];
         found = true;
         break;
       }
     }
     if (!found) break;
   }
-  cBox = nBox;
+  // Box tests: the root's, then both children of every inner node visited.
+  cBox = 1 + 2 * nInner;
   cTri = nTri;
-  cNodes = nNodes;
-  if (bestK >= 0) {
-    resK = bestK;
-    resT = best;
-    resU = bu;
-    resV = bv;
+  cNodes = nInner + nLeaf;
+}
+
+/**
+ * traverseNodes over the child-pair entries (child-pairs.ts) instead of the nodes: the same nodes in the same
+ * order with the same arithmetic, so hits and counts are identical; one cache line per inner node instead of two
+ * nodes. Written for V8: entry words are the entry's first word OR a small constant (no overflow checks), and the
+ * far plane of an axis is the near one's word XOR 1.
+ */
+function traversePairs(bvh: BVH, pairs: ChildPairs, tris: Float32Array, moller: boolean, anyHit: boolean): void {
+  const f32 = pairs.f32;
+  const u32 = pairs.u32;
+  const prims = bvh.primIndices;
+  let sRef = stackRef;
+  let sT = stackT;
+  const tMin = pr.tMin;
+  const idx = pr.idx;
+  const idy = pr.idy;
+  const idz = pr.idz;
+  const onX = pr.onX;
+  const onY = pr.onY;
+  const onZ = pr.onZ;
+  const ofX = pr.ofX;
+  const ofY = pr.ofY;
+  const ofZ = pr.ofZ;
+  // Word of the near plane of each axis within an entry's box (min at 2a, max at 2a + 1); far = near ^ 1.
+  const cx = pr.nearX === 0 ? 0 : 1;
+  const cy = pr.nearY === 0 ? 2 : 3;
+  const cz = pr.nearZ === 0 ? 4 : 5;
+  resetHit(pr.tMax);
+  let limit = hitF[3];
+  let nInner = 0;
+  let nLeaf = 0;
+  let nTri = 0;
+  if (bvh.nodeCount === 0 || intersectRayAABB(pr, bvh.f32, 0, limit) === Infinity) {
+    cBox = bvh.nodeCount === 0 ? 0 : 1;
+    cTri = 0;
+    cNodes = 0;
+    return;
   }
+  // The node to visit, as the slot (word) of its ref and meta in its parent's entry.
+  let slot = pairs.rootSlot;
+  let sp = 0;
+  for (;;) {
+    const ref = u32[slot];
+    const meta = u32[slot | 1];
+    if (meta >= 4) {
+      nLeaf++;
+      nTri += testLeaf(tris, prims, ref, ref + (meta >>> 2), moller, anyHit);
+      limit = hitF[3];
+      if (anyHit && hitI[0] >= 0) break;
+    } else {
+      nInner++;
+      const e = ref << 4;
+      // Left child box (words e .. e+5).
+      let i = e | cx;
+      let tn = tMin;
+      let tf = Infinity;
+      let t = (f32[i] - onX) * idx;
+      if (t > tn) tn = t;
+      t = (f32[i ^ 1] - ofX) * idx;
+      if (t < tf) tf = t;
+      i = e | cy;
+      t = (f32[i] - onY) * idy;
+      if (t > tn) tn = t;
+      t = (f32[i ^ 1] - ofY) * idy;
+      if (t < tf) tf = t;
+      i = e | cz;
+      t = (f32[i] - onZ) * idz;
+      if (t > tn) tn = t;
+      t = (f32[i ^ 1] - ofZ) * idz;
+      if (t < tf) tf = t;
+      tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
+      if (tf > limit) tf = limit;
+      const tl = tn <= tf ? tn : Infinity;
+      // Right child box (words e+8 .. e+13).
+      const r = e | 8;
+      i = r | cx;
+      tn = tMin;
+      tf = Infinity;
+      t = (f32[i] - onX) * idx;
+      if (t > tn) tn = t;
+      t = (f32[i ^ 1] - ofX) * idx;
+      if (t < tf) tf = t;
+      i = r | cy;
+      t = (f32[i] - onY) * idy;
+      if (t > tn) tn = t;
+      t = (f32[i ^ 1] - ofY) * idy;
+      if (t < tf) tf = t;
+      i = r | cz;
+      t = (f32[i] - onZ) * idz;
+      if (t > tn) tn = t;
+      t = (f32[i ^ 1] - ofZ) * idz;
+      if (t < tf) tf = t;
+      tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
+      if (tf > limit) tf = limit;
+      const tr = tn <= tf ? tn : Infinity;
+      if (tl !== Infinity) {
+        if (tr !== Infinity) {
+          if (sp === sRef.length) {
+            growStack();
+            sRef = stackRef;
+            sT = stackT;
+          }
+          // Nearer child first; the left one on a tie.
+          if (tr < tl) {
+            sRef[sp] = e | 6;
+            sT[sp++] = tl;
+            slot = e | 14;
+          } else {
+            sRef[sp] = e | 14;
+            sT[sp++] = tr;
+            slot = e | 6;
+          }
+        } else slot = e | 6;
+        continue;
+      } else if (tr !== Infinity) {
+        slot = e | 14;
+        continue;
+      }
+    }
+    // Pop the nearest pending subtree whose entry is not beyond the closest hit so far.
+    let found = false;
+    while (sp > 0) {
+      sp--;
+      if (sT[sp] <= limit) {
+        slot = sRef[sp];
+        found = true;
+        break;
+      }
+    }
+    if (!found) break;
+  }
+  cBox = 1 + 2 * nInner;
+  cTri = nTri;
+  cNodes = nInner + nLeaf;
 }
 
 /** Largest coordinate magnitude of the root box (0 for an empty tree): scales the box padding of prepareRay. */
@@ -327,13 +518,13 @@ export function closestHit(bvh: BVH, mesh: Mesh, ray: Ray, hit: Hit, options?: Q
     return missHit(hit);
   }
   const tris = trianglesOf(bvh, mesh);
-  traverse(bvh, tris, options?.triangle === 'moller', false);
+  traverseNodes(bvh, tris, options?.triangle === 'moller', false);
   addCounters(options?.counters);
-  if (resK < 0) return missHit(hit);
-  hit.t = resT;
-  hit.prim = bvh.primIndices[resK];
-  hit.u = resU;
-  hit.v = resV;
+  if (hitI[0] < 0) return missHit(hit);
+  hit.t = hitF[0];
+  hit.prim = hitI[1];
+  hit.u = hitF[1];
+  hit.v = hitF[2];
   return true;
 }
 
@@ -343,14 +534,16 @@ export function anyHit(bvh: BVH, mesh: Mesh, ray: Ray, options?: QueryOptions): 
     return false;
   }
   const tris = trianglesOf(bvh, mesh);
-  traverse(bvh, tris, options?.triangle === 'moller', true);
+  traverseNodes(bvh, tris, options?.triangle === 'moller', true);
   addCounters(options?.counters);
-  return resK >= 0;
+  return hitI[0] >= 0;
 }
 
 /**
  * Closest hits of many rays: `rays` holds 6 floats per ray (origin, direction), tMin 0, tMax Infinity.
- * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
+ * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits. Walks the tree's
+ * child-pair entries (made on the first batch of a tree, ~31 MB and ~140 ms for the 871k dragon; see
+ * docs/performance.md) unless options.childPairs is false; results and counts are the same either way.
  */
 export function traceClosestBatch(
   bvh: BVH,
@@ -360,12 +553,24 @@ export function traceClosestBatch(
   outPrim: Int32Array,
   options?: QueryOptions,
 ): number {
+  const pairs = bvh.nodeCount > 0 && options?.childPairs !== false ? pairsOf(bvh) : null;
+  return traceBatch(bvh, mesh, rays, outT, outPrim, options, pairs);
+}
+
+function traceBatch(
+  bvh: BVH,
+  mesh: Mesh,
+  rays: Float32Array,
+  outT: Float32Array,
+  outPrim: Int32Array,
+  options: QueryOptions | undefined,
+  pairs: ChildPairs | null,
+): number {
   const n = (rays.length / 6) | 0;
   if (outT.length < n || outPrim.length < n) throw new RangeError(`output arrays hold fewer than ${n} rays`);
   const tris = trianglesOf(bvh, mesh);
   const moller = options?.triangle === 'moller';
   const counters = options?.counters;
-  const prims = bvh.primIndices;
   const scale = sceneScale(bvh);
   let hits = 0;
   for (let i = 0; i < n; i++) {
@@ -375,11 +580,12 @@ export function traceClosestBatch(
       outPrim[i] = -1;
       continue;
     }
-    traverse(bvh, tris, moller, false);
+    if (pairs !== null) traversePairs(bvh, pairs, tris, moller, false);
+    else traverseNodes(bvh, tris, moller, false);
     addCounters(counters);
-    if (resK >= 0) {
-      outT[i] = resT;
-      outPrim[i] = prims[resK];
+    if (hitI[0] >= 0) {
+      outT[i] = hitF[0];
+      outPrim[i] = hitI[1];
       hits++;
     } else {
       outT[i] = Infinity;

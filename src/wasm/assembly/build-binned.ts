@@ -32,12 +32,7 @@ const COUNTS2_OFF: usize = COUNTS_OFF + <usize>(3 * MAX_BINS) * 4;
 const TWO_SET_MIN: u32 = 64;
 const RIGHT_OFF: usize = COUNTS2_OFF + <usize>(3 * MAX_BINS) * 4;
 const BSTACK_OFF: usize = RIGHT_OFF + <usize>MAX_BINS * 8;
-// Side stack of precomputed child bounds, one 96 B entry per work-stack slot below BSTACK_CAP:
-//   +0 node min (f32x4, lane 3 unused)  +16 node max  +32 centroid min xy (f64x2)  +48 centroid max xy
-//   +64 centroid min z (f64)  +72 centroid max z  +80 valid flag (u32)
-const BSTACK_CAP: u32 = 4096;
-const BENTRY: usize = 96;
-export const BINNED_SCRATCH_BYTES: usize = BSTACK_OFF + <usize>BSTACK_CAP * BENTRY;
+export const BINNED_SCRATCH_BYTES: usize = BSTACK_OFF + <usize>C.BSTACK_BYTES;
 
 // Fused accumulators of the partition pass (L = left child, R = right child).
 let lMin: v128 = f32x4.splat(0),
@@ -53,48 +48,6 @@ let lczMin: f64 = 0,
   rczMin: f64 = 0,
   rczMax: f64 = 0;
 
-/** Stores fused child bounds at side-stack slot `slot` (beyond BSTACK_CAP the child rescans). */
-function storeChildBounds(
-  bstack: usize,
-  slot: u32,
-  mn: v128,
-  mx: v128,
-  cmn: v128,
-  cmx: v128,
-  czmn: f64,
-  czmx: f64,
-): void {
-  if (slot >= BSTACK_CAP) return;
-  const e = bstack + <usize>slot * BENTRY;
-  v128.store(e, mn);
-  v128.store(e, mx, 16);
-  v128.store(e, cmn, 32);
-  v128.store(e, cmx, 48);
-  store<f64>(e, czmn, 64);
-  store<f64>(e, czmx, 72);
-  store<u32>(e, 1, 80);
-}
-
-/** Loads the fused bounds of side-stack slot `slot` into the builder globals; false when it must rescan. */
-function loadChildBounds(bstack: usize, slot: u32): bool {
-  if (slot >= BSTACK_CAP) return false;
-  const e = bstack + <usize>slot * BENTRY;
-  if (load<u32>(e, 80) == 0) return false;
-  C.nbx0 = <f64>load<f32>(e);
-  C.nby0 = <f64>load<f32>(e, 4);
-  C.nbz0 = <f64>load<f32>(e, 8);
-  C.nbx1 = <f64>load<f32>(e, 16);
-  C.nby1 = <f64>load<f32>(e, 20);
-  C.nbz1 = <f64>load<f32>(e, 24);
-  C.cbx0 = load<f64>(e, 32);
-  C.cby0 = load<f64>(e, 40);
-  C.cbx1 = load<f64>(e, 48);
-  C.cby1 = load<f64>(e, 56);
-  C.cbz0 = load<f64>(e, 64);
-  C.cbz1 = load<f64>(e, 72);
-  return true;
-}
-
 function halfArea(dx: f64, dy: f64, dz: f64): f64 {
   return dx * dy + dy * dz + dz * dx;
 }
@@ -109,9 +62,9 @@ function boxCost(mn: v128, mx: v128, n: u32): f64 {
 }
 
 function binOf(c: f64, cmin: f64, k: f64, B1: i32): i32 {
-  let b = Math.floor((c - cmin) * k);
-  if (b > <f64>B1) b = <f64>B1;
-  return <i32>b;
+  // Truncation is floor here: the scaled offset is >= 0 and finite (k <= 256 / the smallest f32 centroid gap).
+  const b = <i32>((c - cmin) * k);
+  return b < B1 ? b : B1;
 }
 
 function addToBin(bin: usize, r: usize, simd: bool): void {
@@ -147,7 +100,7 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
     const parent = load<i32>(se, 8);
     const depth = load<u32>(se, 12);
     const node = C.allocNode(parent, depth);
-    if (!loadChildBounds(bstack, C.sp)) C.scanBounds(first, count);
+    if (!C.loadChildBounds(bstack, C.sp)) C.scanBounds(first, count);
     C.writeNodeBounds(node);
     if (count == 1) {
       C.makeLeaf(node, first, count);
@@ -366,15 +319,15 @@ export function buildBinned(n: u32, maxLeaf: u32, Bmax: i32, ct: f64, ci: f64, s
       nLeft = <u32>((i - rBegin) / C.REC_BYTES);
       C.writeInner(node, bestAxis);
       // Right child goes to work-stack slot sp, left child to sp + 1 (pushed below in that order).
-      storeChildBounds(bstack, C.sp, rMin, rMax, rcMin, rcMax, rczMin, rczMax);
-      storeChildBounds(bstack, C.sp + 1, lMin, lMax, lcMin, lcMax, lczMin, lczMax);
+      C.storeChildBounds(bstack, C.sp, rMin, rMax, rcMin, rcMax, rczMin, rczMax);
+      C.storeChildBounds(bstack, C.sp + 1, lMin, lMax, lcMin, lcMax, lczMin, lczMax);
       C.push(first + nLeft, count - nLeft, <i32>node, depth + 1);
       C.push(first, nLeft, <i32>node, depth + 1);
       continue;
     }
     // Fallback split: the children rescan.
-    if (C.sp < BSTACK_CAP) store<u32>(bstack + <usize>C.sp * BENTRY, 0, 80);
-    if (C.sp + 1 < BSTACK_CAP) store<u32>(bstack + <usize>(C.sp + 1) * BENTRY, 0, 80);
+    if (C.sp < C.BSTACK_CAP) store<u32>(bstack + <usize>C.sp * C.BENTRY, 0, 80);
+    if (C.sp + 1 < C.BSTACK_CAP) store<u32>(bstack + <usize>(C.sp + 1) * C.BENTRY, 0, 80);
     C.push(first + nLeft, count - nLeft, <i32>node, depth + 1);
     C.push(first, nLeft, <i32>node, depth + 1);
   }

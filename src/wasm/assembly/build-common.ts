@@ -267,3 +267,52 @@ function siftDown(base: usize, start: u32, n: u32): void {
     root = child;
   }
 }
+
+// Side stack of precomputed child bounds, one 96 B entry per work-stack slot below BSTACK_CAP:
+//   +0 node min (f32x4, lane 3 unused)  +16 node max  +32 centroid min xy (f64x2)  +48 centroid max xy
+//   +64 centroid min z (f64)  +72 centroid max z  +80 valid flag (u32)
+export const BSTACK_CAP: u32 = 4096;
+export const BENTRY: usize = 96;
+export const BSTACK_BYTES: usize = <usize>BSTACK_CAP * BENTRY;
+
+/** Stores fused child bounds at side-stack slot `slot` (beyond BSTACK_CAP the child rescans). */
+export function storeChildBounds(
+  bstack: usize,
+  slot: u32,
+  mn: v128,
+  mx: v128,
+  cmn: v128,
+  cmx: v128,
+  czmn: f64,
+  czmx: f64,
+): void {
+  if (slot >= BSTACK_CAP) return;
+  const e = bstack + <usize>slot * BENTRY;
+  v128.store(e, mn);
+  v128.store(e, mx, 16);
+  v128.store(e, cmn, 32);
+  v128.store(e, cmx, 48);
+  store<f64>(e, czmn, 64);
+  store<f64>(e, czmx, 72);
+  store<u32>(e, 1, 80);
+}
+
+/** Loads the fused bounds of side-stack slot `slot` into the builder globals; false when it must rescan. */
+export function loadChildBounds(bstack: usize, slot: u32): bool {
+  if (slot >= BSTACK_CAP) return false;
+  const e = bstack + <usize>slot * BENTRY;
+  if (load<u32>(e, 80) == 0) return false;
+  nbx0 = <f64>load<f32>(e);
+  nby0 = <f64>load<f32>(e, 4);
+  nbz0 = <f64>load<f32>(e, 8);
+  nbx1 = <f64>load<f32>(e, 16);
+  nby1 = <f64>load<f32>(e, 20);
+  nbz1 = <f64>load<f32>(e, 24);
+  cbx0 = load<f64>(e, 32);
+  cby0 = load<f64>(e, 40);
+  cbx1 = load<f64>(e, 48);
+  cby1 = load<f64>(e, 56);
+  cbz0 = load<f64>(e, 64);
+  cbz1 = load<f64>(e, 72);
+  return true;
+}

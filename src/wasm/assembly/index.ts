@@ -11,7 +11,9 @@ export {
   counter,
   setAux,
   setSimdBoxes,
+  touchSinkValue,
 } from './trace';
+export { traceRays, heatmapRows } from './rays';
 export {
   refitNodes,
   refitFromPositions,
@@ -23,4 +25,5 @@ export {
 export { prepareRecords, extractPrims, beginBuild, lastMaxDepth } from './build-common';
 export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';
+export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
 export { buildAux } from './aux';

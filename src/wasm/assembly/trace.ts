@@ -1,6 +1,7 @@
 // Batch ray queries (closest hit, any hit) over a BVH in the shared node format (src/core/format.ts).
 // Rays come in as 6 f32 per ray (origin, direction) in linear memory; hits go out through outT/outPrim
-// (closest) or outHit (any): one call per batch, no per-ray JS call.
+// (closest) or outHit (any): one call per batch, no per-ray JS call. The exact per-ray queries of the page
+// (f64 rays, barycentrics and per-ray counters, heatmaps) are in rays.ts, on the same traversal loops.
 //
 // Robustness (same rules as the TypeScript core):
 // - Box test: slab test in f64 on the f32 bounds, origin padded by 2^-40 of the origin + scene magnitude and
@@ -106,7 +107,7 @@ function comp(x: f64, y: f64, z: f64, k: i32): f64 {
   return k == 0 ? x : k == 1 ? y : z;
 }
 
-/** Mirrors prepareRay: false (a miss) for a non-finite component, a zero direction or tMin > tMax. */
+/** Batch rays: loads ray r (6 f32: origin, direction) and prepares it (see prepareRay). */
 function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   const p = rays + <usize>r * 24;
   ox = <f64>load<f32>(p);
@@ -115,6 +116,25 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   dx = <f64>load<f32>(p, 12);
   dy = <f64>load<f32>(p, 16);
   dz = <f64>load<f32>(p, 20);
+  return prepareLoaded(tMin, tMax);
+}
+
+/** Prepares the ray given in doubles (the page's rays are f64: no rounding to f32). See prepareRay. */
+export function setupRay64(rox: f64, roy: f64, roz: f64, rdx: f64, rdy: f64, rdz: f64, tMin: f64, tMax: f64): bool {
+  ox = rox;
+  oy = roy;
+  oz = roz;
+  dx = rdx;
+  dy = rdy;
+  dz = rdz;
+  return prepareLoaded(tMin, tMax);
+}
+
+/**
+ * Mirrors prepareRay for the ray already in ox..dz: false (a miss) for a non-finite component, a zero direction or
+ * tMin > tMax.
+ */
+function prepareLoaded(tMin: f64, tMax: f64): bool {
   if (ox - ox != 0 || oy - oy != 0 || oz - oz != 0 || dx - dx != 0 || dy - dy != 0 || dz - dz != 0) return false;
   if (dx == 0 && dy == 0 && dz == 0) return false;
   if (!(tMin <= tMax)) return false;
@@ -146,6 +166,17 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   hiX2 = f64x2.splat(ox - pad);
   hiY2 = f64x2.splat(oy - pad);
   hiZ2 = f64x2.splat(oz - pad);
+  // The watertight shear constants wait for the ray's first leaf (setupWatertight): most rays never reach one.
+  wtReady = false;
+  return true;
+}
+
+/** Whether setupWatertight ran for the current ray. */
+let wtReady = false;
+
+/** Shear constants of the watertight test for the current ray (mirrors setupWatertight of the TS core). */
+function setupWatertight(): void {
+  wtReady = true;
   const ax = Math.abs(dx),
     ay = Math.abs(dy),
     az = Math.abs(dz);
@@ -166,7 +197,6 @@ function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
   okx = comp(ox, oy, oz, kx);
   oky = comp(ox, oy, oz, ky);
   okz = comp(ox, oy, oz, kz);
-  return true;
 }
 
 /** Mirrors farLimit: best + |best| 2 gamma(3), capped at the largest finite double. */
@@ -193,6 +223,11 @@ function vk(tri: usize, k: i32): f64 {
   return <f64>load<f32>(tri + ((<usize>k) << 2));
 }
 
+// Barycentric numerators and denominator of the last accepted triangle test (watertight: V, W, det; Moller: u, w, 1).
+let hitNumU: f64 = 0,
+  hitNumV: f64 = 0,
+  hitDet: f64 = 1;
+
 /** Watertight distance (mirrors intersectRayTriangleWatertight), or NaN on a miss. */
 function hitWatertight(tri: usize, tMax: f64): f64 {
   const az = vk(tri, kz) - okz;
@@ -216,6 +251,9 @@ function hitWatertight(tri: usize, tMax: f64): f64 {
   if (t - t != 0) t = sz * ((U * az + V * bz + W * cz) / det);
   if (!(t >= rayTMin && t <= tMax && t < Infinity)) return NaN;
   if (zeroArea(tri)) return NaN;
+  hitNumU = V;
+  hitNumV = W;
+  hitDet = det;
   return t;
 }
 
@@ -249,7 +287,45 @@ function hitMoller(tri: usize, tMax: f64): f64 {
   const t = (e2x * qx + e2y * qy + e2z * qz) * inv;
   if (!(t >= rayTMin && t <= tMax && t < Infinity)) return NaN;
   if (zeroArea(tri)) return NaN;
+  hitNumU = u;
+  hitNumV = w;
+  hitDet = 1;
   return t;
+}
+
+/**
+ * Barycentrics of the last traversal's hit (resK, resT), by re-running its triangle test: the same arithmetic on the
+ * same inputs gives the same values, so u, v equal what the TS core stores (watertight V/det, W/det; Moller u, w).
+ * The traversal loops only keep the numerators of each accepted test (three stores, no division), so the batch
+ * kernels, which never ask for barycentrics, pay next to nothing for them.
+ */
+export function hitBarycentrics(tri: usize, test: i32): void {
+  const tp = tri + <usize>resK * 36;
+  if (test == TEST_WATERTIGHT && !wtReady) setupWatertight();
+  const t = test == TEST_WATERTIGHT ? hitWatertight(tp, resT) : hitMoller(tp, resT);
+  if (t == t) {
+    resU = hitNumU / hitDet;
+    resV = hitNumV / hitDet;
+  } else {
+    resU = NaN;
+    resV = NaN;
+  }
+}
+
+/** Leaf-order primitive slot of the last traversal's hit, -1 on a miss. */
+export function lastHitSlot(): i32 {
+  return resK;
+}
+/** Distance of the last traversal's hit (Infinity on a miss). */
+export function lastHitT(): f64 {
+  return resT;
+}
+/** Barycentrics set by hitBarycentrics. */
+export function lastHitU(): f64 {
+  return resU;
+}
+export function lastHitV(): f64 {
+  return resV;
 }
 
 /**
@@ -293,9 +369,38 @@ export function counter(i: i32): f64 {
   return 0;
 }
 
-// Result of the last traverse(): leaf-order primitive slot (-1 on a miss) and distance.
+// Result of the last traverse(): leaf-order primitive slot (-1 on a miss) and distance; barycentrics once
+// hitBarycentrics ran.
 let resK: i32 = -1;
 let resT: f64 = Infinity;
+let resU: f64 = 0,
+  resV: f64 = 0;
+
+/** Sets the scene magnitude for the box padding (sceneScale() of the TS core) before single rays (rays.ts). */
+export function setSceneScale(scale: f64): void {
+  sceneScale = scale;
+}
+
+/**
+ * One prepared ray (setupRay64) through the tree, counting: the counters are reset first, so afterwards counter(0..2)
+ * are this ray's own box tests, triangle tests and visited nodes, counted exactly as the TS core counts them.
+ */
+export function traverseOneCounted(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  stack: usize,
+  test: i32,
+  tMax: f64,
+  anyHit: bool,
+): void {
+  cBox = 0;
+  cTri = 0;
+  cNodes = 0;
+  if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, true);
+  else traverse(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, true);
+}
 
 /**
  * Mirrors traverse() of src/core/query/traverse.ts step for step (nearer child first by entry distance, the far
@@ -336,6 +441,7 @@ function traverse(
     const link = load<u32>(base, W_LINK_OFF);
     if (meta >= 4) {
       const end = link + (meta >>> 2);
+      if (test == TEST_WATERTIGHT && !wtReady) setupWatertight();
       let stop = false;
       for (let k: u32 = link; k < end; k++) {
         if (counting) nTri += 1;
@@ -415,6 +521,12 @@ function traverse(
 /** Entries of aux.ts for the current batch (0: traverse the nodes directly). */
 let auxBase: usize = 0;
 
+/** Where traverseAux's early child loads end up (kept so the optimizer does not drop them). */
+let touchSink: u32 = 0;
+export function touchSinkValue(): u32 {
+  return touchSink;
+}
+
 export function setAux(ptr: usize): void {
   auxBase = ptr;
 }
@@ -473,10 +585,12 @@ function traverseAux(
   let meta = load<u32>(nodes, W_META_OFF);
   let ref: u32 = meta >>> 2 != 0 ? load<u32>(nodes, W_LINK_OFF) : 0;
   let sp: usize = 0;
+  let touched: u32 = 0;
   while (true) {
     if (counting) nNodes += 1;
     if (meta >= 4) {
       const end = ref + (meta >>> 2);
+      if (test == TEST_WATERTIGHT && !wtReady) setupWatertight();
       let stop = false;
       for (let k: u32 = ref; k < end; k++) {
         if (counting) nTri += 1;
@@ -500,6 +614,15 @@ function traverseAux(
       if (anyHit && stop) break;
     } else {
       const e = aux + <usize>ref * AUX_BYTES;
+      // Touch both children's data now (their entry, or a leaf's first triangle): the loads do not depend on the
+      // box test below, so their cache misses overlap with it instead of following it.
+      const lRef = load<u32>(e, 48),
+        lMeta = load<u32>(e, 52),
+        rRef = load<u32>(e, 56),
+        rMeta = load<u32>(e, 60);
+      const la = lMeta >= 4 ? tri + <usize>lRef * 36 : aux + <usize>lRef * AUX_BYTES;
+      const ra = rMeta >= 4 ? tri + <usize>rRef * 36 : aux + <usize>rRef * AUX_BYTES;
+      touched ^= load<u32>(la) ^ load<u32>(ra);
       const mnXY = v128.load(e);
       const mnZmxX = v128.load(e, 16);
       const mxYZ = v128.load(e, 32);
@@ -565,6 +688,7 @@ function traverseAux(
     }
     if (!found) break;
   }
+  touchSink ^= touched;
   if (counting) {
     cBox += nBox;
     cTri += nTri;
