@@ -54,10 +54,16 @@ try {
   );
   const t2 = Date.now();
   await page.getByTestId('ray-cast').click();
-  await page.waitForFunction(() => {
-    const s = window.__bvhlab?.app();
-    return s && s.recorded && s.length > 0;
-  });
+  // Poll on a timer, not on animation frames: SwiftShader takes seconds per frame of a 2M-triangle scene, which
+  // would be measured instead of the recording.
+  await page.waitForFunction(
+    () => {
+      const s = window.__bvhlab?.app();
+      return s && s.recorded && s.length > 0;
+    },
+    null,
+    { polling: 20 },
+  );
   await page.keyboard.press('End');
   console.log(
     `torus-knot-2m ray: recorded in ${Date.now() - t2} ms; box tests ${await text(page, 'ray-box-tests')}, ` +

@@ -61,7 +61,15 @@ export interface WasmRays {
   closestHit(bvh: BVH, ray: Ray, hit: Hit, options?: WasmQueryOptions): boolean;
   anyHit(bvh: BVH, ray: Ray, options?: WasmQueryOptions): boolean;
   heatmap(bvh: BVH, req: HeatmapRequest): HeatmapResult;
+  /**
+   * Makes the tree resident and lays out its traversal entries now (what the first query would do: about 0.4 s of
+   * fresh memory for a 2M-triangle tree), so the worker can do it while the user looks at the new scene.
+   */
+  warmUp(bvh: BVH): void;
 }
+
+/** Any ray: warmUp only needs a query to run, not its answer. */
+const WARM_UP_RAY: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 1, tMin: 0, tMax: Infinity };
 
 export interface WasmEngine extends Engine {
   readonly name: 'wasm';
@@ -80,6 +88,7 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
     closestHit: (bvh, ray, hit, options) => core.closestHit(bvh, null, ray, hit, options),
     anyHit: (bvh, ray, options) => core.anyHit(bvh, null, ray, options),
     heatmap: (bvh, req) => core.heatmap(bvh, null, req),
+    warmUp: (bvh) => void core.anyHit(bvh, null, WARM_UP_RAY),
   };
   return {
     name: 'wasm',

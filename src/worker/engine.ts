@@ -27,6 +27,8 @@ export interface RayEngine {
   closestHit(bvh: BVH, ray: Ray, hit: Hit, options: QueryOptions): boolean;
   anyHit(bvh: BVH, ray: Ray, options: QueryOptions): boolean;
   heatmap(bvh: BVH, req: HeatmapRequest): HeatmapResult;
+  /** Prepares the tree for queries ahead of the first one (optional work; the TS core needs none). */
+  warmUp(bvh: BVH): void;
 }
 
 export interface Engine {
@@ -45,6 +47,7 @@ export const tsRays: RayEngine = {
   closestHit: (bvh, ray, hit, options) => closestHit(bvh, EMPTY_MESH, ray, hit, options),
   anyHit: (bvh, ray, options) => anyHit(bvh, EMPTY_MESH, ray, options),
   heatmap: (bvh, req) => computeHeatmap(bvh, EMPTY_MESH, req),
+  warmUp: () => {},
 };
 
 export const tsEngine: Engine = {
@@ -64,6 +67,7 @@ function raysOf(made: { rays?: unknown }): RayEngine | null {
     closestHit: (bvh, ray, hit, options) => q.closestHit(bvh, ray, hit, options),
     anyHit: (bvh, ray, options) => q.anyHit(bvh, ray, options),
     heatmap: (bvh, req) => q.heatmap(bvh, req),
+    warmUp: typeof r.warmUp === 'function' ? (bvh) => q.warmUp(bvh) : () => {},
   };
 }
 

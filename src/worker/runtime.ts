@@ -214,6 +214,9 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       boxes: boxSetOf(bvh),
       stats,
     });
+    // Warm the WASM ray engine while the user looks at the new scene: its first query lays out the traversal
+    // entries (about 0.4 s of fresh memory on a 2M-triangle mesh), which would otherwise delay the first cast ray.
+    answerRays(scene, job.gen, (r) => r.warmUp(bvh));
   }
 
   /**
