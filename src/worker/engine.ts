@@ -27,7 +27,7 @@ export interface RayEngine {
   closestHit(bvh: BVH, ray: Ray, hit: Hit, options: QueryOptions): boolean;
   anyHit(bvh: BVH, ray: Ray, options: QueryOptions): boolean;
   heatmap(bvh: BVH, req: HeatmapRequest): HeatmapResult;
-  /** Prepares the tree for queries ahead of the first one (optional work; the TS core needs none). */
+  /** Prepares the tree for queries ahead of the first one (its traversal entries). */
   warmUp(bvh: BVH): void;
 }
 
@@ -41,13 +41,16 @@ export interface Engine {
 
 /** Queries read the tree's leaf-ordered triangle copy; the mesh itself has been transferred to the page. */
 const EMPTY_MESH: Mesh = { positions: new Float32Array(0), indices: null };
+/** Any ray: a warm-up only needs a query to run, not its answer. */
+const WARM_UP_RAY: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 1, tMin: 0, tMax: Infinity };
 
 export const tsRays: RayEngine = {
   name: 'ts',
   closestHit: (bvh, ray, hit, options) => closestHit(bvh, EMPTY_MESH, ray, hit, options),
   anyHit: (bvh, ray, options) => anyHit(bvh, EMPTY_MESH, ray, options),
   heatmap: (bvh, req) => computeHeatmap(bvh, EMPTY_MESH, req),
-  warmUp: () => {},
+  // The first query of a tree lays out its traversal entries (src/core/query/child-pairs.ts): do it now.
+  warmUp: (bvh) => void anyHit(bvh, EMPTY_MESH, WARM_UP_RAY),
 };
 
 export const tsEngine: Engine = {

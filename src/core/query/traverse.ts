@@ -6,10 +6,10 @@
  * Ties: among triangles hit at exactly the same t, the lowest input triangle index wins (as in brute force), so
  * results do not depend on the tree.
  *
- * Two walks with identical results and counts, sharing testLeaf: traverseNodes over the node format (closestHit,
- * anyHit) and traversePairs over the child-pair entries (traceClosestBatch; child-pairs.ts), which reads one cache
- * line per inner node instead of two nodes but keeps a copy of the boxes that an in-place refit must drop
- * (invalidateTraversalCache; both refits call it). See docs/performance.md for what was measured.
+ * Every query walks the tree's child-pair entries (child-pairs.ts: one 64-byte entry per inner node with both
+ * children's boxes, made on a tree's first query, about 31 MB and 140 ms for the 871k dragon), which reads one cache
+ * line per inner node instead of two nodes; it copies the boxes, so code that rewrites a tree's boxes in place must
+ * drop it (invalidateTraversalCache; both refits call it). See docs/performance.md for what was measured.
  */
 import { gatherLeafTriangles } from '../build/common';
 import type { BVH, Mesh, TriangleTest } from '../types';
@@ -49,11 +49,6 @@ export interface QueryOptions {
   triangle?: TriangleTest;
   /** When given, the counts of this query are ADDED to it. */
   counters?: TraversalCounters | null;
-  /**
-   * Batch queries only: walk the child-pair entries (default true; child-pairs.ts, made once per tree) or the nodes
-   * themselves (false; same results and counts, kept to measure what the entries buy).
-   */
-  childPairs?: boolean;
 }
 
 const pr = new PreparedRay();
@@ -90,7 +85,7 @@ function trianglesOf(bvh: BVH, mesh: Mesh): Float32Array {
   return tris;
 }
 
-// Child-pair entries (child-pairs.ts) of the trees traced in batches. A WeakMap: a dropped tree drops its entries.
+// Child-pair entries (child-pairs.ts) of the trees queried. A WeakMap: a dropped tree drops its entries.
 const pairCache = new WeakMap<BVH, ChildPairs>();
 
 /** The child-pair entries of a tree, made on its first child-pair batch (one lookup per batch, not per ray). */
@@ -104,9 +99,9 @@ function pairsOf(bvh: BVH): ChildPairs {
 }
 
 /**
- * Drops the copy of a tree's boxes that traceClosestBatch keeps (child-pairs.ts). Code that rewrites the boxes of an
- * existing tree in place must call it (both refits do), or later batches would trace the old boxes; the next batch
- * then copies the new ones. The single-ray queries read the nodes directly and need nothing.
+ * Drops the copy of a tree's boxes that the queries keep (child-pairs.ts). Code that rewrites the boxes of an
+ * existing tree in place must call it (both refits do), or later queries would trace the old boxes; the next query
+ * then copies the new ones.
  */
 export function invalidateTraversalCache(bvh: BVH): void {
   pairCache.delete(bvh);
@@ -217,142 +212,10 @@ function acceptHit(k: number, prim: number, t: number, u: number, v: number): vo
 }
 
 /**
- * Closest hit of the prepared ray `pr` over the node format; sets hitF/hitI and the counts. `anyHit` stops at the
- * first accepted hit. Used by the single-ray queries (no derived copy of the boxes, so nothing can go stale).
- */
-function traverseNodes(bvh: BVH, tris: Float32Array, moller: boolean, anyHit: boolean): void {
-  const f32 = bvh.f32;
-  const u32 = bvh.u32;
-  const prims = bvh.primIndices;
-  let sRef = stackRef;
-  let sT = stackT;
-  // Ray constants in locals: the box tests below are intersectRayAABB inlined by hand (same arithmetic). A node's
-  // words are its first word (a multiple of 8) OR the word number: no overflow-checked additions in V8.
-  const tMin = pr.tMin;
-  const idx = pr.idx;
-  const idy = pr.idy;
-  const idz = pr.idz;
-  const onX = pr.onX;
-  const onY = pr.onY;
-  const onZ = pr.onZ;
-  const ofX = pr.ofX;
-  const ofY = pr.ofY;
-  const ofZ = pr.ofZ;
-  const nx = pr.nearX;
-  const ny = pr.nearY + 1;
-  const nz = pr.nearZ + 2;
-  const fx = 3 - pr.nearX;
-  const fy = 4 - pr.nearY;
-  const fz = 5 - pr.nearZ;
-  resetHit(pr.tMax);
-  let limit = hitF[3];
-  let nInner = 0;
-  let nLeaf = 0;
-  let nTri = 0;
-  if (bvh.nodeCount === 0 || intersectRayAABB(pr, f32, 0, limit) === Infinity) {
-    cBox = bvh.nodeCount === 0 ? 0 : 1;
-    cTri = 0;
-    cNodes = 0;
-    return;
-  }
-  let node = 0;
-  let sp = 0;
-  for (;;) {
-    const o = node << 3;
-    const meta = u32[o | 7];
-    if (meta >= 4) {
-      nLeaf++;
-      const first = u32[o | 6];
-      nTri += testLeaf(tris, prims, first, first + (meta >>> 2), moller, anyHit);
-      limit = hitF[3];
-      if (anyHit && hitI[0] >= 0) break;
-    } else {
-      nInner++;
-      const left = node + 1;
-      const right = u32[o | 6];
-      // Left child box.
-      let b = left << 3;
-      let tn = tMin;
-      let tf = Infinity;
-      let t = (f32[b | nx] - onX) * idx;
-      if (t > tn) tn = t;
-      t = (f32[b | fx] - ofX) * idx;
-      if (t < tf) tf = t;
-      t = (f32[b | ny] - onY) * idy;
-      if (t > tn) tn = t;
-      t = (f32[b | fy] - ofY) * idy;
-      if (t < tf) tf = t;
-      t = (f32[b | nz] - onZ) * idz;
-      if (t > tn) tn = t;
-      t = (f32[b | fz] - ofZ) * idz;
-      if (t < tf) tf = t;
-      tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
-      if (tf > limit) tf = limit;
-      const tl = tn <= tf ? tn : Infinity;
-      // Right child box.
-      b = right << 3;
-      tn = tMin;
-      tf = Infinity;
-      t = (f32[b | nx] - onX) * idx;
-      if (t > tn) tn = t;
-      t = (f32[b | fx] - ofX) * idx;
-      if (t < tf) tf = t;
-      t = (f32[b | ny] - onY) * idy;
-      if (t > tn) tn = t;
-      t = (f32[b | fy] - ofY) * idy;
-      if (t < tf) tf = t;
-      t = (f32[b | nz] - onZ) * idz;
-      if (t > tn) tn = t;
-      t = (f32[b | fz] - ofZ) * idz;
-      if (t < tf) tf = t;
-      tf = tf >= 0 ? tf * FAR_SCALE : tf * NEAR_SCALE;
-      if (tf > limit) tf = limit;
-      const tr = tn <= tf ? tn : Infinity;
-      if (tl !== Infinity) {
-        if (tr !== Infinity) {
-          if (sp === sRef.length) {
-            growStack();
-            sRef = stackRef;
-            sT = stackT;
-          }
-          if (tr < tl) {
-            sRef[sp] = left;
-            sT[sp++] = tl;
-            node = right;
-          } else {
-            sRef[sp] = right;
-            sT[sp++] = tr;
-            node = left;
-          }
-        } else node = left;
-        continue;
-      } else if (tr !== Infinity) {
-        node = right;
-        continue;
-      }
-    }
-    // Pop the nearest pending subtree whose entry is not beyond the closest hit so far.
-    let found = false;
-    while (sp > 0) {
-      sp--;
-      if (sT[sp] <= limit) {
-        node = sRef[sp];
-        found = true;
-        break;
-      }
-    }
-    if (!found) break;
-  }
-  // Box tests: the root's, then both children of every inner node visited.
-  cBox = 1 + 2 * nInner;
-  cTri = nTri;
-  cNodes = nInner + nLeaf;
-}
-
-/**
- * traverseNodes over the child-pair entries (child-pairs.ts) instead of the nodes: the same nodes in the same
- * order with the same arithmetic, so hits and counts are identical; one cache line per inner node instead of two
- * nodes. Written for V8: entry words are the entry's first word OR a small constant (no overflow checks), and the
+ * The walk over the child-pair entries (child-pairs.ts): nearer child first by entry distance, boxes entered beyond
+ * the closest hit so far pruned; one cache line per inner node instead of two nodes. The instrumented walk of
+ * src/core/record visits the same nodes in the same order with the same arithmetic over the node format, so hits
+ * and counts are identical. Written for V8: entry words are the entry's first word OR a small constant (no overflow checks), and the
  * far plane of an axis is the near one's word XOR 1.
  */
 function traversePairs(bvh: BVH, pairs: ChildPairs, tris: Float32Array, moller: boolean, anyHit: boolean): void {
@@ -518,7 +381,7 @@ export function closestHit(bvh: BVH, mesh: Mesh, ray: Ray, hit: Hit, options?: Q
     return missHit(hit);
   }
   const tris = trianglesOf(bvh, mesh);
-  traverseNodes(bvh, tris, options?.triangle === 'moller', false);
+  traversePairs(bvh, pairsOf(bvh), tris, options?.triangle === 'moller', false);
   addCounters(options?.counters);
   if (hitI[0] < 0) return missHit(hit);
   hit.t = hitF[0];
@@ -534,16 +397,14 @@ export function anyHit(bvh: BVH, mesh: Mesh, ray: Ray, options?: QueryOptions): 
     return false;
   }
   const tris = trianglesOf(bvh, mesh);
-  traverseNodes(bvh, tris, options?.triangle === 'moller', true);
+  traversePairs(bvh, pairsOf(bvh), tris, options?.triangle === 'moller', true);
   addCounters(options?.counters);
   return hitI[0] >= 0;
 }
 
 /**
  * Closest hits of many rays: `rays` holds 6 floats per ray (origin, direction), tMin 0, tMax Infinity.
- * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits. Walks the tree's
- * child-pair entries (made on the first batch of a tree, ~31 MB and ~140 ms for the 871k dragon; see
- * docs/performance.md) unless options.childPairs is false; results and counts are the same either way.
+ * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
  */
 export function traceClosestBatch(
   bvh: BVH,
@@ -553,8 +414,7 @@ export function traceClosestBatch(
   outPrim: Int32Array,
   options?: QueryOptions,
 ): number {
-  const pairs = bvh.nodeCount > 0 && options?.childPairs !== false ? pairsOf(bvh) : null;
-  return traceBatch(bvh, mesh, rays, outT, outPrim, options, pairs);
+  return traceBatch(bvh, mesh, rays, outT, outPrim, options, pairsOf(bvh));
 }
 
 function traceBatch(
@@ -564,7 +424,7 @@ function traceBatch(
   outT: Float32Array,
   outPrim: Int32Array,
   options: QueryOptions | undefined,
-  pairs: ChildPairs | null,
+  pairs: ChildPairs,
 ): number {
   const n = (rays.length / 6) | 0;
   if (outT.length < n || outPrim.length < n) throw new RangeError(`output arrays hold fewer than ${n} rays`);
@@ -580,8 +440,7 @@ function traceBatch(
       outPrim[i] = -1;
       continue;
     }
-    if (pairs !== null) traversePairs(bvh, pairs, tris, moller, false);
-    else traverseNodes(bvh, tris, moller, false);
+    traversePairs(bvh, pairs, tris, moller, false);
     addCounters(counters);
     if (hitI[0] >= 0) {
       outT[i] = hitF[0];
