@@ -1,5 +1,7 @@
 /**
- * PLY files (ASCII, binary little- and big-endian) through three.js's PLYLoader.
+ * PLY files: binary little- and big-endian through three.js's PLYLoader; ASCII read here, in the same pass that
+ * checks the body (PLYLoader splits the text into strings, which took about 7 s of the 9 s it took to drop the
+ * 871k-triangle dragon on the page; this pass reads the same values, as PLYLoader would, in a fraction of that).
  *
  * PLYLoader is lenient: it silently drops faces that are not triangles or quads, reads past the end of
  * truncated binary data (RangeError), loops over huge list counts, and stores out-of-range indices.
@@ -216,6 +218,99 @@ interface BodyScan {
   /** Binary: byte offset of vertex 0 and the vertex stride (0 if variable). */
   vertexStart: number;
   vertexStride: number;
+  /** ASCII: the mesh read during the walk (positions as PLYLoader reads them; quads split as PLYLoader does). */
+  mesh: Mesh | null;
+}
+
+/**
+ * Index, among the vertex properties, of the property PLYLoader reads for one position axis: the first of `names`
+ * that some property has, and of the properties with that name the last one (PLYLoader keys the values by name).
+ */
+function positionProperty(props: PlyProperty[], names: string[]): number {
+  for (const name of names) {
+    let at = -1;
+    for (let i = 0; i < props.length; i++) if (props[i].name === name) at = i;
+    if (at >= 0) return at;
+  }
+  return -1;
+}
+
+/** The typed arrays PLYLoader stores integer-typed positions in, by PLY type name. */
+const INT_ARRAYS: Record<string, (new (n: number) => { [i: number]: number }) | undefined> = {
+  int8: Int8Array,
+  char: Int8Array,
+  uint8: Uint8Array,
+  uchar: Uint8Array,
+  int16: Int16Array,
+  short: Int16Array,
+  uint16: Uint16Array,
+  ushort: Uint16Array,
+  int32: Int32Array,
+  int: Int32Array,
+  uint32: Uint32Array,
+  uint: Uint32Array,
+};
+
+// Exact powers of ten (up to 1e22 every one is a double), for the decimal fast path.
+const POW10 = Array.from({ length: 23 }, (_, i) => Number(`1e${i}`));
+
+/**
+ * The number PLYLoader's parseFloat gives for bytes[start, end), parsed in place: a decimal with at most 15 digits
+ * and a scaled exponent within 22 is one correctly rounded multiplication or division (Clinger 1990), exactly what
+ * parseFloat returns; anything else (more digits, other exponents, "inf", "nan", junk) goes to parseFloat itself.
+ */
+function parseDecimal(bytes: Uint8Array, start: number, end: number): number {
+  let i = start;
+  let neg = false;
+  if (bytes[i] === 0x2d || bytes[i] === 0x2b) {
+    neg = bytes[i] === 0x2d;
+    i++;
+  }
+  let mant = 0;
+  let digits = 0;
+  let scale = 0;
+  let any = false;
+  for (; i < end; i++) {
+    const d = bytes[i] - 0x30;
+    if (d < 0 || d > 9) break;
+    any = true;
+    if (mant !== 0 || d !== 0) digits++;
+    mant = mant * 10 + d;
+  }
+  if (i < end && bytes[i] === 0x2e) {
+    for (i++; i < end; i++) {
+      const d = bytes[i] - 0x30;
+      if (d < 0 || d > 9) break;
+      any = true;
+      if (mant !== 0 || d !== 0) digits++;
+      mant = mant * 10 + d;
+      scale--;
+    }
+  }
+  if (any && i < end && (bytes[i] === 0x65 || bytes[i] === 0x45)) {
+    let j = i + 1;
+    let eneg = false;
+    if (bytes[j] === 0x2d || bytes[j] === 0x2b) {
+      eneg = bytes[j] === 0x2d;
+      j++;
+    }
+    let e = 0;
+    let ed = 0;
+    for (; j < end && ed < 6; j++, ed++) {
+      const d = bytes[j] - 0x30;
+      if (d < 0 || d > 9) break;
+      e = e * 10 + d;
+    }
+    if (ed > 0 && ed < 6) {
+      scale += eneg ? -e : e;
+      i = j;
+    }
+  }
+  if (any && i === end && digits <= 15 && scale >= -22 && scale <= 22) {
+    const v = scale >= 0 ? mant * POW10[scale] : mant / POW10[-scale];
+    return neg ? -v : v;
+  }
+  return parseFloat(new TextDecoder().decode(bytes.subarray(start, end)));
 }
 
 function isSpace(b: number): boolean {
@@ -274,6 +369,20 @@ function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyS
   // exist: a header claiming billions cannot make us allocate for them.
   const vertexLines = new Int32Array(Math.min(h.vertexCount, Math.floor((n - at) / 2) + 1));
   let triangles = 0;
+  // The mesh read on the way, sized by the same bound (two bytes per value at least) so a lying header cannot make
+  // us allocate more than the data could hold.
+  const vertexEl = h.elements.find((e) => e.name === 'vertex')!;
+  const posProp = POSITION_NAMES.map((names) => positionProperty(vertexEl.properties, names));
+  const posFloat = posProp.map((i) => FLOAT_TYPES.has(vertexEl.properties[i].type));
+  // PLYLoader stores all three coordinates in a typed array of the x property's type (the first property with that
+  // name): an integer type there truncates or wraps every coordinate. Do the same, so ASCII and binary files agree.
+  const xName = vertexEl.properties[posProp[0]].name;
+  const IntClass = INT_ARRAYS[vertexEl.properties.find((q) => q.name === xName)!.type];
+  const conv = IntClass ? new IntClass(1) : null;
+  const positions = new Float32Array(3 * vertexLines.length);
+  const maxTriangles = Math.min(2 * h.faceElement!.count, Math.floor((n - at) / 4) + 1);
+  const indices = new Uint32Array(3 * maxTriangles);
+  const face = [0, 0, 0, 0];
   for (const el of h.elements) {
     const isVertex = el.name === 'vertex';
     const isFace = el === h.faceElement;
@@ -286,6 +395,20 @@ function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyS
           });
         }
         if (p === 0 && isVertex && j < vertexLines.length) vertexLines[j] = tokLine;
+        if (isVertex && j < vertexLines.length) {
+          for (let a = 0; a < 3; a++) {
+            if (p !== posProp[a]) continue;
+            // PLYLoader: parseFloat for float properties, parseInt for integer ones.
+            let v = posFloat[a]
+              ? parseDecimal(bytes, tokStart, at)
+              : parseInt(new TextDecoder().decode(bytes.subarray(tokStart, at)), 10);
+            if (conv !== null) {
+              conv[0] = v;
+              v = conv[0];
+            }
+            positions[3 * j + a] = v;
+          }
+        }
         if (!prop.list) continue;
         const count = tokenInt();
         if (!(count >= 0)) {
@@ -300,7 +423,6 @@ function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyS
         }
         const isIndexList = isFace && prop.name === h.faceListName;
         if (isIndexList && (count < 3 || count > 4)) throw faceSizeError(fileName, j, count, { line: tokLine });
-        if (isIndexList) triangles += count - 2;
         for (let k = 0; k < count; k++) {
           if (!next()) {
             throw new MeshFileError(fileName, 'truncated', `${countSummary(h)}, but the data ends in ${el.name} ${j}`, {
@@ -322,11 +444,30 @@ function scanAsciiBody(fileName: string, bytes: Uint8Array, h: PlyHeader): BodyS
               { line: tokLine },
             );
           }
+          face[k] = v;
         }
+        if (isIndexList && 3 * (triangles + count - 2) <= indices.length) {
+          // PLYLoader's triangulation: (0, 1, 2), and (0, 2, 3) for a quad.
+          const o = 3 * triangles;
+          indices[o] = face[0];
+          indices[o + 1] = face[1];
+          indices[o + 2] = face[2];
+          if (count === 4) {
+            indices[o + 3] = face[0];
+            indices[o + 4] = face[2];
+            indices[o + 5] = face[3];
+          }
+        }
+        if (isIndexList) triangles += count - 2;
       }
     }
   }
-  return { triangles, vertexLines, vertexStart: 0, vertexStride: 0 };
+  // (The bounds above only cap allocation: a file that passed the walk has its vertices and triangles within them.)
+  const mesh: Mesh = {
+    positions: positions.length === 3 * h.vertexCount ? positions : positions.slice(0, 3 * h.vertexCount),
+    indices: indices.length === 3 * triangles ? indices : indices.slice(0, 3 * triangles),
+  };
+  return { triangles, vertexLines, vertexStart: 0, vertexStride: 0, mesh };
 }
 
 /** Walks a binary body, checking that the data is long enough and that faces and indices are valid. */
@@ -398,13 +539,16 @@ function scanBinaryBody(fileName: string, bytes: Uint8Array, h: PlyHeader): Body
       }
     }
   }
-  return { triangles, vertexLines: null, vertexStart, vertexStride };
+  return { triangles, vertexLines: null, vertexStart, vertexStride, mesh: null };
 }
 
 export function parsePly(fileName: string, bytes: Uint8Array): Mesh {
   const header = parsePlyHeader(fileName, bytes);
   const scan =
     header.format === 'ascii' ? scanAsciiBody(fileName, bytes, header) : scanBinaryBody(fileName, bytes, header);
+  if (scan.mesh !== null) {
+    return checkMesh(fileName, scan.mesh, { vertexLine: (v) => scan.vertexLines?.[v] });
+  }
   const data =
     bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
   let geometry;
