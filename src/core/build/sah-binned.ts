@@ -46,6 +46,7 @@ const nodeBox = new Float64Array(6);
 const centroidBox = new Float64Array(6);
 const candPos = new Float64Array(MAX_BINS);
 const candCost = new Float64Array(MAX_BINS);
+const childCB = new Float64Array(12);
 
 export function buildSahBinned(mesh: Mesh, opts: ResolvedOptions, primData?: PrimData): BVH {
   const pd = primData ?? computePrimData(mesh);
@@ -304,13 +305,11 @@ function pushWithScan(
 }
 
 /**
- * Partitions the node's slots by bin(c[axis]) < split (rule 8) and pushes the right then the left child with their
- * node and centroid boxes. The children's node boxes are the unions of their bins on `axis` (the bins hold the exact
- * bounds of exactly those triangles); their centroid boxes are accumulated in the partition pass. Hoare-style: only
- * misplaced pairs are swapped (the order inside each side does not matter, rule 8).
+ * The partition loop of partitionByBin, on its own so the optimizing compiler sees only it (measured: with the
+ * pushes in the same function the loop kept being deoptimized). Returns the first right slot; the children's
+ * centroid boxes land in childCB (left min xyz, max xyz, then right).
  */
-function partitionByBin(
-  st: BuildState,
+function partitionSlots(
   idx: Uint32Array,
   wb: Float32Array,
   first: number,
@@ -320,9 +319,7 @@ function partitionByBin(
   k: number,
   B: number,
   split: number,
-  node: number,
-  depth: number,
-): void {
+): number {
   const B1 = B - 1;
   const ax = axis;
   let lcx0 = Infinity,
@@ -406,6 +403,44 @@ function partitionByBin(
     i++;
     j--;
   }
+  const c = childCB;
+  c[0] = lcx0;
+  c[1] = lcy0;
+  c[2] = lcz0;
+  c[3] = lcx1;
+  c[4] = lcy1;
+  c[5] = lcz1;
+  c[6] = rcx0;
+  c[7] = rcy0;
+  c[8] = rcz0;
+  c[9] = rcx1;
+  c[10] = rcy1;
+  c[11] = rcz1;
+  return i;
+}
+
+/**
+ * Partitions the node's slots by bin(c[axis]) < split (rule 8) and pushes the right then the left child with their
+ * node and centroid boxes. The children's node boxes are the unions of their bins on `axis` (the bins hold the exact
+ * bounds of exactly those triangles); their centroid boxes are accumulated in the partition pass. Hoare-style: only
+ * misplaced pairs are swapped (the order inside each side does not matter, rule 8).
+ */
+function partitionByBin(
+  st: BuildState,
+  idx: Uint32Array,
+  wb: Float32Array,
+  first: number,
+  count: number,
+  axis: number,
+  cmin: number,
+  k: number,
+  B: number,
+  split: number,
+  node: number,
+  depth: number,
+): void {
+  const i = partitionSlots(idx, wb, first, count, axis, cmin, k, B, split);
+  const c = childCB;
   const nLeft = i - first;
   // Child node boxes: unions of the bins [0, split) and [split, B) on the split axis.
   const bb = binBounds;
@@ -450,12 +485,12 @@ function partitionByBin(
   b[o + 3] = rx1;
   b[o + 4] = ry1;
   b[o + 5] = rz1;
-  b[o + 6] = rcx0;
-  b[o + 7] = rcy0;
-  b[o + 8] = rcz0;
-  b[o + 9] = rcx1;
-  b[o + 10] = rcy1;
-  b[o + 11] = rcz1;
+  b[o + 6] = c[6];
+  b[o + 7] = c[7];
+  b[o + 8] = c[8];
+  b[o + 9] = c[9];
+  b[o + 10] = c[10];
+  b[o + 11] = c[11];
   s = st.push(first, nLeft, node, depth + 1);
   b = st.stBox;
   o = 12 * s;
@@ -465,12 +500,12 @@ function partitionByBin(
   b[o + 3] = lx1;
   b[o + 4] = ly1;
   b[o + 5] = lz1;
-  b[o + 6] = lcx0;
-  b[o + 7] = lcy0;
-  b[o + 8] = lcz0;
-  b[o + 9] = lcx1;
-  b[o + 10] = lcy1;
-  b[o + 11] = lcz1;
+  b[o + 6] = c[0];
+  b[o + 7] = c[1];
+  b[o + 8] = c[2];
+  b[o + 9] = c[3];
+  b[o + 10] = c[4];
+  b[o + 11] = c[5];
 }
 
 /** Cost normalized by the node area (SAH relative to entering the node); the raw value when the area is 0. */
