@@ -550,26 +550,41 @@ function traverseAux(
   anyHit: bool,
   counting: bool,
 ): void {
+  if (rayTMin >= 0) walkAuxFor<bool>(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, counting);
+  else walkAuxFor<i32>(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, counting);
+}
+
+function walkAuxFor<POSMIN>(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  stack: usize,
+  test: i32,
+  tMax: f64,
+  anyHit: bool,
+  counting: bool,
+): void {
   const wt = test == TEST_WATERTIGHT;
   if (counting) {
     if (anyHit) {
-      if (wt) walkAux<bool, bool, i32>(nodes, nodeCount, prims, tri, stack, tMax);
-      else walkAux<bool, bool, bool>(nodes, nodeCount, prims, tri, stack, tMax);
-    } else if (wt) walkAux<i32, bool, i32>(nodes, nodeCount, prims, tri, stack, tMax);
-    else walkAux<i32, bool, bool>(nodes, nodeCount, prims, tri, stack, tMax);
+      if (wt) walkAux<bool, bool, i32, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
+      else walkAux<bool, bool, bool, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
+    } else if (wt) walkAux<i32, bool, i32, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
+    else walkAux<i32, bool, bool, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
   } else if (anyHit) {
-    if (wt) walkAux<bool, i32, i32>(nodes, nodeCount, prims, tri, stack, tMax);
-    else walkAux<bool, i32, bool>(nodes, nodeCount, prims, tri, stack, tMax);
-  } else if (wt) walkAux<i32, i32, i32>(nodes, nodeCount, prims, tri, stack, tMax);
-  else walkAux<i32, i32, bool>(nodes, nodeCount, prims, tri, stack, tMax);
+    if (wt) walkAux<bool, i32, i32, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
+    else walkAux<bool, i32, bool, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
+  } else if (wt) walkAux<i32, i32, i32, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
+  else walkAux<i32, i32, bool, POSMIN>(nodes, nodeCount, prims, tri, stack, tMax);
 }
 
 /**
  * The body of traverseAux, compiled once per combination of its type flags (bool = on, i32 = off; isBoolean<T>() is
  * a compile-time constant, so each copy keeps only its own branches): ANY = stop at the first hit, COUNT = add to
- * the counters, MOLLER = Moller-Trumbore instead of the watertight test.
+ * the counters, MOLLER = Moller-Trumbore instead of the watertight test, POSMIN = the ray's tMin is >= 0.
  */
-function walkAux<ANY, COUNT, MOLLER>(
+function walkAux<ANY, COUNT, MOLLER, POSMIN>(
   nodes: usize,
   nodeCount: u32,
   prims: usize,
@@ -580,6 +595,7 @@ function walkAux<ANY, COUNT, MOLLER>(
   const anyHit = isBoolean<ANY>();
   const counting = isBoolean<COUNT>();
   const test = isBoolean<MOLLER>() ? TEST_MOLLER : TEST_WATERTIGHT;
+  const posMin = isBoolean<POSMIN>();
   let best = tMax;
   let bestPrim: i32 = 0x7fffffff;
   let bestK: i32 = -1;
@@ -672,7 +688,10 @@ function walkAux<ANY, COUNT, MOLLER>(
       tB = f64x2.mul(f64x2.sub(f64x2.promote_low_f32x4(v128.shuffle<f32>(mxYZ, mxYZ, 2, 3, 2, 3)), hiZ), idZ);
       tn = f64x2.pmax(tn, v128.bitselect(tB, tA, negZ));
       tf = f64x2.pmin(tf, v128.bitselect(tA, tB, negZ));
-      tf = v128.bitselect(f64x2.mul(tf, farScale2), f64x2.mul(tf, nearScale2), f64x2.ge(tf, zero2));
+      // With tMin >= 0 a negative far distance is a miss whichever way it is scaled (tn >= 0 > tf * NEAR_SCALE), so
+      // the FAR_SCALE product alone decides the same.
+      if (posMin) tf = f64x2.mul(tf, farScale2);
+      else tf = v128.bitselect(f64x2.mul(tf, farScale2), f64x2.mul(tf, nearScale2), f64x2.ge(tf, zero2));
       tf = f64x2.pmin(tf, limit2);
       const hit = v128.bitselect(tn, inf2, f64x2.le(tn, tf));
       const tl = f64x2.extract_lane(hit, 0);
