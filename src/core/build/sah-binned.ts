@@ -55,6 +55,8 @@ export function buildSahBinned(mesh: Mesh, opts: ResolvedOptions, primData?: Pri
   const st = new BuildState(n, opts, pd);
   const idx = st.idx;
   const wb = st.wb;
+  // The same slots' bounds as raw f32 bits, for binTrianglesKeyed.
+  const wk = new Int32Array(wb.buffer, wb.byteOffset, wb.length);
   const rec = opts.recorder;
   const maxLeaf = opts.maxLeafSize;
   const ct = opts.costTraversal;
@@ -98,18 +100,23 @@ export function buildSahBinned(mesh: Mesh, opts: ResolvedOptions, primData?: Pri
     const kY = eY > 0 ? B / eY : 0;
     const kZ = eZ > 0 ? B / eZ : 0;
     const B1 = B - 1;
-    // Reset the bins of all three axes.
-    for (let i = 0; i < 3 * B; i++) {
-      binCount[i] = 0;
-      const o = 6 * i;
-      binBounds[o] = Infinity;
-      binBounds[o + 1] = Infinity;
-      binBounds[o + 2] = Infinity;
-      binBounds[o + 3] = -Infinity;
-      binBounds[o + 4] = -Infinity;
-      binBounds[o + 5] = -Infinity;
+    if (count <= KEYED_MAX) {
+      binTrianglesKeyed(wb, wk, first, end, B, cminX, cminY, cminZ, kX, kY, kZ);
+      decodeKeyBins(3 * B);
+    } else {
+      // Reset the bins of all three axes.
+      for (let i = 0; i < 3 * B; i++) {
+        binCount[i] = 0;
+        const o = 6 * i;
+        binBounds[o] = Infinity;
+        binBounds[o + 1] = Infinity;
+        binBounds[o + 2] = Infinity;
+        binBounds[o + 3] = -Infinity;
+        binBounds[o + 4] = -Infinity;
+        binBounds[o + 5] = -Infinity;
+      }
+      binTriangles(wb, first, end, B, cminX, cminY, cminZ, kX, kY, kZ);
     }
-    binTriangles(wb, first, end, B, cminX, cminY, cminZ, kX, kY, kZ);
     let bestCost = Infinity;
     let bestAxis = -1;
     let bestSplit = 0;
@@ -287,6 +294,145 @@ function binTriangles(
     if (y1 >= v && (y1 > v || 1 / y1 > 0)) bb[o + 4] = y1;
     v = bb[o + 5];
     if (z1 >= v && (z1 > v || 1 / z1 > 0)) bb[o + 5] = z1;
+  }
+}
+
+/** Nodes up to this many triangles are binned by binTrianglesKeyed (measured: faster up to ~4k, slower above). */
+const KEYED_MAX = 4096;
+const binKeys = new Int32Array(3 * MAX_BINS * 6);
+const keyBits = new Int32Array(1);
+const keyFloat = new Float32Array(keyBits.buffer);
+const KEY_MIN = -0x80000000;
+const KEY_MAX = 0x7fffffff;
+
+/**
+ * binTriangles for small and middle-sized nodes, without data-dependent branches. There most triangles change some
+ * bin bound, and the comparisons of binTriangles mispredict (about 80 ns per triangle against 20 ns in big nodes,
+ * where bounds rarely change). Here each f32 bound becomes an int32 key with the same order (the bits, with the
+ * magnitude bits flipped when the sign bit is set: -0 gets key -1, below +0's 0, rule 1), and each bin bound is
+ * replaced by min or max of keys written as bit operations on the comparison result, which V8 compiles without a
+ * jump. The bins are then decoded to the same f64 values binTriangles leaves (empty bins +-Infinity), so the
+ * sweeps and the tree are unchanged.
+ */
+function binTrianglesKeyed(
+  wb: Float32Array,
+  wk: Int32Array,
+  first: number,
+  end: number,
+  B: number,
+  cminX: number,
+  cminY: number,
+  cminZ: number,
+  kX: number,
+  kY: number,
+  kZ: number,
+): void {
+  const bk = binKeys;
+  const bc = binCount;
+  const nb = 3 * B;
+  for (let i = 0; i < nb; i++) {
+    bc[i] = 0;
+    const o = 6 * i;
+    bk[o] = KEY_MAX;
+    bk[o + 1] = KEY_MAX;
+    bk[o + 2] = KEY_MAX;
+    bk[o + 3] = KEY_MIN;
+    bk[o + 4] = KEY_MIN;
+    bk[o + 5] = KEY_MIN;
+  }
+  const B1 = B - 1;
+  for (let b = 6 * first, bEnd = 6 * end; b < bEnd; b += 6) {
+    let bx = ((0.5 * (wb[b] + wb[b + 3]) - cminX) * kX) | 0;
+    if (bx > B1) bx = B1;
+    let by = ((0.5 * (wb[b + 1] + wb[b + 4]) - cminY) * kY) | 0;
+    if (by > B1) by = B1;
+    let bz = ((0.5 * (wb[b + 2] + wb[b + 5]) - cminZ) * kZ) | 0;
+    if (bz > B1) bz = B1;
+    by += B;
+    bz += 2 * B;
+    bc[bx]++;
+    bc[by]++;
+    bc[bz]++;
+    let k = wk[b];
+    const x0 = k ^ ((k >> 31) & 0x7fffffff);
+    k = wk[b + 1];
+    const y0 = k ^ ((k >> 31) & 0x7fffffff);
+    k = wk[b + 2];
+    const z0 = k ^ ((k >> 31) & 0x7fffffff);
+    k = wk[b + 3];
+    const x1 = k ^ ((k >> 31) & 0x7fffffff);
+    k = wk[b + 4];
+    const y1 = k ^ ((k >> 31) & 0x7fffffff);
+    k = wk[b + 5];
+    const z1 = k ^ ((k >> 31) & 0x7fffffff);
+    // v ^ ((v ^ x) & -(x < v)) is x when x < v, else v.
+    let o = 6 * bx;
+    let v = bk[o];
+    bk[o] = v ^ ((v ^ x0) & -(x0 < v));
+    v = bk[o + 1];
+    bk[o + 1] = v ^ ((v ^ y0) & -(y0 < v));
+    v = bk[o + 2];
+    bk[o + 2] = v ^ ((v ^ z0) & -(z0 < v));
+    v = bk[o + 3];
+    bk[o + 3] = v ^ ((v ^ x1) & -(x1 > v));
+    v = bk[o + 4];
+    bk[o + 4] = v ^ ((v ^ y1) & -(y1 > v));
+    v = bk[o + 5];
+    bk[o + 5] = v ^ ((v ^ z1) & -(z1 > v));
+    o = 6 * by;
+    v = bk[o];
+    bk[o] = v ^ ((v ^ x0) & -(x0 < v));
+    v = bk[o + 1];
+    bk[o + 1] = v ^ ((v ^ y0) & -(y0 < v));
+    v = bk[o + 2];
+    bk[o + 2] = v ^ ((v ^ z0) & -(z0 < v));
+    v = bk[o + 3];
+    bk[o + 3] = v ^ ((v ^ x1) & -(x1 > v));
+    v = bk[o + 4];
+    bk[o + 4] = v ^ ((v ^ y1) & -(y1 > v));
+    v = bk[o + 5];
+    bk[o + 5] = v ^ ((v ^ z1) & -(z1 > v));
+    o = 6 * bz;
+    v = bk[o];
+    bk[o] = v ^ ((v ^ x0) & -(x0 < v));
+    v = bk[o + 1];
+    bk[o + 1] = v ^ ((v ^ y0) & -(y0 < v));
+    v = bk[o + 2];
+    bk[o + 2] = v ^ ((v ^ z0) & -(z0 < v));
+    v = bk[o + 3];
+    bk[o + 3] = v ^ ((v ^ x1) & -(x1 > v));
+    v = bk[o + 4];
+    bk[o + 4] = v ^ ((v ^ y1) & -(y1 > v));
+    v = bk[o + 5];
+    bk[o + 5] = v ^ ((v ^ z1) & -(z1 > v));
+  }
+}
+
+/**
+ * Decodes binKeys into binBounds (the key's transform is its own inverse; the bits are read back as the f32 they
+ * were). Called by the builder, not at the end of binTrianglesKeyed: V8 compiles a long-running loop while it runs,
+ * and code after that loop which had not run yet kept throwing the compiled code away (hundreds of times per build).
+ */
+function decodeKeyBins(nb: number): void {
+  const bb = binBounds;
+  const bk = binKeys;
+  const bc = binCount;
+  for (let i = 0; i < nb; i++) {
+    const o = 6 * i;
+    if (bc[i] === 0) {
+      bb[o] = Infinity;
+      bb[o + 1] = Infinity;
+      bb[o + 2] = Infinity;
+      bb[o + 3] = -Infinity;
+      bb[o + 4] = -Infinity;
+      bb[o + 5] = -Infinity;
+      continue;
+    }
+    for (let q = o; q < o + 6; q++) {
+      const k = bk[q];
+      keyBits[0] = k ^ ((k >> 31) & 0x7fffffff);
+      bb[q] = keyFloat[0];
+    }
   }
 }
 
