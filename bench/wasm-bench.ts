@@ -301,6 +301,7 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     const tq: Record<string, number[]> = {
       wasm: [],
       wasmScalar: [],
+      binary: [],
       ts: [],
       against: [],
       anyW: [],
@@ -313,6 +314,9 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
       core.simdBoxes = false;
       tq.wasmScalar.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
       core.simdBoxes = true;
+      core.useWideEntries = false;
+      tq.binary.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
+      core.useWideEntries = true;
       tq.ts.push(timeIt(() => traceClosestBatch(tsTree, mesh, rays, tT, tP)));
       if (against !== null) {
         const a = against;
@@ -339,13 +343,21 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     }
     const mrW = n / median(tq.wasm) / 1000,
       mrT = n / median(tq.ts) / 1000,
-      mrS = n / median(tq.wasmScalar) / 1000;
+      mrS = n / median(tq.wasmScalar) / 1000,
+      mrB = n / median(tq.binary) / 1000;
     row(`closest hit, ${name} rays (Mrays/s)`, fmt(mrW, 2), `TS ${fmt(mrT, 2)}`, `${fmt(mrW / mrT, 2)}x`, '>= 2x');
     row(
       `SIMD two-box slab test, ${name} (Mrays/s)`,
       fmt(mrW, 2),
       `scalar boxes ${fmt(mrS, 2)}`,
       `${fmt(mrW / mrS, 2)}x`,
+      '> 1 (gain)',
+    );
+    row(
+      `four-wide entries vs binary entries, ${name} (Mrays/s)`,
+      fmt(mrW, 2),
+      `binary ${fmt(mrB, 2)}`,
+      `${fmt(mrW / mrB, 2)}x`,
       '> 1 (gain)',
     );
     // The default kernels' answers (the loop above ends with other variants).

@@ -83,6 +83,9 @@ export interface WasmExports {
   setSimdBoxes(on: number): void;
   setAux(ptr: number): void;
   buildAux(nodes: number, nodeCount: number, map: number, aux: number): number;
+  setWide(ptr: number): void;
+  wideBound(inner: number): number;
+  buildWide(nodes: number, nodeCount: number, wide: number, work: number): number;
   /** 0 = box tests, 1 = triangle tests, 2 = nodes visited; 3 resets all three. */
   counter(i: number): number;
 }

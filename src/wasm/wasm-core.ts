@@ -133,6 +133,12 @@ const RAY_CHUNK = 1 << 16;
 const MIB = 1024 * 1024;
 
 const align16 = (x: number): number => (x + 15) & ~15;
+/**
+ * Traversal stack of the batch kernels: the binary walks hold at most maxDepth + 1 entries; the four-wide walk
+ * pushes up to four per wide level (at most maxDepth of them) and takes one back at once, plus the three slots its
+ * branch-free pushes may write past the top.
+ */
+const batchStackBytes = (maxDepth: number): number => (3 * maxDepth + 8) * 16;
 const align64 = (x: number): number => (x + 63) & ~63;
 
 interface Scene {
@@ -145,6 +151,14 @@ interface Scene {
   /** Traversal entries of assembly/aux.ts and their node -> entry map (0 until the first SIMD trace). */
   aux: number;
   map: number;
+  /**
+   * Four-wide traversal entries of assembly/aux.ts for the uncounted batch kernels (0 until the first such batch,
+   * or when the root is a leaf), their capacity in entries, and whether a refit has made their boxes stale.
+   */
+  wide: number;
+  wideCap: number;
+  wideCount: number;
+  wideStale: boolean;
   /** Leaf-order vertex indices for fast refits (0 until the first refit of this scene). */
   lidx: number;
   buffer: ArrayBuffer | null;
@@ -190,6 +204,8 @@ export class WasmCore {
   private simdTraversal = true;
   /** SIMD traversal reads the per-inner-node entries (default) or the children's nodes (for measuring the layout). */
   useAuxEntries = true;
+  /** Uncounted batch queries walk the four-wide entries (default) or the binary ones (for measuring the gain). */
+  useWideEntries = true;
 
   /**
    * Traversal: SIMD (default: both children's boxes in one f64x2 slab test, read from the per-inner-node entries of
@@ -200,10 +216,14 @@ export class WasmCore {
     this.ex.setSimdBoxes(on ? 1 : 0);
   }
 
-  /** Selects the traversal for scene `s`, building its aux entries on first use. */
-  private prepareTraversal(s: Scene): void {
+  /**
+   * Selects the traversal for scene `s`, building its aux entries on first use; `wide`: the batch kernel keeps no
+   * counters, so it walks the four-wide entries (built on first use, rebuilt after a refit).
+   */
+  private prepareTraversal(s: Scene, wide = false): void {
     if (!this.simdTraversal || !this.useAuxEntries) {
       this.ex.setAux(0);
+      this.ex.setWide(0);
       return;
     }
     if (s.aux === 0) {
@@ -219,6 +239,25 @@ export class WasmCore {
       s.end = end;
     }
     this.ex.setAux(s.aux);
+    if (wide && this.useWideEntries) {
+      if (s.wideCap === 0) {
+        const cap = this.ex.wideBound((s.nodeCount - 1) >> 1);
+        // 128-aligned: an entry is then one aligned pair of cache lines, which the adjacent-line prefetch fetches together.
+        const at = (s.end + 127) & ~127;
+        this.reserve(at + cap * 128 + cap * 8 + 4096);
+        s.wide = at;
+        s.wideCap = cap;
+        s.end = align16(at + cap * 128);
+        s.wideStale = true;
+      }
+      if (s.wideStale) {
+        // The work stack sits past the scene's end (transient).
+        s.wideCount = this.ex.buildWide(s.nodes, s.nodeCount, s.wide, align16(s.wide + s.wideCap * 128));
+        s.wideStale = false;
+      }
+      // No wide entries when the root is a leaf: the binary walk handles that tree.
+      this.ex.setWide(s.wideCount > 0 ? s.wide : 0);
+    } else this.ex.setWide(0);
   }
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
@@ -357,6 +396,10 @@ export class WasmCore {
       lidx: 0,
       aux: 0,
       map: 0,
+      wide: 0,
+      wideCap: 0,
+      wideCount: 0,
+      wideStale: false,
       triReady: false,
       buffer,
       positions: mesh.positions,
@@ -427,6 +470,10 @@ export class WasmCore {
       lidx: 0,
       aux: 0,
       map: 0,
+      wide: 0,
+      wideCap: 0,
+      wideCount: 0,
+      wideStale: false,
       triReady: true,
       buffer: bvh.buffer,
       positions: mesh !== null ? mesh.positions : null,
@@ -470,7 +517,7 @@ export class WasmCore {
     if (outT.length < count || outPrim.length < count)
       throw new RangeError(`output arrays hold fewer than ${count} rays`);
     const s = this.useScene(bvh, mesh);
-    this.prepareTraversal(s);
+    this.prepareTraversal(s, options?.counters == null);
     const test = options?.triangle === 'moller' ? 1 : 0;
     const tMin = options?.tMin ?? 0;
     const tMax = options?.tMax ?? Infinity;
@@ -479,7 +526,7 @@ export class WasmCore {
     const tPtr = align16(raysPtr + chunk * 24);
     const primPtr = align16(tPtr + chunk * 4);
     const stackPtr = align16(primPtr + chunk * 4);
-    this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    this.reserve(stackPtr + batchStackBytes(s.maxDepth));
     const counters = options?.counters ?? null;
     const scale = sceneScale(bvh);
     const ex = this.ex;
@@ -510,7 +557,7 @@ export class WasmCore {
     const count = (rays.length / 6) | 0;
     if (outHit.length < count) throw new RangeError(`output array holds fewer than ${count} rays`);
     const s = this.useScene(bvh, mesh);
-    this.prepareTraversal(s);
+    this.prepareTraversal(s, options?.counters == null);
     const test = options?.triangle === 'moller' ? 1 : 0;
     const tMin = options?.tMin ?? 0;
     const tMax = options?.tMax ?? Infinity;
@@ -518,7 +565,7 @@ export class WasmCore {
     const raysPtr = s.end;
     const hitPtr = align16(raysPtr + chunk * 24);
     const stackPtr = align16(hitPtr + chunk);
-    this.reserve(stackPtr + (s.maxDepth + 2) * 16);
+    this.reserve(stackPtr + batchStackBytes(s.maxDepth));
     const counters = options?.counters ?? null;
     const scale = sceneScale(bvh);
     const ex = this.ex;
@@ -813,6 +860,8 @@ export class WasmCore {
     const clock = this.profileClock;
     const t0 = clock !== null ? clock() : 0;
     ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, scene.map, scene.aux);
+    // The four-wide entries copy boxes and pick which children to open by area: rebuilt before the next batch.
+    scene.wideStale = scene.wideCap !== 0;
     this.lastRefitKernelMs = clock !== null ? clock() - t0 : 0;
     scene.triReady = true;
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(

@@ -70,6 +70,14 @@ function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float32Arr
     expect(tBits(t), label).toEqual(tBits(refT));
     expect(counters, label).toEqual(tsCounters);
   }
+  // Without counters the WASM batch walks its four-wide entries: a different visiting order, the same hits.
+  for (const tree of [wasmTree, tsTree]) {
+    const t = new Float32Array(n);
+    const p = new Int32Array(n);
+    core.traceClosest(tree, mesh, rays, t, p, { triangle });
+    expect(Array.from(p), 'four-wide walk').toEqual(Array.from(refP));
+    expect(tBits(t), 'four-wide walk').toEqual(tBits(refT));
+  }
   // Any-hit: WASM batch against the TS single-ray query.
   const outHit = new Uint8Array(n);
   core.traceAny(wasmTree, mesh, rays, outHit, { triangle });
@@ -173,6 +181,30 @@ describe('WASM core: identical trees on the bunny', () => {
     // The resident scene was refitted too: hits after the move still agree.
     expectSameHits(moved, tsTree, wasmTree, raysThrough(moved, 500, 3), 'watertight');
     expectSameHits(moved, tsTree, wasmTree, raysThrough(moved, 500, 4), 'moller');
+  });
+
+  it('the four-wide entries follow a refit (large motion: stale boxes would change the hits)', () => {
+    const moved: Mesh = { positions: bunnyMesh.positions.slice(), indices: bunnyMesh.indices };
+    const wasmTree = core.build(moved, { strategy: 'sah-binned' });
+    const n = 400;
+    const t = new Float32Array(n);
+    const p = new Int32Array(n);
+    core.traceClosest(wasmTree, moved, raysThrough(moved, n, 5), t, p); // builds the four-wide entries
+    // Stretch along x and shift the upper half: most boxes change a lot.
+    for (let i = 0; i < moved.positions.length; i += 3) {
+      moved.positions[i] *= 1.7;
+      if (moved.positions[i + 1] > 0.1) moved.positions[i + 2] += 0.05;
+    }
+    core.refit(wasmTree, moved);
+    const tsTree = buildBVH(moved, { strategy: 'sah-binned' });
+    const rays = raysThrough(moved, n, 6);
+    const refT = new Float32Array(n);
+    const refP = new Int32Array(n);
+    traceClosestBatch(tsTree, moved, rays, refT, refP);
+    core.traceClosest(wasmTree, moved, rays, t, p);
+    expect(Array.from(p)).toEqual(Array.from(refP));
+    expect(tBits(t)).toEqual(tBits(refT));
+    expect(refP.some((x) => x >= 0)).toBe(true);
   });
 });
 

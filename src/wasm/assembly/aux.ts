@@ -42,3 +42,103 @@ export function buildAux(nodes: usize, nodeCount: u32, map: usize, aux: usize): 
   }
   return count;
 }
+
+// Four-wide traversal entries (128 B each, cache-line aligned pairs), collapsed from the binary tree for the batch
+// kernels that keep no counters:
+//   +0 f32x4 minX of children 0..3 | +16 minY | +32 minZ | +48 maxX | +64 maxY | +80 maxZ
+//   +96 u32x4 ref (wide entry index of an inner child, first primitive of a leaf) | +112 u32x4 meta (word 7)
+// A wide node starts from a binary inner node's two children and repeatedly opens the inner child with the
+// largest surface area until it has four children or only leaves. Unused slots get the empty box (min +inf,
+// max -inf), which every slab test misses without a NaN. The boxes are the node format's f32 bounds, so each
+// child's slab test computes exactly what the binary walk computes for it: the same boxes are entered, only the
+// order of the visits differs, and ties in t go to the lower triangle index, so the hits are the same.
+export const WIDE_BYTES: usize = 128;
+
+/** Upper bound on the wide entries of a tree with `inner` binary inner nodes (2/3 of them, plus one). */
+export function wideBound(inner: u32): u32 {
+  return (2 * (inner + 1)) / 3 + 2;
+}
+
+const wideKids = memory.data(16);
+
+function halfAreaOf(node: usize): f32 {
+  const ex = load<f32>(node, 12) - load<f32>(node);
+  const ey = load<f32>(node, 16) - load<f32>(node, 4);
+  const ez = load<f32>(node, 20) - load<f32>(node, 8);
+  return ex * ey + ey * ez + ez * ex;
+}
+
+/**
+ * Collapses the binary tree into wide entries at `wide`; `work` holds 8 B per pending entry (wideBound entries).
+ * Returns the number of entries (0 when the root is a leaf).
+ */
+export function buildWide(nodes: usize, nodeCount: u32, wide: usize, work: usize): u32 {
+  if (nodeCount == 0 || load<u32>(nodes, W_META_OFF) >>> 2 != 0) return 0;
+  let count: u32 = 1;
+  store<u32>(work, 0);
+  store<u32>(work, 0, 4);
+  let wsp: usize = 1;
+  const kids = wideKids;
+  while (wsp > 0) {
+    wsp--;
+    const bn = load<u32>(work + (wsp << 3));
+    const wi = load<u32>(work + (wsp << 3), 4);
+    const nb = nodes + <usize>bn * NODE_BYTES;
+    store<u32>(kids, bn + 1);
+    store<u32>(kids, load<u32>(nb, W_LINK_OFF), 4);
+    let n: u32 = 2;
+    while (n < 4) {
+      let pick: i32 = -1;
+      let pickArea: f32 = -1;
+      for (let j: u32 = 0; j < n; j++) {
+        const c = nodes + <usize>load<u32>(kids + (j << 2)) * NODE_BYTES;
+        if (load<u32>(c, W_META_OFF) >>> 2 != 0) continue;
+        const a = halfAreaOf(c);
+        if (pick < 0 || a > pickArea) {
+          pick = <i32>j;
+          pickArea = a;
+        }
+      }
+      if (pick < 0) break;
+      const ci = load<u32>(kids + ((<usize>pick) << 2));
+      store<u32>(kids + ((<usize>pick) << 2), ci + 1);
+      store<u32>(kids + ((<usize>n) << 2), load<u32>(nodes + <usize>ci * NODE_BYTES, W_LINK_OFF));
+      n++;
+    }
+    const e = wide + <usize>wi * WIDE_BYTES;
+    for (let j: u32 = 0; j < 4; j++) {
+      const lane = (<usize>j) << 2;
+      if (j >= n) {
+        store<f32>(e + lane, Infinity);
+        store<f32>(e + lane, Infinity, 16);
+        store<f32>(e + lane, Infinity, 32);
+        store<f32>(e + lane, -Infinity, 48);
+        store<f32>(e + lane, -Infinity, 64);
+        store<f32>(e + lane, -Infinity, 80);
+        store<u32>(e + lane, 0, 96);
+        store<u32>(e + lane, 0, 112);
+        continue;
+      }
+      const ci = load<u32>(kids + lane);
+      const c = nodes + <usize>ci * NODE_BYTES;
+      store<f32>(e + lane, load<f32>(c));
+      store<f32>(e + lane, load<f32>(c, 4), 16);
+      store<f32>(e + lane, load<f32>(c, 8), 32);
+      store<f32>(e + lane, load<f32>(c, 12), 48);
+      store<f32>(e + lane, load<f32>(c, 16), 64);
+      store<f32>(e + lane, load<f32>(c, 20), 80);
+      const meta = load<u32>(c, W_META_OFF);
+      store<u32>(e + lane, meta, 112);
+      if (meta >>> 2 != 0) {
+        store<u32>(e + lane, load<u32>(c, W_LINK_OFF), 96);
+      } else {
+        store<u32>(e + lane, count, 96);
+        store<u32>(work + (wsp << 3), ci);
+        store<u32>(work + (wsp << 3), count, 4);
+        wsp++;
+        count++;
+      }
+    }
+  }
+  return count;
+}

@@ -10,6 +10,7 @@ export {
   traceAnyCounted,
   counter,
   setAux,
+  setWide,
   setSimdBoxes,
   touchSinkValue,
 } from './trace';
@@ -26,4 +27,4 @@ export { prepareRecords, extractPrims, beginBuild, lastMaxDepth } from './build-
 export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';
 export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
-export { buildAux } from './aux';
+export { buildAux, buildWide, wideBound } from './aux';

@@ -18,7 +18,7 @@
 // both children's boxes from one 64-byte entry per inner node (aux.ts).
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF } from './layout';
-import { AUX_BYTES } from './aux';
+import { AUX_BYTES, WIDE_BYTES } from './aux';
 
 // f32 unit roundoff and gamma(3) = 3u / (1 - 3u); the far slab distance is widened by 1 + 2 gamma(3)
 // (Ize 2013, "Robust BVH Ray Traversal"), exactly as src/core/query/primitives.ts does.
@@ -753,6 +753,273 @@ function walkAux<ANY, COUNT, MOLLER, POSMIN>(
   }
 }
 
+/** Four-wide entries of aux.ts for the current batch (0: the batch kernels walk the binary entries). */
+let wideBase: usize = 0;
+
+export function setWide(ptr: usize): void {
+  wideBase = ptr;
+}
+
+// Per-ray constants of the f32 four-wide slab test (set by wideRay): inverse direction, the padded origins that
+// pair with each axis's near and far plane, the byte offsets of those planes in an entry, tMin rounded down.
+let wIdX: v128 = f32x4.splat(0),
+  wIdY: v128 = f32x4.splat(0),
+  wIdZ: v128 = f32x4.splat(0);
+let wNoX: v128 = f32x4.splat(0),
+  wNoY: v128 = f32x4.splat(0),
+  wNoZ: v128 = f32x4.splat(0);
+let wFoX: v128 = f32x4.splat(0),
+  wFoY: v128 = f32x4.splat(0),
+  wFoZ: v128 = f32x4.splat(0);
+let wNX: usize = 0,
+  wNY: usize = 16,
+  wNZ: usize = 32;
+let wTMin: f32 = 0;
+/** Padding of the f32 test, relative to the origin + scene magnitude: 2^-20 (the f64 test pads by 2^-40). */
+const WIDE_PAD: f64 = 9.5367431640625e-7;
+const P100: f64 = 1.2676506002282294e30;
+const M100: f64 = 7.888609052210118e-31;
+
+/**
+ * f32 at or above x (rounded to nearest, then widened by 2^-22 of itself), capped at the largest finite f32 so an
+ * entry distance of +inf (a miss) never passes, as the f64 test caps its limit at the largest double.
+ */
+function f32Up(x: f64): f32 {
+  const v = <f32>x;
+  const r = v + Mathf.abs(v) * 2.384185791015625e-7;
+  return r < F32_MAX ? r : F32_MAX;
+}
+const F32_MAX: f32 = 3.4028234663852886e38;
+
+/**
+ * Sets up the f32 slab test of the four-wide walk for the current ray, or returns false when its magnitudes leave
+ * the range where that test is provably looser than the f64 one (the ray then takes the binary f64 walk).
+ *
+ * Why the f32 test enters every box the f64 test enters, so the same triangles meet the same f64 triangle test and
+ * the answer is unchanged: with S = |origin|max + scene magnitude, every distance along an axis is at most ~S; the
+ * f32 rounding of the padded origin, of the subtraction and of the product (and of the inverse) moves a slab
+ * distance by at most ~3 * 2^-24 * S * |inv|, while the padding of 2^-20 S moves it outward by 2^-20 S |inv| (the f64
+ * test's own padding and error are below 2^-39 S |inv|). So near distances come out lower and far distances higher
+ * than the f64 test's, with a margin of about 2^-21 relative that also covers rounding the far scale, tMin (rounded
+ * down) and the limit (rounded up). The margin argument needs the products to stay normal f32: S |inv| in
+ * [2^-100, 2^100] on every axis with a finite inverse (an infinite one, a zero direction component, gives +-inf
+ * or NaN exactly as in the f64 test, where a NaN leaves the axis unconstrained and padding only widens the slab).
+ */
+function wideRay(): bool {
+  const S = max<f64>(max<f64>(Math.abs(ox), Math.abs(oy)), Math.abs(oz)) + (sceneScale > 0 ? sceneScale : 0);
+  const ax = Math.abs(idx_) * S,
+    ay = Math.abs(idy_) * S,
+    az = Math.abs(idz_) * S;
+  if (ax != Infinity && !(ax >= M100 && ax <= P100)) return false;
+  if (ay != Infinity && !(ay >= M100 && ay <= P100)) return false;
+  if (az != Infinity && !(az >= M100 && az <= P100)) return false;
+  if (!(S <= P100)) return false;
+  const pad = S * WIDE_PAD;
+  wIdX = f32x4.splat(<f32>idx_);
+  wIdY = f32x4.splat(<f32>idy_);
+  wIdZ = f32x4.splat(<f32>idz_);
+  const nx = idx_ < 0,
+    ny = idy_ < 0,
+    nz = idz_ < 0;
+  // Positive direction: the near plane is the min plane, paired with o + pad; negative: the max plane with o - pad.
+  wNoX = f32x4.splat(<f32>(nx ? ox - pad : ox + pad));
+  wFoX = f32x4.splat(<f32>(nx ? ox + pad : ox - pad));
+  wNoY = f32x4.splat(<f32>(ny ? oy - pad : oy + pad));
+  wFoY = f32x4.splat(<f32>(ny ? oy + pad : oy - pad));
+  wNoZ = f32x4.splat(<f32>(nz ? oz - pad : oz + pad));
+  wFoZ = f32x4.splat(<f32>(nz ? oz + pad : oz - pad));
+  wNX = nx ? 48 : 0;
+  wNY = ny ? 64 : 16;
+  wNZ = nz ? 80 : 32;
+  const tm = <f32>rayTMin;
+  wTMin = tm - Mathf.abs(tm) * 2.384185791015625e-7;
+  return true;
+}
+
+/**
+ * The uncounted batch walk: the four-wide walk when wideRay accepts the ray, else the binary f64 walk. Dispatches
+ * on the flags as traverseAux does.
+ */
+function traverseWide(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  stack: usize,
+  test: i32,
+  tMax: f64,
+  anyHit: bool,
+): void {
+  if (!wideRay()) {
+    traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, false);
+    return;
+  }
+  const wt = test == TEST_WATERTIGHT;
+  if (rayTMin >= 0) {
+    if (anyHit) {
+      if (wt) walkWide<bool, i32, bool>(prims, tri, stack, tMax);
+      else walkWide<bool, bool, bool>(prims, tri, stack, tMax);
+    } else if (wt) walkWide<i32, i32, bool>(prims, tri, stack, tMax);
+    else walkWide<i32, bool, bool>(prims, tri, stack, tMax);
+  } else if (anyHit) {
+    if (wt) walkWide<bool, i32, i32>(prims, tri, stack, tMax);
+    else walkWide<bool, bool, i32>(prims, tri, stack, tMax);
+  } else if (wt) walkWide<i32, i32, i32>(prims, tri, stack, tMax);
+  else walkWide<i32, bool, i32>(prims, tri, stack, tMax);
+}
+
+/** Entry distances of the four children of the wide node being visited (spilled to pick them by lane). */
+const wideDist = memory.data(16, 16);
+
+/**
+ * Closest or any hit over the four-wide entries (aux.ts): per wide node one f32x4 slab test of the four children
+ * (see wideRay for why it enters every box the f64 test enters), the leaves with the same f64 triangle tests as the
+ * binary walk. One child entered: visited next; more: pushed with their entry distances, nearest on top, and the
+ * nearest visited next. Ties in t go to the lower triangle index, so the visiting order does not change the answer.
+ */
+function walkWide<ANY, MOLLER, POSMIN>(prims: usize, tri: usize, stack: usize, tMax: f64): void {
+  const anyHit = isBoolean<ANY>();
+  const test = isBoolean<MOLLER>() ? TEST_MOLLER : TEST_WATERTIGHT;
+  const posMin = isBoolean<POSMIN>();
+  let best = tMax;
+  let bestPrim: i32 = 0x7fffffff;
+  let bestK: i32 = -1;
+  let limit = farLimit(best);
+  resK = -1;
+  resT = Infinity;
+  const wide = wideBase;
+  const idX = wIdX,
+    idY = wIdY,
+    idZ = wIdZ;
+  const noX = wNoX,
+    noY = wNoY,
+    noZ = wNoZ;
+  const foX = wFoX,
+    foY = wFoY,
+    foZ = wFoZ;
+  const nX = wNX,
+    nY = wNY,
+    nZ = wNZ;
+  // The far plane of each axis is the other one of the pair (min at 0/16/32, max at 48/64/80).
+  const fX = 48 - nX,
+    fY = 80 - nY,
+    fZ = 112 - nZ;
+  const tMin4 = f32x4.splat(wTMin);
+  const inf4 = f32x4.splat(Infinity);
+  const farScale4 = f32x4.splat(<f32>FAR_SCALE);
+  const nearScale4 = f32x4.splat(<f32>NEAR_SCALE);
+  const zero4 = f32x4.splat(0);
+  let limit4 = f32x4.splat(f32Up(limit));
+  let ref: u32 = 0;
+  let meta: u32 = 0;
+  let sp: usize = 0;
+  let touched: u32 = 0;
+  while (true) {
+    if (meta >= 4) {
+      const end = ref + (meta >>> 2);
+      if (test == TEST_WATERTIGHT && !wtReady) setupWatertight();
+      let stop = false;
+      for (let k: u32 = ref; k < end; k++) {
+        const tp = tri + <usize>k * 36;
+        const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
+        if (t == t) {
+          const prim = load<i32>(prims + ((<usize>k) << 2));
+          if (t < best || prim < bestPrim) {
+            best = t;
+            bestPrim = prim;
+            bestK = <i32>k;
+            limit = farLimit(best);
+            limit4 = f32x4.splat(f32Up(limit));
+            if (anyHit) {
+              stop = true;
+              break;
+            }
+          }
+        }
+      }
+      if (anyHit && stop) break;
+    } else {
+      const e = wide + <usize>ref * WIDE_BYTES;
+      // Touch the four children's data now (their entry, or a leaf's first triangle; an unused slot reads entry 0):
+      // these loads do not wait for the slab test, so the miss of the child visited next overlaps with it.
+      const m0 = load<u32>(e, 112),
+        m1 = load<u32>(e, 116),
+        m2 = load<u32>(e, 120),
+        m3 = load<u32>(e, 124);
+      const r0 = load<u32>(e, 96),
+        r1 = load<u32>(e, 100),
+        r2 = load<u32>(e, 104),
+        r3 = load<u32>(e, 108);
+      touched ^=
+        load<u32>(m0 >= 4 ? tri + <usize>r0 * 36 : wide + <usize>r0 * WIDE_BYTES) ^
+        load<u32>(m1 >= 4 ? tri + <usize>r1 * 36 : wide + <usize>r1 * WIDE_BYTES) ^
+        load<u32>(m2 >= 4 ? tri + <usize>r2 * 36 : wide + <usize>r2 * WIDE_BYTES) ^
+        load<u32>(m3 >= 4 ? tri + <usize>r3 * 36 : wide + <usize>r3 * WIDE_BYTES);
+      // pmax/pmin keep their first operand when the other is NaN (0 * inf on a plane through the origin): the axis
+      // then leaves the interval unchanged, as in the f64 test.
+      let tn = f32x4.pmax(tMin4, f32x4.mul(f32x4.sub(v128.load(e + nX), noX), idX));
+      let tf = f32x4.pmin(inf4, f32x4.mul(f32x4.sub(v128.load(e + fX), foX), idX));
+      tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nY), noY), idY));
+      tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + fY), foY), idY));
+      tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nZ), noZ), idZ));
+      tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + fZ), foZ), idZ));
+      if (posMin) tf = f32x4.mul(tf, farScale4);
+      else tf = v128.bitselect(f32x4.mul(tf, farScale4), f32x4.mul(tf, nearScale4), f32x4.ge(tf, zero4));
+      tf = f32x4.pmin(tf, limit4);
+      const mask = i32x4.bitmask(f32x4.le(tn, tf));
+      if (mask != 0) {
+        if ((mask & (mask - 1)) == 0) {
+          // One child entered (the common case): go straight to it.
+          const lane = (<usize>ctz(mask)) << 2;
+          ref = load<u32>(e + lane, 96);
+          meta = load<u32>(e + lane, 112);
+          continue;
+        }
+        // Two or more: push them with their entry distances, nearest on top (insertion into the pushed run).
+        v128.store(wideDist, tn);
+        const b0 = stack + (sp << 4);
+        let m = mask;
+        while (m != 0) {
+          const j = <usize>ctz(m);
+          m &= m - 1;
+          const d = <f64>load<f32>(wideDist + (j << 2));
+          const rm = (<u64>load<u32>(e + (j << 2), 96)) | ((<u64>load<u32>(e + (j << 2), 112)) << 32);
+          let q = stack + (sp << 4);
+          while (q > b0 && load<f64>(q - 16, 8) < d) {
+            v128.store(q, v128.load(q - 16));
+            q -= 16;
+          }
+          store<u64>(q, rm);
+          store<f64>(q, d, 8);
+          sp++;
+        }
+        sp--;
+        const top = stack + (sp << 4);
+        ref = load<u32>(top);
+        meta = load<u32>(top, 4);
+        continue;
+      }
+    }
+    let found = false;
+    while (sp > 0) {
+      sp--;
+      const s = stack + (sp << 4);
+      if (load<f64>(s, 8) <= limit) {
+        ref = load<u32>(s);
+        meta = load<u32>(s, 4);
+        found = true;
+        break;
+      }
+    }
+    if (!found) break;
+  }
+  touchSink ^= touched;
+  if (bestK >= 0) {
+    resK = bestK;
+    resT = best;
+  }
+}
+
 function closestBatch(
   nodes: usize,
   nodeCount: u32,
@@ -772,7 +1039,8 @@ function closestBatch(
     let t: f32 = Infinity;
     let prim: i32 = -1;
     if (setupRay(rays, r, tMin, tMax)) {
-      if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
+      if (!counting && wideBase != 0) traverseWide(nodes, nodeCount, prims, tri, stack, test, tMax, false);
+      else if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
       else traverse(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
       if (resK >= 0) {
         t = <f32>resT;
@@ -801,7 +1069,8 @@ function anyBatch(
   for (let r: u32 = 0; r < rayCount; r++) {
     let hit: u8 = 0;
     if (setupRay(rays, r, tMin, tMax)) {
-      if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
+      if (!counting && wideBase != 0) traverseWide(nodes, nodeCount, prims, tri, stack, test, tMax, true);
+      else if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
       else traverse(nodes, nodeCount, prims, tri, stack, test, tMax, true, counting);
       if (resK >= 0) hit = 1;
     }
