@@ -22,7 +22,7 @@ import { computeHeatmap, type HeatmapRequest, type HeatmapResult } from '../src/
 import { recordTraversal } from '../src/core/record/traverse';
 import type { BVH, Mesh } from '../src/core/types';
 import { EventWriter } from '../src/worker/event-codec';
-import { createWasmCore } from '../src/wasm/wasm-core';
+import { coherentBatch, createWasmCore } from '../src/wasm/wasm-core';
 import { loadPly } from './meshes';
 
 const args = process.argv.slice(2);
@@ -302,6 +302,8 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
       wasm: [],
       wasmScalar: [],
       binary: [],
+      single: [],
+      multi: [],
       ts: [],
       against: [],
       anyW: [],
@@ -317,6 +319,11 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
       core.useWideEntries = false;
       tq.binary.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
       core.useWideEntries = true;
+      core.interleaveRays = false;
+      tq.single.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
+      core.interleaveRays = true;
+      tq.multi.push(timeIt(() => core.traceClosest(wasmTree, mesh, rays, wT, wP)));
+      core.interleaveRays = 'auto';
       tq.ts.push(timeIt(() => traceClosestBatch(tsTree, mesh, rays, tT, tP)));
       if (against !== null) {
         const a = against;
@@ -344,7 +351,9 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     const mrW = n / median(tq.wasm) / 1000,
       mrT = n / median(tq.ts) / 1000,
       mrS = n / median(tq.wasmScalar) / 1000,
-      mrB = n / median(tq.binary) / 1000;
+      mrB = n / median(tq.binary) / 1000,
+      mr1 = n / median(tq.single) / 1000,
+      mrM = n / median(tq.multi) / 1000;
     row(`closest hit, ${name} rays (Mrays/s)`, fmt(mrW, 2), `TS ${fmt(mrT, 2)}`, `${fmt(mrW / mrT, 2)}x`, '>= 2x');
     row(
       `SIMD two-box slab test, ${name} (Mrays/s)`,
@@ -354,11 +363,18 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
       '> 1 (gain)',
     );
     row(
-      `four-wide entries vs binary entries, ${name} (Mrays/s)`,
-      fmt(mrW, 2),
+      `four-wide walk (one ray at a time) vs binary walk, ${name} (Mrays/s)`,
+      fmt(mr1, 2),
       `binary ${fmt(mrB, 2)}`,
-      `${fmt(mrW / mrB, 2)}x`,
+      `${fmt(mr1 / mrB, 2)}x`,
       '> 1 (gain)',
+    );
+    row(
+      `four-wide walk: 8 rays in flight vs one at a time, ${name} (Mrays/s)`,
+      fmt(mrM, 2),
+      `one ${fmt(mr1, 2)}`,
+      `${fmt(mrM / mr1, 2)}x`,
+      `default picks ${coherentBatch(rays, n) ? 'one at a time' : 'in flight'}`,
     );
     // The default kernels' answers (the loop above ends with other variants).
     core.traceClosest(wasmTree, mesh, rays, wT, wP);

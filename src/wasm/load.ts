@@ -84,6 +84,24 @@ export interface WasmExports {
   setAux(ptr: number): void;
   buildAux(nodes: number, nodeCount: number, map: number, aux: number): number;
   setWide(ptr: number): void;
+  interleavedStackBytes(maxDepth: number): number;
+  traceInterleaved(
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    rays: number,
+    rayCount: number,
+    outT: number,
+    outPrim: number,
+    stack: number,
+    maxDepth: number,
+    test: number,
+    tMin: number,
+    tMax: number,
+    scale: number,
+    anyHit: number,
+  ): void;
   wideBound(inner: number): number;
   buildWide(nodes: number, nodeCount: number, wide: number, work: number): number;
   /** 0 = box tests, 1 = triangle tests, 2 = nodes visited; 3 resets all three. */

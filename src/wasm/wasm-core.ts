@@ -134,6 +134,38 @@ const MIB = 1024 * 1024;
 
 const align16 = (x: number): number => (x + 15) & ~15;
 /**
+ * Whether a batch looks like camera rays: in at least 3/4 of up to 64 spread-out pairs of consecutive rays, the
+ * directions are within ~0.8 degrees and the origins within 1e-3 of the larger origin magnitude (plus a small
+ * absolute floor). Such rays walk nearly the same nodes one after another, which stay in cache, so the batch walks
+ * one ray at a time; otherwise it keeps several rays in flight to overlap their cache misses.
+ */
+export function coherentBatch(rays: Float32Array, count: number): boolean {
+  if (count < 2) return true;
+  const samples = Math.min(64, count - 1);
+  let coherent = 0;
+  for (let k = 0; k < samples; k++) {
+    // Golden-ratio spread, so the pairs cannot all fall on the row ends of an image of rays.
+    const a = 6 * Math.floor(((k * 0.6180339887498949 + 0.5) % 1) * (count - 1));
+    const b = a + 6;
+    const dxa = rays[a + 3],
+      dya = rays[a + 4],
+      dza = rays[a + 5];
+    const dxb = rays[b + 3],
+      dyb = rays[b + 4],
+      dzb = rays[b + 5];
+    const la = Math.hypot(dxa, dya, dza),
+      lb = Math.hypot(dxb, dyb, dzb);
+    const cos = (dxa * dxb + dya * dyb + dza * dzb) / (la * lb);
+    const ex = rays[a] - rays[b],
+      ey = rays[a + 1] - rays[b + 1],
+      ez = rays[a + 2] - rays[b + 2];
+    const mag = Math.max(Math.abs(rays[a]), Math.abs(rays[a + 1]), Math.abs(rays[a + 2]), 1e-30);
+    if (cos > 0.9999 && Math.hypot(ex, ey, ez) <= 1e-3 * mag) coherent++;
+  }
+  return 4 * coherent >= 3 * samples;
+}
+
+/**
  * Traversal stack of the batch kernels: the binary walks hold at most maxDepth + 1 entries; the four-wide walk
  * pushes up to four per wide level (at most maxDepth of them) and takes one back at once, plus the three slots its
  * branch-free pushes may write past the top.
@@ -206,6 +238,12 @@ export class WasmCore {
   useAuxEntries = true;
   /** Uncounted batch queries walk the four-wide entries (default) or the binary ones (for measuring the gain). */
   useWideEntries = true;
+  /**
+   * The four-wide batch walk keeps several rays in flight ('auto' does for incoherent batches, see coherentBatch)
+   * or walks one ray at a time. Measured on the 871k dragon: 0.70x the time for incoherent rays, 1.10x for camera
+   * rays, whose nodes are in cache anyway and which only pay for switching rays.
+   */
+  interleaveRays: boolean | 'auto' = 'auto';
 
   /**
    * Traversal: SIMD (default: both children's boxes in one f64x2 slab test, read from the per-inner-node entries of
@@ -258,6 +296,15 @@ export class WasmCore {
       // No wide entries when the root is a leaf: the binary walk handles that tree.
       this.ex.setWide(s.wideCount > 0 ? s.wide : 0);
     } else this.ex.setWide(0);
+  }
+
+  private interleave(rays: Float32Array, count: number): boolean {
+    return this.interleaveRays === 'auto' ? !coherentBatch(rays, count) : this.interleaveRays;
+  }
+
+  /** Whether prepareTraversal(s, true) selects the four-wide entries (SIMD traversal on, wide entries on). */
+  private usesWide(): boolean {
+    return this.simdTraversal && this.useAuxEntries && this.useWideEntries;
   }
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
@@ -531,12 +578,33 @@ export class WasmCore {
     const scale = sceneScale(bvh);
     const ex = this.ex;
     const kernel = counters !== null ? ex.traceClosestCounted : ex.traceClosest;
+    const interleaved = counters === null && s.wideCount > 0 && this.usesWide() && this.interleave(rays, count);
+    if (interleaved) this.reserve(stackPtr + ex.interleavedStackBytes(s.maxDepth));
     if (counters !== null) ex.counter(3);
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
       this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
-      kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale);
+      if (interleaved) {
+        const depth = s.maxDepth;
+        ex.traceInterleaved(
+          s.nodes,
+          s.nodeCount,
+          s.prims,
+          s.tri,
+          raysPtr,
+          m,
+          tPtr,
+          primPtr,
+          stackPtr,
+          depth,
+          test,
+          tMin,
+          tMax,
+          scale,
+          0,
+        );
+      } else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale);
       outT.set(this.f32(tPtr, m), r0);
       const p = new Int32Array(this.memory.buffer, primPtr, m);
       outPrim.set(p, r0);
@@ -570,12 +638,33 @@ export class WasmCore {
     const scale = sceneScale(bvh);
     const ex = this.ex;
     const kernel = counters !== null ? ex.traceAnyCounted : ex.traceAny;
+    const interleaved = counters === null && s.wideCount > 0 && this.usesWide() && this.interleave(rays, count);
+    if (interleaved) this.reserve(stackPtr + ex.interleavedStackBytes(s.maxDepth));
     if (counters !== null) ex.counter(3);
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
       this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
-      kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax, scale);
+      if (interleaved) {
+        const depth = s.maxDepth;
+        ex.traceInterleaved(
+          s.nodes,
+          s.nodeCount,
+          s.prims,
+          s.tri,
+          raysPtr,
+          m,
+          hitPtr,
+          0,
+          stackPtr,
+          depth,
+          test,
+          tMin,
+          tMax,
+          scale,
+          1,
+        );
+      } else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax, scale);
       const h = new Uint8Array(this.memory.buffer, hitPtr, m);
       outHit.set(h, r0);
       for (let i = 0; i < m; i++) hits += h[i];

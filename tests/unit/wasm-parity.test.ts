@@ -70,13 +70,27 @@ function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float32Arr
     expect(tBits(t), label).toEqual(tBits(refT));
     expect(counters, label).toEqual(tsCounters);
   }
-  // Without counters the WASM batch walks its four-wide entries: a different visiting order, the same hits.
-  for (const tree of [wasmTree, tsTree]) {
-    const t = new Float32Array(n);
-    const p = new Int32Array(n);
-    core.traceClosest(tree, mesh, rays, t, p, { triangle });
-    expect(Array.from(p), 'four-wide walk').toEqual(Array.from(refP));
-    expect(tBits(t), 'four-wide walk').toEqual(tBits(refT));
+  // Without counters the WASM batch walks its four-wide entries, one ray at a time or several rays in flight: a
+  // different visiting order, the same hits.
+  const anyRef = new Uint8Array(n);
+  for (const interleave of [false, true]) {
+    core.interleaveRays = interleave;
+    try {
+      for (const tree of [wasmTree, tsTree]) {
+        const t = new Float32Array(n);
+        const p = new Int32Array(n);
+        const label = `four-wide walk, interleaved ${interleave}`;
+        core.traceClosest(tree, mesh, rays, t, p, { triangle });
+        expect(Array.from(p), label).toEqual(Array.from(refP));
+        expect(tBits(t), label).toEqual(tBits(refT));
+        const h = new Uint8Array(n);
+        core.traceAny(tree, mesh, rays, h, { triangle });
+        for (let i = 0; i < n; i++) anyRef[i] = refP[i] >= 0 ? 1 : 0;
+        expect(Array.from(h), label).toEqual(Array.from(anyRef));
+      }
+    } finally {
+      core.interleaveRays = 'auto';
+    }
   }
   // Any-hit: WASM batch against the TS single-ray query.
   const outHit = new Uint8Array(n);

@@ -147,6 +147,20 @@ function prepareLoaded(tMin: f64, tMax: f64): bool {
   idx_ = 1.0 / dx;
   idy_ = 1.0 / dy;
   idz_ = 1.0 / dz;
+  // The watertight shear constants wait for the ray's first leaf (setupWatertight): most rays never reach one.
+  wtReady = false;
+  if (!deferBoxConstants) boxConstants();
+  return true;
+}
+
+/**
+ * Set by the batch kernels while they walk the four-wide entries, whose f32 test sets up its own constants
+ * (wideRay): the f64 slab constants are then computed only for a ray that falls back to the binary walk.
+ */
+let deferBoxConstants = false;
+
+/** The f64 slab test's per-ray constants (near-plane offsets, padded origins, their f64x2 splats). */
+function boxConstants(): void {
   nearX = idx_ < 0 ? 12 : 0;
   nearY = idy_ < 0 ? 12 : 0;
   nearZ = idz_ < 0 ? 12 : 0;
@@ -166,9 +180,6 @@ function prepareLoaded(tMin: f64, tMax: f64): bool {
   hiX2 = f64x2.splat(ox - pad);
   hiY2 = f64x2.splat(oy - pad);
   hiZ2 = f64x2.splat(oz - pad);
-  // The watertight shear constants wait for the ray's first leaf (setupWatertight): most rays never reach one.
-  wtReady = false;
-  return true;
 }
 
 /** Whether setupWatertight ran for the current ray. */
@@ -851,6 +862,7 @@ function traverseWide(
   anyHit: bool,
 ): void {
   if (!wideRay()) {
+    boxConstants();
     traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, false);
     return;
   }
@@ -1035,6 +1047,7 @@ function closestBatch(
   tMax: f64,
   counting: bool,
 ): void {
+  deferBoxConstants = !counting && wideBase != 0;
   for (let r: u32 = 0; r < rayCount; r++) {
     let t: f32 = Infinity;
     let prim: i32 = -1;
@@ -1050,6 +1063,7 @@ function closestBatch(
     store<f32>(outT + ((<usize>r) << 2), t);
     store<i32>(outPrim + ((<usize>r) << 2), prim);
   }
+  deferBoxConstants = false;
 }
 
 function anyBatch(
@@ -1066,6 +1080,7 @@ function anyBatch(
   tMax: f64,
   counting: bool,
 ): void {
+  deferBoxConstants = !counting && wideBase != 0;
   for (let r: u32 = 0; r < rayCount; r++) {
     let hit: u8 = 0;
     if (setupRay(rays, r, tMin, tMax)) {
@@ -1076,6 +1091,7 @@ function anyBatch(
     }
     store<u8>(outHit + <usize>r, hit);
   }
+  deferBoxConstants = false;
 }
 
 // Entry distances of the last boxEntry2 call (left, right child).
@@ -1205,4 +1221,463 @@ export function traceAnyCounted(
 ): void {
   sceneScale = scale;
   anyBatch(nodes, nodeCount, prims, tri, rays, rayCount, outHit, stack, test, tMin, tMax, true);
+}
+
+// ---- Interleaved batch walk: several rays in flight, one node visit each in turn ----
+//
+// On a big mesh the four-wide walk waits on memory: an incoherent ray's next node is rarely in cache, and one ray
+// alone gives the processor nothing to do meanwhile. This walk keeps SLOTS rays in flight and advances them in turn,
+// one node visit per ray per round; when a visit has chosen the ray's next node it touches that node's memory and
+// moves on to the next ray, so by the time the ray's turn comes again its node has arrived. Each ray's state lives
+// in its slot (below) and its own stack; a visit computes exactly what walkWide computes, so the answers are the
+// same. Rays that wideRay rejects are answered at once by the binary f64 walk.
+//
+// Slot layout (SLOT_BYTES): +0..+143 the nine f32x4 constants of wideRay (id, near origin, far origin per axis),
+// +144 near-plane offsets (3 u32), +156 tMin (f32), +160 best (f64), +168 limit (f64), +176 limit (f32),
+// +180 best prim, +184 best slot, +188 ref, +192 meta, +196 stack pointer, +200 ray index (-1: idle),
+// +204 watertight constants ready, +208 ox, oy, oz, dx, dy, dz, tMin (f64), +264 sx, sy, sz, okx, oky, okz (f64),
+// +312 kx, ky, kz (i32).
+const SLOTS: i32 = 16;
+const SLOT_BYTES: usize = 336;
+const slotMem = memory.data(<i32>SLOT_BYTES * SLOTS, 16);
+let slotCount: i32 = 8;
+export function setSlots(n: i32): void {
+  slotCount = n;
+}
+
+/** Bytes of traversal memory the interleaved batch kernels need for `maxDepth` (the stacks of all slots). */
+export function interleavedStackBytes(maxDepth: u32): u32 {
+  return <u32>SLOTS * ((3 * maxDepth + 8) * 16);
+}
+
+let nextRay: u32 = 0;
+
+/** The answer of the current traversal (resK, resT) for ray r, to the batch outputs. */
+function writeAnswer<ANY>(r: u32, prims: usize, outT: usize, outPrim: usize): void {
+  if (isBoolean<ANY>()) {
+    store<u8>(outT + <usize>r, resK >= 0 ? 1 : 0);
+  } else {
+    let t: f32 = Infinity;
+    let prim: i32 = -1;
+    if (resK >= 0) {
+      t = <f32>resT;
+      prim = load<i32>(prims + ((<usize>resK) << 2));
+    }
+    store<f32>(outT + ((<usize>r) << 2), t);
+    store<i32>(outPrim + ((<usize>r) << 2), prim);
+  }
+}
+
+/**
+ * Loads the next ray into slot sl (answering at once the rays that miss by setup or that wideRay rejects, on this
+ * slot's stack); false, with the slot idle, when the batch has no rays left.
+ */
+function startRay<ANY>(
+  sl: usize,
+  stack: usize,
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outT: usize,
+  outPrim: usize,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+): bool {
+  while (nextRay < rayCount) {
+    const r = nextRay++;
+    resK = -1;
+    if (!setupRay(rays, r, tMin, tMax)) {
+      writeAnswer<ANY>(r, prims, outT, outPrim);
+      continue;
+    }
+    if (!wideRay()) {
+      boxConstants();
+      traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, isBoolean<ANY>(), false);
+      writeAnswer<ANY>(r, prims, outT, outPrim);
+      continue;
+    }
+    v128.store(sl, wIdX);
+    v128.store(sl, wIdY, 16);
+    v128.store(sl, wIdZ, 32);
+    v128.store(sl, wNoX, 48);
+    v128.store(sl, wNoY, 64);
+    v128.store(sl, wNoZ, 80);
+    v128.store(sl, wFoX, 96);
+    v128.store(sl, wFoY, 112);
+    v128.store(sl, wFoZ, 128);
+    store<u32>(sl, <u32>wNX, 144);
+    store<u32>(sl, <u32>wNY, 148);
+    store<u32>(sl, <u32>wNZ, 152);
+    store<f32>(sl, wTMin, 156);
+    const limit = farLimit(tMax);
+    store<f64>(sl, tMax, 160);
+    store<f64>(sl, limit, 168);
+    store<f32>(sl, f32Up(limit), 176);
+    store<i32>(sl, 0x7fffffff, 180);
+    store<i32>(sl, -1, 184);
+    store<u32>(sl, 0, 188);
+    store<u32>(sl, 0, 192);
+    store<u32>(sl, 0, 196);
+    store<i32>(sl, <i32>r, 200);
+    store<u32>(sl, 0, 204);
+    store<f64>(sl, ox, 208);
+    store<f64>(sl, oy, 216);
+    store<f64>(sl, oz, 224);
+    store<f64>(sl, dx, 232);
+    store<f64>(sl, dy, 240);
+    store<f64>(sl, dz, 248);
+    store<f64>(sl, rayTMin, 256);
+    return true;
+  }
+  store<i32>(sl, -1, 200);
+  return false;
+}
+
+/** Restores the triangle tests' per-ray globals from slot sl (setting up the watertight constants on first use). */
+function leafRay(sl: usize, watertight: bool): void {
+  ox = load<f64>(sl, 208);
+  oy = load<f64>(sl, 216);
+  oz = load<f64>(sl, 224);
+  dx = load<f64>(sl, 232);
+  dy = load<f64>(sl, 240);
+  dz = load<f64>(sl, 248);
+  rayTMin = load<f64>(sl, 256);
+  if (!watertight) return;
+  if (load<u32>(sl, 204) != 0) {
+    sx = load<f64>(sl, 264);
+    sy = load<f64>(sl, 272);
+    sz = load<f64>(sl, 280);
+    okx = load<f64>(sl, 288);
+    oky = load<f64>(sl, 296);
+    okz = load<f64>(sl, 304);
+    kx = load<i32>(sl, 312);
+    ky = load<i32>(sl, 316);
+    kz = load<i32>(sl, 320);
+  } else {
+    setupWatertight();
+    store<u32>(sl, 1, 204);
+    store<f64>(sl, sx, 264);
+    store<f64>(sl, sy, 272);
+    store<f64>(sl, sz, 280);
+    store<f64>(sl, okx, 288);
+    store<f64>(sl, oky, 296);
+    store<f64>(sl, okz, 304);
+    store<i32>(sl, kx, 312);
+    store<i32>(sl, ky, 316);
+    store<i32>(sl, kz, 320);
+  }
+}
+
+/**
+ * Closest hits (ANY: any hits, outT then holds one u8 per ray) for a batch with the interleaved four-wide walk.
+ * POSMIN: the batch's tMin is >= 0 (see walkAux). `stack` holds interleavedStackBytes(maxDepth) bytes.
+ */
+function interleavedBatch<ANY, MOLLER, POSMIN>(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outT: usize,
+  outPrim: usize,
+  stack: usize,
+  maxDepth: u32,
+  tMin: f64,
+  tMax: f64,
+): void {
+  const anyHit = isBoolean<ANY>();
+  const test = isBoolean<MOLLER>() ? TEST_MOLLER : TEST_WATERTIGHT;
+  const posMin = isBoolean<POSMIN>();
+  const stride = <usize>(3 * maxDepth + 8) * 16;
+  const wide = wideBase;
+  const inf4 = f32x4.splat(Infinity);
+  const farScale4 = f32x4.splat(<f32>FAR_SCALE);
+  const nearScale4 = f32x4.splat(<f32>NEAR_SCALE);
+  const zero4 = f32x4.splat(0);
+  deferBoxConstants = true;
+  nextRay = 0;
+  let active: i32 = 0;
+  for (let s: i32 = 0; s < slotCount; s++) {
+    const sl = slotMem + <usize>s * SLOT_BYTES;
+    const st = stack + <usize>s * stride;
+    if (startRay<ANY>(sl, st, nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, test, tMin, tMax)) active++;
+  }
+  let touched: u32 = 0;
+  while (active > 0) {
+    for (let s: i32 = 0; s < slotCount; s++) {
+      const sl = slotMem + <usize>s * SLOT_BYTES;
+      if (load<i32>(sl, 200) < 0) continue;
+      const st = stack + <usize>s * stride;
+      let ref = load<u32>(sl, 188);
+      let meta = load<u32>(sl, 192);
+      let sp = <usize>load<u32>(sl, 196);
+      let pop = false;
+      let done = false;
+      if (meta >= 4) {
+        // A leaf: the same triangle tests and tie rule as walkWide.
+        leafRay(sl, test == TEST_WATERTIGHT);
+        let best = load<f64>(sl, 160);
+        let bestPrim = load<i32>(sl, 180);
+        let bestK = load<i32>(sl, 184);
+        const end = ref + (meta >>> 2);
+        let improved = false;
+        for (let k: u32 = ref; k < end; k++) {
+          const tp = tri + <usize>k * 36;
+          const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
+          if (t == t) {
+            const prim = load<i32>(prims + ((<usize>k) << 2));
+            if (t < best || prim < bestPrim) {
+              best = t;
+              bestPrim = prim;
+              bestK = <i32>k;
+              improved = true;
+              if (anyHit) {
+                done = true;
+                break;
+              }
+            }
+          }
+        }
+        if (improved) {
+          const limit = farLimit(best);
+          store<f64>(sl, best, 160);
+          store<f64>(sl, limit, 168);
+          store<f32>(sl, f32Up(limit), 176);
+          store<i32>(sl, bestPrim, 180);
+          store<i32>(sl, bestK, 184);
+        }
+        pop = true;
+      } else {
+        const e = wide + <usize>ref * WIDE_BYTES;
+        const nX = <usize>load<u32>(sl, 144),
+          nY = <usize>load<u32>(sl, 148),
+          nZ = <usize>load<u32>(sl, 152);
+        let tn = f32x4.pmax(
+          f32x4.splat(load<f32>(sl, 156)),
+          f32x4.mul(f32x4.sub(v128.load(e + nX), v128.load(sl, 48)), v128.load(sl)),
+        );
+        let tf = f32x4.pmin(inf4, f32x4.mul(f32x4.sub(v128.load(e + (48 - nX)), v128.load(sl, 96)), v128.load(sl)));
+        tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nY), v128.load(sl, 64)), v128.load(sl, 16)));
+        tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + (80 - nY)), v128.load(sl, 112)), v128.load(sl, 16)));
+        tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nZ), v128.load(sl, 80)), v128.load(sl, 32)));
+        tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + (112 - nZ)), v128.load(sl, 128)), v128.load(sl, 32)));
+        if (posMin) tf = f32x4.mul(tf, farScale4);
+        else tf = v128.bitselect(f32x4.mul(tf, farScale4), f32x4.mul(tf, nearScale4), f32x4.ge(tf, zero4));
+        tf = f32x4.pmin(tf, f32x4.splat(load<f32>(sl, 176)));
+        const mask = i32x4.bitmask(f32x4.le(tn, tf));
+        if (mask == 0) pop = true;
+        else if ((mask & (mask - 1)) == 0) {
+          const lane = (<usize>ctz(mask)) << 2;
+          ref = load<u32>(e + lane, 96);
+          meta = load<u32>(e + lane, 112);
+        } else {
+          v128.store(wideDist, tn);
+          const b0 = st + (sp << 4);
+          let m = mask;
+          while (m != 0) {
+            const j = <usize>ctz(m);
+            m &= m - 1;
+            const d = <f64>load<f32>(wideDist + (j << 2));
+            const rm = (<u64>load<u32>(e + (j << 2), 96)) | ((<u64>load<u32>(e + (j << 2), 112)) << 32);
+            let q = st + (sp << 4);
+            while (q > b0 && load<f64>(q - 16, 8) < d) {
+              v128.store(q, v128.load(q - 16));
+              q -= 16;
+            }
+            store<u64>(q, rm);
+            store<f64>(q, d, 8);
+            sp++;
+          }
+          sp--;
+          const top = st + (sp << 4);
+          ref = load<u32>(top);
+          meta = load<u32>(top, 4);
+        }
+      }
+      if (pop && !done) {
+        const limit = load<f64>(sl, 168);
+        done = true;
+        while (sp > 0) {
+          sp--;
+          const q = st + (sp << 4);
+          if (load<f64>(q, 8) <= limit) {
+            ref = load<u32>(q);
+            meta = load<u32>(q, 4);
+            done = false;
+            break;
+          }
+        }
+      }
+      if (done) {
+        const bestK = load<i32>(sl, 184);
+        resK = bestK;
+        resT = bestK >= 0 ? load<f64>(sl, 160) : Infinity;
+        writeAnswer<ANY>(<u32>load<i32>(sl, 200), prims, outT, outPrim);
+        if (!startRay<ANY>(sl, st, nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, test, tMin, tMax))
+          active--;
+        continue;
+      }
+      store<u32>(sl, ref, 188);
+      store<u32>(sl, meta, 192);
+      store<u32>(sl, <u32>sp, 196);
+      // Ask for the next node now; its data arrives while the other slots take their turns.
+      touched ^= load<u32>(meta >= 4 ? tri + <usize>ref * 36 : wide + <usize>ref * WIDE_BYTES);
+      if (meta < 4) touched ^= load<u32>(wide + <usize>ref * WIDE_BYTES, 64);
+    }
+  }
+  deferBoxConstants = false;
+  touchSink ^= touched;
+}
+
+/**
+ * Interleaved batch kernel (see interleavedBatch): closest hits into outT/outPrim, or with anyHit set one u8 per
+ * ray into outT. Needs the four-wide entries (setWide) and interleavedStackBytes(maxDepth) bytes at `stack`.
+ */
+export function traceInterleaved(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  rays: usize,
+  rayCount: u32,
+  outT: usize,
+  outPrim: usize,
+  stack: usize,
+  maxDepth: u32,
+  test: i32,
+  tMin: f64,
+  tMax: f64,
+  scale: f64,
+  anyHit: bool,
+): void {
+  sceneScale = scale;
+  const mo = test == TEST_MOLLER;
+  if (tMin >= 0) {
+    if (anyHit) {
+      if (mo)
+        interleavedBatch<bool, bool, bool>(
+          nodes,
+          nodeCount,
+          prims,
+          tri,
+          rays,
+          rayCount,
+          outT,
+          outPrim,
+          stack,
+          maxDepth,
+          tMin,
+          tMax,
+        );
+      else
+        interleavedBatch<bool, i32, bool>(
+          nodes,
+          nodeCount,
+          prims,
+          tri,
+          rays,
+          rayCount,
+          outT,
+          outPrim,
+          stack,
+          maxDepth,
+          tMin,
+          tMax,
+        );
+    } else if (mo)
+      interleavedBatch<i32, bool, bool>(
+        nodes,
+        nodeCount,
+        prims,
+        tri,
+        rays,
+        rayCount,
+        outT,
+        outPrim,
+        stack,
+        maxDepth,
+        tMin,
+        tMax,
+      );
+    else
+      interleavedBatch<i32, i32, bool>(
+        nodes,
+        nodeCount,
+        prims,
+        tri,
+        rays,
+        rayCount,
+        outT,
+        outPrim,
+        stack,
+        maxDepth,
+        tMin,
+        tMax,
+      );
+  } else if (anyHit) {
+    if (mo)
+      interleavedBatch<bool, bool, i32>(
+        nodes,
+        nodeCount,
+        prims,
+        tri,
+        rays,
+        rayCount,
+        outT,
+        outPrim,
+        stack,
+        maxDepth,
+        tMin,
+        tMax,
+      );
+    else
+      interleavedBatch<bool, i32, i32>(
+        nodes,
+        nodeCount,
+        prims,
+        tri,
+        rays,
+        rayCount,
+        outT,
+        outPrim,
+        stack,
+        maxDepth,
+        tMin,
+        tMax,
+      );
+  } else if (mo)
+    interleavedBatch<i32, bool, i32>(
+      nodes,
+      nodeCount,
+      prims,
+      tri,
+      rays,
+      rayCount,
+      outT,
+      outPrim,
+      stack,
+      maxDepth,
+      tMin,
+      tMax,
+    );
+  else
+    interleavedBatch<i32, i32, i32>(
+      nodes,
+      nodeCount,
+      prims,
+      tri,
+      rays,
+      rayCount,
+      outT,
+      outPrim,
+      stack,
+      maxDepth,
+      tMin,
+      tMax,
+    );
 }
