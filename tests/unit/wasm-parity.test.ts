@@ -11,7 +11,8 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { anyHit, buildBVH, refit, traceClosestBatch, type Ray } from '../../src/core/index';
 import type { BuildOptions, BVH, Mesh, Strategy, TriangleTest } from '../../src/core/types';
 import { ensureWasmBuilt } from '../../src/wasm/ensure-built.mjs';
-import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
+import { coherentBatch, createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
+import { cameraRays, incoherentRays } from '../../src/cli/rays';
 
 let core: WasmCore;
 beforeAll(async () => {
@@ -339,5 +340,29 @@ describe('WASM core: edge cases', () => {
     expect(() => core.build(bunnyMesh, { strategy: 'sah-sweep' })).toThrow(
       /WASM core builds 'median', 'sah-binned' and 'lbvh' trees, not 'sah-sweep'/,
     );
+  });
+});
+
+describe('coherentBatch (picks one ray at a time or several in flight)', () => {
+  const box = { min: [-1, -2, -3], max: [4, 5, 6] };
+  it('camera rays are coherent, whatever the image width', () => {
+    // Images 256 to 512 pixels wide (60 degree field: under 0.25 degree between neighbours); the square ones have
+    // row ends that evenly spaced samples would all fall on.
+    for (const n of [65536, 100000, 262144]) expect(coherentBatch(cameraRays(box, n), n), `${n}`).toBe(true);
+  });
+  it('a coarse image (2 degrees between neighbouring rays) is not coherent', () => {
+    expect(coherentBatch(cameraRays(box, 1024), 1024)).toBe(false);
+  });
+  it('incoherent rays are not', () => {
+    for (const n of [100, 4096, 100000]) expect(coherentBatch(incoherentRays(box, n, 3), n), `${n}`).toBe(false);
+  });
+  it('parallel rays from scattered origins are not (their nodes differ)', () => {
+    const n = 1000;
+    const rays = new Float32Array(6 * n);
+    for (let i = 0; i < n; i++) rays.set([Math.sin(i) * 5, Math.cos(i * 1.3) * 5, 10, 0, 0, -1], 6 * i);
+    expect(coherentBatch(rays, n)).toBe(false);
+  });
+  it('a single ray counts as coherent', () => {
+    expect(coherentBatch(new Float32Array([0, 0, 0, 1, 0, 0]), 1)).toBe(true);
   });
 });
