@@ -812,8 +812,8 @@ const F32_MAX: f32 = 3.4028234663852886e38;
  * distance by at most ~3 * 2^-24 * S * |inv|, while the padding of 2^-20 S moves it outward by 2^-20 S |inv| (the f64
  * test's own padding and error are below 2^-39 S |inv|). So near distances come out lower and far distances higher
  * than the f64 test's, with a margin of about 2^-21 relative that also covers rounding the far scale, tMin (rounded
- * down) and the limit (rounded up). The margin argument needs the products to stay normal f32: S |inv| in
- * [2^-100, 2^100] on every axis with a finite inverse (an infinite one, a zero direction component, gives +-inf
+ * down) and the limit (rounded up). The margin argument needs the values to stay normal f32: S in [2^-100, 2^100]
+ * and S |inv| in [2^-100, 2^100] on every axis with a finite inverse (an infinite one, a zero direction component, gives +-inf
  * or NaN exactly as in the f64 test, where a NaN leaves the axis unconstrained and padding only widens the slab).
  */
 function wideRay(): bool {
@@ -824,7 +824,8 @@ function wideRay(): bool {
   if (ax != Infinity && !(ax >= M100 && ax <= P100)) return false;
   if (ay != Infinity && !(ay >= M100 && ay <= P100)) return false;
   if (az != Infinity && !(az >= M100 && az <= P100)) return false;
-  if (!(S <= P100)) return false;
+  // S itself normal and well above the subnormal range, so the f32 roundings stay relative (errors ~2^-24 S).
+  if (!(S >= M100 && S <= P100)) return false;
   const pad = S * WIDE_PAD;
   wIdX = f32x4.splat(<f32>idx_);
   wIdY = f32x4.splat(<f32>idy_);
