@@ -4,7 +4,7 @@
  * and computes in float64, so it must never miss a hit the float64 reference finds definite at the f32
  * tolerance (docs/numerics.md), and watertight edge/vertex rays from inside must still never leak.
  */
-import { describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { closestHit, traceClosestBatch } from '../../src/core/index';
 import {
   crossesAtTarget,
@@ -19,6 +19,8 @@ import {
 } from '../../src/core/testing';
 import type { Mesh } from '../../src/core/types';
 import { CONFIGS, fmtRay, newHit, treeFor } from './harness';
+import { ensureWasmBuilt } from '../../src/wasm/ensure-built.mjs';
+import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
 
 interface ScaledScene {
   name: string;
@@ -112,6 +114,51 @@ describe('scale', () => {
         expect(crossing).toBeGreaterThan(0.9 * rays.length);
         if (cfg.triangle === 'watertight') expect(leaks, `watertight leaks of ${crossing}`).toBe(0);
         else console.info(`[measured] scale/${scene.name}/${cfg.name}: Moller leaks ${leaks} of ${crossing}`);
+      });
+    }
+  }
+});
+
+// The WASM batch kernels test boxes in f32 over four-wide entries when the ray's magnitudes allow it (wideRay in
+// src/wasm/assembly/trace.ts) and fall back to the f64 walk otherwise; at every scale, and with one ray at a time
+// or several in flight, they must give the TS core's answers bit for bit (random rays and edge/vertex rays).
+describe('scale: WASM batch kernels', () => {
+  let core: WasmCore;
+  beforeAll(async () => {
+    await ensureWasmBuilt();
+    core = await createWasmCore();
+  });
+  const extra = [
+    scaled('icosphere at 1e-20', sphere, 1e-20, [0, 0, 0], [0.1, -0.2, 0.3]),
+    scaled('icosphere at 1e+20', sphere, 1e20, [0, 0, 0], [0.1, -0.2, 0.3]),
+    scaled('cube at 2^-90', cube, 2 ** -90, [0, 0, 0], [0.1, -0.2, 0.3]),
+  ];
+  for (const scene of [...scenes, ...extra]) {
+    for (const cfg of CONFIGS) {
+      it(`scale/${scene.name}/WASM batch equals the TS batch/${cfg.name}`, () => {
+        const { flat: random } = randomRays(scene.mesh, 300, 22);
+        const edge = scene.inside.flatMap((o) => edgeAndVertexRays(scene.mesh, o, [0.5, 1 / 3]));
+        const flat = new Float32Array(random.length + 6 * edge.length);
+        flat.set(random);
+        edge.forEach((r, i) => flat.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], random.length + 6 * i));
+        const n = flat.length / 6;
+        const bvh = treeFor(scene.mesh, cfg.strategy);
+        const refT = new Float32Array(n);
+        const refP = new Int32Array(n);
+        traceClosestBatch(bvh, scene.mesh, flat, refT, refP, { triangle: cfg.triangle });
+        expect(refP.filter((p) => p >= 0).length).toBeGreaterThan(n / 2);
+        for (const interleave of [false, true]) {
+          core.interleaveRays = interleave;
+          const t = new Float32Array(n);
+          const p = new Int32Array(n);
+          const h = new Uint8Array(n);
+          core.traceClosest(bvh, scene.mesh, flat, t, p, { triangle: cfg.triangle });
+          core.traceAny(bvh, scene.mesh, flat, h, { triangle: cfg.triangle });
+          core.interleaveRays = 'auto';
+          expect(Array.from(p), `interleaved ${interleave}`).toEqual(Array.from(refP));
+          expect(Array.from(t), `interleaved ${interleave}`).toEqual(Array.from(refT));
+          expect(Array.from(h), `interleaved ${interleave}`).toEqual(Array.from(refP, (x) => (x >= 0 ? 1 : 0)));
+        }
       });
     }
   }

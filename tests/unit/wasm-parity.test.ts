@@ -12,7 +12,7 @@ import { anyHit, buildBVH, refit, traceClosestBatch, type Ray } from '../../src/
 import type { BuildOptions, BVH, Mesh, Strategy, TriangleTest } from '../../src/core/types';
 import { ensureWasmBuilt } from '../../src/wasm/ensure-built.mjs';
 import { coherentBatch, createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
-import { cameraRays, incoherentRays } from '../../src/cli/rays';
+import { cameraRays, incoherentRays, type Box } from '../../src/cli/rays';
 
 let core: WasmCore;
 beforeAll(async () => {
@@ -344,7 +344,7 @@ describe('WASM core: edge cases', () => {
 });
 
 describe('coherentBatch (picks one ray at a time or several in flight)', () => {
-  const box = { min: [-1, -2, -3], max: [4, 5, 6] };
+  const box: Box = { min: [-1, -2, -3], max: [4, 5, 6] };
   it('camera rays are coherent, whatever the image width', () => {
     // Images 256 to 512 pixels wide (60 degree field: under 0.25 degree between neighbours); the square ones have
     // row ends that evenly spaced samples would all fall on.
