@@ -195,12 +195,13 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     g.setIndex(new THREE.BufferAttribute((mesh.indices as Uint32Array).slice(), 1));
     return g;
   };
-  const tb: Record<string, number[]> = { wasm: [], wasmScalar: [], ts: [], three: [], threeDefault: [] };
+  const tb: Record<string, number[]> = { wasm: [], wasm10: [], wasmScalar: [], ts: [], three: [], threeDefault: [] };
   let tsTree = buildBVH(mesh, { strategy: 'sah-binned' });
   let wasmTree = core.build(mesh, { strategy: 'sah-binned' });
   for (let r = 0; r < (dragonPart('build') ? RUNS : 0); r++) {
     core.simd = true;
     tb.wasm.push(timeIt(() => (wasmTree = core.build(mesh, { strategy: 'sah-binned' }))));
+    tb.wasm10.push(timeIt(() => core.build(mesh, { strategy: 'sah-binned', maxLeafSize: 10 })));
     core.simd = false;
     tb.wasmScalar.push(timeIt(() => core.build(mesh, { strategy: 'sah-binned' })));
     core.simd = true;
@@ -212,6 +213,7 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     );
   }
   const mW = median(tb.wasm),
+    mW10 = median(tb.wasm10),
     mS = median(tb.wasmScalar),
     mT = median(tb.ts),
     m3 = median(tb.three),
@@ -228,10 +230,18 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     );
   if (dragonPart('build'))
     row(
-      'binned SAH build vs three-mesh-bvh SAH (defaults: leaf 10)',
+      'binned SAH build vs three-mesh-bvh SAH (defaults: ours leaf 4, three leaf 10)',
       `${fmt(mW)} ms`,
       `three ${fmt(m3d)} ms`,
       fmt(mW / m3d, 2),
+      '<= 0.25',
+    );
+  if (dragonPart('build'))
+    row(
+      'binned SAH build vs three-mesh-bvh SAH (both leaf 10)',
+      `${fmt(mW10)} ms`,
+      `three ${fmt(m3d)} ms`,
+      fmt(mW10 / m3d, 2),
       '<= 0.25',
     );
   if (dragonPart('build'))

@@ -419,8 +419,9 @@ export class WasmCore {
       }
       // The leaf-order triangle copy is gathered on first trace (like the TS core's lazy leafTriangles).
     }
-    const buffer = new ArrayBuffer(nodeCount * 32);
-    new Uint8Array(buffer).set(new Uint8Array(this.memory.buffer, L.nodes, nodeCount * 32));
+    // slice() copies straight into a fresh buffer: 0.4x the time of allocating one (zero-filled on first touch)
+    // and then copying into it (17 vs 42 ms for the 871k dragon's 29 MiB).
+    const buffer = this.memory.buffer.slice(L.nodes, L.nodes + nodeCount * 32);
     const bvh: BVH = {
       buffer,
       f32: new Float32Array(buffer),
