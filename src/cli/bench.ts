@@ -89,6 +89,8 @@ interface Contender {
   /** Builds a new tree (replacing the previous one); returns the build time in ms (preparation excluded). */
   build(): number;
   sahCost(): number;
+  /** Makes the current tree ready for queries (untimed; see Engine.prepare). */
+  prepare(): void;
   /** Closest hits of `rays` into outT (Infinity on a miss); returns the hit count. */
   trace(rays: Float32Array, outT: Float32Array): number;
   dispose(): void;
@@ -118,6 +120,7 @@ function oursContender(engine: Engine, mesh: Mesh, strategy: Strategy, leaf: num
       return timeMs(() => (tree = engine.build(mesh, options)));
     },
     sahCost: () => engine.metrics(current()).sahCost,
+    prepare: () => engine.prepare(current()),
     trace: (rays, outT) => trace(current(), rays, outT),
     dispose() {
       if (tree) engine.dispose(tree);
@@ -142,6 +145,7 @@ function threeContender(mesh: Mesh, strategy: ThreeStrategy, leaf: number): Cont
       return timeMs(() => (bvh = buildThreeBvh(geometry, strategy, leaf)));
     },
     sahCost: () => threeSahCost(current(), tris),
+    prepare: () => {},
     trace: (rays, outT) => traceThree(current(), rays, outT),
     dispose() {
       bvh = null;
@@ -195,6 +199,9 @@ async function benchMesh(
       for (let j = 0; j < n; j++) {
         const i = (j + k) % n;
         let h = 0;
+        // Untimed: the WASM engine holds one tree in its memory at a time, so each contender's tree is made
+        // resident (uploaded, traversal entries laid out) before its timed trace.
+        contenders[i].prepare();
         traceTimes[i][kind].push(timeMs(() => (h = contenders[i].trace(sets[kind].rays, outT[i][kind]))));
         hits[i][kind] = h;
       }

@@ -61,6 +61,13 @@ export interface Engine {
   ): number;
   /** Any-hit (occlusion) queries: outHit[i] = 1 when ray i hits anything, else 0; returns the number of hits. */
   traceAny(tree: EngineTree, rays: Float32Array, outHit: Uint8Array, options: TraceOptions): number;
+  /**
+   * Makes the tree ready for queries without answering any (the WASM engine uploads it into its linear memory,
+   * which holds one tree at a time, and lays out its traversal entries; the TS engine lays out its child-pair
+   * entries, cached per tree). `bvhlab bench` calls it, untimed, before each timed trace, so every engine is timed
+   * on a tree that is ready, as the page's one tree is.
+   */
+  prepare(tree: EngineTree): void;
   /** Releases what the tree holds (no-op for the TS engine). */
   dispose(tree: EngineTree): void;
 }

@@ -64,6 +64,13 @@ export function createTsEngine(): Engine {
       }
       return hits;
     },
+    prepare(tree: EngineTree): void {
+      // One batch ray lays out the tree's child-pair entries and leaf-order triangles (cached per tree).
+      const t = asTsTree(tree);
+      traceClosestBatch(t.bvh, t.mesh, prepareRay, new Float32Array(1), new Int32Array(1));
+    },
     dispose(): void {},
   };
 }
+
+const prepareRay = new Float32Array([0, 0, 0, 0, 0, 1]);

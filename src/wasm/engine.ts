@@ -123,6 +123,10 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
       const t = asWasmTree(tree);
       return core.refit(t.bvh, t.mesh);
     },
+    prepare(tree: EngineTree): void {
+      const t = asWasmTree(tree);
+      core.prepareQueries(t.bvh, t.mesh);
+    },
     dispose(tree: EngineTree): void {
       core.release(asWasmTree(tree).bvh);
     },

@@ -464,6 +464,16 @@ export class WasmCore {
   }
 
   /**
+   * Makes (bvh, mesh) ready for batch queries without answering any: resident in linear memory, its leaf-order
+   * triangles gathered and its traversal entries laid out (binary and four-wide). The first query of a tree does
+   * this anyway; calling it first keeps that one-time cost out of a timed query (bvhlab bench does).
+   */
+  prepareQueries(bvh: BVH, mesh: Mesh | null): void {
+    const s = this.useScene(bvh, mesh);
+    this.prepareTraversal(s, true);
+  }
+
+  /**
    * Makes (bvh, mesh) the resident scene, uploading it unless it already is. mesh null: the tree carries its
    * leaf-order triangles (bvh.leafTriangles, as in the worker, whose mesh went to the page), and a resident scene of
    * this very tree is used as it is.
