@@ -261,7 +261,10 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
   const tsRefitTree = buildBVH(moved, { strategy: 'sah-binned' });
   const wasmRefitTree = core.build(moved, { strategy: 'sah-binned' });
   const rf: Record<string, number[]> = { wasm: [], kernel: [], ts: [] };
-  // The first refit of a resident tree also builds its leaf-order vertex indices (once per tree): warm up.
+  // The first refit of a resident tree also builds its leaf-order vertex indices (once per tree): warm up. A batch
+  // of rays first, as in a scene that casts rays: its traversal entries (binary and four-wide) then exist, and
+  // every refit below keeps them in step.
+  core.traceClosest(wasmRefitTree, moved, incoherentRays(moved, 1000), new Float32Array(1000), new Int32Array(1000));
   core.refit(wasmRefitTree, moved);
   core.profileClock = cpuMs;
   for (let r = 0; r < (dragonPart('refit') ? Math.max(RUNS, 9) : 0); r++) {

@@ -103,7 +103,8 @@ export interface WasmExports {
     anyHit: number,
   ): void;
   wideBound(inner: number): number;
-  buildWide(nodes: number, nodeCount: number, wide: number, work: number): number;
+  buildWide(nodes: number, nodeCount: number, wide: number, work: number, src: number): number;
+  refreshWide(wide: number, src: number, count: number): void;
   /** 0 = box tests, 1 = triangle tests, 2 = nodes visited; 3 resets all three. */
   counter(i: number): number;
 }

@@ -188,6 +188,8 @@ interface Scene {
    * or when the root is a leaf), their capacity in entries, and whether a refit has made their boxes stale.
    */
   wide: number;
+  /** Per wide entry, the addresses of the four nodes behind its slots (16 B; refreshWide reads them after a refit). */
+  wideSrc: number;
   wideCap: number;
   wideCount: number;
   wideStale: boolean;
@@ -282,15 +284,17 @@ export class WasmCore {
         const cap = this.ex.wideBound((s.nodeCount - 1) >> 1);
         // 128-aligned: an entry is then one aligned pair of cache lines, which the adjacent-line prefetch fetches together.
         const at = (s.end + 127) & ~127;
-        this.reserve(at + cap * 128 + cap * 8 + 4096);
+        const wideSrc = at + cap * 128;
+        this.reserve(wideSrc + cap * 16 + cap * 8 + 4096);
         s.wide = at;
+        s.wideSrc = wideSrc;
         s.wideCap = cap;
-        s.end = align16(at + cap * 128);
+        s.end = align16(wideSrc + cap * 16);
         s.wideStale = true;
       }
       if (s.wideStale) {
         // The work stack sits past the scene's end (transient).
-        s.wideCount = this.ex.buildWide(s.nodes, s.nodeCount, s.wide, align16(s.wide + s.wideCap * 128));
+        s.wideCount = this.ex.buildWide(s.nodes, s.nodeCount, s.wide, s.end, s.wideSrc);
         s.wideStale = false;
       }
       // No wide entries when the root is a leaf: the binary walk handles that tree.
@@ -445,6 +449,7 @@ export class WasmCore {
       aux: 0,
       map: 0,
       wide: 0,
+      wideSrc: 0,
       wideCap: 0,
       wideCount: 0,
       wideStale: false,
@@ -529,6 +534,7 @@ export class WasmCore {
       aux: 0,
       map: 0,
       wide: 0,
+      wideSrc: 0,
       wideCap: 0,
       wideCount: 0,
       wideStale: false,
@@ -960,8 +966,9 @@ export class WasmCore {
     const clock = this.profileClock;
     const t0 = clock !== null ? clock() : 0;
     ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, scene.map, scene.aux);
-    // The four-wide entries copy boxes and pick which children to open by area: rebuilt before the next batch.
-    scene.wideStale = scene.wideCap !== 0;
+    // The four-wide entries keep their shape (chosen by area at their first use: still a valid collapse of the same
+    // tree); their boxes are copied again from the refitted nodes.
+    if (scene.wideCount > 0 && !scene.wideStale) ex.refreshWide(scene.wide, scene.wideSrc, scene.wideCount);
     this.lastRefitKernelMs = clock !== null ? clock() - t0 : 0;
     scene.triReady = true;
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(

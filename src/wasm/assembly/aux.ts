@@ -68,11 +68,15 @@ function halfAreaOf(node: usize): f32 {
   return ex * ey + ey * ez + ez * ex;
 }
 
+/** An empty box in the node format (min +inf, max -inf): the source of unused slots for refreshWide. */
+const emptyNode = memory.data<f32>([Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity, 0, 0]);
+
 /**
  * Collapses the binary tree into wide entries at `wide`; `work` holds 8 B per pending entry (wideBound entries).
- * Returns the number of entries (0 when the root is a leaf).
+ * `src` gets, per entry, the addresses of the four nodes whose boxes fill its slots (emptyNode for unused slots),
+ * so refreshWide can copy the boxes again after a refit. Returns the number of entries (0 when the root is a leaf).
  */
-export function buildWide(nodes: usize, nodeCount: u32, wide: usize, work: usize): u32 {
+export function buildWide(nodes: usize, nodeCount: u32, wide: usize, work: usize, src: usize): u32 {
   if (nodeCount == 0 || load<u32>(nodes, W_META_OFF) >>> 2 != 0) return 0;
   let count: u32 = 1;
   store<u32>(work, 0);
@@ -109,6 +113,7 @@ export function buildWide(nodes: usize, nodeCount: u32, wide: usize, work: usize
     for (let j: u32 = 0; j < 4; j++) {
       const lane = (<usize>j) << 2;
       if (j >= n) {
+        store<u32>(src + ((<usize>wi) << 4) + lane, <u32>emptyNode);
         store<f32>(e + lane, Infinity);
         store<f32>(e + lane, Infinity, 16);
         store<f32>(e + lane, Infinity, 32);
@@ -121,6 +126,7 @@ export function buildWide(nodes: usize, nodeCount: u32, wide: usize, work: usize
       }
       const ci = load<u32>(kids + lane);
       const c = nodes + <usize>ci * NODE_BYTES;
+      store<u32>(src + ((<usize>wi) << 4) + lane, <u32>c);
       store<f32>(e + lane, load<f32>(c));
       store<f32>(e + lane, load<f32>(c, 4), 16);
       store<f32>(e + lane, load<f32>(c, 8), 32);
@@ -141,4 +147,41 @@ export function buildWide(nodes: usize, nodeCount: u32, wide: usize, work: usize
     }
   }
   return count;
+}
+
+/**
+ * Copies the boxes of the nodes behind every slot (src, from buildWide) into the `count` wide entries again: after a
+ * refit the tree's shape is the same, so the entries' shape stays valid and only their boxes change. Entries are
+ * written in order, four nodes transposed into the six rows of each.
+ */
+export function refreshWide(wide: usize, src: usize, count: u32): void {
+  for (let w: u32 = 0; w < count; w++) {
+    const s = src + ((<usize>w) << 4);
+    const n0 = <usize>load<u32>(s),
+      n1 = <usize>load<u32>(s, 4),
+      n2 = <usize>load<u32>(s, 8),
+      n3 = <usize>load<u32>(s, 12);
+    // a = [minX, minY, minZ, maxX], b = [maxY, maxZ, link, meta] of each node.
+    const a0 = v128.load(n0),
+      a1 = v128.load(n1),
+      a2 = v128.load(n2),
+      a3 = v128.load(n3);
+    const b0 = v128.load(n0, 16),
+      b1 = v128.load(n1, 16),
+      b2 = v128.load(n2, 16),
+      b3 = v128.load(n3, 16);
+    const t0 = v128.shuffle<f32>(a0, a1, 0, 4, 1, 5),
+      t1 = v128.shuffle<f32>(a2, a3, 0, 4, 1, 5);
+    const t2 = v128.shuffle<f32>(a0, a1, 2, 6, 3, 7),
+      t3 = v128.shuffle<f32>(a2, a3, 2, 6, 3, 7);
+    const u0 = v128.shuffle<f32>(b0, b1, 0, 4, 1, 5),
+      u1 = v128.shuffle<f32>(b2, b3, 0, 4, 1, 5);
+    const e = wide + <usize>w * WIDE_BYTES;
+    v128.store(e, v128.shuffle<f32>(t0, t1, 0, 1, 4, 5));
+    v128.store(e, v128.shuffle<f32>(t0, t1, 2, 3, 6, 7), 16);
+    v128.store(e, v128.shuffle<f32>(t2, t3, 0, 1, 4, 5), 32);
+    v128.store(e, v128.shuffle<f32>(t2, t3, 2, 3, 6, 7), 48);
+    v128.store(e, v128.shuffle<f32>(u0, u1, 0, 1, 4, 5), 64);
+    v128.store(e, v128.shuffle<f32>(u0, u1, 2, 3, 6, 7), 80);
+  }
 }

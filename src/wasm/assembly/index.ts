@@ -30,4 +30,4 @@ export { prepareRecords, extractPrims, beginBuild, lastMaxDepth } from './build-
 export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';
 export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
-export { buildAux, buildWide, wideBound } from './aux';
+export { buildAux, buildWide, refreshWide, wideBound } from './aux';
