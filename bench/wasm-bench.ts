@@ -260,7 +260,8 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
   const moved: Mesh = { positions: mesh.positions.slice(), indices: mesh.indices };
   const tsRefitTree = buildBVH(moved, { strategy: 'sah-binned' });
   const wasmRefitTree = core.build(moved, { strategy: 'sah-binned' });
-  const rf: Record<string, number[]> = { wasm: [], kernel: [], ts: [] };
+  const rf: Record<string, number[]> = { wasm: [], kernel: [], wide: [], aux: [], ts: [] };
+  const oneRay = incoherentRays(moved, 1);
   // The first refit of a resident tree also builds its leaf-order vertex indices (once per tree): warm up. A batch
   // of rays first, as in a scene that casts rays: its traversal entries (binary and four-wide) then exist, and
   // every refit below keeps them in step.
@@ -272,11 +273,17 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     for (let i = 0; i < moved.positions.length; i++) moved.positions[i] = mesh.positions[i] + w * Math.sin(i);
     rf.wasm.push(timeIt(() => core.refit(wasmRefitTree, moved)));
     rf.kernel.push(core.lastRefitKernelMs);
+    // The first uncounted batch after a refit brings the traversal entries up to date (each timed alone).
+    core.traceClosest(wasmRefitTree, moved, oneRay, new Float32Array(1), new Int32Array(1));
+    rf.wide.push(core.lastWideRefreshMs);
+    rf.aux.push(core.lastAuxRefreshMs);
     rf.ts.push(timeIt(() => refit(tsRefitTree, moved)));
   }
   core.profileClock = null;
   const rW = median(rf.wasm),
     rK = median(rf.kernel),
+    rWide = median(rf.wide),
+    rAux = median(rf.aux),
     rT = median(rf.ts);
   if (dragonPart('refit')) {
     row(
@@ -285,6 +292,13 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
       `TS ${fmt(rT, 1)} ms`,
       fmt(rK / rT, 2),
       '<= 20 ms',
+    );
+    row(
+      'traversal entries brought up to date by the first query after a refit (binary / four-wide)',
+      `${fmt(rAux, 1)} / ${fmt(rWide, 1)} ms`,
+      '-',
+      '-',
+      '-',
     );
     row(
       'refit, whole engine call (kernel + position upload, finite check, box copy-back, SAH cost)',

@@ -193,6 +193,10 @@ interface Scene {
   wideCap: number;
   wideCount: number;
   wideStale: boolean;
+  /** A refit changed the boxes behind the wide entries' slots (refreshWide before the next uncounted batch). */
+  wideBoxesStale: boolean;
+  /** A refit changed the boxes the binary entries copy (buildAux again before the next query). */
+  auxStale: boolean;
   /** Leaf-order vertex indices for fast refits (0 until the first refit of this scene). */
   lidx: number;
   buffer: ArrayBuffer | null;
@@ -234,6 +238,9 @@ export class WasmCore {
   profileClock: (() => number) | null = null;
   /** Time of the last refit's WASM kernel by profileClock (0 while profileClock is null). */
   lastRefitKernelMs = 0;
+  /** Times of the last refresh of the four-wide and of the binary entries after a refit, by profileClock. */
+  lastWideRefreshMs = 0;
+  lastAuxRefreshMs = 0;
 
   private simdTraversal = true;
   /** SIMD traversal reads the per-inner-node entries (default) or the children's nodes (for measuring the layout). */
@@ -278,6 +285,13 @@ export class WasmCore {
       s.aux = aux;
       s.end = end;
     }
+    const clock = this.profileClock;
+    if (s.auxStale) {
+      const t0 = clock !== null ? clock() : 0;
+      this.ex.buildAux(s.nodes, s.nodeCount, s.map, s.aux);
+      s.auxStale = false;
+      this.lastAuxRefreshMs = clock !== null ? clock() - t0 : 0;
+    }
     this.ex.setAux(s.aux);
     if (wide && this.useWideEntries) {
       if (s.wideCap === 0) {
@@ -296,6 +310,12 @@ export class WasmCore {
         // The work stack sits past the scene's end (transient).
         s.wideCount = this.ex.buildWide(s.nodes, s.nodeCount, s.wide, s.end, s.wideSrc);
         s.wideStale = false;
+        s.wideBoxesStale = false;
+      } else if (s.wideBoxesStale) {
+        const t0 = clock !== null ? clock() : 0;
+        this.ex.refreshWide(s.wide, s.wideSrc, s.wideCount);
+        s.wideBoxesStale = false;
+        this.lastWideRefreshMs = clock !== null ? clock() - t0 : 0;
       }
       // No wide entries when the root is a leaf: the binary walk handles that tree.
       this.ex.setWide(s.wideCount > 0 ? s.wide : 0);
@@ -453,6 +473,8 @@ export class WasmCore {
       wideCap: 0,
       wideCount: 0,
       wideStale: false,
+      wideBoxesStale: false,
+      auxStale: false,
       triReady: false,
       buffer,
       positions: mesh.positions,
@@ -538,6 +560,8 @@ export class WasmCore {
       wideCap: 0,
       wideCount: 0,
       wideStale: false,
+      wideBoxesStale: false,
+      auxStale: false,
       triReady: true,
       buffer: bvh.buffer,
       positions: mesh !== null ? mesh.positions : null,
@@ -965,11 +989,13 @@ export class WasmCore {
     }
     const clock = this.profileClock;
     const t0 = clock !== null ? clock() : 0;
-    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, scene.map, scene.aux);
-    // The four-wide entries keep their shape (chosen by area at their first use: still a valid collapse of the same
-    // tree); their boxes are copied again from the refitted nodes.
-    if (scene.wideCount > 0 && !scene.wideStale) ex.refreshWide(scene.wide, scene.wideSrc, scene.wideCount);
+    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, 0, 0);
     this.lastRefitKernelMs = clock !== null ? clock() - t0 : 0;
+    // The traversal entries copy the boxes; like the TS core's child pairs after its refit, they are brought up to
+    // date by the next query that uses them (prepareTraversal): the binary entries for any query, the four-wide
+    // ones (same shape: still a valid collapse of the same tree) for the next uncounted batch.
+    if (scene.aux !== 0) scene.auxStale = true;
+    if (scene.wideCount > 0) scene.wideBoxesStale = true;
     scene.triReady = true;
     new Uint8Array(bvh.buffer, bvh.f32.byteOffset, bvh.nodeCount * 32).set(
       new Uint8Array(this.memory.buffer, scene.nodes, bvh.nodeCount * 32),

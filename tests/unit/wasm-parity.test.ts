@@ -198,28 +198,40 @@ describe('WASM core: identical trees on the bunny', () => {
     expectSameHits(moved, tsTree, wasmTree, raysThrough(moved, 500, 4), 'moller');
   });
 
-  it('the four-wide entries follow a refit (large motion: stale boxes would change the hits)', () => {
+  it('the traversal entries follow a refit (large motion: stale boxes would change the hits and counters)', () => {
     const moved: Mesh = { positions: bunnyMesh.positions.slice(), indices: bunnyMesh.indices };
+    const tsTree = buildBVH(moved, { strategy: 'sah-binned' });
     const wasmTree = core.build(moved, { strategy: 'sah-binned' });
     const n = 400;
     const t = new Float32Array(n);
     const p = new Int32Array(n);
-    core.traceClosest(wasmTree, moved, raysThrough(moved, n, 5), t, p); // builds the four-wide entries
+    const counters = () => ({ boxTests: 0, triangleTests: 0, nodesVisited: 0 });
+    // A counted and an uncounted batch on this tree only (another tree would take its place in WASM memory): its
+    // binary and four-wide entries now exist, and the refit below must not leave them stale.
+    const before = raysThrough(moved, n, 5);
+    core.traceClosest(wasmTree, moved, before, t, p, { counters: counters() });
+    core.traceClosest(wasmTree, moved, before, t, p);
     // Stretch along x and shift the upper half: most boxes change a lot.
     for (let i = 0; i < moved.positions.length; i += 3) {
       moved.positions[i] *= 1.7;
       if (moved.positions[i + 1] > 0.1) moved.positions[i + 2] += 0.05;
     }
-    core.refit(wasmTree, moved);
-    const tsTree = buildBVH(moved, { strategy: 'sah-binned' });
+    expect(core.refit(wasmTree, moved)).toEqual(refit(tsTree, moved));
     const rays = raysThrough(moved, n, 6);
     const refT = new Float32Array(n);
     const refP = new Int32Array(n);
-    traceClosestBatch(tsTree, moved, rays, refT, refP);
-    core.traceClosest(wasmTree, moved, rays, t, p);
-    expect(Array.from(p)).toEqual(Array.from(refP));
-    expect(tBits(t)).toEqual(tBits(refT));
+    const refC = counters();
+    traceClosestBatch(tsTree, moved, rays, refT, refP, { counters: refC });
     expect(refP.some((x) => x >= 0)).toBe(true);
+    for (const mode of ['counted (binary entries)', 'uncounted (four-wide entries)', 'in flight']) {
+      const c = mode.startsWith('counted') ? counters() : null;
+      core.interleaveRays = mode === 'in flight';
+      core.traceClosest(wasmTree, moved, rays, t, p, { counters: c });
+      core.interleaveRays = 'auto';
+      expect(Array.from(p), mode).toEqual(Array.from(refP));
+      expect(tBits(t), mode).toEqual(tBits(refT));
+      if (c !== null) expect(c, mode).toEqual(refC);
+    }
   });
 });
 
