@@ -771,25 +771,27 @@ export function setWide(ptr: usize): void {
   wideBase = ptr;
 }
 
-// Per-ray constants of the f32 four-wide slab test (set by wideRay): inverse direction, the padded origins that
-// pair with each axis's near and far plane, the byte offsets of those planes in an entry, tMin rounded down.
-let wIdX: v128 = f32x4.splat(0),
-  wIdY: v128 = f32x4.splat(0),
-  wIdZ: v128 = f32x4.splat(0);
-let wNoX: v128 = f32x4.splat(0),
-  wNoY: v128 = f32x4.splat(0),
-  wNoZ: v128 = f32x4.splat(0);
-let wFoX: v128 = f32x4.splat(0),
-  wFoY: v128 = f32x4.splat(0),
-  wFoZ: v128 = f32x4.splat(0);
-let wNX: usize = 0,
-  wNY: usize = 16,
-  wNZ: usize = 32;
-let wTMin: f32 = 0;
+// ---- Four-wide batch walk (uncounted batches; entries of aux.ts) ----
+//
+// A ray's walk state lives in a slot of linear memory, so the walk of one ray at a time (walkWide, slot soloSlot)
+// and the walk with several rays in flight (interleavedBatch, one slot per ray) share their steps: pushEntered (the
+// children entered, nearest on top) and leafTests. The slab test of a visit is written out in both walks: as a
+// function call it cost 1.10x the time on camera rays (binaryen does not inline it, and prettier cannot parse
+// AssemblyScript's @inline on a function).
+//
+// Slot layout (SLOT_BYTES): +0..+143 the nine f32x4 constants of wideRay (inverse direction, near-plane origin,
+// far-plane origin per axis), +144 near-plane offsets (3 u32), +156 tMin (f32), +160 best t (f64), +168 limit (f64),
+// +176 limit (f32), +180 best prim, +184 best slot, +188 ref, +192 meta, +196 stack pointer, +200 ray index (-1:
+// idle), +204 watertight constants ready, +208 ox, oy, oz, dx, dy, dz, tMin (f64), +264 sx, sy, sz, okx, oky, okz
+// (f64), +312 kx, ky, kz (i32). walkWide uses +0..+187 only.
+const SLOT_BYTES: usize = 336;
+const soloSlot = memory.data(<i32>SLOT_BYTES, 16);
+
 /** Padding of the f32 test, relative to the origin + scene magnitude: 2^-20 (the f64 test pads by 2^-40). */
 const WIDE_PAD: f64 = 9.5367431640625e-7;
 const P100: f64 = 1.2676506002282294e30;
 const M100: f64 = 7.888609052210118e-31;
+const F32_MAX: f32 = 3.4028234663852886e38;
 
 /**
  * f32 at or above x (rounded to nearest, then widened by 2^-22 of itself), capped at the largest finite f32 so an
@@ -800,23 +802,23 @@ function f32Up(x: f64): f32 {
   const r = v + Mathf.abs(v) * 2.384185791015625e-7;
   return r < F32_MAX ? r : F32_MAX;
 }
-const F32_MAX: f32 = 3.4028234663852886e38;
 
 /**
- * Sets up the f32 slab test of the four-wide walk for the current ray, or returns false when its magnitudes leave
+ * Writes the f32 slab test's constants for the current ray into slot sl, or returns false when its magnitudes leave
  * the range where that test is provably looser than the f64 one (the ray then takes the binary f64 walk).
  *
  * Why the f32 test enters every box the f64 test enters, so the same triangles meet the same f64 triangle test and
  * the answer is unchanged: with S = |origin|max + scene magnitude, every distance along an axis is at most ~S; the
  * f32 rounding of the padded origin, of the subtraction and of the product (and of the inverse) moves a slab
- * distance by at most ~3 * 2^-24 * S * |inv|, while the padding of 2^-20 S moves it outward by 2^-20 S |inv| (the f64
+ * distance by at most ~4 * 2^-24 * S * |inv|, while the padding of 2^-20 S moves it outward by 2^-20 S |inv| (the f64
  * test's own padding and error are below 2^-39 S |inv|). So near distances come out lower and far distances higher
  * than the f64 test's, with a margin of about 2^-21 relative that also covers rounding the far scale, tMin (rounded
  * down) and the limit (rounded up). The margin argument needs the values to stay normal f32: S in [2^-100, 2^100]
- * and S |inv| in [2^-100, 2^100] on every axis with a finite inverse (an infinite one, a zero direction component, gives +-inf
- * or NaN exactly as in the f64 test, where a NaN leaves the axis unconstrained and padding only widens the slab).
+ * and S |inv| in [2^-100, 2^100] on every axis with a finite inverse (an infinite one, a zero direction component,
+ * gives +-inf or NaN exactly as in the f64 test, where a NaN leaves the axis unconstrained and padding only widens
+ * the slab).
  */
-function wideRay(): bool {
+function wideRay(sl: usize): bool {
   const S = max<f64>(max<f64>(Math.abs(ox), Math.abs(oy)), Math.abs(oz)) + (sceneScale > 0 ? sceneScale : 0);
   const ax = Math.abs(idx_) * S,
     ay = Math.abs(idy_) * S,
@@ -827,30 +829,113 @@ function wideRay(): bool {
   // S itself normal and well above the subnormal range, so the f32 roundings stay relative (errors ~2^-24 S).
   if (!(S >= M100 && S <= P100)) return false;
   const pad = S * WIDE_PAD;
-  wIdX = f32x4.splat(<f32>idx_);
-  wIdY = f32x4.splat(<f32>idy_);
-  wIdZ = f32x4.splat(<f32>idz_);
+  v128.store(sl, f32x4.splat(<f32>idx_));
+  v128.store(sl, f32x4.splat(<f32>idy_), 16);
+  v128.store(sl, f32x4.splat(<f32>idz_), 32);
   const nx = idx_ < 0,
     ny = idy_ < 0,
     nz = idz_ < 0;
   // Positive direction: the near plane is the min plane, paired with o + pad; negative: the max plane with o - pad.
-  wNoX = f32x4.splat(<f32>(nx ? ox - pad : ox + pad));
-  wFoX = f32x4.splat(<f32>(nx ? ox + pad : ox - pad));
-  wNoY = f32x4.splat(<f32>(ny ? oy - pad : oy + pad));
-  wFoY = f32x4.splat(<f32>(ny ? oy + pad : oy - pad));
-  wNoZ = f32x4.splat(<f32>(nz ? oz - pad : oz + pad));
-  wFoZ = f32x4.splat(<f32>(nz ? oz + pad : oz - pad));
-  wNX = nx ? 48 : 0;
-  wNY = ny ? 64 : 16;
-  wNZ = nz ? 80 : 32;
+  v128.store(sl, f32x4.splat(<f32>(nx ? ox - pad : ox + pad)), 48);
+  v128.store(sl, f32x4.splat(<f32>(ny ? oy - pad : oy + pad)), 64);
+  v128.store(sl, f32x4.splat(<f32>(nz ? oz - pad : oz + pad)), 80);
+  v128.store(sl, f32x4.splat(<f32>(nx ? ox + pad : ox - pad)), 96);
+  v128.store(sl, f32x4.splat(<f32>(ny ? oy + pad : oy - pad)), 112);
+  v128.store(sl, f32x4.splat(<f32>(nz ? oz + pad : oz - pad)), 128);
+  store<u32>(sl, nx ? 48 : 0, 144);
+  store<u32>(sl, ny ? 64 : 16, 148);
+  store<u32>(sl, nz ? 80 : 32, 152);
   const tm = <f32>rayTMin;
-  wTMin = tm - Mathf.abs(tm) * 2.384185791015625e-7;
+  store<f32>(sl, tm - Mathf.abs(tm) * 2.384185791015625e-7, 156);
   return true;
 }
 
+/** No hit yet for the ray of slot sl: best t = tMax, its limit in f64 and f32, no triangle. */
+function initBest(sl: usize, tMax: f64): void {
+  const limit = farLimit(tMax);
+  store<f64>(sl, tMax, 160);
+  store<f64>(sl, limit, 168);
+  store<f32>(sl, f32Up(limit), 176);
+  store<i32>(sl, 0x7fffffff, 180);
+  store<i32>(sl, -1, 184);
+}
+
 /**
- * The uncounted batch walk: the four-wide walk when wideRay accepts the ray, else the binary f64 walk. Dispatches
- * on the flags as traverseAux does.
+ * Entry distances of the four children of the wide node just tested (pushEntered reads them by lane). The test, in
+ * f32x4 (see wideRay): per axis the near plane's distance (min row for a positive direction) raises tn and the far
+ * plane's lowers tf; pmax/pmin keep their first operand when the other is NaN (0 * inf on a plane through the
+ * origin), so the axis then leaves the interval unchanged, as in the f64 test. With tMin >= 0 (POSMIN) a negative
+ * far distance is a miss however it is scaled (one multiply, no select).
+ */
+const wideDist = memory.data(16, 16);
+
+/**
+ * Pushes the children of wide entry e in `mask` (two or more) on the stack at st with their entry distances, the
+ * run kept in decreasing distance so the nearest is on top. Returns the new stack pointer.
+ */
+function pushEntered(st: usize, sp: usize, e: usize, mask: i32): usize {
+  const b0 = st + (sp << 4);
+  let m = mask;
+  while (m != 0) {
+    const j = <usize>ctz(m);
+    m &= m - 1;
+    const d = <f64>load<f32>(wideDist + (j << 2));
+    const rm = (<u64>load<u32>(e + (j << 2), 96)) | ((<u64>load<u32>(e + (j << 2), 112)) << 32);
+    let q = st + (sp << 4);
+    while (q > b0 && load<f64>(q - 16, 8) < d) {
+      v128.store(q, v128.load(q - 16));
+      q -= 16;
+    }
+    store<u64>(q, rm);
+    store<f64>(q, d, 8);
+    sp++;
+  }
+  return sp;
+}
+
+/**
+ * The triangle tests of leaf (ref, meta) for the ray of slot sl (the triangle tests' per-ray globals must be that
+ * ray's), with the tie rule of every walk: a hit replaces the best one when nearer, or as near with a lower input
+ * index. Updates the slot's best t, prim, slot and limits; returns true when an any-hit query has its answer.
+ */
+function leafTests<ANY, MOLLER>(sl: usize, ref: u32, meta: u32, prims: usize, tri: usize): bool {
+  let best = load<f64>(sl, 160);
+  let bestPrim = load<i32>(sl, 180);
+  let bestK = load<i32>(sl, 184);
+  const end = ref + (meta >>> 2);
+  let improved = false;
+  let stop = false;
+  for (let k: u32 = ref; k < end; k++) {
+    const tp = tri + <usize>k * 36;
+    const t = isBoolean<MOLLER>() ? hitMoller(tp, best) : hitWatertight(tp, best);
+    if (t == t) {
+      const prim = load<i32>(prims + ((<usize>k) << 2));
+      if (t < best || prim < bestPrim) {
+        best = t;
+        bestPrim = prim;
+        bestK = <i32>k;
+        improved = true;
+        if (isBoolean<ANY>()) {
+          stop = true;
+          break;
+        }
+      }
+    }
+  }
+  if (improved) {
+    const limit = farLimit(best);
+    store<f64>(sl, best, 160);
+    store<f64>(sl, limit, 168);
+    store<f32>(sl, f32Up(limit), 176);
+    store<i32>(sl, bestPrim, 180);
+    store<i32>(sl, bestK, 184);
+  }
+  return stop;
+}
+
+/**
+ * The uncounted batch walk of one ray: the four-wide walk when wideRay accepts the ray, else the binary f64 walk.
+ * Dispatches on the flags as traverseAux does.
  */
 function traverseWide(
   nodes: usize,
@@ -862,95 +947,69 @@ function traverseWide(
   tMax: f64,
   anyHit: bool,
 ): void {
-  if (!wideRay()) {
+  const sl = soloSlot;
+  if (!wideRay(sl)) {
     boxConstants();
     traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, anyHit, false);
     return;
   }
+  initBest(sl, tMax);
   const wt = test == TEST_WATERTIGHT;
   if (rayTMin >= 0) {
     if (anyHit) {
-      if (wt) walkWide<bool, i32, bool>(prims, tri, stack, tMax);
-      else walkWide<bool, bool, bool>(prims, tri, stack, tMax);
-    } else if (wt) walkWide<i32, i32, bool>(prims, tri, stack, tMax);
-    else walkWide<i32, bool, bool>(prims, tri, stack, tMax);
+      if (wt) walkWide<bool, i32, bool>(prims, tri, stack, sl);
+      else walkWide<bool, bool, bool>(prims, tri, stack, sl);
+    } else if (wt) walkWide<i32, i32, bool>(prims, tri, stack, sl);
+    else walkWide<i32, bool, bool>(prims, tri, stack, sl);
   } else if (anyHit) {
-    if (wt) walkWide<bool, i32, i32>(prims, tri, stack, tMax);
-    else walkWide<bool, bool, i32>(prims, tri, stack, tMax);
-  } else if (wt) walkWide<i32, i32, i32>(prims, tri, stack, tMax);
-  else walkWide<i32, bool, i32>(prims, tri, stack, tMax);
+    if (wt) walkWide<bool, i32, i32>(prims, tri, stack, sl);
+    else walkWide<bool, bool, i32>(prims, tri, stack, sl);
+  } else if (wt) walkWide<i32, i32, i32>(prims, tri, stack, sl);
+  else walkWide<i32, bool, i32>(prims, tri, stack, sl);
 }
 
-/** Entry distances of the four children of the wide node being visited (spilled to pick them by lane). */
-const wideDist = memory.data(16, 16);
-
 /**
- * Closest or any hit over the four-wide entries (aux.ts): per wide node one f32x4 slab test of the four children
- * (see wideRay for why it enters every box the f64 test enters), the leaves with the same f64 triangle tests as the
- * binary walk. One child entered: visited next; more: pushed with their entry distances, nearest on top, and the
- * nearest visited next. Ties in t go to the lower triangle index, so the visiting order does not change the answer.
+ * Closest or any hit of one ray over the four-wide entries (aux.ts), its state in slot sl: one child entered is
+ * visited next; more are pushed, nearest on top, and the nearest is visited next. The root is wide entry 0 (a tree
+ * whose root is a leaf has no wide entries and takes the binary walk). Ties in t go to the lower triangle index,
+ * so the visiting order does not change the answer.
  */
-function walkWide<ANY, MOLLER, POSMIN>(prims: usize, tri: usize, stack: usize, tMax: f64): void {
-  const anyHit = isBoolean<ANY>();
-  const test = isBoolean<MOLLER>() ? TEST_MOLLER : TEST_WATERTIGHT;
-  const posMin = isBoolean<POSMIN>();
-  let best = tMax;
-  let bestPrim: i32 = 0x7fffffff;
-  let bestK: i32 = -1;
-  let limit = farLimit(best);
+function walkWide<ANY, MOLLER, POSMIN>(prims: usize, tri: usize, stack: usize, sl: usize): void {
   resK = -1;
   resT = Infinity;
   const wide = wideBase;
-  const idX = wIdX,
-    idY = wIdY,
-    idZ = wIdZ;
-  const noX = wNoX,
-    noY = wNoY,
-    noZ = wNoZ;
-  const foX = wFoX,
-    foY = wFoY,
-    foZ = wFoZ;
-  const nX = wNX,
-    nY = wNY,
-    nZ = wNZ;
-  // The far plane of each axis is the other one of the pair (min at 0/16/32, max at 48/64/80).
-  const fX = 48 - nX,
-    fY = 80 - nY,
-    fZ = 112 - nZ;
-  const tMin4 = f32x4.splat(wTMin);
-  const inf4 = f32x4.splat(Infinity);
-  const farScale4 = f32x4.splat(<f32>FAR_SCALE);
-  const nearScale4 = f32x4.splat(<f32>NEAR_SCALE);
-  const zero4 = f32x4.splat(0);
-  let limit4 = f32x4.splat(f32Up(limit));
   let ref: u32 = 0;
   let meta: u32 = 0;
   let sp: usize = 0;
   let touched: u32 = 0;
+  // The slot's constants as locals, and the slab test written out here rather than called: measured
+  // 1.10x the time on camera rays with the call.
+  const nX = <usize>load<u32>(sl, 144),
+    nY = <usize>load<u32>(sl, 148),
+    nZ = <usize>load<u32>(sl, 152);
+  const fX = 48 - nX,
+    fY = 80 - nY,
+    fZ = 112 - nZ;
+  const idX = v128.load(sl),
+    idY = v128.load(sl, 16),
+    idZ = v128.load(sl, 32);
+  const noX = v128.load(sl, 48),
+    noY = v128.load(sl, 64),
+    noZ = v128.load(sl, 80);
+  const foX = v128.load(sl, 96),
+    foY = v128.load(sl, 112),
+    foZ = v128.load(sl, 128);
+  const tMin4 = f32x4.splat(load<f32>(sl, 156));
+  const inf4 = f32x4.splat(Infinity);
+  const farScale4 = f32x4.splat(<f32>FAR_SCALE);
+  const nearScale4 = f32x4.splat(<f32>NEAR_SCALE);
+  const zero4 = f32x4.splat(0);
+  let limit4 = f32x4.splat(load<f32>(sl, 176));
   while (true) {
     if (meta >= 4) {
-      const end = ref + (meta >>> 2);
-      if (test == TEST_WATERTIGHT && !wtReady) setupWatertight();
-      let stop = false;
-      for (let k: u32 = ref; k < end; k++) {
-        const tp = tri + <usize>k * 36;
-        const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
-        if (t == t) {
-          const prim = load<i32>(prims + ((<usize>k) << 2));
-          if (t < best || prim < bestPrim) {
-            best = t;
-            bestPrim = prim;
-            bestK = <i32>k;
-            limit = farLimit(best);
-            limit4 = f32x4.splat(f32Up(limit));
-            if (anyHit) {
-              stop = true;
-              break;
-            }
-          }
-        }
-      }
-      if (anyHit && stop) break;
+      if (!isBoolean<MOLLER>() && !wtReady) setupWatertight();
+      if (leafTests<ANY, MOLLER>(sl, ref, meta, prims, tri)) break;
+      limit4 = f32x4.splat(load<f32>(sl, 176));
     } else {
       const e = wide + <usize>ref * WIDE_BYTES;
       // Touch the four children's data now (their entry, or a leaf's first triangle; an unused slot reads entry 0):
@@ -968,17 +1027,16 @@ function walkWide<ANY, MOLLER, POSMIN>(prims: usize, tri: usize, stack: usize, t
         load<u32>(m1 >= 4 ? tri + <usize>r1 * 36 : wide + <usize>r1 * WIDE_BYTES) ^
         load<u32>(m2 >= 4 ? tri + <usize>r2 * 36 : wide + <usize>r2 * WIDE_BYTES) ^
         load<u32>(m3 >= 4 ? tri + <usize>r3 * 36 : wide + <usize>r3 * WIDE_BYTES);
-      // pmax/pmin keep their first operand when the other is NaN (0 * inf on a plane through the origin): the axis
-      // then leaves the interval unchanged, as in the f64 test.
       let tn = f32x4.pmax(tMin4, f32x4.mul(f32x4.sub(v128.load(e + nX), noX), idX));
       let tf = f32x4.pmin(inf4, f32x4.mul(f32x4.sub(v128.load(e + fX), foX), idX));
       tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nY), noY), idY));
       tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + fY), foY), idY));
       tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nZ), noZ), idZ));
       tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + fZ), foZ), idZ));
-      if (posMin) tf = f32x4.mul(tf, farScale4);
+      if (isBoolean<POSMIN>()) tf = f32x4.mul(tf, farScale4);
       else tf = v128.bitselect(f32x4.mul(tf, farScale4), f32x4.mul(tf, nearScale4), f32x4.ge(tf, zero4));
       tf = f32x4.pmin(tf, limit4);
+      v128.store(wideDist, tn);
       const mask = i32x4.bitmask(f32x4.le(tn, tf));
       if (mask != 0) {
         if ((mask & (mask - 1)) == 0) {
@@ -988,31 +1046,14 @@ function walkWide<ANY, MOLLER, POSMIN>(prims: usize, tri: usize, stack: usize, t
           meta = load<u32>(e + lane, 112);
           continue;
         }
-        // Two or more: push them with their entry distances, nearest on top (insertion into the pushed run).
-        v128.store(wideDist, tn);
-        const b0 = stack + (sp << 4);
-        let m = mask;
-        while (m != 0) {
-          const j = <usize>ctz(m);
-          m &= m - 1;
-          const d = <f64>load<f32>(wideDist + (j << 2));
-          const rm = (<u64>load<u32>(e + (j << 2), 96)) | ((<u64>load<u32>(e + (j << 2), 112)) << 32);
-          let q = stack + (sp << 4);
-          while (q > b0 && load<f64>(q - 16, 8) < d) {
-            v128.store(q, v128.load(q - 16));
-            q -= 16;
-          }
-          store<u64>(q, rm);
-          store<f64>(q, d, 8);
-          sp++;
-        }
-        sp--;
+        sp = pushEntered(stack, sp, e, mask) - 1;
         const top = stack + (sp << 4);
         ref = load<u32>(top);
         meta = load<u32>(top, 4);
         continue;
       }
     }
+    const limit = load<f64>(sl, 168);
     let found = false;
     while (sp > 0) {
       sp--;
@@ -1027,9 +1068,10 @@ function walkWide<ANY, MOLLER, POSMIN>(prims: usize, tri: usize, stack: usize, t
     if (!found) break;
   }
   touchSink ^= touched;
+  const bestK = load<i32>(sl, 184);
   if (bestK >= 0) {
     resK = bestK;
-    resT = best;
+    resT = load<f64>(sl, 160);
   }
 }
 
@@ -1227,23 +1269,17 @@ export function traceAnyCounted(
 // ---- Interleaved batch walk: several rays in flight, one node visit each in turn ----
 //
 // On a big mesh the four-wide walk waits on memory: an incoherent ray's next node is rarely in cache, and one ray
-// alone gives the processor nothing to do meanwhile. This walk keeps SLOTS rays in flight and advances them in turn,
-// one node visit per ray per round; when a visit has chosen the ray's next node it touches that node's memory and
-// moves on to the next ray, so by the time the ray's turn comes again its node has arrived. Each ray's state lives
-// in its slot (below) and its own stack; a visit computes exactly what walkWide computes, so the answers are the
-// same. Rays that wideRay rejects are answered at once by the binary f64 walk.
-//
-// Slot layout (SLOT_BYTES): +0..+143 the nine f32x4 constants of wideRay (id, near origin, far origin per axis),
-// +144 near-plane offsets (3 u32), +156 tMin (f32), +160 best (f64), +168 limit (f64), +176 limit (f32),
-// +180 best prim, +184 best slot, +188 ref, +192 meta, +196 stack pointer, +200 ray index (-1: idle),
-// +204 watertight constants ready, +208 ox, oy, oz, dx, dy, dz, tMin (f64), +264 sx, sy, sz, okx, oky, okz (f64),
-// +312 kx, ky, kz (i32).
+// alone gives the processor nothing to do meanwhile. This walk keeps slotCount rays in flight and advances them in
+// turn, one node visit per ray per round; when a visit has chosen the ray's next node it touches that node's memory
+// and moves on to the next ray, so by the time the ray's turn comes again its node has arrived. Each ray's state
+// lives in its slot (layout above) and its own stack; the visits are walkWide's (its slab test, pushEntered,
+// leafTests), so the answers are the same. Rays that wideRay rejects are answered at once by the binary f64 walk.
 const SLOTS: i32 = 16;
-const SLOT_BYTES: usize = 336;
 const slotMem = memory.data(<i32>SLOT_BYTES * SLOTS, 16);
 let slotCount: i32 = 8;
+/** Rays in flight (1..16; default 8, measured in docs/wasm.md). */
 export function setSlots(n: i32): void {
-  slotCount = n;
+  slotCount = n < 1 ? 1 : n > SLOTS ? SLOTS : n;
 }
 
 /** Bytes of traversal memory the interleaved batch kernels need for `maxDepth` (the stacks of all slots). */
@@ -1295,31 +1331,13 @@ function startRay<ANY>(
       writeAnswer<ANY>(r, prims, outT, outPrim);
       continue;
     }
-    if (!wideRay()) {
+    if (!wideRay(sl)) {
       boxConstants();
       traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, isBoolean<ANY>(), false);
       writeAnswer<ANY>(r, prims, outT, outPrim);
       continue;
     }
-    v128.store(sl, wIdX);
-    v128.store(sl, wIdY, 16);
-    v128.store(sl, wIdZ, 32);
-    v128.store(sl, wNoX, 48);
-    v128.store(sl, wNoY, 64);
-    v128.store(sl, wNoZ, 80);
-    v128.store(sl, wFoX, 96);
-    v128.store(sl, wFoY, 112);
-    v128.store(sl, wFoZ, 128);
-    store<u32>(sl, <u32>wNX, 144);
-    store<u32>(sl, <u32>wNY, 148);
-    store<u32>(sl, <u32>wNZ, 152);
-    store<f32>(sl, wTMin, 156);
-    const limit = farLimit(tMax);
-    store<f64>(sl, tMax, 160);
-    store<f64>(sl, limit, 168);
-    store<f32>(sl, f32Up(limit), 176);
-    store<i32>(sl, 0x7fffffff, 180);
-    store<i32>(sl, -1, 184);
+    initBest(sl, tMax);
     store<u32>(sl, 0, 188);
     store<u32>(sl, 0, 192);
     store<u32>(sl, 0, 196);
@@ -1375,7 +1393,7 @@ function leafRay(sl: usize, watertight: bool): void {
 
 /**
  * Closest hits (ANY: any hits, outT then holds one u8 per ray) for a batch with the interleaved four-wide walk.
- * POSMIN: the batch's tMin is >= 0 (see walkAux). `stack` holds interleavedStackBytes(maxDepth) bytes.
+ * POSMIN: the batch's tMin is >= 0. `stack` holds interleavedStackBytes(maxDepth) bytes.
  */
 function interleavedBatch<ANY, MOLLER, POSMIN>(
   nodes: usize,
@@ -1391,9 +1409,7 @@ function interleavedBatch<ANY, MOLLER, POSMIN>(
   tMin: f64,
   tMax: f64,
 ): void {
-  const anyHit = isBoolean<ANY>();
   const test = isBoolean<MOLLER>() ? TEST_MOLLER : TEST_WATERTIGHT;
-  const posMin = isBoolean<POSMIN>();
   const stride = <usize>(3 * maxDepth + 8) * 16;
   const wide = wideBase;
   const inf4 = f32x4.splat(Infinity);
@@ -1420,41 +1436,12 @@ function interleavedBatch<ANY, MOLLER, POSMIN>(
       let pop = false;
       let done = false;
       if (meta >= 4) {
-        // A leaf: the same triangle tests and tie rule as walkWide.
         leafRay(sl, test == TEST_WATERTIGHT);
-        let best = load<f64>(sl, 160);
-        let bestPrim = load<i32>(sl, 180);
-        let bestK = load<i32>(sl, 184);
-        const end = ref + (meta >>> 2);
-        let improved = false;
-        for (let k: u32 = ref; k < end; k++) {
-          const tp = tri + <usize>k * 36;
-          const t = test == TEST_WATERTIGHT ? hitWatertight(tp, best) : hitMoller(tp, best);
-          if (t == t) {
-            const prim = load<i32>(prims + ((<usize>k) << 2));
-            if (t < best || prim < bestPrim) {
-              best = t;
-              bestPrim = prim;
-              bestK = <i32>k;
-              improved = true;
-              if (anyHit) {
-                done = true;
-                break;
-              }
-            }
-          }
-        }
-        if (improved) {
-          const limit = farLimit(best);
-          store<f64>(sl, best, 160);
-          store<f64>(sl, limit, 168);
-          store<f32>(sl, f32Up(limit), 176);
-          store<i32>(sl, bestPrim, 180);
-          store<i32>(sl, bestK, 184);
-        }
+        done = leafTests<ANY, MOLLER>(sl, ref, meta, prims, tri);
         pop = true;
       } else {
         const e = wide + <usize>ref * WIDE_BYTES;
+        // walkWide's slab test, its constants read from the slot (written out as there: a call costs more).
         const nX = <usize>load<u32>(sl, 144),
           nY = <usize>load<u32>(sl, 148),
           nZ = <usize>load<u32>(sl, 152);
@@ -1467,9 +1454,10 @@ function interleavedBatch<ANY, MOLLER, POSMIN>(
         tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + (80 - nY)), v128.load(sl, 112)), v128.load(sl, 16)));
         tn = f32x4.pmax(tn, f32x4.mul(f32x4.sub(v128.load(e + nZ), v128.load(sl, 80)), v128.load(sl, 32)));
         tf = f32x4.pmin(tf, f32x4.mul(f32x4.sub(v128.load(e + (112 - nZ)), v128.load(sl, 128)), v128.load(sl, 32)));
-        if (posMin) tf = f32x4.mul(tf, farScale4);
+        if (isBoolean<POSMIN>()) tf = f32x4.mul(tf, farScale4);
         else tf = v128.bitselect(f32x4.mul(tf, farScale4), f32x4.mul(tf, nearScale4), f32x4.ge(tf, zero4));
         tf = f32x4.pmin(tf, f32x4.splat(load<f32>(sl, 176)));
+        v128.store(wideDist, tn);
         const mask = i32x4.bitmask(f32x4.le(tn, tf));
         if (mask == 0) pop = true;
         else if ((mask & (mask - 1)) == 0) {
@@ -1477,24 +1465,7 @@ function interleavedBatch<ANY, MOLLER, POSMIN>(
           ref = load<u32>(e + lane, 96);
           meta = load<u32>(e + lane, 112);
         } else {
-          v128.store(wideDist, tn);
-          const b0 = st + (sp << 4);
-          let m = mask;
-          while (m != 0) {
-            const j = <usize>ctz(m);
-            m &= m - 1;
-            const d = <f64>load<f32>(wideDist + (j << 2));
-            const rm = (<u64>load<u32>(e + (j << 2), 96)) | ((<u64>load<u32>(e + (j << 2), 112)) << 32);
-            let q = st + (sp << 4);
-            while (q > b0 && load<f64>(q - 16, 8) < d) {
-              v128.store(q, v128.load(q - 16));
-              q -= 16;
-            }
-            store<u64>(q, rm);
-            store<f64>(q, d, 8);
-            sp++;
-          }
-          sp--;
+          sp = pushEntered(st, sp, e, mask) - 1;
           const top = st + (sp << 4);
           ref = load<u32>(top);
           meta = load<u32>(top, 4);
