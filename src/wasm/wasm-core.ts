@@ -322,8 +322,15 @@ export class WasmCore {
     } else this.ex.setWide(0);
   }
 
-  private interleave(rays: Float32Array, count: number): boolean {
-    return this.interleaveRays === 'auto' ? !coherentBatch(rays, count) : this.interleaveRays;
+  /**
+   * Whether a batch walks with several rays in flight: uncounted, on a tree with four-wide entries, and incoherent
+   * rays unless interleaveRays says otherwise. Reserves the slots' stacks at stackPtr when it does.
+   */
+  private inFlight(s: Scene, counted: boolean, rays: Float32Array, count: number, stackPtr: number): boolean {
+    if (counted || s.wideCount === 0 || !this.usesWide()) return false;
+    const on = this.interleaveRays === 'auto' ? !coherentBatch(rays, count) : this.interleaveRays;
+    if (on) this.reserve(stackPtr + this.ex.interleavedStackBytes(s.maxDepth));
+    return on;
   }
 
   /** Whether prepareTraversal(s, true) selects the four-wide entries (SIMD traversal on, wide entries on). */
@@ -619,8 +626,7 @@ export class WasmCore {
     const scale = sceneScale(bvh);
     const ex = this.ex;
     const kernel = counters !== null ? ex.traceClosestCounted : ex.traceClosest;
-    const interleaved = counters === null && s.wideCount > 0 && this.usesWide() && this.interleave(rays, count);
-    if (interleaved) this.reserve(stackPtr + ex.interleavedStackBytes(s.maxDepth));
+    const interleaved = this.inFlight(s, counters !== null, rays, count, stackPtr);
     if (counters !== null) ex.counter(3);
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
@@ -679,8 +685,7 @@ export class WasmCore {
     const scale = sceneScale(bvh);
     const ex = this.ex;
     const kernel = counters !== null ? ex.traceAnyCounted : ex.traceAny;
-    const interleaved = counters === null && s.wideCount > 0 && this.usesWide() && this.interleave(rays, count);
-    if (interleaved) this.reserve(stackPtr + ex.interleavedStackBytes(s.maxDepth));
+    const interleaved = this.inFlight(s, counters !== null, rays, count, stackPtr);
     if (counters !== null) ex.counter(3);
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
