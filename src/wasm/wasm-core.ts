@@ -994,7 +994,7 @@ export class WasmCore {
     }
     const clock = this.profileClock;
     const t0 = clock !== null ? clock() : 0;
-    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri, 0, 0);
+    ex.refitFromLeafIndices(scene.nodes, scene.nodeCount, scene.pos, scene.lidx, scene.tri);
     this.lastRefitKernelMs = clock !== null ? clock() - t0 : 0;
     // The traversal entries copy the boxes; like the TS core's child pairs after its refit, they are brought up to
     // date by the next query that uses them (prepareTraversal): the binary entries for any query, the four-wide

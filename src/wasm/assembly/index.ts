@@ -9,7 +9,6 @@ export {
   traceAny,
   traceAnyCounted,
   traceInterleaved,
-  setSlots,
   interleavedStackBytes,
   counter,
   setAux,

@@ -6,7 +6,6 @@
 // inner nodes use f32.min/f32.max (same -0/NaN behaviour as Math.min/max), exactly like src/core/refit.ts.
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF } from './layout';
-import { AUX_BYTES, writeAuxBoxes } from './aux';
 import { minSignedZero, maxSignedZero } from './minmax';
 
 export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
@@ -188,16 +187,9 @@ export function leafVertexIndices(idx: usize, prims: usize, triCount: u32, lidx:
  * SIMD boxes: each vertex is one f32x4 load (lane 3 = the next float in memory, never used), leaves and inner nodes
  * accumulate with minSignedZero / maxSignedZero (exactly Math.min / Math.max per lane, as src/core/refit.ts; the
  * glue has checked the positions are finite). Each node box is written with one 16-byte and one 8-byte store.
+ * The traversal entries that copy the boxes (aux.ts) are brought up to date by the glue before the next query.
  */
-export function refitFromLeafIndices(
-  nodes: usize,
-  nodeCount: u32,
-  pos: usize,
-  lidx: usize,
-  tri: usize,
-  map: usize,
-  aux: usize,
-): void {
+export function refitFromLeafIndices(nodes: usize, nodeCount: u32, pos: usize, lidx: usize, tri: usize): void {
   const inf = f32x4.splat(Infinity);
   const ninf = f32x4.splat(-Infinity);
   for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
@@ -232,8 +224,6 @@ export function refitFromLeafIndices(
       const hi1 = maxSignedZero(a1, b1);
       // mx = (maxX, maxY, maxZ, _) gathered from hi0 lane 3 and hi1 lanes 0, 1.
       mx = v128.shuffle<f32>(hi0, hi1, 3, 4, 5, 5);
-      // Keep the traversal entries (aux.ts) in step: the children's boxes are final here.
-      if (aux != 0) writeAuxBoxes(aux + <usize>load<u32>(map + ((<usize>i) << 2)) * AUX_BYTES, a0, a1, b0, b1);
     }
     // Words 0..3 = minX, minY, minZ, maxX; words 4..5 = maxY, maxZ (words 6..7, link and meta, untouched).
     v128.store(base, v128.shuffle<f32>(mn, mx, 0, 1, 2, 4));

@@ -1269,18 +1269,14 @@ export function traceAnyCounted(
 // ---- Interleaved batch walk: several rays in flight, one node visit each in turn ----
 //
 // On a big mesh the four-wide walk waits on memory: an incoherent ray's next node is rarely in cache, and one ray
-// alone gives the processor nothing to do meanwhile. This walk keeps slotCount rays in flight and advances them in
+// alone gives the processor nothing to do meanwhile. This walk keeps SLOTS rays in flight and advances them in
 // turn, one node visit per ray per round; when a visit has chosen the ray's next node it touches that node's memory
 // and moves on to the next ray, so by the time the ray's turn comes again its node has arrived. Each ray's state
 // lives in its slot (layout above) and its own stack; the visits are walkWide's (its slab test, pushEntered,
 // leafTests), so the answers are the same. Rays that wideRay rejects are answered at once by the binary f64 walk.
-const SLOTS: i32 = 16;
+/** Rays in flight (measured in docs/wasm.md: 4 to 16 gave the same time, 2 less gain). */
+const SLOTS: i32 = 8;
 const slotMem = memory.data(<i32>SLOT_BYTES * SLOTS, 16);
-let slotCount: i32 = 8;
-/** Rays in flight (1..16; default 8, measured in docs/wasm.md). */
-export function setSlots(n: i32): void {
-  slotCount = n < 1 ? 1 : n > SLOTS ? SLOTS : n;
-}
 
 /** Bytes of traversal memory the interleaved batch kernels need for `maxDepth` (the stacks of all slots). */
 export function interleavedStackBytes(maxDepth: u32): u32 {
@@ -1419,14 +1415,14 @@ function interleavedBatch<ANY, MOLLER, POSMIN>(
   deferBoxConstants = true;
   nextRay = 0;
   let active: i32 = 0;
-  for (let s: i32 = 0; s < slotCount; s++) {
+  for (let s: i32 = 0; s < SLOTS; s++) {
     const sl = slotMem + <usize>s * SLOT_BYTES;
     const st = stack + <usize>s * stride;
     if (startRay<ANY>(sl, st, nodes, nodeCount, prims, tri, rays, rayCount, outT, outPrim, test, tMin, tMax)) active++;
   }
   let touched: u32 = 0;
   while (active > 0) {
-    for (let s: i32 = 0; s < slotCount; s++) {
+    for (let s: i32 = 0; s < SLOTS; s++) {
       const sl = slotMem + <usize>s * SLOT_BYTES;
       if (load<i32>(sl, 200) < 0) continue;
       const st = stack + <usize>s * stride;
