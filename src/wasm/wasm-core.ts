@@ -19,6 +19,7 @@
  * cannot get them the call throws "mesh too large for WASM memory: needs N MiB" instead of trapping later.
  */
 import { resolveOptions } from '../core/build/common';
+import { computeMetrics } from '../core/metrics';
 import { checkHeatmapRequest, type HeatmapRequest, type HeatmapResult } from '../core/heatmap';
 import type { RefitResult } from '../core/refit';
 import type { BuildOptions, BVH, Mesh, TriangleTest } from '../core/types';
@@ -578,7 +579,8 @@ export class WasmCore {
       prims: L.prims,
       tri: L.tri,
       triCount: n,
-      maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : bvh.nodeCount,
+      // A tree without its depth (made elsewhere) gets it measured: the traversal stacks are sized by it.
+      maxDepth: bvh.maxDepth !== undefined && bvh.maxDepth >= 0 ? bvh.maxDepth : computeMetrics(bvh).maxDepth,
       end: L.end,
     };
   }

@@ -341,6 +341,26 @@ describe('WASM core: edge cases', () => {
     expect(t[0]).toBe(Infinity);
   });
 
+  it('a tree without its depth (made elsewhere) is answered by every walk', () => {
+    const tsTree = buildBVH(bunnyMesh, { strategy: 'sah-binned' });
+    const depth = tsTree.maxDepth;
+    const bare: BVH = { ...tsTree, maxDepth: undefined, leafTriangles: undefined };
+    const rays = raysThrough(bunnyMesh, 300, 9);
+    const refT = new Float32Array(300);
+    const refP = new Int32Array(300);
+    traceClosestBatch(tsTree, bunnyMesh, rays, refT, refP);
+    for (const interleave of [false, true]) {
+      core.interleaveRays = interleave;
+      const t = new Float32Array(300);
+      const p = new Int32Array(300);
+      core.traceClosest(bare, bunnyMesh, rays, t, p);
+      core.interleaveRays = 'auto';
+      expect(Array.from(p)).toEqual(Array.from(refP));
+      expect(tBits(t)).toEqual(tBits(refT));
+    }
+    expect(depth).toBeGreaterThan(5);
+  });
+
   it('bad meshes get the TS core error naming the bad index', () => {
     const bad: Mesh = { positions: new Float32Array(9), indices: new Uint32Array([0, 1, 7]) };
     expect(() => core.build(bad)).toThrow(/index 2 \(triangle 0\) is 7, out of range for 3 vertices/);
