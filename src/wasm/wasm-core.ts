@@ -168,8 +168,8 @@ export function coherentBatch(rays: Float32Array, count: number): boolean {
 
 /**
  * Traversal stack of the batch kernels: the binary walks hold at most maxDepth + 1 entries; the four-wide walk
- * pushes up to four per wide level (at most maxDepth of them) and takes one back at once, plus the three slots its
- * branch-free pushes may write past the top.
+ * pushes up to four per wide level (at most maxDepth levels) and takes one back at once, so at most
+ * 3 * maxDepth + 1; the rest is slack.
  */
 const batchStackBytes = (maxDepth: number): number => (3 * maxDepth + 8) * 16;
 const align64 = (x: number): number => (x + 63) & ~63;
@@ -185,8 +185,8 @@ interface Scene {
   aux: number;
   map: number;
   /**
-   * Four-wide traversal entries of assembly/aux.ts for the uncounted batch kernels (0 until the first such batch,
-   * or when the root is a leaf), their capacity in entries, and whether a refit has made their boxes stale.
+   * Four-wide traversal entries of assembly/aux.ts for the uncounted batch kernels (placed on the first such batch),
+   * their capacity and count in entries (count 0 when the root is a leaf), and whether they still have to be built.
    */
   wide: number;
   /** Per wide entry, the addresses of the four nodes behind its slots (16 B; refreshWide reads them after a refit). */
@@ -265,8 +265,9 @@ export class WasmCore {
   }
 
   /**
-   * Selects the traversal for scene `s`, building its aux entries on first use; `wide`: the batch kernel keeps no
-   * counters, so it walks the four-wide entries (built on first use, rebuilt after a refit).
+   * Selects the traversal for scene `s`, building its aux entries on first use and bringing them up to date after a
+   * refit; `wide`: the batch kernel keeps no counters, so it walks the four-wide entries (the same: built on first
+   * use, their boxes copied again after a refit).
    */
   private prepareTraversal(s: Scene, wide = false): void {
     if (!this.simdTraversal || !this.useAuxEntries) {
