@@ -335,6 +335,40 @@ export class WasmCore {
     return on;
   }
 
+  /** One chunk of rays through the rays-in-flight kernel (anyHit 1: one u8 per ray at out0, out1 unused). */
+  private traceInFlight(
+    s: Scene,
+    rays: number,
+    m: number,
+    out0: number,
+    out1: number,
+    stack: number,
+    test: number,
+    tMin: number,
+    tMax: number,
+    scale: number,
+    anyHit: number,
+  ): void {
+    const depth = s.maxDepth;
+    this.ex.traceInterleaved(
+      s.nodes,
+      s.nodeCount,
+      s.prims,
+      s.tri,
+      rays,
+      m,
+      out0,
+      out1,
+      stack,
+      depth,
+      test,
+      tMin,
+      tMax,
+      scale,
+      anyHit,
+    );
+  }
+
   /** Whether prepareTraversal(s, true) selects the four-wide entries (SIMD traversal on, wide entries on). */
   private usesWide(): boolean {
     return this.simdTraversal && this.useAuxEntries && this.useWideEntries;
@@ -635,26 +669,8 @@ export class WasmCore {
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
       this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
-      if (interleaved) {
-        const depth = s.maxDepth;
-        ex.traceInterleaved(
-          s.nodes,
-          s.nodeCount,
-          s.prims,
-          s.tri,
-          raysPtr,
-          m,
-          tPtr,
-          primPtr,
-          stackPtr,
-          depth,
-          test,
-          tMin,
-          tMax,
-          scale,
-          0,
-        );
-      } else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale);
+      if (interleaved) this.traceInFlight(s, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale, 0);
+      else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale);
       outT.set(this.f32(tPtr, m), r0);
       const p = new Int32Array(this.memory.buffer, primPtr, m);
       outPrim.set(p, r0);
@@ -694,26 +710,8 @@ export class WasmCore {
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
       this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
-      if (interleaved) {
-        const depth = s.maxDepth;
-        ex.traceInterleaved(
-          s.nodes,
-          s.nodeCount,
-          s.prims,
-          s.tri,
-          raysPtr,
-          m,
-          hitPtr,
-          0,
-          stackPtr,
-          depth,
-          test,
-          tMin,
-          tMax,
-          scale,
-          1,
-        );
-      } else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax, scale);
+      if (interleaved) this.traceInFlight(s, raysPtr, m, hitPtr, 0, stackPtr, test, tMin, tMax, scale, 1);
+      else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax, scale);
       const h = new Uint8Array(this.memory.buffer, hitPtr, m);
       outHit.set(h, r0);
       for (let i = 0; i < m; i++) hits += h[i];
