@@ -62,8 +62,6 @@ export interface WasmExports {
     simd: number,
   ): number;
   gatherTriangles(pos: number, idx: number, prims: number, triCount: number, tri: number): void;
-  refitNodes(nodes: number, nodeCount: number, tri: number): void;
-  refitFromPositions(nodes: number, nodeCount: number, pos: number, idx: number, prims: number, tri: number): void;
   refitFromLeafIndices(nodes: number, nodeCount: number, pos: number, lidx: number, tri: number): void;
   leafVertexIndices(idx: number, prims: number, triCount: number, lidx: number): void;
   firstNonFinite(ptr: number, count: number): number;

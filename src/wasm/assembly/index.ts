@@ -17,14 +17,7 @@ export {
   touchSinkValue,
 } from './trace';
 export { traceRays, heatmapRows } from './rays';
-export {
-  refitNodes,
-  refitFromPositions,
-  refitFromLeafIndices,
-  leafVertexIndices,
-  firstNonFinite,
-  sahCostOf,
-} from './refit';
+export { refitFromLeafIndices, leafVertexIndices, firstNonFinite, sahCostOf } from './refit';
 export { prepareRecords, extractPrims, beginBuild, lastMaxDepth } from './build-common';
 export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';

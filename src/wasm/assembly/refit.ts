@@ -1,132 +1,10 @@
 // Refit: recompute every node box bottom-up after the vertices moved, keeping the topology.
 // Children always sit after their parent (depth-first layout), so one reverse sweep over the nodes
-// sees both children of a node before the node itself. Leaves read the gathered leaf-order triangle
-// vertices (trace.ts gatherTriangles), which the glue refreshes from the new positions first.
-// Min/max of f32 values are exact, so no outward rounding is needed here. Leaves compare with < and >,
-// inner nodes use f32.min/f32.max (same -0/NaN behaviour as Math.min/max), exactly like src/core/refit.ts.
+// sees both children of a node before the node itself (refitFromLeafIndices, at the end of this file).
+// Min/max of f32 values are exact, so no outward rounding is needed here.
 
 import { NODE_BYTES, W_LINK_OFF, W_META_OFF } from './layout';
 import { minSignedZero, maxSignedZero } from './minmax';
-
-export function refitNodes(nodes: usize, nodeCount: u32, tri: usize): void {
-  for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
-    const base = nodes + <usize>i * NODE_BYTES;
-    const meta = load<u32>(base, W_META_OFF);
-    const link = load<u32>(base, W_LINK_OFF);
-    const count = meta >>> 2;
-    let mnx: f32 = Infinity,
-      mny: f32 = Infinity,
-      mnz: f32 = Infinity;
-    let mxx: f32 = -Infinity,
-      mxy: f32 = -Infinity,
-      mxz: f32 = -Infinity;
-    if (count != 0) {
-      const end = tri + <usize>(link + count) * 36;
-      for (let p = tri + <usize>link * 36; p < end; p += 12) {
-        const x = load<f32>(p),
-          y = load<f32>(p, 4),
-          z = load<f32>(p, 8);
-        if (x < mnx) mnx = x;
-        if (x > mxx) mxx = x;
-        if (y < mny) mny = y;
-        if (y > mxy) mxy = y;
-        if (z < mnz) mnz = z;
-        if (z > mxz) mxz = z;
-      }
-    } else {
-      const a = base + NODE_BYTES;
-      const b = nodes + <usize>link * NODE_BYTES;
-      const amnx = load<f32>(a),
-        bmnx = load<f32>(b);
-      const amny = load<f32>(a, 4),
-        bmny = load<f32>(b, 4);
-      const amnz = load<f32>(a, 8),
-        bmnz = load<f32>(b, 8);
-      const amxx = load<f32>(a, 12),
-        bmxx = load<f32>(b, 12);
-      const amxy = load<f32>(a, 16),
-        bmxy = load<f32>(b, 16);
-      const amxz = load<f32>(a, 20),
-        bmxz = load<f32>(b, 20);
-      mnx = min<f32>(amnx, bmnx);
-      mny = min<f32>(amny, bmny);
-      mnz = min<f32>(amnz, bmnz);
-      mxx = max<f32>(amxx, bmxx);
-      mxy = max<f32>(amxy, bmxy);
-      mxz = max<f32>(amxz, bmxz);
-    }
-    store<f32>(base, mnx);
-    store<f32>(base, mny, 4);
-    store<f32>(base, mnz, 8);
-    store<f32>(base, mxx, 12);
-    store<f32>(base, mxy, 16);
-    store<f32>(base, mxz, 20);
-  }
-}
-
-/**
- * Refit straight from the vertex positions: one reverse sweep that, at each leaf, gathers its triangles' vertices
- * into the leaf-order copy (tri, 36 B per primitive slot, as trace.ts gatherTriangles) and takes their bounds in the
- * same vertex order as src/core/refit.ts; inner nodes as refitNodes. `idx` = 0 for a non-indexed mesh.
- */
-export function refitFromPositions(
-  nodes: usize,
-  nodeCount: u32,
-  pos: usize,
-  idx: usize,
-  prims: usize,
-  tri: usize,
-): void {
-  for (let i: i32 = <i32>nodeCount - 1; i >= 0; i--) {
-    const base = nodes + <usize>i * NODE_BYTES;
-    const meta = load<u32>(base, W_META_OFF);
-    const link = load<u32>(base, W_LINK_OFF);
-    const count = meta >>> 2;
-    let mnx: f32 = Infinity,
-      mny: f32 = Infinity,
-      mnz: f32 = Infinity;
-    let mxx: f32 = -Infinity,
-      mxy: f32 = -Infinity,
-      mxz: f32 = -Infinity;
-    if (count != 0) {
-      for (let k: u32 = link, e = link + count; k < e; k++) {
-        const p = load<u32>(prims + ((<usize>k) << 2));
-        const dst = tri + <usize>k * 36;
-        for (let j: u32 = 0; j < 3; j++) {
-          const v = idx != 0 ? load<u32>(idx + ((<usize>p * 3 + j) << 2)) : p * 3 + j;
-          const src = pos + <usize>v * 12;
-          const x = load<f32>(src),
-            y = load<f32>(src, 4),
-            z = load<f32>(src, 8);
-          store<f32>(dst + j * 12, x);
-          store<f32>(dst + j * 12, y, 4);
-          store<f32>(dst + j * 12, z, 8);
-          if (x < mnx) mnx = x;
-          if (x > mxx) mxx = x;
-          if (y < mny) mny = y;
-          if (y > mxy) mxy = y;
-          if (z < mnz) mnz = z;
-          if (z > mxz) mxz = z;
-        }
-      }
-    } else {
-      const a = base + NODE_BYTES;
-      const b = nodes + <usize>link * NODE_BYTES;
-      mnx = min<f32>(load<f32>(a), load<f32>(b));
-      mny = min<f32>(load<f32>(a, 4), load<f32>(b, 4));
-      mnz = min<f32>(load<f32>(a, 8), load<f32>(b, 8));
-      mxx = max<f32>(load<f32>(a, 12), load<f32>(b, 12));
-      mxy = max<f32>(load<f32>(a, 16), load<f32>(b, 16));
-      mxz = max<f32>(load<f32>(a, 20), load<f32>(b, 20));
-    }
-    store<f32>(base, mnx);
-    store<f32>(base, mny, 4);
-    store<f32>(base, mnz, 8);
-    store<f32>(base, mxx, 12);
-    store<f32>(base, mxy, 16);
-    store<f32>(base, mxz, 20);
-  }
-}
 
 /** Index of the first NaN or infinite float among `count` f32 at ptr, or -1. */
 export function firstNonFinite(ptr: usize, count: u32): i32 {
@@ -183,8 +61,10 @@ export function leafVertexIndices(idx: usize, prims: usize, triCount: u32, lidx:
 }
 
 /**
- * refitFromPositions with the leaf-order vertex indices of leafVertexIndices (one indirection less per vertex), and
- * SIMD boxes: each vertex is one f32x4 load (lane 3 = the next float in memory, never used), leaves and inner nodes
+ * Refit straight from the vertex positions, through the leaf-order vertex indices of leafVertexIndices: each leaf
+ * copies its triangles' vertices into the leaf-order triangle copy `tri` (36 B per primitive slot, as trace.ts
+ * gatherTriangles) and takes their bounds; inner nodes take the union of their children. SIMD boxes: each vertex
+ * is one f32x4 load (lane 3 = the next float in memory, never used), leaves and inner nodes
  * accumulate with minSignedZero / maxSignedZero (exactly Math.min / Math.max per lane, as src/core/refit.ts; the
  * glue has checked the positions are finite). Each node box is written with one 16-byte and one 8-byte store.
  * The traversal entries that copy the boxes (aux.ts) are brought up to date by the glue before the next query.
