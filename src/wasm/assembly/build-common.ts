@@ -125,56 +125,46 @@ export function swapRecords(a: usize, b: usize): void {
   v128.store(b, a1, 16);
 }
 
-/** Node bounds and centroid bounds of records [first, first+count) into nb and cb (min/max order -0 below +0, as scanBounds). */
+/**
+ * Node bounds and centroid bounds of records [first, first+count) into nb and cb. The node box lanes take
+ * minSignedZero / maxSignedZero (exactly Math.min / Math.max, so -0 orders below +0); the centroid bounds take
+ * pmin / pmax like the partition passes that hand children their bounds: only differences of centroids and
+ * offsets from their minimum are ever used, which do not depend on the sign of a zero. Lane 3 of each record
+ * vector (the index and the spare word) is never read out.
+ */
 export function scanBounds(first: u32, count: u32): void {
-  let bx0: f64 = Infinity,
-    by0: f64 = Infinity,
-    bz0: f64 = Infinity;
-  let bx1: f64 = -Infinity,
-    by1: f64 = -Infinity,
-    bz1: f64 = -Infinity;
-  let cx0: f64 = Infinity,
-    cy0: f64 = Infinity,
-    cz0: f64 = Infinity;
-  let cx1: f64 = -Infinity,
-    cy1: f64 = -Infinity,
-    cz1: f64 = -Infinity;
+  let mn = f32x4.splat(Infinity),
+    mx = f32x4.splat(-Infinity);
+  let cmn = f64x2.splat(Infinity),
+    cmx = f64x2.splat(-Infinity);
+  let czmn: f64 = Infinity,
+    czmx: f64 = -Infinity;
+  const half2 = f64x2.splat(0.5);
   const end = recs + <usize>(first + count) * REC_BYTES;
   for (let r = recs + <usize>first * REC_BYTES; r < end; r += REC_BYTES) {
-    const x0 = <f64>load<f32>(r),
-      y0 = <f64>load<f32>(r, 4),
-      z0 = <f64>load<f32>(r, 8);
-    const x1 = <f64>load<f32>(r, 16),
-      y1 = <f64>load<f32>(r, 20),
-      z1 = <f64>load<f32>(r, 24);
-    bx0 = min<f64>(bx0, x0);
-    by0 = min<f64>(by0, y0);
-    bz0 = min<f64>(bz0, z0);
-    bx1 = max<f64>(bx1, x1);
-    by1 = max<f64>(by1, y1);
-    bz1 = max<f64>(bz1, z1);
-    let v = 0.5 * (x0 + x1);
-    cx0 = min<f64>(cx0, v);
-    cx1 = max<f64>(cx1, v);
-    v = 0.5 * (y0 + y1);
-    cy0 = min<f64>(cy0, v);
-    cy1 = max<f64>(cy1, v);
-    v = 0.5 * (z0 + z1);
-    cz0 = min<f64>(cz0, v);
-    cz1 = max<f64>(cz1, v);
+    const v0 = v128.load(r),
+      v1 = v128.load(r, 16);
+    mn = minSignedZero(mn, v0);
+    mx = maxSignedZero(mx, v1);
+    const cxy = f64x2.mul(half2, f64x2.add(f64x2.promote_low_f32x4(v0), f64x2.promote_low_f32x4(v1)));
+    cmn = f64x2.pmin(cmn, cxy);
+    cmx = f64x2.pmax(cmx, cxy);
+    const cz = 0.5 * (<f64>load<f32>(r, 8) + <f64>load<f32>(r, 24));
+    if (cz < czmn) czmn = cz;
+    if (cz > czmx) czmx = cz;
   }
-  nbx0 = bx0;
-  nby0 = by0;
-  nbz0 = bz0;
-  nbx1 = bx1;
-  nby1 = by1;
-  nbz1 = bz1;
-  cbx0 = cx0;
-  cby0 = cy0;
-  cbz0 = cz0;
-  cbx1 = cx1;
-  cby1 = cy1;
-  cbz1 = cz1;
+  nbx0 = <f64>f32x4.extract_lane(mn, 0);
+  nby0 = <f64>f32x4.extract_lane(mn, 1);
+  nbz0 = <f64>f32x4.extract_lane(mn, 2);
+  nbx1 = <f64>f32x4.extract_lane(mx, 0);
+  nby1 = <f64>f32x4.extract_lane(mx, 1);
+  nbz1 = <f64>f32x4.extract_lane(mx, 2);
+  cbx0 = f64x2.extract_lane(cmn, 0);
+  cby0 = f64x2.extract_lane(cmn, 1);
+  cbz0 = czmn;
+  cbx1 = f64x2.extract_lane(cmx, 0);
+  cby1 = f64x2.extract_lane(cmx, 1);
+  cbz1 = czmx;
 }
 
 /** Largest f32 <= x. */
