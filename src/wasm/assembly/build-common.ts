@@ -167,36 +167,18 @@ export function scanBounds(first: u32, count: u32): void {
   cbz1 = czmx;
 }
 
-/** Largest f32 <= x. */
-function f32Down(x: f64): f32 {
-  const f = <f32>x;
-  if (<f64>f <= x) return f;
-  return f == 0
-    ? -1.401298464324817e-45
-    : f > 0
-      ? reinterpret<f32>(reinterpret<i32>(f) - 1)
-      : reinterpret<f32>(reinterpret<i32>(f) + 1);
-}
-/** Smallest f32 >= x. */
-function f32Up(x: f64): f32 {
-  const f = <f32>x;
-  if (<f64>f >= x) return f;
-  return f == 0
-    ? 1.401298464324817e-45
-    : f > 0
-      ? reinterpret<f32>(reinterpret<i32>(f) + 1)
-      : reinterpret<f32>(reinterpret<i32>(f) - 1);
-}
-
-/** Writes the current node box (nb*) to `node`, rounded outward to f32. */
+/**
+ * Writes the current node box (nb*) to `node`. Every bound there is a min or max of f32 values (records, bins or
+ * the side stack), so the conversion to f32 is exact and needs no outward rounding.
+ */
 export function writeNodeBounds(node: u32): void {
   const o = nodes + <usize>node * NODE_BYTES;
-  store<f32>(o, f32Down(nbx0));
-  store<f32>(o, f32Down(nby0), 4);
-  store<f32>(o, f32Down(nbz0), 8);
-  store<f32>(o, f32Up(nbx1), 12);
-  store<f32>(o, f32Up(nby1), 16);
-  store<f32>(o, f32Up(nbz1), 20);
+  store<f32>(o, <f32>nbx0);
+  store<f32>(o, <f32>nby0, 4);
+  store<f32>(o, <f32>nbz0, 8);
+  store<f32>(o, <f32>nbx1, 12);
+  store<f32>(o, <f32>nby1, 16);
+  store<f32>(o, <f32>nbz1, 20);
 }
 
 export function writeInner(node: u32, axis: u32): void {
