@@ -3,7 +3,8 @@ import { defineConfig } from '@playwright/test';
 import { resolveChromium } from './tests/e2e/browser-path.mjs';
 
 const executablePath: string | undefined = resolveChromium();
-const PORT = 4173;
+/** BVHLAB_E2E_PORT lets several checkouts run their e2e suites side by side. */
+const PORT = Number(process.env.BVHLAB_E2E_PORT ?? 4173);
 
 export default defineConfig({
   testDir: 'tests/e2e',
