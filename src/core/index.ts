@@ -26,6 +26,13 @@
  *   sahCost(bvh): number                           normalized by the root area (see metrics.ts)
  *   computeMetrics(bvh): BVHMetrics
  *
+ * Instances (two-level BVH, instances.ts and query/instances.ts)
+ *   createInstanceScene(blases, blasOf, transforms, tlasOptions?, builder?): InstanceScene   TLAS over instance boxes
+ *   setInstanceTransforms(scene, transforms, builder?)   per-frame: check, invert, rebuild only the TLAS
+ *   closestHitInstances(scene, ray, hit, options?) / anyHitInstances   hit {t (world), prim, instance, u, v}
+ *   Transforms are row-major 3x4 object-to-world; NaN, infinite or singular ones throw InstanceError naming the
+ *   instance.
+ *
  * Primitives (shared with instrumented traversals in src/core/record/)
  *   new PreparedRay(); prepareRay(pr, ox, oy, oz, dx, dy, dz, tMin, tMax, sceneScale(bvh)): boolean; farLimit(best)
  *   intersectRayAABB(pr, f32, wordOffset, limit): entry t or Infinity (box grown by the ray's pad, see ray.ts)
@@ -46,6 +53,20 @@ export {
   isZeroAreaTriangle,
 } from './query/primitives';
 export { refit } from './refit';
+export {
+  createInstanceScene,
+  setInstanceTransforms,
+  buildTlas,
+  flattenInstances,
+  instancedTriangleCount,
+  InstanceError,
+  TRANSFORM_FLOATS,
+  DEFAULT_TLAS_OPTIONS,
+  tlasBuilderTS,
+} from './instances';
+export type { Blas, InstanceScene, TlasBuilder } from './instances';
+export { closestHitInstances, anyHitInstances } from './query/instances';
+export type { InstanceHit, InstanceCounters, InstanceQueryOptions } from './query/instances';
 export type { RefitResult } from './refit';
 export { sahCost, computeMetrics } from './metrics';
 export type { BVHMetrics } from './metrics';

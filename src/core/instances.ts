@@ -186,6 +186,7 @@ export function createInstanceScene(
   blasOf: ArrayLike<number>,
   transforms: ArrayLike<number>,
   tlasOptions: BuildOptions = DEFAULT_TLAS_OPTIONS,
+  builder: TlasBuilder = tlasBuilderTS,
 ): InstanceScene {
   const n = checkInstances(blases, blasOf, transforms);
   resolveOptions(tlasOptions);
@@ -199,17 +200,28 @@ export function createInstanceScene(
     tlas: null as unknown as BVH,
     tlasOptions: { ...tlasOptions, recorder: null, onProgress: undefined },
   };
-  setInstanceTransforms(scene, transforms);
+  setInstanceTransforms(scene, transforms, builder);
   return scene;
 }
 
 /**
- * New transforms for every instance (the per-frame step of a moving scene): checks them all first (an InstanceError
- * names the first bad one and leaves the scene as it was), then updates the inverses and world boxes and rebuilds
- * the TLAS. The BLASes are untouched.
+ * Fills a scene's worldBoxes and tlas from its (checked) transforms: the TS core's tlasBuilderTS, or the WASM core's
+ * (src/wasm/instances.ts), which gives the same boxes and the same tree.
  */
-export function setInstanceTransforms(scene: InstanceScene, transforms: ArrayLike<number>): void {
-  const n = scene.count;
+export type TlasBuilder = (scene: InstanceScene) => void;
+
+/** The TS core's TLAS (re)build: world boxes of every instance, then buildTlas over them. */
+export const tlasBuilderTS: TlasBuilder = (scene) => {
+  const boxes = scene.worldBoxes;
+  for (let i = 0; i < scene.count; i++) {
+    const root = scene.blases[scene.blasOf[i]].bvh.f32;
+    transformBox(scene.transforms, TRANSFORM_FLOATS * i, root, 0, boxes, 6 * i);
+  }
+  scene.tlas = buildTlas(boxes, scene.tlasOptions);
+};
+
+/** Checks n transforms and returns their inverses; throws an InstanceError naming the first bad instance. */
+export function inverseTransforms(transforms: ArrayLike<number>, n: number): Float64Array {
   if (transforms.length !== TRANSFORM_FLOATS * n) {
     throw new InstanceError(
       -1,
@@ -221,14 +233,23 @@ export function setInstanceTransforms(scene: InstanceScene, transforms: ArrayLik
     const problem = invertTransform(transforms, TRANSFORM_FLOATS * i, inv, TRANSFORM_FLOATS * i);
     if (problem !== null) throw new InstanceError(i, `instance ${i}: ${problem}`);
   }
+  return inv;
+}
+
+/**
+ * New transforms for every instance (the per-frame step of a moving scene): checks them all first (an InstanceError
+ * names the first bad one and leaves the scene as it was), then updates the inverses and world boxes and rebuilds
+ * the TLAS with `builder` (default: the TS core). The BLASes are untouched.
+ */
+export function setInstanceTransforms(
+  scene: InstanceScene,
+  transforms: ArrayLike<number>,
+  builder: TlasBuilder = tlasBuilderTS,
+): void {
+  const inv = inverseTransforms(transforms, scene.count);
   scene.transforms.set(transforms);
   scene.inverses.set(inv);
-  const boxes = scene.worldBoxes;
-  for (let i = 0; i < n; i++) {
-    const root = scene.blases[scene.blasOf[i]].bvh.f32;
-    transformBox(scene.transforms, TRANSFORM_FLOATS * i, root, 0, boxes, 6 * i);
-  }
-  scene.tlas = buildTlas(boxes, scene.tlasOptions);
+  builder(scene);
 }
 
 /** A dummy mesh for the builders when they are handed their primitive bounds directly (they read only those). */

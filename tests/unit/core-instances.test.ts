@@ -13,7 +13,6 @@ import {
   flattenInstances,
   InstanceError,
   setInstanceTransforms,
-  type Blas,
   type InstanceScene,
 } from '../../src/core/instances';
 import {
@@ -23,31 +22,19 @@ import {
   type InstanceHit,
 } from '../../src/core/query/instances';
 import { meshArb, STRATEGIES } from './core-helpers';
-import { aimedRay, freeRay, makeTransform, oracleClosest, shapedSoup, transformArb } from './instance-helpers';
+import {
+  aimedRay,
+  blasOf,
+  freeRay,
+  freshBoxes,
+  makeTransform,
+  nodeBoxes,
+  oracleClosest,
+  sceneArb,
+  shapedSoup,
+} from './instance-helpers';
 
 const SEED = 2121;
-
-function blasOf(mesh: Mesh): Blas {
-  return { bvh: buildBVH(mesh, { maxLeafSize: 2 }), mesh };
-}
-
-/** Random scenes: 1-3 BLASes of shaped soups, 1-24 instances each with a random transform. */
-const sceneArb = fc
-  .record({
-    meshSeeds: fc.array(fc.integer({ min: 1, max: 1e6 }), { minLength: 1, maxLength: 3 }),
-    instances: fc.array(fc.tuple(fc.nat(2), transformArb), { minLength: 1, maxLength: 24 }),
-    strategy: fc.constantFrom(...STRATEGIES),
-    leaf: fc.integer({ min: 1, max: 3 }),
-  })
-  .map(({ meshSeeds, instances, strategy, leaf }) => {
-    const blases = meshSeeds.map((s, k) => blasOf(shapedSoup(3 + (s % 9) + k, s)));
-    return createInstanceScene(
-      blases,
-      instances.map(([b]) => b % blases.length),
-      instances.flatMap(([, m]) => m),
-      { strategy, maxLeafSize: leaf },
-    );
-  });
 
 const newHit = (): InstanceHit => ({ t: 0, prim: 0, instance: 0, u: 0, v: 0 });
 
@@ -271,47 +258,6 @@ describe('instances: the TLAS', () => {
     );
   });
 });
-
-/**
- * The oracle for refit: each node's box computed afresh from the triangles under it (the leaf ranges of its
- * subtree, found by walking the subtree), nothing shared with refitBounds' bottom-up sweep.
- */
-function freshBoxes(bvh: ReturnType<typeof buildBVH>, mesh: Mesh): Float32Array {
-  const out = new Float32Array(bvh.nodeCount * 6);
-  const p = mesh.positions;
-  const ix = mesh.indices;
-  for (let n = 0; n < bvh.nodeCount; n++) {
-    const box = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
-    const stack = [n];
-    while (stack.length > 0) {
-      const m = stack.pop() as number;
-      const meta = bvh.u32[m * NODE_WORDS + 7];
-      if (meta < 4) {
-        stack.push(m + 1, bvh.u32[m * NODE_WORDS + 6]);
-        continue;
-      }
-      const first = bvh.u32[m * NODE_WORDS + 6];
-      for (let k = first; k < first + (meta >>> 2); k++) {
-        const t = bvh.primIndices[k];
-        for (let c = 0; c < 3; c++) {
-          const v = ix ? 3 * ix[3 * t + c] : 9 * t + 3 * c;
-          for (let r = 0; r < 3; r++) {
-            box[r] = Math.min(box[r], p[v + r]);
-            box[3 + r] = Math.max(box[3 + r], p[v + r]);
-          }
-        }
-      }
-    }
-    out.set(box, 6 * n);
-  }
-  return out;
-}
-
-function nodeBoxes(bvh: ReturnType<typeof buildBVH>): Float32Array {
-  const out = new Float32Array(bvh.nodeCount * 6);
-  for (let n = 0; n < bvh.nodeCount; n++) out.set(bvh.f32.subarray(n * NODE_WORDS, n * NODE_WORDS + 6), 6 * n);
-  return out;
-}
 
 describe('refit after random motion', () => {
   it('gives every node the box of its own triangles, bound for bound, and keeps the topology', () => {

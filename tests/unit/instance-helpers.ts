@@ -6,8 +6,8 @@
  * hits at nearly the same distance), so robust cases are compared exactly and ambiguous ones only loosely.
  */
 import fc from 'fast-check';
-import type { Mesh, Ray } from '../../src/core/index';
-import type { InstanceScene } from '../../src/core/instances';
+import { buildBVH, NODE_WORDS, type BVH, type Mesh, type Ray } from '../../src/core/index';
+import { createInstanceScene, type Blas, type InstanceScene, type TlasBuilder } from '../../src/core/instances';
 import { mulberry32 } from '../../src/core/random';
 
 /** Row-major 3x4 object-to-world transform: rotation (unit quaternion) * diag(scale) + translation. */
@@ -175,4 +175,73 @@ export function freeRay(seed: number): Ray {
     tMin: 0,
     tMax: Infinity,
   };
+}
+
+export function blasOf(mesh: Mesh): Blas {
+  return { bvh: buildBVH(mesh, { maxLeafSize: 2 }), mesh };
+}
+
+const STRATEGIES = ['median', 'sah-sweep', 'sah-binned', 'lbvh'] as const;
+
+/** Random scenes: 1-3 BLASes of shaped soups, 1-24 instances each with a random transform. */
+export function sceneArbWith(builder?: TlasBuilder): fc.Arbitrary<InstanceScene> {
+  return fc
+    .record({
+      meshSeeds: fc.array(fc.integer({ min: 1, max: 1e6 }), { minLength: 1, maxLength: 3 }),
+      instances: fc.array(fc.tuple(fc.nat(2), transformArb), { minLength: 1, maxLength: 24 }),
+      strategy: fc.constantFrom(...STRATEGIES),
+      leaf: fc.integer({ min: 1, max: 3 }),
+    })
+    .map(({ meshSeeds, instances, strategy, leaf }) => {
+      const blases = meshSeeds.map((s, k) => blasOf(shapedSoup(3 + (s % 9) + k, s)));
+      return createInstanceScene(
+        blases,
+        instances.map(([b]) => b % blases.length),
+        instances.flatMap(([, m]) => m),
+        { strategy, maxLeafSize: leaf },
+        builder,
+      );
+    });
+}
+export const sceneArb = sceneArbWith();
+
+/**
+ * The oracle for refit: each node's box computed afresh from the triangles under it (the leaf ranges of its
+ * subtree, found by walking the subtree), nothing shared with refitBounds' bottom-up sweep.
+ */
+export function freshBoxes(bvh: BVH, mesh: Mesh): Float32Array {
+  const out = new Float32Array(bvh.nodeCount * 6);
+  const p = mesh.positions;
+  const ix = mesh.indices;
+  for (let n = 0; n < bvh.nodeCount; n++) {
+    const box = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
+    const stack = [n];
+    while (stack.length > 0) {
+      const m = stack.pop() as number;
+      const meta = bvh.u32[m * NODE_WORDS + 7];
+      if (meta < 4) {
+        stack.push(m + 1, bvh.u32[m * NODE_WORDS + 6]);
+        continue;
+      }
+      const first = bvh.u32[m * NODE_WORDS + 6];
+      for (let k = first; k < first + (meta >>> 2); k++) {
+        const t = bvh.primIndices[k];
+        for (let c = 0; c < 3; c++) {
+          const v = ix ? 3 * ix[3 * t + c] : 9 * t + 3 * c;
+          for (let r = 0; r < 3; r++) {
+            box[r] = Math.min(box[r], p[v + r]);
+            box[3 + r] = Math.max(box[3 + r], p[v + r]);
+          }
+        }
+      }
+    }
+    out.set(box, 6 * n);
+  }
+  return out;
+}
+
+export function nodeBoxes(bvh: BVH): Float32Array {
+  const out = new Float32Array(bvh.nodeCount * 6);
+  for (let n = 0; n < bvh.nodeCount; n++) out.set(bvh.f32.subarray(n * NODE_WORDS, n * NODE_WORDS + 6), 6 * n);
+  return out;
 }

@@ -23,3 +23,4 @@ export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';
 export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
 export { buildAux, buildWide, refreshWide, wideBound } from './aux';
+export { instanceRecords, traceInstances } from './instances';

@@ -343,7 +343,7 @@ export function lastHitV(): f64 {
  * Slab test of the node box at byte address `box` (mirrors intersectRayAABB, f64 arithmetic on the f32 bounds).
  * `limit` is the far bound already widened by farLimit(). Entry distance, or Infinity on a miss.
  */
-function boxEntry(box: usize, limit: f64): f64 {
+export function boxEntry(box: usize, limit: f64): f64 {
   let tNear = rayTMin;
   let tFar: f64 = Infinity;
   let t = (<f64>load<f32>(box + nearX) - onX) * idx_;
