@@ -6,7 +6,7 @@ import { MeshFileError } from '../mesh/errors';
 import { type Output, processOutput } from './common';
 import { CliError } from './errors';
 import { BUILTIN_IDS } from './load';
-import { BENCH_USAGE, STATS_USAGE, TRACE_USAGE } from './usage';
+import { BENCH_USAGE, COMPARE_USAGE, STATS_USAGE, TRACE_USAGE } from './usage';
 
 const HELP = `bvhlab: build and query bounding volume hierarchies over triangle meshes
 
@@ -14,6 +14,7 @@ usage:
   ${STATS_USAGE}
   ${TRACE_USAGE}
   ${BENCH_USAGE}
+  ${COMPARE_USAGE}
 
 MESH is a .ply, .obj, .stl, .glb or .gltf file (optionally gzipped) or a builtin mesh:
   ${BUILTIN_IDS.join(', ')}
@@ -27,6 +28,7 @@ const COMMANDS: Record<string, () => Promise<Command>> = {
   stats: async () => (await import('./stats')).statsCommand,
   trace: async () => (await import('./trace')).traceCommand,
   bench: async () => (await import('./bench')).benchCommand,
+  compare: async () => (await import('./compare')).compareCommand,
 };
 
 /** Runs the CLI; returns the exit code. */
@@ -38,7 +40,7 @@ export async function main(argv: string[], io: Output = processOutput): Promise<
   }
   const load = Object.prototype.hasOwnProperty.call(COMMANDS, command) ? COMMANDS[command] : undefined;
   if (!load) {
-    io.err(`bvhlab: unknown command "${command}" (expected stats, trace or bench; see bvhlab --help)`);
+    io.err(`bvhlab: unknown command "${command}" (expected stats, trace, bench or compare; see bvhlab --help)`);
     return 2;
   }
   if (rest.includes('--help') || rest.includes('-h')) {

@@ -1,5 +1,6 @@
 /** The Engine (see engine.ts) backed by the pure TypeScript core in src/core. */
-import { type Ray, anyHit, buildBVH, computeMetrics, traceClosestBatch } from '../core/index';
+import { type Ray, anyHit, buildBVH, computeMetrics, refit, traceClosestBatch } from '../core/index';
+import type { RefitResult } from '../core/refit';
 import type { BVH, BuildOptions, Mesh, Strategy } from '../core/types';
 import type { Engine, EngineMetrics, EngineTree, TraceOptions } from './engine';
 
@@ -24,7 +25,8 @@ function asTsTree(tree: EngineTree): TsTree {
 // Reused by traceAny: no allocation per ray.
 const scratchRay: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 0, tMin: 0, tMax: Infinity };
 
-export function createTsEngine(): Engine {
+/** The TS engine; refit (after mesh.positions changed in place) as the WASM engine has it. */
+export function createTsEngine(): Engine & { refit(tree: EngineTree): RefitResult } {
   return {
     name: 'ts',
     build(mesh: Mesh, options: BuildOptions): EngineTree {
@@ -68,6 +70,10 @@ export function createTsEngine(): Engine {
       // One batch ray lays out the tree's child-pair entries and leaf-order triangles (cached per tree).
       const t = asTsTree(tree);
       traceClosestBatch(t.bvh, t.mesh, prepareRay, new Float32Array(1), new Int32Array(1));
+    },
+    refit(tree: EngineTree): RefitResult {
+      const t = asTsTree(tree);
+      return refit(t.bvh, t.mesh);
     },
     dispose(): void {},
   };

@@ -5,3 +5,5 @@ export const STATS_USAGE =
   'bvhlab stats MESH [--strategy median|sah-sweep|sah-binned|lbvh] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
 export const TRACE_USAGE =
   'bvhlab trace MESH --rays RAYS.json [--strategy ...] [--bins N] [--leaf N] [--any] [--triangle watertight|moller] [--json] [--core ts|wasm]';
+export const COMPARE_USAGE =
+  'bvhlab compare MESH [--core ts|wasm] [--quick] [--knobs strategy,leaf,triangle,engine,refit] [--amplitude A] [--json|--csv]';

@@ -1,0 +1,153 @@
+/**
+ * Which configurations a comparison measures, and the presets (how many rays and repeats). The base configuration
+ * (binned SAH, 16 bins, leaf size 4, watertight, the host's engine) answers every knob; each knob varies one setting.
+ */
+import type { HeatmapRequest } from '../heatmap';
+import type { Strategy, TriangleTest } from '../types';
+import type { EngineName, Knob, MeasureConfig, MeasureOptions, Preset } from './types';
+
+export const ALL_KNOBS: readonly Knob[] = ['strategy', 'leaf', 'triangle', 'engine', 'refit'];
+export const BASE = {
+  strategy: 'sah-binned' as Strategy,
+  bins: 16,
+  leafSize: 4,
+  triangle: 'watertight' as TriangleTest,
+};
+
+/** Rays and repeats of each preset; 'quick' is for big meshes and says it is less precise. */
+export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWidth: number; cameraHeight: number }> = {
+  default: {
+    incoherentRays: 16384,
+    cameraWidth: 128,
+    cameraHeight: 96,
+    leakRays: 20000,
+    repeats: 5,
+    traceRepeats: 5,
+    deformAmplitude: 0.02,
+    seed: 7,
+    knobs: [...ALL_KNOBS],
+    leafSizes: [1, 2, 4, 8, 16],
+    binCounts: [4, 8, 16, 32, 64],
+  },
+  quick: {
+    incoherentRays: 4096,
+    cameraWidth: 64,
+    cameraHeight: 48,
+    leakRays: 5000,
+    repeats: 2,
+    traceRepeats: 3,
+    deformAmplitude: 0.02,
+    seed: 7,
+    knobs: [...ALL_KNOBS],
+    leafSizes: [1, 2, 4, 8, 16],
+    binCounts: [4, 8, 16, 32, 64],
+  },
+};
+
+export const PRESET_NOTE: Record<Preset, string> = {
+  default: 'default: 16,384 incoherent and 128 x 96 camera rays, 20,000 edge rays, 5 repeats',
+  quick: 'quick: 4 times fewer rays and 2 repeats: less precise (wider spread), for big meshes',
+};
+
+/** Options of a preset with the given camera. */
+export function presetOptions(
+  preset: Preset,
+  camera: HeatmapRequest | null,
+): Omit<MeasureOptions, 'camera'> & {
+  camera: HeatmapRequest | null;
+} {
+  const { cameraWidth, cameraHeight, ...rest } = PRESETS[preset];
+  void cameraWidth;
+  void cameraHeight;
+  return { ...rest, camera };
+}
+
+export function configId(
+  strategy: Strategy,
+  bins: number | null,
+  leafSize: number,
+  triangle: TriangleTest,
+  engine: EngineName,
+  kind: MeasureConfig['kind'],
+): string {
+  return `${strategy}${bins !== null ? `-${bins}` : ''}-leaf${leafSize}-${triangle}-${engine}${kind === 'build' ? '' : `-${kind}`}`;
+}
+
+function labelOf(c: Omit<MeasureConfig, 'id' | 'label'>): string {
+  const s =
+    c.strategy === 'sah-binned'
+      ? `binned SAH ${c.bins}`
+      : c.strategy === 'sah-sweep'
+        ? 'full-sweep SAH'
+        : c.strategy === 'lbvh'
+          ? 'LBVH'
+          : 'median';
+  const parts = [s, `leaf ${c.leafSize}`];
+  if (c.triangle !== 'watertight') parts.push('Moller');
+  parts.push(c.engine === 'wasm' ? 'WASM' : 'TS');
+  if (c.kind !== 'build') parts.push(c.kind === 'refit' ? 'refit after deform' : 'rebuild after deform');
+  return parts.join(', ');
+}
+
+/**
+ * The configurations, in measuring order: the base first (its answers are the engine knob's reference), a
+ * configuration answering several knobs listed once. `other` is the second engine (null when unavailable).
+ */
+export function planConfigs(
+  engine: EngineName,
+  other: EngineName | null,
+  options: Pick<MeasureOptions, 'knobs' | 'leafSizes' | 'binCounts'>,
+): MeasureConfig[] {
+  const out: MeasureConfig[] = [];
+  const byId = new Map<string, MeasureConfig>();
+  const add = (
+    knob: Knob,
+    p: Partial<Omit<MeasureConfig, 'id' | 'label' | 'knobs'>> & { strategy?: Strategy },
+  ): MeasureConfig => {
+    const strategy = p.strategy ?? BASE.strategy;
+    const c: Omit<MeasureConfig, 'id' | 'label'> = {
+      knobs: [knob],
+      strategy,
+      bins: strategy === 'sah-binned' ? (p.bins ?? BASE.bins) : null,
+      leafSize: p.leafSize ?? BASE.leafSize,
+      triangle: p.triangle ?? BASE.triangle,
+      engine: p.engine ?? engine,
+      kind: p.kind ?? 'build',
+      leaks: p.leaks ?? false,
+      compareWith: p.compareWith ?? null,
+      sameTreeAs: p.sameTreeAs ?? null,
+    };
+    const id = configId(c.strategy, c.bins, c.leafSize, c.triangle, c.engine, c.kind);
+    const seen = byId.get(id);
+    if (seen) {
+      if (!seen.knobs.includes(knob)) seen.knobs.push(knob);
+      seen.leaks ||= c.leaks;
+      return seen;
+    }
+    const made = { ...c, id, label: labelOf(c) };
+    byId.set(id, made);
+    out.push(made);
+    return made;
+  };
+  const knobs = new Set(options.knobs);
+  // The base comes first when a knob compares with it (its answers and tree are kept for the next rows).
+  const baseKnob = (['strategy', 'triangle', 'engine'] as const).find((k) => knobs.has(k));
+  const base = baseKnob ? add(baseKnob, {}) : null;
+  if (base && knobs.has('triangle')) {
+    add('triangle', { leaks: true });
+    add('triangle', { triangle: 'moller', leaks: true, sameTreeAs: base.id });
+  }
+  if (base && knobs.has('engine') && other) add('engine', { engine: other, compareWith: base.id });
+  if (knobs.has('strategy')) {
+    add('strategy', { strategy: 'median' });
+    add('strategy', { strategy: 'lbvh' });
+    for (const bins of options.binCounts) add('strategy', { bins });
+    add('strategy', { strategy: 'sah-sweep' });
+  }
+  if (knobs.has('leaf')) for (const leafSize of options.leafSizes) add('leaf', { leafSize });
+  if (knobs.has('refit')) {
+    add('refit', { kind: 'refit' });
+    add('refit', { kind: 'rebuild' });
+  }
+  return out;
+}

@@ -1,0 +1,404 @@
+/**
+ * The comparison run: every configuration of plan.ts measured on one mesh with one engine abstraction, the same
+ * code for the page's worker, `bvhlab compare` and bench/accuracy.ts. Per configuration: a cold build (in a fresh
+ * engine) and warm repeats (median and spread), the tree's SAH cost, nodes and bytes (the engine's metrics right
+ * after the build, as `bvhlab stats` reports them), box and triangle tests per ray from a counted pass, Mrays/s of
+ * camera and incoherent rays (median of timed passes), leaks and false hits (triangle knob), answers compared bit
+ * for bit (engine knob), refit vs rebuild after a seeded deformation (refit knob).
+ *
+ * The run is async only to give the host checkpoints: between build repeats and between ray chunks it polls
+ * host.cancelled() and, at most every ~30 ms, awaits host.yieldToHost() (where the worker reads a cancel message).
+ * Timed work never spans a checkpoint.
+ */
+import { surfaceAimedRays } from '../testing/scenes';
+import { randomRays } from '../testing/scenes';
+import type { HeatmapRequest } from '../heatmap';
+import type { BuildOptions, Mesh } from '../types';
+import { planConfigs } from './plan';
+import { edgeMissRays, cameraRays, deformPositions, weldMesh } from './rays';
+import {
+  MeasureCancelled,
+  type EngineName,
+  type MeasureConfig,
+  type MeasureEngine,
+  type MeasureHost,
+  type MeasureOptions,
+  type MeasureRow,
+  type MeasureTree,
+  type PlainRay,
+  type Timing,
+} from './types';
+
+/** Rays per traced chunk: a checkpoint may fall between chunks. */
+const CHUNK = 8192;
+/** Longest stretch between two yields to the host. */
+const YIELD_MS = 30;
+/** A should-hit ray "passed through" when it hits beyond its target by more than this (f32 rays: t is near 1). */
+const BEYOND = 1e-4;
+
+export interface MeasureResult {
+  rows: MeasureRow[];
+  triangles: number;
+  engine: EngineName;
+  /** The second engine of the engine knob, or null when it was unavailable. */
+  otherEngine: EngineName | null;
+  options: MeasureOptions;
+  elapsedMs: number;
+  rayCounts: { camera: number; incoherent: number; leak: number; miss: number };
+}
+
+export function timingOf(values: number[]): Timing {
+  const s = values.slice().sort((a, b) => a - b);
+  const m = s.length >> 1;
+  return {
+    median: s.length === 0 ? NaN : s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2,
+    min: s[0] ?? NaN,
+    max: s[s.length - 1] ?? NaN,
+    repeats: s.length,
+  };
+}
+
+function buildOptionsOf(c: MeasureConfig): BuildOptions {
+  const o: BuildOptions = { strategy: c.strategy, maxLeafSize: c.leafSize };
+  if (c.bins !== null) o.bins = c.bins;
+  return o;
+}
+
+/** Flat f32 rays (6 per ray) of the aimed rays. */
+function flatten(rays: { ox: number; oy: number; oz: number; dx: number; dy: number; dz: number }[]): Float32Array {
+  const f = new Float32Array(6 * rays.length);
+  rays.forEach((r, i) => f.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], 6 * i));
+  return f;
+}
+
+function rayAt(flat: Float32Array, i: number): PlainRay {
+  const o = 6 * i;
+  return { origin: [flat[o], flat[o + 1], flat[o + 2]], direction: [flat[o + 3], flat[o + 4], flat[o + 5]] };
+}
+
+interface Kept {
+  id: string;
+  engine: MeasureEngine;
+  tree: MeasureTree;
+  buildMs: Timing;
+  cold: number;
+  /** The engine's metrics right after the build (as `bvhlab stats` reports them: before any query or refit). */
+  metrics: ReturnType<MeasureEngine['metrics']>;
+}
+
+export async function runComparison(mesh: Mesh, options: MeasureOptions, host: MeasureHost): Promise<MeasureResult> {
+  const now = host.now ?? (() => performance.now());
+  const t0 = now();
+  let lastYield = t0;
+  const checkpoint = async (): Promise<void> => {
+    if (host.cancelled?.()) throw new MeasureCancelled();
+    if (host.yieldToHost && now() - lastYield > YIELD_MS) {
+      await host.yieldToHost();
+      lastYield = now();
+      if (host.cancelled?.()) throw new MeasureCancelled();
+    }
+  };
+
+  const main = await host.makeEngine(host.engine);
+  if (!main) throw new Error(`the ${host.engine} engine is not available`);
+  const otherName: EngineName = host.engine === 'ts' ? 'wasm' : 'ts';
+  const other = options.knobs.includes('engine') ? await host.makeEngine(otherName) : null;
+  const engines = new Map<EngineName, MeasureEngine>([[host.engine, main]]);
+  if (other) engines.set(otherName, other);
+  const configs = planConfigs(host.engine, other ? otherName : null, options);
+  const triangles = mesh.indices ? mesh.indices.length / 3 : mesh.positions.length / 9;
+
+  // Ray sets, made once for every configuration.
+  const camera = cameraRays(options.camera);
+  const incoherent = randomRays(mesh, options.incoherentRays, options.seed, 0.2).flat;
+  let leak: Float32Array = new Float32Array(0);
+  let miss: { flat: Float32Array; triangle: Int32Array } = { flat: new Float32Array(0), triangle: new Int32Array(0) };
+  if (configs.some((c) => c.leaks) && options.leakRays > 0 && triangles > 0) {
+    const welded = weldMesh(mesh);
+    leak = flatten(surfaceAimedRays(welded, options.leakRays, options.seed + 1, 0.05));
+    await checkpoint();
+    miss = edgeMissRays(mesh, options.leakRays, options.seed + 2, 0.05);
+  }
+  const deformed: Mesh | null = configs.some((c) => c.kind !== 'build')
+    ? { positions: deformPositions(mesh.positions, options.deformAmplitude, options.seed + 3), indices: mesh.indices }
+    : null;
+
+  // Progress: one unit per build or refit repeat and per traced pass, weighted by the rays it traces.
+  const unitsOf = (c: MeasureConfig): number =>
+    (c.sameTreeAs ? 0 : 1 + options.repeats) + 2 * (1 + options.traceRepeats) + (c.leaks ? 2 : 0);
+  const total = configs.reduce((s, c) => s + unitsOf(c), 0);
+  let done = 0;
+  let current = '';
+  const step = (n = 1): void => {
+    done += n;
+    const elapsedMs = now() - t0;
+    const fraction = Math.min(1, done / total);
+    host.onProgress?.({
+      fraction,
+      label: current,
+      elapsedMs,
+      etaMs: fraction > 0.02 ? (elapsedMs / fraction) * (1 - fraction) : null,
+    });
+  };
+
+  const maxRays = Math.max(camera.length, incoherent.length, leak.length, miss.flat.length) / 6;
+  const outT = new Float32Array(maxRays);
+  const outPrim = new Int32Array(maxRays);
+  /** Answers of configurations another one compares with: [camera t, camera prim, incoherent t, incoherent prim]. */
+  const answers = new Map<string, [Float32Array, Int32Array, Float32Array, Int32Array]>();
+  const compared = new Set(configs.map((c) => c.compareWith).filter((x): x is string => x !== null));
+  const rows: MeasureRow[] = [];
+  let kept: Kept | null = null;
+
+  const timedTrace = async (
+    engine: MeasureEngine,
+    tree: MeasureTree,
+    rays: Float32Array,
+    triangle: MeasureConfig['triangle'],
+  ): Promise<number> => {
+    const n = rays.length / 6;
+    let ms = 0;
+    for (let s = 0; s < n; s += CHUNK) {
+      await checkpoint();
+      const e = Math.min(n, s + CHUNK);
+      const sub = rays.subarray(6 * s, 6 * e);
+      const ta = now();
+      engine.traceClosest(tree, sub, outT.subarray(s, e), outPrim.subarray(s, e), { triangle, counters: null });
+      ms += now() - ta;
+    }
+    return ms;
+  };
+
+  try {
+    for (let ci = 0; ci < configs.length; ci++) {
+      const c = configs[ci];
+      current = c.label;
+      const engine = engines.get(c.engine)!;
+      const opts = buildOptionsOf(c);
+      let tree: MeasureTree;
+      let buildMs: Timing;
+      let cold: number;
+      let m: Kept['metrics'];
+      let refitSah: number | null = null;
+      let note: string | null = null;
+      if (c.sameTreeAs && kept && kept.id === c.sameTreeAs) {
+        tree = kept.tree;
+        buildMs = kept.buildMs;
+        cold = kept.cold;
+        m = kept.metrics;
+      } else {
+        if (kept) kept.engine.dispose(kept.tree);
+        kept = null;
+        const buildMesh = c.kind === 'rebuild' ? deformed! : mesh;
+        if (c.kind === 'refit') {
+          // Build over the undeformed positions (untimed), move them, then time refits (the first one is cold).
+          const work: Mesh = { positions: mesh.positions.slice(), indices: mesh.indices };
+          tree = engine.build(work, opts);
+          m = engine.metrics(tree);
+          work.positions.set(deformed!.positions);
+          if (!engine.refit) throw new Error(`the ${engine.name} engine cannot refit`);
+          const times: number[] = [];
+          for (let r = 0; r <= options.repeats; r++) {
+            await checkpoint();
+            const ta = now();
+            refitSah = engine.refit(tree).sahCost;
+            times.push(now() - ta);
+            step();
+          }
+          cold = times[0];
+          buildMs = timingOf(times.slice(1));
+        } else {
+          // Cold: the first build in a fresh engine (a new WASM instance); then warm repeats on the run's engine.
+          await checkpoint();
+          const fresh = (await host.makeEngine(c.engine)) ?? engine;
+          let ta = now();
+          const first = fresh.build(buildMesh, opts);
+          cold = now() - ta;
+          fresh.dispose(first);
+          step();
+          const times: number[] = [];
+          tree = first;
+          for (let r = 0; r < options.repeats; r++) {
+            await checkpoint();
+            ta = now();
+            const t = engine.build(buildMesh, opts);
+            times.push(now() - ta);
+            if (r > 0) engine.dispose(tree);
+            tree = t;
+            step();
+          }
+          if (options.repeats === 0) {
+            tree = engine.build(buildMesh, opts);
+            times.push(cold);
+          }
+          buildMs = timingOf(times);
+          m = engine.metrics(tree);
+        }
+        kept = { id: c.id, engine, tree, buildMs, cold, metrics: m };
+      }
+      const builder = ((tree as { builder?: unknown }).builder as EngineName | undefined) ?? c.engine;
+      if (tree.strategy !== c.strategy) note = `built as ${tree.strategy} (the engine fell back)`;
+      else if (builder !== c.engine) note = `the ${c.engine} engine has no ${c.strategy} builder: built by ${builder}`;
+
+      engine.prepare(tree);
+      // Counted passes (untimed: counters cost time); they also warm the traversal for this tree.
+      const cc = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+      const ic = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+      const nc = camera.length / 6,
+        ni = incoherent.length / 6;
+      await checkpoint();
+      engine.traceClosest(tree, camera, outT.subarray(0, nc), outPrim.subarray(0, nc), {
+        triangle: c.triangle,
+        counters: cc,
+      });
+      const camAnswers = [outT.slice(0, nc), outPrim.slice(0, nc)] as const;
+      step();
+      await checkpoint();
+      const hits = engine.traceClosest(tree, incoherent, outT.subarray(0, ni), outPrim.subarray(0, ni), {
+        triangle: c.triangle,
+        counters: ic,
+      });
+      const incAnswers = [outT.slice(0, ni), outPrim.slice(0, ni)] as const;
+      step();
+      if (compared.has(c.id)) answers.set(c.id, [camAnswers[0], camAnswers[1], incAnswers[0], incAnswers[1]]);
+      let answersMatch: boolean | null = null;
+      let mismatches = 0;
+      if (c.compareWith) {
+        const ref = answers.get(c.compareWith);
+        if (ref) {
+          const cmp = (a: Float32Array, b: Float32Array, p: Int32Array, q: Int32Array): void => {
+            const ab = new Uint32Array(a.buffer, a.byteOffset, a.length);
+            const bb = new Uint32Array(b.buffer, b.byteOffset, b.length);
+            for (let i = 0; i < a.length; i++) if (ab[i] !== bb[i] || p[i] !== q[i]) mismatches++;
+          };
+          cmp(camAnswers[0], ref[0], camAnswers[1], ref[1]);
+          cmp(incAnswers[0], ref[2], incAnswers[1], ref[3]);
+          answersMatch = mismatches === 0;
+        }
+      }
+      const camTimes: number[] = [];
+      const incTimes: number[] = [];
+      for (let r = 0; r < options.traceRepeats; r++) {
+        camTimes.push(await timedTrace(engine, tree, camera, c.triangle));
+        step();
+        incTimes.push(await timedTrace(engine, tree, incoherent, c.triangle));
+        step();
+      }
+      let leaksPerMillion: number | null = null;
+      let falseHitsPerMillion: number | null = null;
+      let leakExample: PlainRay | null = null;
+      if (c.leaks && leak.length > 0) {
+        await checkpoint();
+        const n = leak.length / 6;
+        engine.traceClosest(tree, leak, outT.subarray(0, n), outPrim.subarray(0, n), {
+          triangle: c.triangle,
+          counters: null,
+        });
+        let leaks = 0;
+        for (let i = 0; i < n; i++)
+          if (outPrim[i] < 0 || outT[i] > 1 + BEYOND) {
+            if (leaks === 0) leakExample = rayAt(leak, i);
+            leaks++;
+          }
+        leaksPerMillion = (leaks / n) * 1e6;
+      }
+      if (c.leaks) step();
+      if (c.leaks && miss.flat.length > 0) {
+        await checkpoint();
+        const n = miss.flat.length / 6;
+        engine.traceClosest(tree, miss.flat, outT.subarray(0, n), outPrim.subarray(0, n), {
+          triangle: c.triangle,
+          counters: null,
+        });
+        let falseHits = 0;
+        for (let i = 0; i < n; i++) if (outPrim[i] === miss.triangle[i]) falseHits++;
+        falseHitsPerMillion = (falseHits / n) * 1e6;
+      }
+      if (c.leaks) step();
+      const camMs = timingOf(camTimes);
+      const incMs = timingOf(incTimes);
+      const row: MeasureRow = {
+        id: c.id,
+        label: c.label,
+        knobs: c.knobs,
+        kind: c.kind,
+        strategy: c.strategy,
+        bins: c.bins,
+        leafSize: c.leafSize,
+        triangle: c.triangle,
+        engine: c.engine,
+        builder,
+        buildMsCold: cold,
+        buildMsWarm: buildMs.median,
+        buildMs,
+        sahCost: refitSah ?? m.sahCost,
+        nodes: m.nodes,
+        leaves: m.leaves,
+        maxDepth: m.maxDepth,
+        bytes: m.bytes,
+        boxTestsPerRay: ni > 0 ? ic.boxTests / ni : 0,
+        triangleTestsPerRay: ni > 0 ? ic.triangleTests / ni : 0,
+        boxTestsPerRayCamera: nc > 0 ? cc.boxTests / nc : 0,
+        triangleTestsPerRayCamera: nc > 0 ? cc.triangleTests / nc : 0,
+        mraysCamera: nc / (camMs.median * 1000),
+        mraysIncoherent: ni / (incMs.median * 1000),
+        traceMsCamera: camMs,
+        traceMsIncoherent: incMs,
+        usPerRay: ni > 0 ? (incMs.median * 1000) / ni : 0,
+        hitFractionIncoherent: ni > 0 ? hits / ni : 0,
+        leaksPerMillion,
+        leakRays: c.leaks ? leak.length / 6 : 0,
+        falseHitsPerMillion,
+        missRays: c.leaks ? miss.flat.length / 6 : 0,
+        leakExample,
+        answersMatch,
+        mismatches,
+        deformAmplitude: c.kind === 'build' ? null : options.deformAmplitude,
+        note,
+      };
+      rows.push(row);
+      host.onRow?.(row);
+      const next = configs[ci + 1];
+      if (!next || next.sameTreeAs !== c.id) {
+        engine.dispose(tree);
+        kept = null;
+      }
+    }
+  } finally {
+    if (kept) kept.engine.dispose(kept.tree);
+  }
+  return {
+    rows,
+    triangles,
+    engine: host.engine,
+    otherEngine: other ? otherName : null,
+    options,
+    elapsedMs: now() - t0,
+    rayCounts: {
+      camera: camera.length / 6,
+      incoherent: incoherent.length / 6,
+      leak: leak.length / 6,
+      miss: miss.flat.length / 6,
+    },
+  };
+}
+
+/** Both results of the article's claim "SAH trees trace 1.5-2x faster than median ones", as measured here. */
+export function sahOverMedian(
+  rows: MeasureRow[],
+): { sah: MeasureRow; median: MeasureRow; incoherent: number; camera: number; boxTests: number } | null {
+  const median = rows.find((r) => r.kind === 'build' && r.strategy === 'median' && r.knobs.includes('strategy'));
+  const sah =
+    rows.find((r) => r.kind === 'build' && r.strategy === 'sah-sweep' && r.knobs.includes('strategy')) ??
+    rows.find((r) => r.kind === 'build' && r.strategy === 'sah-binned' && r.knobs.includes('strategy'));
+  if (!median || !sah) return null;
+  return {
+    sah,
+    median,
+    incoherent: sah.mraysIncoherent / median.mraysIncoherent,
+    camera: sah.mraysCamera / median.mraysCamera,
+    boxTests: median.boxTestsPerRay / sah.boxTestsPerRay,
+  };
+}
+
+export type { HeatmapRequest };
