@@ -19,13 +19,28 @@ import {
   type ToWorker,
   type WireBuildOptions,
   type WireRay,
+  type CompareRequest,
 } from './protocol';
 import type { TriangleTest } from '../core/types';
+import type { MeasureProgress, MeasureRow } from '../core/measure/types';
 
 export type SceneReady = Extract<FromWorker, { type: 'scene-ready' }>;
 export type BuildRecorded = Extract<FromWorker, { type: 'build-recorded' }>;
 export type RayRecorded = Extract<FromWorker, { type: 'ray-recorded' }>;
 export type HeatmapReady = Extract<FromWorker, { type: 'heatmap-ready' }>;
+export type CompareDone = Extract<FromWorker, { type: 'compare-done' }>;
+
+/** Streams of a running comparison. */
+export interface CompareListener {
+  onProgress(p: MeasureProgress): void;
+  onRow(row: MeasureRow): void;
+}
+
+/** How a comparison was stopped: the worker acknowledged it, or it did not within the limit and was restarted. */
+export type CompareStop = 'acknowledged' | 'restarted' | 'idle';
+
+/** How long cancelCompare waits for the worker's acknowledgement before it restarts the worker. */
+export const COMPARE_CANCEL_LIMIT_MS = 1000;
 
 export interface WorkerClientEvents {
   onProgress(phase: ProgressPhase, fraction: number): void;
@@ -63,6 +78,7 @@ interface Pending {
   resolve(msg: FromWorker): void;
   reject(e: Error): void;
   onBatch?: (batch: EventBatch, info: BatchInfo) => void;
+  compare?: CompareListener;
 }
 
 /** How to rebuild the last loaded scene after a restart. */
@@ -79,6 +95,8 @@ export class BVHWorkerClient {
   private restoreGen = -1;
   /** Number of times the worker was restarted (crash or hard cancel). */
   restarts = 0;
+  /** Waiters for the worker's compare-cancelled acknowledgement, by generation. */
+  private readonly compareAcks = new Map<number, () => void>();
 
   constructor(
     private readonly events: WorkerClientEvents,
@@ -144,6 +162,16 @@ export class BVHWorkerClient {
   }
 
   private receive(msg: FromWorker): void {
+    if (msg.type === 'compare-cancelled') {
+      this.compareAcks.get(msg.gen)?.();
+      this.compareAcks.delete(msg.gen);
+      const c = this.pending.get(msg.gen);
+      if (c) {
+        this.pending.delete(msg.gen);
+        c.reject(new Error(CANCELLED));
+      }
+      return;
+    }
     const p = this.pending.get(msg.gen);
     if (!p) return; // a reply of a superseded or cancelled request: never applied
     const internal = msg.gen === this.restoreGen;
@@ -153,6 +181,12 @@ export class BVHWorkerClient {
         return;
       case 'events':
         p.onBatch?.(fromWire(msg.batch), { stream: msg.stream, sentAt: msg.sentAt });
+        return;
+      case 'compare-progress':
+        p.compare?.onProgress(msg.progress);
+        return;
+      case 'compare-row':
+        p.compare?.onRow(msg.row);
         return;
       case 'notice':
         if (!internal) this.events.onNotice?.(msg.message);
@@ -172,6 +206,7 @@ export class BVHWorkerClient {
   private request<T extends FromWorker>(
     make: (gen: number) => ToWorker & { type: RequestType },
     onBatch?: Pending['onBatch'],
+    compare?: CompareListener,
   ): Promise<T> {
     const gen = ++this.gen;
     const msg = make(gen);
@@ -184,7 +219,14 @@ export class BVHWorkerClient {
       }
     }
     return new Promise<T>((resolve, reject) => {
-      this.pending.set(gen, { gen, type: msg.type, resolve: resolve as (m: FromWorker) => void, reject, onBatch });
+      this.pending.set(gen, {
+        gen,
+        type: msg.type,
+        resolve: resolve as (m: FromWorker) => void,
+        reject,
+        onBatch,
+        compare,
+      });
       this.post(msg);
     });
   }
@@ -238,6 +280,41 @@ export class BVHWorkerClient {
   /** Per-pixel traversal cost of camera rays on the current tree; a newer heatmap supersedes an older one only. */
   heatmap(req: HeatmapRequest): Promise<HeatmapReady> {
     return this.request<HeatmapReady>((gen) => ({ type: 'heatmap', gen, req }));
+  }
+
+  /**
+   * Measures every quality knob on the current scene (src/core/measure) in the worker; progress and rows stream to
+   * `listener` before the promise resolves. A newer comparison or a scene load supersedes it.
+   */
+  compare(req: CompareRequest, listener: CompareListener): Promise<CompareDone> {
+    return this.request<CompareDone>((gen) => ({ type: 'compare', gen, req }), undefined, listener);
+  }
+
+  /**
+   * Stops the running comparison: the worker stops at its next checkpoint and acknowledges. Without an
+   * acknowledgement within COMPARE_CANCEL_LIMIT_MS (one build longer than that on a huge mesh) the worker is
+   * restarted, which also stops it. Resolves with how it stopped; the comparison's promise rejects 'cancelled'.
+   */
+  cancelCompare(limitMs = COMPARE_CANCEL_LIMIT_MS): Promise<CompareStop> {
+    const running = [...this.pending.values()].find((p) => p.type === 'compare');
+    if (!running) return Promise.resolve('idle');
+    const gen = running.gen;
+    return new Promise<CompareStop>((resolve) => {
+      const timer = setTimeout(() => {
+        if (!this.compareAcks.delete(gen)) return;
+        if (this.pending.get(gen) === running) {
+          this.pending.delete(gen);
+          running.reject(new Error(CANCELLED));
+        }
+        this.restart(null, CANCELLED);
+        resolve('restarted');
+      }, limitMs);
+      this.compareAcks.set(gen, () => {
+        clearTimeout(timer);
+        resolve('acknowledged');
+      });
+      this.post({ type: 'compare-cancel', gen });
+    });
   }
 
   /** True while a request (other than an internal restore) is in flight. */

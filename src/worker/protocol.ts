@@ -4,6 +4,8 @@
  *   scene lane:  load-scene, load-file         (a newer one cancels every older request of both lanes)
  *   record lane: record-build, record-ray      (a newer one cancels older record requests)
  *   heatmap lane: heatmap                      (a newer one cancels the older heatmap only)
+ *   compare lane: compare                      (a newer one cancels the older comparison; compare-cancel stops it and
+ *                                               the worker acknowledges with compare-cancelled)
  * The worker skips or abandons cancelled work at its phase boundaries; the page drops every reply, progress report
  * and event batch of a cancelled generation, so they are never applied.
  * Buffers (mesh, boxes, event batches, file bytes) are transferred, never copied: see transferablesOf.
@@ -11,6 +13,7 @@
 import type { BuildOptions, Strategy, TriangleTest } from '../core/types';
 import { wireTransferables, type WireBatch } from './event-codec';
 import type { HeatmapRequest, HeatmapResult } from '../core/heatmap';
+import type { Knob, MeasureProgress, MeasureRow, Preset } from '../core/measure/types';
 
 export type { HeatmapRequest, HeatmapResult };
 
@@ -58,15 +61,43 @@ export type ToWorker =
   | { type: 'record-ray'; gen: number; ray: WireRay; triangle?: TriangleTest; anyHit?: boolean }
   /** Per-pixel traversal cost of camera rays on the current tree (src/core/heatmap.ts). */
   | { type: 'heatmap'; gen: number; req: HeatmapRequest }
+  /** Measure every quality knob on the current scene's mesh (src/core/measure); rows stream as they are measured. */
+  | { type: 'compare'; gen: number; req: CompareRequest }
+  /** Stops the comparison of generation `gen` at its next checkpoint; the worker answers compare-cancelled. */
+  | { type: 'compare-cancel'; gen: number }
   | { type: 'cancel'; gen: number }
   /** Test aid: makes the worker fail the way a bug would ('throw': an uncaught exception; 'hang' never answers). */
   | { type: 'debug-crash'; gen: number; how: 'throw' | 'hang' };
 
-export type RequestType = Exclude<ToWorker['type'], 'cancel'>;
-export type Lane = 'scene' | 'record' | 'heatmap';
+export interface CompareRequest {
+  preset: Preset;
+  /** The page's current view: camera rays (width * height of them). */
+  camera: HeatmapRequest;
+  engine: EngineChoice;
+  knobs?: Knob[];
+  /** Refit vs rebuild deformation, fraction of the diagonal (the preset's by default). */
+  deformAmplitude?: number;
+}
+
+/** What a finished comparison reports besides its rows (streamed before it). */
+export interface CompareSummary {
+  triangles: number;
+  engine: EngineName;
+  otherEngine: EngineName | null;
+  preset: Preset;
+  elapsedMs: number;
+  rayCounts: { camera: number; incoherent: number; leak: number; miss: number };
+  repeats: number;
+  traceRepeats: number;
+  deformAmplitude: number;
+}
+
+export type RequestType = Exclude<ToWorker['type'], 'cancel' | 'compare-cancel'>;
+export type Lane = 'scene' | 'record' | 'heatmap' | 'compare';
 
 export function laneOf(type: RequestType): Lane {
   if (type === 'load-scene' || type === 'load-file') return 'scene';
+  if (type === 'compare') return 'compare';
   return type === 'heatmap' ? 'heatmap' : 'record';
 }
 
@@ -156,6 +187,11 @@ export type FromWorker =
       fast: RayResult;
     }
   | { type: 'heatmap-ready'; gen: number; result: HeatmapResult }
+  | { type: 'compare-progress'; gen: number; progress: MeasureProgress }
+  | { type: 'compare-row'; gen: number; row: MeasureRow }
+  | { type: 'compare-done'; gen: number; summary: CompareSummary }
+  /** The worker stopped the comparison (a compare-cancel, or a newer request superseded it). */
+  | { type: 'compare-cancelled'; gen: number }
   /** Something the user should know that is not an error (e.g. WASM unavailable, TS used instead). */
   | { type: 'notice'; gen: number; message: string }
   | { type: 'error'; gen: number; message: string };

@@ -18,6 +18,7 @@ import { checkHeatmapRequest } from '../core/heatmap';
 import { boxSetOf } from './boxes';
 import { EngineSelector, tsRays, type Engine, type RayEngine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';
+import { runCompareJob } from './compare-job';
 import {
   laneOf,
   supersedes,
@@ -42,7 +43,7 @@ export interface RuntimeDeps {
 }
 
 type Post = (msg: FromWorker, transfer: Transferable[]) => void;
-type Request = Exclude<ToWorker, { type: 'cancel' }>;
+type Request = Exclude<ToWorker, { type: 'cancel' } | { type: 'compare-cancel' }>;
 
 interface CurrentScene {
   sceneId: string;
@@ -53,7 +54,7 @@ interface CurrentScene {
   rays: RayEngine;
 }
 
-const LANES: readonly Lane[] = ['scene', 'record', 'heatmap'];
+const LANES: readonly Lane[] = ['scene', 'record', 'heatmap', 'compare'];
 
 /** Queries read the tree's leaf-ordered triangle copy; the mesh itself has been transferred to the page. */
 const EMPTY_MESH: Mesh = { positions: new Float32Array(0), indices: null };
@@ -99,7 +100,7 @@ export interface Runtime {
 export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
   const engines = deps.engines ?? new EngineSelector();
   const yieldToEvents = deps.yieldToEvents ?? (() => new Promise<void>((r) => setTimeout(r, 0)));
-  const latest: Record<Lane, number> = { scene: 0, record: 0, heatmap: 0 };
+  const latest: Record<Lane, number> = { scene: 0, record: 0, heatmap: 0, compare: 0 };
   const queue: Request[] = [];
   let running = false;
   let scene: CurrentScene | null = null;
@@ -111,6 +112,10 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
   function handle(msg: ToWorker): void {
     if (msg.type === 'cancel') {
       for (const l of LANES) latest[l] = Math.max(latest[l], msg.gen + 1);
+      return;
+    }
+    if (msg.type === 'compare-cancel') {
+      latest.compare = Math.max(latest.compare, msg.gen + 1);
       return;
     }
     if (msg.type !== 'debug-crash') {
@@ -126,7 +131,11 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     running = true;
     while (queue.length > 0) {
       const job = queue.shift()!;
-      if (stale(job)) continue;
+      if (stale(job)) {
+        // A comparison stopped before it started is acknowledged too: the page waits for the acknowledgement.
+        if (job.type === 'compare') send({ type: 'compare-cancelled', gen: job.gen });
+        continue;
+      }
       try {
         await run(job);
       } catch (err) {
@@ -165,6 +174,18 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
         checkHeatmapRequest(job.req); // a bad request is the page's error, not a reason to leave the WASM rays
         const result = answerRays(sc, job.gen, (rays) => rays.heatmap(sc.bvh, job.req));
         send({ type: 'heatmap-ready', gen: job.gen, result });
+        return;
+      }
+      case 'compare': {
+        const sc = requireScene('a comparison');
+        if (!sc.soup) sc.soup = soupFromTree(sc.bvh);
+        const mesh = sc.soup;
+        await runCompareJob(job, mesh, {
+          stale: () => stale(job),
+          send,
+          yieldToEvents,
+          pickEngine: (choice, triangles) => engines.pick(choice, triangles),
+        });
         return;
       }
       case 'debug-crash':
