@@ -18,6 +18,11 @@ usage:
 
 MESH is a .ply, .obj, .stl, .glb or .gltf file (optionally gzipped) or a builtin mesh:
   ${BUILTIN_IDS.join(', ')}
+A scene of instances is a .json file accepted wherever MESH is (stats, trace):
+  { "instances": [ { "mesh": "rock.ply", "transform": [m00,m01,m02,m03, m10,...,m23] }, ... ] }
+  mesh paths are relative to the JSON file (or builtin ids); the transform is a row-major 3x4 object-to-world
+  matrix. stats reports the TLAS and each BLAS; trace reports { t, prim, instance } per hit (t in world space,
+  prim the triangle within that instance's mesh). --strategy/--bins apply to both levels, --leaf to the BLASes.
 RAYS.json is [[ox,oy,oz,dx,dy,dz], ...]; t is in units of the given direction.
 --json prints only JSON on stdout (progress goes to stderr).`;
 

@@ -5,10 +5,15 @@ import { BUILD_FLAGS, CORE_FLAG, type Output, buildOptionsFrom, engineFrom, time
 import { UsageError } from './errors';
 import { loadMeshArg } from './load';
 import type { EngineTree } from './engine';
+import { instanceStats, isInstanceSceneArg } from './instances';
 
 export async function statsCommand(argv: string[], io: Output): Promise<void> {
   const { positionals, flags } = parseArgs(argv, { ...CORE_FLAG, ...BUILD_FLAGS, json: { type: 'boolean' } });
   if (positionals.length !== 1) throw new UsageError(`stats takes one MESH argument (usage: ${STATS_USAGE})`);
+  if (isInstanceSceneArg(positionals[0])) {
+    const core = (flags.core as 'ts' | 'wasm' | undefined) ?? 'ts';
+    return instanceStats(positionals[0], buildOptionsFrom(flags), core, flags.json === true, io);
+  }
   const engine = await engineFrom(flags);
   const mesh = await loadMeshArg(positionals[0]);
   const options = buildOptionsFrom(flags);

@@ -5,6 +5,7 @@ import { parseArgs } from './args';
 import { BUILD_FLAGS, CORE_FLAG, type Output, buildOptionsFrom, engineFrom, timeMs } from './common';
 import type { EngineCounters } from './engine';
 import { CliError, UsageError } from './errors';
+import { instanceTrace, isInstanceSceneArg } from './instances';
 import { loadMeshArg } from './load';
 import { packRaysJson } from './rays';
 
@@ -40,6 +41,13 @@ export async function traceCommand(argv: string[], io: Output): Promise<void> {
   });
   if (positionals.length !== 1) throw new UsageError(`trace takes one MESH argument (see bvhlab --help)`);
   if (flags.rays === undefined) throw new UsageError(`trace needs --rays RAYS.json (see bvhlab --help)`);
+  if (isInstanceSceneArg(positionals[0])) {
+    const rays = await readRays(flags.rays as string);
+    const triangle = (flags.triangle as TriangleTest | undefined) ?? 'watertight';
+    const core = (flags.core as 'ts' | 'wasm' | undefined) ?? 'ts';
+    const opts = { any: flags.any === true, json: flags.json === true, triangle };
+    return instanceTrace(positionals[0], rays, buildOptionsFrom(flags), core, opts, io);
+  }
   const engine = await engineFrom(flags);
   const rays = await readRays(flags.rays as string);
   const mesh = await loadMeshArg(positionals[0]);

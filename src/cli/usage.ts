@@ -2,8 +2,8 @@
 export const BENCH_USAGE =
   'bvhlab bench MESH... [--rays N] [--repeat N] [--leaf N] [--seed N] [--json] [--core ts|wasm]';
 export const STATS_USAGE =
-  'bvhlab stats MESH [--strategy median|sah-sweep|sah-binned|lbvh] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
+  'bvhlab stats MESH|SCENE.json [--strategy median|sah-sweep|sah-binned|lbvh] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
 export const TRACE_USAGE =
-  'bvhlab trace MESH --rays RAYS.json [--strategy ...] [--bins N] [--leaf N] [--any] [--triangle watertight|moller] [--json] [--core ts|wasm]';
+  'bvhlab trace MESH|SCENE.json --rays RAYS.json [--strategy ...] [--bins N] [--leaf N] [--any] [--triangle watertight|moller] [--json] [--core ts|wasm]';
 export const COMPARE_USAGE =
   'bvhlab compare MESH [--core ts|wasm] [--quick] [--knobs strategy,leaf,triangle,engine,refit] [--amplitude A] [--json|--csv]';
