@@ -11,7 +11,14 @@
  */
 import type { Strategy, TriangleTest } from '../core/types';
 import type { EngineChoice } from '../worker/protocol';
-import { DEFAULT_SCENE_ID, findScene, SCENES, USER_FILE_BUILD } from '../scenes/registry';
+import {
+  DEFAULT_SCENE_ID,
+  findScene,
+  SCENES,
+  USER_FILE_BUILD,
+  USER_FILE_EFFECTS,
+  type SceneEffect,
+} from '../scenes/registry';
 import { parseSceneQuery, sceneSearch } from '../scenes/url';
 
 export type Vec3 = [number, number, number];
@@ -64,15 +71,37 @@ export const MAX_DEPTH = 64;
 export const MAX_BINS = 256;
 export const MAX_LEAF_SIZE = 64;
 
-const modeIds = new Set<string>(['ray', 'build', 'heatmap']);
+/** Mode ids and the scene effect each needs (null: any scene). */
+const modeIds = new Map<string, SceneEffect | null>([
+  ['ray', 'rays'],
+  ['build', 'build'],
+  ['heatmap', 'rays'],
+]);
 
-/** Makes a mode id valid in URLs and setState (the controller registry calls this when a mode registers). */
-export function registerModeId(id: string): void {
-  modeIds.add(id);
+/**
+ * Makes a mode id valid in URLs and setState (the controller registry calls this when a mode registers); `needs`
+ * is the scene effect without which a scene does not offer the mode.
+ */
+export function registerModeId(id: string, needs: SceneEffect | null = null): void {
+  modeIds.set(id, needs);
+}
+
+/** Whether a scene offers a mode (a file offers what the user's files offer). */
+export function sceneOffersMode(scene: string, mode: string): boolean {
+  if (!modeIds.has(mode)) return false;
+  const needs = modeIds.get(mode);
+  if (!needs) return true;
+  const effects = scene.startsWith('file:') ? USER_FILE_EFFECTS : (findScene(scene)?.effects ?? USER_FILE_EFFECTS);
+  return effects.includes(needs);
+}
+
+/** The mode a scene opens in: a ray where the scene offers rays, else the first mode it offers. */
+export function sceneDefaultMode(scene: string): Mode {
+  return [...modeIds.keys()].find((m) => sceneOffersMode(scene, m)) ?? 'ray';
 }
 
 export function knownModes(): string[] {
-  return [...modeIds];
+  return [...modeIds.keys()];
 }
 
 /** URL parameters that are not state but page options (src/embed/options.ts); the codec leaves them alone. */
@@ -99,7 +128,7 @@ export function defaultState(scene: string = DEFAULT_SCENE_ID): AppState {
     engine: 'auto',
     ...sceneBuildDefaults(scene),
     triangle: 'watertight',
-    mode: 'ray',
+    mode: sceneDefaultMode(scene),
     ray: null,
     step: -1,
     depth: [DEFAULT_DEPTH[0], DEFAULT_DEPTH[1]],
@@ -355,6 +384,8 @@ export function applyPatch(state: AppState, patch: StatePatch): AppState {
     next.camera = null;
     next.selected = -1;
     next.depth = d.depth;
+    // A mode the new scene does not offer gives way to the scene's own.
+    if (!has('mode') && !sceneOffersMode(patch.scene!, state.mode)) next.mode = d.mode;
   }
   for (const [k, v] of Object.entries(patch)) if (v !== undefined) (next as unknown as Record<string, unknown>)[k] = v;
   const changed = (k: keyof AppState) => !equalValue(next[k], state[k]);

@@ -3,6 +3,7 @@
  * (frames drawn, pixels drawn, the visualizer's state) without reaching into three.js.
  */
 import type { SceneView } from '../view/scene-view';
+import type { AppState, StateStore } from '../app/state';
 import type { Visualizer, VisualizerSnapshot } from './app';
 
 export interface BVHLabTestHooks {
@@ -16,6 +17,8 @@ export interface BVHLabTestHooks {
   boxScreenRect(node: number): [number, number, number, number] | null;
   /** Canvas position (CSS px) of a world point, null when behind the camera. */
   project(p: [number, number, number]): [number, number] | null;
+  /** The app state (src/app/state.ts). */
+  state(): AppState | null;
 }
 
 declare global {
@@ -24,7 +27,11 @@ declare global {
   }
 }
 
-export function installTestHooks(view: SceneView, visualizer: Visualizer | null = null): void {
+export function installTestHooks(
+  view: SceneView,
+  visualizer: Visualizer | null = null,
+  store: StateStore | null = null,
+): void {
   window.__bvhlab = {
     renderCount: () => view.renderCount,
     visibleBoxCount: () => view.visibleBoxCount(),
@@ -40,5 +47,6 @@ export function installTestHooks(view: SceneView, visualizer: Visualizer | null 
     app: () => (visualizer ? visualizer.snapshot() : null),
     boxScreenRect: (node) => (visualizer ? visualizer.boxScreenRect(node) : null),
     project: (p) => view.project(p),
+    state: () => (store ? structuredClone(store.get()) : null),
   };
 }

@@ -66,9 +66,13 @@ export class SceneView {
   private readonly heatQuad: THREE.Mesh;
   private heatTexture: THREE.DataTexture | null = null;
   private frameRequested = false;
+  private suspended = false;
+  private frameWanted = false;
   private readonly resizeObserver: ResizeObserver;
   private intents: ViewIntents = {};
   private readonly cameraListeners = new Set<(moving: boolean) => void>();
+  private readonly gestureListeners = new Set<() => void>();
+  private framing: SceneData['camera'] | null = null;
   private down: { x: number; y: number; id: number } | null = null;
   private dragging = false;
   private hoverPending = false;
@@ -124,6 +128,7 @@ export class SceneView {
     });
     this.controls.addEventListener('end', () => {
       for (const fn of this.cameraListeners) fn(false);
+      for (const fn of this.gestureListeners) fn();
     });
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
@@ -133,7 +138,22 @@ export class SceneView {
   }
 
   setIntents(intents: ViewIntents): void {
-    this.intents = intents;
+    // Merged: the page shell sets hover and selection, ray mode sets aiming and dragging.
+    this.intents = { ...this.intents, ...intents };
+  }
+
+  /** Called when the user has moved the camera (a drag, wheel or key ended), not when the page moved it. */
+  onCameraGesture(fn: () => void): () => void {
+    this.gestureListeners.add(fn);
+    return () => this.gestureListeners.delete(fn);
+  }
+
+  /** Frames the scene as its description says (the camera of a state without one). */
+  resetCamera(): void {
+    if (!this.framing) return;
+    this.frame(this.framing);
+    this.requestRender();
+    for (const fn of this.cameraListeners) fn(false);
   }
 
   /** Called with moving = true on every camera change and false when a camera gesture ends. */
@@ -167,6 +187,7 @@ export class SceneView {
     if (!(this.sphere.radius > 0)) this.sphere.radius = 1;
     this.ray.setMesh(data.positions, data.indices, this.sphere.radius);
     this.overlay.setDashScale(this.sphere.radius * 0.02);
+    this.framing = data.camera;
     this.frame(data.camera);
     this.requestRender();
   }
@@ -465,6 +486,7 @@ export class SceneView {
     this.camera.position.copy(this.controls.target).add(offset);
     this.controls.update();
     for (const fn of this.cameraListeners) fn(false);
+    for (const fn of this.gestureListeners) fn();
   }
 
   // ---- framing, sizing, drawing ----
@@ -527,13 +549,53 @@ export class SceneView {
     }
   }
 
+  /** The camera as the app state keeps it: where it is and the point it orbits (looks at). */
+  getCamera(): { position: Vec3; target: Vec3 } {
+    const p = this.camera.position;
+    const t = this.controls.target;
+    return { position: [p.x, p.y, p.z], target: [t.x, t.y, t.z] };
+  }
+
+  /** Puts the camera at `position` looking at `target` (a link's camera); the scene's own up vector stays. */
+  setCamera(cam: { position: Vec3; target: Vec3 }): void {
+    this.camera.position.set(...cam.position);
+    this.controls.target.set(...cam.target);
+    // Near and far stay as the scene's framing set them; far grows if the camera was moved out beyond it.
+    const dist = this.camera.position.distanceTo(this.controls.target);
+    if (dist + this.sphere.radius > this.camera.far) {
+      this.camera.far = (dist + this.sphere.radius) * 2;
+      this.camera.updateProjectionMatrix();
+    }
+    this.controls.update();
+    this.requestRender();
+    for (const fn of this.cameraListeners) fn(false);
+  }
+
+  /**
+   * While suspended (an embedded frame scrolled out of view, a hidden tab) no frame is drawn; a frame asked for
+   * meanwhile is drawn once on resume.
+   */
+  setSuspended(suspended: boolean): void {
+    if (this.suspended === suspended) return;
+    this.suspended = suspended;
+    if (!suspended && this.frameWanted) {
+      this.frameWanted = false;
+      this.requestRender();
+    }
+  }
+
   /** Asks for one frame; several requests before the next animation frame draw once. */
   requestRender(): void {
+    if (this.suspended) {
+      this.frameWanted = true;
+      return;
+    }
     if (this.frameRequested) return;
     this.frameRequested = true;
     requestAnimationFrame(() => {
       this.frameRequested = false;
-      this.render();
+      if (this.suspended) this.frameWanted = true;
+      else this.render();
     });
   }
 

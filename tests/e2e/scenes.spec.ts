@@ -66,7 +66,7 @@ test('a scale scene count out of range is clamped, with a message, and the URL s
   page,
 }) => {
   await open(page, './?scene=torus-knot&triangles=12', 'torus-knot-1k');
-  await expect(page.getByTestId('error')).toContainText('below the minimum of 1,000');
+  await expect(page.getByTestId('notices')).toContainText('below the minimum of 1,000');
   await expect(page.getByTestId('stat-triangles')).toHaveText('1,000');
   expect(new URL(page.url()).search).toBe('?scene=torus-knot-1k');
   await expect(page.getByTestId('scene-triangles')).toHaveValue('1000');

@@ -181,6 +181,13 @@ describe('bad parameters', () => {
     expect(r.state.mode).toBe('build');
   });
 
+  it('a scene without rays opens in build mode, and a switch to it leaves a mode it does not offer', () => {
+    expect(stateFromSearch('?scene=centroid-fan').state.mode).toBe('build');
+    expect(stateToSearch(defaultState('centroid-fan'))).toBe('?scene=centroid-fan');
+    expect(applyPatch(defaultState('bunny'), { scene: 'centroid-fan' }).mode).toBe('build');
+    expect(applyPatch({ ...defaultState('centroid-fan') }, { scene: 'bunny' }).mode).toBe('build');
+  });
+
   it('a file scene cannot be reopened from a link, and says so', () => {
     const r = stateFromSearch('?scene=file:mine.obj');
     expect(r.problems[0]).toMatch(/^scene: "mine.obj" was a file/);

@@ -1,0 +1,2 @@
+/** Placeholder replaced by the embed frame. */
+export function startEmbed(_: unknown): void {}
