@@ -17,6 +17,19 @@ export interface ParseMeshOptions {
   onProgress?(fraction: number): void;
   /** gzip implementation; defaults to DecompressionStream (Node callers may pass zlib's, see ./node.ts). */
   gunzip?: Gunzip;
+  /** When given, the milliseconds spent decompressing and parsing are added to it (the page's load stages). */
+  timings?: StageTimings;
+}
+
+/** Milliseconds per stage of reading a mesh, accumulated by whoever does the stage. */
+export interface StageTimings {
+  fetch: number;
+  decompress: number;
+  parse: number;
+}
+
+export function emptyStageTimings(): StageTimings {
+  return { fetch: 0, decompress: 0, parse: 0 };
 }
 
 function mib(n: number): string {
@@ -83,9 +96,12 @@ export async function parseMeshFile(
   let bytes = input;
   progress(0);
   if (bytes.length === 0) throw new MeshFileError(fileName, 'empty', 'the file is empty (0 bytes)');
+  const timings = options.timings;
   if (isGzip(bytes)) {
+    const t0 = performance.now();
     try {
       bytes = await (options.gunzip ?? streamGunzip)(bytes, maxBytes);
+      if (timings) timings.decompress += performance.now() - t0;
     } catch (e) {
       if (e instanceof GunzipLimitError) {
         throw new MeshFileError(fileName, 'too-large', `decompressed size exceeds the limit of ${mib(maxBytes)}`);
@@ -113,8 +129,10 @@ export async function parseMeshFile(
   progress(0.2);
   const format = chooseFormat(fileName, bytes);
   let mesh: Mesh;
+  const t1 = performance.now();
   try {
     mesh = await parseByFormat(fileName, format, bytes);
+    if (timings) timings.parse += performance.now() - t1;
   } catch (e) {
     if (e instanceof MeshFileError) throw e;
     // Anything else (a loader bug, an out-of-memory RangeError) still surfaces as a MeshFileError.

@@ -5,6 +5,7 @@
  */
 import type { Mesh } from '../core/types';
 import { isGzip, MeshFileError, parseMeshFile } from '../mesh/index';
+import type { StageTimings } from '../mesh/parse';
 import { MAX_FILE_BYTES } from './files';
 import { findScene, meshFromNested, type DragonFile, type SceneSource } from './registry';
 import { teachingMesh } from './teaching';
@@ -78,31 +79,50 @@ function span(onProgress: Progress | undefined, from: number, to: number): Progr
   return onProgress && ((f) => onProgress(from + (to - from) * f));
 }
 
+/** Runs a generator or converter, its time counted as the parse stage (it is what makes the Mesh). */
+function timed(timings: StageTimings | undefined, make: () => Mesh): Mesh {
+  const t0 = performance.now();
+  const mesh = make();
+  if (timings) timings.parse += performance.now() - t0;
+  return mesh;
+}
+
 /** Loads the geometry a scene source describes. `label` names it in error messages. */
-export async function loadSourceMesh(source: SceneSource, label: string, onProgress?: Progress): Promise<Mesh> {
+export async function loadSourceMesh(
+  source: SceneSource,
+  label: string,
+  onProgress?: Progress,
+  timings?: StageTimings,
+): Promise<Mesh> {
   switch (source.kind) {
     case 'bunny-package': {
+      const t0 = performance.now();
       const bunny = (await import('bunny')) as unknown as { positions: number[][]; cells: number[][] };
-      return meshFromNested(bunny.positions, bunny.cells);
+      if (timings) timings.fetch += performance.now() - t0;
+      return timed(timings, () => meshFromNested(bunny.positions, bunny.cells));
     }
     case 'dragon-file': {
       const url = (await DRAGON_URLS[source.file]()).default;
       // Downloading dominates on a slow link, parsing on a fast one; 60/40 is a fair split for the progress bar.
+      const t0 = performance.now();
       const bytes = await fetchWithProgress(
         url,
         source.file,
         span(onProgress, 0, 0.6),
         DRAGON_INFLATED_BYTES[source.file],
       );
+      if (timings) timings.fetch += performance.now() - t0;
       // Vite's dev server sends .gz files with Content-Encoding: gzip, so fetch hands back the inflated PLY;
       // then the name must lose its .gz, or the parser rightly objects that the content is not gzip.
       const name = isGzip(bytes) ? source.file : source.file.replace(/\.gz$/, '');
-      return parseMeshFile(name, bytes, { maxBytes: MAX_FILE_BYTES, onProgress: span(onProgress, 0.6, 1) });
+      return parseMeshFile(name, bytes, { maxBytes: MAX_FILE_BYTES, onProgress: span(onProgress, 0.6, 1), timings });
     }
     case 'teaching':
-      return teachingMesh(source.generator, source.seed);
-    case 'tessellated':
-      return (await import('./tessellated-mesh')).tessellatedMesh(source.shape, source.triangles);
+      return timed(timings, () => teachingMesh(source.generator, source.seed));
+    case 'tessellated': {
+      const { tessellatedMesh } = await import('./tessellated-mesh');
+      return timed(timings, () => tessellatedMesh(source.shape, source.triangles));
+    }
     default: {
       const never: never = source;
       throw new Error(`${label}: unknown geometry source ${JSON.stringify(never)}`);
@@ -111,10 +131,10 @@ export async function loadSourceMesh(source: SceneSource, label: string, onProgr
 }
 
 /** Loads a gallery scene's mesh by id (aliases and scale ids like "teapot-250k" included). */
-export async function loadSceneMesh(sceneId: string, onProgress?: Progress): Promise<Mesh> {
+export async function loadSceneMesh(sceneId: string, onProgress?: Progress, timings?: StageTimings): Promise<Mesh> {
   const scene = findScene(sceneId);
   if (!scene) throw new Error(`unknown scene "${sceneId}"`);
-  return loadSourceMesh(scene.source, scene.id, onProgress);
+  return loadSourceMesh(scene.source, scene.id, onProgress, timings);
 }
 
 /**
@@ -122,13 +142,18 @@ export async function loadSceneMesh(sceneId: string, onProgress?: Progress): Pro
  * Rejects with an Error whose message starts with the file name and says what is wrong (with the line or
  * byte offset when the parser knows it); MeshFileErrors pass through unchanged.
  */
-export async function loadMeshFromFile(fileName: string, bytes: ArrayBuffer, onProgress?: Progress): Promise<Mesh> {
+export async function loadMeshFromFile(
+  fileName: string,
+  bytes: ArrayBuffer,
+  onProgress?: Progress,
+  timings?: StageTimings,
+): Promise<Mesh> {
   const name = fileName.trim() || 'unnamed file';
   if (bytes.byteLength > MAX_FILE_BYTES) {
     throw new MeshFileError(name, 'too-large', `the file is over the limit of ${MAX_FILE_BYTES / (1024 * 1024)} MiB`);
   }
   try {
-    return await parseMeshFile(name, new Uint8Array(bytes), { maxBytes: MAX_FILE_BYTES, onProgress });
+    return await parseMeshFile(name, new Uint8Array(bytes), { maxBytes: MAX_FILE_BYTES, onProgress, timings });
   } catch (e) {
     if (e instanceof MeshFileError) throw e;
     // parseMeshFile promises MeshFileErrors only; anything else still gets the file's name.

@@ -4,6 +4,7 @@
  * It renders what the app state says and reports user input through callbacks; it owns no state.
  */
 import type { EngineChoice, TreeStats } from '../worker/protocol';
+import { formatLoadReport, type LoadReport } from './load-stages';
 
 import { el } from './dom';
 
@@ -73,6 +74,9 @@ export class Panel {
       stats.append(el('dt', {}, label), dd);
       this.statCells.set(key, dd);
     }
+    const loadDd = el('dd', { 'data-testid': 'stat-loadStages' }, '–');
+    stats.append(el('dt', {}, 'Load'), loadDd);
+    this.statCells.set('loadStages', loadDd);
 
     const range = (id: string, label: string) => {
       const input = el('input', {
@@ -192,6 +196,15 @@ export class Panel {
     put('strategy', s.strategy);
     // The heatmap and the fast answer of a recorded ray run on the core that built the tree.
     put('rays', s.rays);
+  }
+
+  /** Shows the stages of the last load (measured on this load: src/ui/load-stages.ts). */
+  setLoadReport(r: LoadReport | null): void {
+    const cell = this.statCells.get('loadStages')!;
+    cell.textContent = r ? formatLoadReport(r) : '–';
+    // The exact figures, for readers that want more than two decimals (the tests check they add up).
+    cell.dataset.totalMs = r ? String(r.totalMs) : '';
+    cell.dataset.stages = r ? JSON.stringify(r.parts) : '';
   }
 
   /** Sets the depth sliders' bounds to the tree's depth and selects [min, max]. */

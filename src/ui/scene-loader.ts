@@ -19,6 +19,7 @@ import { CANCELLED, SUPERSEDED, type BVHWorkerClient, type SceneReady } from '..
 import type { WireBuildOptions } from '../worker/protocol';
 import type { Visualizer } from './app';
 import type { Gallery } from './gallery';
+import { loadReport } from './load-stages';
 import type { Panel } from './panel';
 
 /** The part of the state that decides the tree. */
@@ -50,6 +51,10 @@ export class SceneLoader {
   private inflight: string | null = null;
   /** A copy of the user's file, so it can be built again with other settings (the original is transferred). */
   private file: { name: string; bytes: ArrayBuffer; size: string } | null = null;
+  /** performance.now() when the load in flight (the latest one: it replaces any older) was requested. */
+  private requestedAt = 0;
+  /** Counts scenes put on screen, so the load report of a replaced scene is dropped. */
+  private shownCount = 0;
   /** Status prefix for the 'load' phase of the request in flight ("Loading Stanford bunny", "Parsing mesh.obj"). */
   loadingLabel = 'Loading mesh';
 
@@ -81,6 +86,7 @@ export class SceneLoader {
     this.loadingLabel = `Loading ${scene.title}`;
     panel.setStatus(`${this.loadingLabel}…`, 0);
     this.inflight = key;
+    this.requestedAt = performance.now();
     const job = client.loadScene(scene.id, buildOf(s, scene.build), s.engine).then((ready) => {
       if (this.inflight === key) this.inflight = null;
       this.show(ready, scene, key, s);
@@ -95,6 +101,7 @@ export class SceneLoader {
       return Promise.resolve();
     }
     this.inflight = key;
+    this.requestedAt = performance.now();
     this.loadingLabel = `Building ${f.name}`;
     this.parts.panel.setStatus(`${this.loadingLabel}…`, 0);
     const job = this.parts.client.loadFile(f.name, f.bytes.slice(0), buildOf(s), s.engine).then((ready) => {
@@ -136,6 +143,7 @@ export class SceneLoader {
     const next: AppState = { ...store.get(), scene: id, ...sceneBuildDefaults(id) };
     const key = keyOf(next);
     this.inflight = key;
+    this.requestedAt = performance.now();
     const job = client.loadFile(fileName, bytes, buildOf(next), next.engine).then((ready) => {
       if (this.inflight === key) this.inflight = null;
       this.file = copy;
@@ -172,7 +180,25 @@ export class SceneLoader {
     effects: SceneDescription['effects'],
   ): void {
     const { view, panel, visualizer } = this.parts;
-    view.setData({ positions: ready.positions, indices: ready.indices, boxes: ready.boxes, camera });
+    // The scene-ready message, from its posting in the worker to here (both clocks on the shared time origin).
+    const transfer = Math.max(0, performance.timeOrigin + performance.now() - ready.sentAt);
+    const t0 = performance.now();
+    view.setData({
+      positions: ready.positions,
+      indices: ready.indices,
+      attributes: ready.attributes,
+      boxes: ready.boxes,
+      camera,
+    });
+    const setDataMs = performance.now() - t0;
+    const requestedAt = this.requestedAt;
+    const token = ++this.shownCount;
+    panel.setLoadReport(null);
+    void view.whenFramed().then(({ render, present }) => {
+      if (token !== this.shownCount) return;
+      const stages = { ...ready.stages, transfer, upload: setDataMs + render, firstFrame: present };
+      panel.setLoadReport(loadReport(stages, performance.now() - requestedAt));
+    });
     panel.setScene(title, purpose);
     panel.setStats(ready.stats);
     visualizer.sceneReady(ready, effects);

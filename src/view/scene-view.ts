@@ -6,7 +6,7 @@
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { BoxSet } from '../worker/protocol';
+import type { BoxSet, MeshAttributes } from '../worker/protocol';
 import { BoxLines, type BoxFilter } from './box-lines';
 import { OverlayBoxes, type OverlayBox } from './overlay-boxes';
 import { BACKGROUND, MESH_COLOR } from './palette';
@@ -17,6 +17,8 @@ export interface SceneData {
   indices: Uint32Array;
   boxes: BoxSet;
   camera: { direction: [number, number, number]; up: [number, number, number] };
+  /** Normals and bounds computed in the worker (src/worker/mesh-attributes.ts); derived here when absent. */
+  attributes?: MeshAttributes;
 }
 
 export interface ViewLabel {
@@ -81,6 +83,7 @@ export class SceneView {
   private readonly raycaster = new THREE.Raycaster();
   /** Frames drawn so far (tests read it to prove that a still scene draws nothing). */
   renderCount = 0;
+  private frameProbes: ((t: { render: number; present: number }) => void)[] = [];
 
   constructor(private readonly container: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -167,8 +170,15 @@ export class SceneView {
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(data.positions, 3));
     geometry.setIndex(new THREE.BufferAttribute(data.indices, 1));
-    geometry.computeVertexNormals();
-    geometry.computeBoundingSphere();
+    if (data.attributes) {
+      // Derived in the worker: the main thread only uploads them.
+      geometry.setAttribute('normal', new THREE.BufferAttribute(data.attributes.normals, 3));
+      const { center, radius } = data.attributes.sphere;
+      geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(...center), radius);
+    } else {
+      geometry.computeVertexNormals();
+      geometry.computeBoundingSphere();
+    }
     const material = new THREE.MeshStandardMaterial({
       color: MESH_COLOR,
       roughness: 0.75,
@@ -599,13 +609,34 @@ export class SceneView {
     });
   }
 
+  /**
+   * Resolves once the next frame is drawn and on screen: `render` = ms in that render call (GPU buffers created and
+   * uploaded for new data, draw calls issued), `present` = ms from its end to the next animation frame.
+   */
+  whenFramed(): Promise<{ render: number; present: number }> {
+    return new Promise((resolve) => {
+      this.frameProbes.push(resolve);
+      this.requestRender();
+    });
+  }
+
   /** Draws now (used by requestRender, and by tests that read pixels in the same task). */
   render(): void {
+    const t0 = performance.now();
     this.renderer.clear();
     this.renderer.render(this.scene, this.camera);
     if (this.heatQuad.visible) this.renderer.render(this.heatScene, this.heatCamera);
     this.placeLabels();
     this.renderCount++;
+    if (this.frameProbes.length > 0) {
+      const probes = this.frameProbes;
+      this.frameProbes = [];
+      const t1 = performance.now();
+      requestAnimationFrame(() => {
+        const present = performance.now() - t1;
+        for (const p of probes) p({ render: t1 - t0, present });
+      });
+    }
   }
 
   private clear(): void {

@@ -1,10 +1,12 @@
 /**
- * The tree's shape (parent, children, depth, leaves under each node) recovered from the depth-ordered BoxSet, so the
- * tree view and the 3D view can share node ids without the page ever reading the node format.
+ * The tree's shape (parent, children, depth, leaves under each node) recovered from the BoxSet, so the tree view and
+ * the 3D view can share node ids without the page ever reading the node format.
  *
- * Why this works: boxSetOf lists each depth's nodes in node-id order, and the layout is depth-first, so the
- * children of the inner nodes of depth d appear at depth d + 1 in the same order as their parents, two by two
- * (left then right). Pure data: no DOM, no three.js.
+ * Why this works: the node layout is depth-first (a node's left child is the next id, its right child follows the
+ * left subtree), so the leaf flags in node-id order alone fix the tree: walking the ids in order, a node after an
+ * inner node is that node's left child, and a node after a leaf is the right child of the nearest inner node still
+ * waiting for one. The box list's depths are then checked against the depths that walk implies. The order of the
+ * boxes within a depth does not matter. Pure data: no DOM, no three.js.
  */
 import type { BoxSet } from '../worker/protocol';
 
@@ -32,27 +34,42 @@ export function topologyOf(boxes: BoxSet): TreeTopology {
   const right = new Int32Array(n).fill(-1);
   const leafCount = new Int32Array(n);
   const boxOf = new Int32Array(n).fill(-1);
+  const leaf = new Uint8Array(n);
   for (let d = 0; d < levels; d++) {
-    let child = d + 1 < levels ? boxes.depthStart[d + 1] : n;
     for (let b = boxes.depthStart[d]; b < boxes.depthStart[d + 1]; b++) {
       const id = boxes.nodeIds[b];
       if (id >= n) throw new Error(`box ${b} names node ${id}, but the tree has ${n} nodes`);
+      if (boxOf[id] >= 0) throw new Error(`node ${id} appears twice in the box list`);
       boxOf[id] = b;
       depth[id] = d;
-      if (boxes.isLeaf[b] === 1) continue;
-      if (d + 1 >= levels || child + 1 >= boxes.depthStart[d + 2]) {
-        throw new Error(`inner node ${id} at depth ${d} has no children in the box list`);
-      }
-      const l = boxes.nodeIds[child];
-      const r = boxes.nodeIds[child + 1];
-      if (l !== id + 1) throw new Error(`inner node ${id}: expected its left child ${id + 1} next, found ${l}`);
-      left[id] = l;
-      right[id] = r;
-      parent[l] = id;
-      parent[r] = id;
-      child += 2;
+      leaf[id] = boxes.isLeaf[b];
     }
   }
+  // Inner nodes still waiting for their right child, innermost on top.
+  const waiting = new Int32Array(Math.max(1, levels));
+  let top = 0;
+  for (let id = 0; id < n; id++) {
+    if (id > 0) {
+      let p: number;
+      if (leaf[id - 1] === 0) {
+        p = id - 1;
+        left[p] = id;
+      } else {
+        if (top === 0) throw new Error(`node ${id} follows the last leaf of the tree: the box list is not one tree`);
+        p = waiting[--top];
+        right[p] = id;
+      }
+      parent[id] = p;
+      if (depth[id] !== depth[p] + 1) {
+        throw new Error(`node ${id} is listed at depth ${depth[id]}, but its parent ${p} is at depth ${depth[p]}`);
+      }
+    }
+    if (leaf[id] === 0) {
+      if (top >= waiting.length) throw new Error(`inner node ${id} is deeper than the box list's ${levels} levels`);
+      waiting[top++] = id;
+    }
+  }
+  if (top > 0) throw new Error(`inner node ${waiting[top - 1]} has no right child in the box list`);
   // Children have larger ids than their parent (depth-first), so a backward pass sums the leaves.
   for (let id = n - 1; id >= 0; id--) leafCount[id] = left[id] < 0 ? 1 : leafCount[left[id]] + leafCount[right[id]];
   return { nodeCount: n, depth, parent, left, right, leafCount, boxOf, maxDepth: Math.max(0, levels - 1) };

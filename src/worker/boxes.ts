@@ -1,6 +1,11 @@
 /**
- * Turns a tree (core node format) into the depth-ordered box list the view draws, so the view never
- * needs to know the node layout.
+ * Turns a tree (core node format) into the box list the view draws, so the view never needs to know the node layout.
+ * The list is in draw order, prepared here (in the worker) so the page does no per-box work:
+ *   depth-major (every depth-0 box, then depth 1, ...), and within one depth the inner nodes first, then the leaves,
+ *   each group in node-id order.
+ * So the boxes of a depth range [a, b] are the one contiguous range [depthStart[a], depthStart[b + 1]), and the
+ * leaves of depth d are the contiguous range [leafStart[d], depthStart[d + 1]): a depth slider or the leaves-only
+ * switch changes which instance ranges are drawn, never the data (src/view/box-lines.ts).
  */
 import { NODE_WORDS, isLeaf, rightChild } from '../core/format';
 import type { BVH } from '../core/types';
@@ -8,30 +13,51 @@ import type { BoxSet } from './protocol';
 
 export function boxSetOf(bvh: BVH): BoxSet {
   const n = bvh.nodeCount;
+  const u32 = bvh.u32;
   const depth = new Uint32Array(n);
   let maxDepth = 0;
   // Depth-first layout: a parent precedes its children, so one forward pass assigns depths.
   for (let i = 0; i < n; i++) {
-    if (!isLeaf(bvh.u32, i)) {
+    if (!isLeaf(u32, i)) {
       const d = depth[i] + 1;
       depth[i + 1] = d;
-      depth[rightChild(bvh.u32, i)] = d;
+      depth[rightChild(u32, i)] = d;
       if (d > maxDepth) maxDepth = d;
     }
   }
   const levels = n === 0 ? 0 : maxDepth + 1;
+  // Counts per depth: inner nodes and leaves; then the starts of both groups.
+  const innerCount = new Uint32Array(levels);
+  const leafCount = new Uint32Array(levels);
+  for (let i = 0; i < n; i++) {
+    if (isLeaf(u32, i)) leafCount[depth[i]]++;
+    else innerCount[depth[i]]++;
+  }
   const depthStart = new Uint32Array(levels + 1);
-  for (let i = 0; i < n; i++) depthStart[depth[i] + 1]++;
-  for (let d = 0; d < levels; d++) depthStart[d + 1] += depthStart[d];
-  const cursor = depthStart.slice(0, Math.max(levels, 1));
+  const leafStart = new Uint32Array(levels);
+  for (let d = 0; d < levels; d++) {
+    leafStart[d] = depthStart[d] + innerCount[d];
+    depthStart[d + 1] = leafStart[d] + leafCount[d];
+  }
+  const innerCursor = depthStart.slice(0, Math.max(levels, 1));
+  const leafCursor = leafStart.slice();
   const bounds = new Float32Array(n * 6);
   const nodeIds = new Uint32Array(n);
   const leaf = new Uint8Array(n);
+  const f32 = bvh.f32;
   for (let i = 0; i < n; i++) {
-    const k = cursor[depth[i]]++;
+    const isL = isLeaf(u32, i);
+    const k = isL ? leafCursor[depth[i]]++ : innerCursor[depth[i]]++;
     nodeIds[k] = i;
-    leaf[k] = isLeaf(bvh.u32, i) ? 1 : 0;
-    for (let w = 0; w < 6; w++) bounds[k * 6 + w] = bvh.f32[i * NODE_WORDS + w];
+    leaf[k] = isL ? 1 : 0;
+    const o = i * NODE_WORDS;
+    const b = k * 6;
+    bounds[b] = f32[o];
+    bounds[b + 1] = f32[o + 1];
+    bounds[b + 2] = f32[o + 2];
+    bounds[b + 3] = f32[o + 3];
+    bounds[b + 4] = f32[o + 4];
+    bounds[b + 5] = f32[o + 5];
   }
-  return { bounds, nodeIds, depthStart, isLeaf: leaf };
+  return { bounds, nodeIds, depthStart, leafStart, isLeaf: leaf };
 }

@@ -83,6 +83,13 @@ function unwrapBuilt(r: unknown): { bvh: BVH; builder: EngineName } {
   throw new Error('the WASM engine returned something that is not a tree');
 }
 
+/**
+ * preload() starts the WASM load early only for meshes at least this big: below it the scene is a small teaching
+ * scene (tens of triangles), where the TS core builds and the WASM core is never needed (nothing loads that the
+ * scene does not call for). Every WASM_TRIANGLE_THRESHOLD so far is far below it, so early loads are never wasted.
+ */
+export const PRELOAD_MIN_TRIANGLES = 1000;
+
 /** Used when src/wasm/engine.ts does not say. */
 export const DEFAULT_WASM_THRESHOLD = 200_000;
 
@@ -134,6 +141,15 @@ export class EngineSelector {
       }
     })();
     return this.wasm;
+  }
+
+  /**
+   * Starts loading (compiling, instantiating, warming) the WASM engine now, when the choice may use it, so it is
+   * ready by the time the mesh has been fetched and parsed: the load runs during the fetch's waits.
+   */
+  preload(choice: EngineChoice, expectedTriangles: number): void {
+    if (choice === 'ts' || !this.loader) return;
+    if (choice === 'wasm' || expectedTriangles >= PRELOAD_MIN_TRIANGLES) void this.loadWasm();
   }
 
   async pick(choice: EngineChoice, triangles: number): Promise<EnginePick> {

@@ -106,16 +106,46 @@ export function supersedes(incoming: Lane, pending: Lane): boolean {
   return incoming === 'scene' || incoming === pending;
 }
 
-/** What the view needs to draw a tree's boxes, without knowing the node format. */
+/**
+ * What the view needs to draw a tree's boxes, without knowing the node format, in draw order (src/worker/boxes.ts):
+ * by depth, and within a depth the inner nodes before the leaves. A box index is a position in this order.
+ */
 export interface BoxSet {
-  /** 6 floats per box (min xyz, max xyz), ordered by depth (all depth-0 boxes, then depth 1, ...). */
+  /** 6 floats per box (min xyz, max xyz): the per-instance data of the box lines, uploaded as is. */
   bounds: Float32Array;
   /** Node index of each box, same order. */
   nodeIds: Uint32Array;
   /** depthStart[d] = index of the first box at depth d; depthStart[maxDepth + 1] = box count. */
   depthStart: Uint32Array;
+  /** leafStart[d] = index of the first leaf box at depth d (= depthStart[d + 1] when depth d has no leaf). */
+  leafStart: Uint32Array;
   /** 1 where the box is a leaf. */
   isLeaf: Uint8Array;
+}
+
+/**
+ * The stages of a scene load, in milliseconds, measured where they happen: fetch, decompress, parse and build in the
+ * worker (before the scene-ready message), transfer from its posting to its arrival on the page, upload and first
+ * frame on the page. A stage that did not happen is 0 (a generated scene is not fetched).
+ */
+export interface LoadStages {
+  fetch: number;
+  decompress: number;
+  parse: number;
+  build: number;
+  /** Box list, normals and bounds prepared for the page (worker). */
+  prepare: number;
+  transfer: number;
+  upload: number;
+  firstFrame: number;
+}
+
+/** Derived mesh attributes the worker computes so the page does not: the page only uploads them. */
+export interface MeshAttributes {
+  /** Area-weighted vertex normals, 3 floats per vertex (three.js computeVertexNormals' definition). */
+  normals: Float32Array;
+  /** Bounding sphere: centre of the bounding box and the largest distance from it to a vertex. */
+  sphere: { center: [number, number, number]; radius: number };
 }
 
 export interface TreeStats {
@@ -157,8 +187,13 @@ export type FromWorker =
       sceneId: string;
       positions: Float32Array;
       indices: Uint32Array;
+      attributes: MeshAttributes;
       boxes: BoxSet;
       stats: TreeStats;
+      /** Worker-side stages of this load (transfer, upload and first frame are filled in by the page). */
+      stages: LoadStages;
+      /** performance.timeOrigin + performance.now() in the worker when the message was posted. */
+      sentAt: number;
     }
   | {
       type: 'events';
@@ -197,14 +232,24 @@ export type FromWorker =
   | { type: 'error'; gen: number; message: string };
 
 function boxTransferables(b: BoxSet): Transferable[] {
-  return [b.bounds.buffer, b.nodeIds.buffer, b.depthStart.buffer, b.isLeaf.buffer] as Transferable[];
+  return [
+    b.bounds.buffer,
+    b.nodeIds.buffer,
+    b.depthStart.buffer,
+    b.leafStart.buffer,
+    b.isLeaf.buffer,
+  ] as Transferable[];
 }
 
 /** The buffers of a message that are transferred rather than copied. */
 export function transferablesOf(msg: FromWorker): Transferable[] {
   switch (msg.type) {
     case 'scene-ready': {
-      const t = [msg.positions.buffer as Transferable, ...boxTransferables(msg.boxes)];
+      const t = [
+        msg.positions.buffer as Transferable,
+        msg.attributes.normals.buffer as Transferable,
+        ...boxTransferables(msg.boxes),
+      ];
       if (msg.indices.buffer !== msg.positions.buffer) t.push(msg.indices.buffer as Transferable);
       return t;
     }

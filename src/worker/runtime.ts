@@ -15,7 +15,10 @@ import { recordTraversal } from '../core/record/traverse';
 import type { BVH, Mesh } from '../core/types';
 import { triangleCountOf } from '../core/validate';
 import { checkHeatmapRequest } from '../core/heatmap';
+import { emptyStageTimings, type StageTimings } from '../mesh/parse';
+import { findScene } from '../scenes/registry';
 import { boxSetOf } from './boxes';
+import { meshAttributesOf } from './mesh-attributes';
 import { EngineSelector, tsRays, type Engine, type RayEngine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';
 import { runCompareJob } from './compare-job';
@@ -35,8 +38,9 @@ import {
 export type Progress = (fraction: number) => void;
 
 export interface RuntimeDeps {
-  loadSceneMesh(sceneId: string, onProgress?: Progress): Promise<Mesh>;
-  loadMeshFromFile(fileName: string, bytes: ArrayBuffer, onProgress?: Progress): Promise<Mesh>;
+  /** `timings`, when given, gets the fetch, decompress and parse milliseconds added to it. */
+  loadSceneMesh(sceneId: string, onProgress?: Progress, timings?: StageTimings): Promise<Mesh>;
+  loadMeshFromFile(fileName: string, bytes: ArrayBuffer, onProgress?: Progress, timings?: StageTimings): Promise<Mesh>;
   engines?: EngineSelector;
   /** Lets queued messages (newer requests, cancels) be handled between phases. */
   yieldToEvents?: () => Promise<void>;
@@ -153,17 +157,31 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     switch (job.type) {
       case 'load-scene': {
         send({ type: 'progress', gen: job.gen, phase: 'load', fraction: 0 });
-        const mesh = await deps.loadSceneMesh(job.sceneId, (f) => {
-          if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
-        });
-        return buildScene(job, job.sceneId, mesh, job.build, job.engine ?? 'auto');
+        engines.preload(job.engine ?? 'auto', findScene(job.sceneId)?.triangles ?? 0);
+        const timings = emptyStageTimings();
+        const mesh = await deps.loadSceneMesh(
+          job.sceneId,
+          (f) => {
+            if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
+          },
+          timings,
+        );
+        return buildScene(job, job.sceneId, mesh, job.build, job.engine ?? 'auto', timings);
       }
       case 'load-file': {
         send({ type: 'progress', gen: job.gen, phase: 'load', fraction: 0 });
-        const mesh = await deps.loadMeshFromFile(job.fileName, job.bytes, (f) => {
-          if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
-        });
-        return buildScene(job, `file:${job.fileName}`, mesh, job.build, job.engine ?? 'auto');
+        // A dropped file is almost always a real mesh, big enough for WASM; its size is unknown until parsed.
+        engines.preload(job.engine ?? 'auto', Infinity);
+        const timings = emptyStageTimings();
+        const mesh = await deps.loadMeshFromFile(
+          job.fileName,
+          job.bytes,
+          (f) => {
+            if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
+          },
+          timings,
+        );
+        return buildScene(job, `file:${job.fileName}`, mesh, job.build, job.engine ?? 'auto', timings);
       }
       case 'record-build':
         return recordBuild(job);
@@ -199,11 +217,20 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     }
   }
 
-  async function buildScene(job: Request, sceneId: string, mesh: Mesh, build: WireBuildOptions, choice: EngineChoice) {
+  async function buildScene(
+    job: Request,
+    sceneId: string,
+    mesh: Mesh,
+    build: WireBuildOptions,
+    choice: EngineChoice,
+    timings: StageTimings,
+  ) {
     await yieldToEvents();
     if (stale(job)) return;
     const triangles = triangleCountOf(mesh);
+    const tPick = performance.now();
     const pick = await engines.pick(choice, triangles);
+    const pickMs = performance.now() - tPick;
     if (pick.notice) send({ type: 'notice', gen: job.gen, message: pick.notice });
     if (stale(job)) return;
     send({ type: 'progress', gen: job.gen, phase: 'build', fraction: 0 });
@@ -221,19 +248,36 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     await yieldToEvents();
     if (stale(job)) return;
     scene = { sceneId, bvh, triangles, soup: null, rays };
+    const tPrepare = performance.now();
     let indices = mesh.indices;
     if (!indices) {
       indices = new Uint32Array(mesh.positions.length / 3);
       for (let i = 0; i < indices.length; i++) indices[i] = i;
     }
+    const attributes = meshAttributesOf(mesh.positions, indices);
+    const boxes = boxSetOf(bvh);
+    const prepareMs = performance.now() - tPrepare;
     send({
       type: 'scene-ready',
       gen: job.gen,
       sceneId,
       positions: mesh.positions,
       indices,
-      boxes: boxSetOf(bvh),
+      attributes,
+      boxes,
       stats,
+      stages: {
+        fetch: timings.fetch,
+        decompress: timings.decompress,
+        parse: timings.parse,
+        // Waiting for the engine (the WASM module, when it is still compiling) is part of building.
+        build: pickMs + buildMs,
+        prepare: prepareMs,
+        transfer: 0,
+        upload: 0,
+        firstFrame: 0,
+      },
+      sentAt: wallClock(),
     });
     // Warm the WASM ray engine while the user looks at the new scene: its first query lays out the traversal
     // entries (about 0.4 s of fresh memory on a 2M-triangle mesh), which would otherwise delay the first cast ray.

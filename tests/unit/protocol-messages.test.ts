@@ -7,6 +7,19 @@ import { describe, expect, it } from 'vitest';
 import { buildBVH } from '../../src/core';
 import { boxSetOf } from '../../src/worker/boxes';
 import { EngineSelector, tsEngine } from '../../src/worker/engine';
+import { meshAttributesOf } from '../../src/worker/mesh-attributes';
+import type { LoadStages } from '../../src/worker/protocol';
+
+const NO_STAGES: LoadStages = {
+  fetch: 0,
+  decompress: 0,
+  parse: 0,
+  build: 0,
+  prepare: 0,
+  transfer: 0,
+  upload: 0,
+  firstFrame: 0,
+};
 import { EventWriter, type EventBatch, toWire } from '../../src/worker/event-codec';
 import { laneOf, requestTransferables, supersedes, transferablesOf, type FromWorker } from '../../src/worker/protocol';
 import { statsOf } from '../../src/worker/runtime';
@@ -36,15 +49,20 @@ describe('protocol', () => {
       sceneId: 's',
       positions: mesh.positions,
       indices: mesh.indices!,
+      attributes: meshAttributesOf(mesh.positions, mesh.indices!),
       boxes: boxSetOf(bvh),
       stats: statsOf(bvh, 1, 'ts'),
+      stages: NO_STAGES,
+      sentAt: 0,
     };
     const sent = Array.from(mesh.positions);
     const transfer = transferablesOf(msg);
-    expect(transfer).toHaveLength(6);
+    // positions, normals, indices, and the box set's bounds, nodeIds, depthStart, leafStart and isLeaf.
+    expect(transfer).toHaveLength(8);
     const got = structuredClone(msg, { transfer });
     expect(mesh.positions.byteLength).toBe(0);
     expect(mesh.indices!.byteLength).toBe(0);
+    expect(msg.attributes.normals.byteLength).toBe(0);
     if (got.type !== 'scene-ready') throw new Error('wrong message type');
     expect(Array.from(got.positions)).toEqual(sent);
     expect(got.indices.length).toBe(150);
@@ -59,8 +77,11 @@ describe('protocol', () => {
       sceneId: 's',
       positions: new Float32Array(buf, 0, 9),
       indices: new Uint32Array(buf, 36, 3),
+      attributes: meshAttributesOf(new Float32Array(9), new Uint32Array([0, 1, 2])),
       boxes: boxSetOf(buildBVH(mesh)),
       stats: statsOf(buildBVH(mesh), 1, 'ts'),
+      stages: NO_STAGES,
+      sentAt: 0,
     };
     expect(() => structuredClone(msg, { transfer: transferablesOf(msg) })).not.toThrow();
   });

@@ -1,61 +1,158 @@
 /**
- * The batched box lines draw exactly the boxes the filter asks for (depth range, leaves only, a node mask), by
- * rewriting the index buffer: each drawn box contributes its 12 edges over its own 8 corners.
+ * The instanced box lines and the worker's draw order: a depth range and the leaves-only filter are contiguous
+ * instance ranges of the box list, and the ranges drawn hold exactly the nodes the filter asks for. The oracle is an
+ * independent walk of the node format (recursion from the root: depth and leaf of every node), not the box list.
  */
+import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { buildBVH, isLeaf } from '../../src/core';
+import { buildBVH, isLeaf, rightChild, NODE_WORDS, type BVH, type Strategy } from '../../src/core';
 import { icosphere } from '../../src/core/testing';
 import { BoxLines } from '../../src/view/box-lines';
-import { topologyOf } from '../../src/view/tree-topology';
 import { boxSetOf } from '../../src/worker/boxes';
 
-const bvh = buildBVH(icosphere(3), { strategy: 'median', maxLeafSize: 2 });
-const boxes = boxSetOf(bvh);
-const topo = topologyOf(boxes);
+/** Depth and leaf flag of every node, by recursion over the node format. */
+function walk(bvh: BVH): { depth: number[]; leaf: boolean[] } {
+  const depth: number[] = new Array(bvh.nodeCount).fill(-1);
+  const leaf: boolean[] = new Array(bvh.nodeCount).fill(false);
+  const visit = (node: number, d: number) => {
+    depth[node] = d;
+    leaf[node] = isLeaf(bvh.u32, node);
+    if (!leaf[node]) {
+      visit(node + 1, d + 1);
+      visit(rightChild(bvh.u32, node), d + 1);
+    }
+  };
+  if (bvh.nodeCount > 0) visit(0, 0);
+  return { depth, leaf };
+}
 
-/** Node ids whose boxes the index buffer draws, recovered from the drawn corner indices. */
-function drawnNodes(lines: BoxLines): Set<number> {
-  const g = lines.object.geometry;
-  const index = g.getIndex()!.array as Uint32Array;
-  const out = new Set<number>();
-  for (let k = 0; k < g.drawRange.count; k += 24) out.add(boxes.nodeIds[Math.floor(index[k] / 8)]);
+/** Node ids the oracle says a filter shows. */
+function expected(bvh: BVH, min: number, max: number, leavesOnly: boolean): number[] {
+  const { depth, leaf } = walk(bvh);
+  const out: number[] = [];
+  for (let i = 0; i < bvh.nodeCount; i++)
+    if (depth[i] >= min && depth[i] <= max && (!leavesOnly || leaf[i])) out.push(i);
   return out;
 }
 
+const sorted = (a: number[]) => [...a].sort((x, y) => x - y);
+
+function randomMesh(seed: number, n: number) {
+  let s = seed >>> 0 || 1;
+  const rnd = () => ((s = (s * 1664525 + 1013904223) >>> 0) / 2 ** 32) * 10 - 5;
+  const positions = new Float32Array(n * 9);
+  for (let i = 0; i < n; i++) {
+    const c = [rnd(), rnd(), rnd()];
+    for (let v = 0; v < 9; v++) positions[9 * i + v] = c[v % 3] + rnd() * 0.1;
+  }
+  return { positions, indices: null };
+}
+
+describe('boxSetOf draw order', () => {
+  it('puts each depth in one range, inner nodes before leaves, with every node once and its own bounds', () => {
+    fc.assert(
+      fc.property(
+        fc.integer({ min: 1, max: 2 ** 31 - 1 }),
+        fc.integer({ min: 1, max: 200 }),
+        fc.constantFrom<Strategy>('median', 'sah-binned', 'sah-sweep', 'lbvh'),
+        fc.integer({ min: 1, max: 5 }),
+        (seed, n, strategy, maxLeafSize) => {
+          const bvh = buildBVH(randomMesh(seed, n), { strategy, maxLeafSize });
+          const set = boxSetOf(bvh);
+          const { depth, leaf } = walk(bvh);
+          const levels = Math.max(...depth) + 1;
+          expect(set.depthStart.length).toBe(levels + 1);
+          expect(set.depthStart[levels]).toBe(bvh.nodeCount);
+          for (let d = 0; d < levels; d++) {
+            const inner = set.nodeIds.slice(set.depthStart[d], set.leafStart[d]);
+            const leaves = set.nodeIds.slice(set.leafStart[d], set.depthStart[d + 1]);
+            const innerWant: number[] = [];
+            const leafWant: number[] = [];
+            for (let i = 0; i < bvh.nodeCount; i++) if (depth[i] === d) (leaf[i] ? leafWant : innerWant).push(i);
+            expect(sorted(Array.from(inner))).toEqual(innerWant);
+            expect(sorted(Array.from(leaves))).toEqual(leafWant);
+          }
+          for (let b = 0; b < bvh.nodeCount; b++) {
+            const id = set.nodeIds[b];
+            expect(set.isLeaf[b]).toBe(leaf[id] ? 1 : 0);
+            for (let w = 0; w < 6; w++) expect(set.bounds[6 * b + w]).toBe(bvh.f32[id * NODE_WORDS + w]);
+          }
+        },
+      ),
+      { numRuns: 60 },
+    );
+  });
+});
+
 describe('BoxLines', () => {
-  it('draws every box by default and a depth range on request', () => {
+  const bvh = buildBVH(icosphere(3), { strategy: 'median', maxLeafSize: 2 });
+  const boxes = boxSetOf(bvh);
+  const maxDepth = Math.max(...walk(bvh).depth);
+
+  it('draws every box by default, and a depth range as one instance range per level of the full buffer', () => {
     const lines = new BoxLines(boxes);
     expect(lines.visibleCount()).toBe(bvh.nodeCount);
-    lines.setDepthRange(1, 3);
-    const drawn = drawnNodes(lines);
-    expect(lines.visibleCount()).toBe(drawn.size);
-    for (let i = 0; i < bvh.nodeCount; i++) {
-      expect(drawn.has(i)).toBe(topo.depth[i] >= 1 && topo.depth[i] <= 3);
+    expect(sorted(lines.drawnNodeIds())).toEqual(expected(bvh, 0, 99, false));
+    for (const [a, b] of [
+      [1, 3],
+      [0, 0],
+      [2, maxDepth],
+      [maxDepth, maxDepth],
+    ]) {
+      lines.setDepthRange(a, b);
+      expect(sorted(lines.drawnNodeIds())).toEqual(expected(bvh, a, b, false));
+      const ranges = lines.drawnRanges();
+      expect(ranges.every((r) => r.buffer === 'all')).toBe(true);
+      // Consecutive levels are consecutive ranges: the depth range is one contiguous instance range overall.
+      for (let k = 1; k < ranges.length; k++) expect(ranges[k].start).toBe(ranges[k - 1].start + ranges[k - 1].count);
+      expect(lines.visibleCount()).toBe(expected(bvh, a, b, false).length);
     }
   });
 
-  it('draws only leaves, or only masked nodes, within the depth range', () => {
+  it('leaves only: per level the tail range of that level, exactly the leaves', () => {
     const lines = new BoxLines(boxes);
     lines.setFilter({ minDepth: 0, maxDepth: 99, leavesOnly: true, only: null });
-    let leaves = 0;
-    for (let i = 0; i < bvh.nodeCount; i++) if (isLeaf(bvh.u32, i)) leaves++;
-    expect(lines.visibleCount()).toBe(leaves);
-    for (const n of drawnNodes(lines)) expect(isLeaf(bvh.u32, n)).toBe(true);
+    expect(sorted(lines.drawnNodeIds())).toEqual(expected(bvh, 0, 99, true));
+    lines.setFilter({ minDepth: 3, maxDepth: 5, leavesOnly: true, only: null });
+    expect(sorted(lines.drawnNodeIds())).toEqual(expected(bvh, 3, 5, true));
+    for (const r of lines.drawnRanges()) expect(r.start + r.count).toBe(boxes.depthStart[r.depth + 1]);
+  });
 
+  it('a node mask draws the masked nodes in range, from the compact buffer', () => {
+    const lines = new BoxLines(boxes);
     const only = new Uint8Array(bvh.nodeCount);
     for (let i = 0; i < bvh.nodeCount; i += 3) only[i] = 1;
     lines.setFilter({ minDepth: 2, maxDepth: 99, leavesOnly: false, only });
-    const drawn = drawnNodes(lines);
-    for (let i = 0; i < bvh.nodeCount; i++) expect(drawn.has(i)).toBe(only[i] === 1 && topo.depth[i] >= 2);
+    const want = expected(bvh, 2, 99, false).filter((i) => only[i] === 1);
+    expect(sorted(lines.drawnNodeIds())).toEqual(want);
+    expect(lines.visibleCount()).toBe(want.length);
+    expect(lines.drawnRanges().every((r) => r.buffer === 'subset')).toBe(true);
+    // The compact buffer holds the masked boxes' own bounds, in drawn order.
+    const drawn = lines.drawnNodeIds();
+    const group = lines.object.children[2] as unknown as {
+      geometry: { getAttribute(n: string): { data: { array: Float32Array } } };
+    };
+    const data = group.geometry.getAttribute('boxMin').data.array;
+    for (let k = 0; k < drawn.length; k++) {
+      for (let w = 0; w < 6; w++) expect(data[6 * k + w]).toBe(bvh.f32[drawn[k] * NODE_WORDS + w]);
+    }
   });
 
-  it('connects each box’s own 8 corners with 12 edges', () => {
+  it('points each drawn level at its own instances: attribute offsets in the one shared buffer', () => {
     const lines = new BoxLines(boxes);
-    const index = lines.object.geometry.getIndex()!.array as Uint32Array;
-    for (let b = 0; b < 5; b++) {
-      const used = new Set<number>();
-      for (let e = 0; e < 24; e++) used.add(index[b * 24 + e] - 8 * Math.floor(index[b * 24] / 8));
-      expect([...used].sort((x, y) => x - y)).toEqual([0, 1, 2, 3, 4, 5, 6, 7]);
+    lines.setDepthRange(2, 4);
+    for (const r of lines.drawnRanges()) {
+      const level = lines.object.children[r.depth] as unknown as {
+        visible: boolean;
+        geometry: { instanceCount: number; getAttribute(n: string): { offset: number; data: { array: Float32Array } } };
+      };
+      expect(level.visible).toBe(true);
+      expect(level.geometry.instanceCount).toBe(r.count);
+      expect(level.geometry.getAttribute('boxMin').offset).toBe(6 * r.start);
+      expect(level.geometry.getAttribute('boxMax').offset).toBe(6 * r.start + 3);
+      expect(level.geometry.getAttribute('boxMin').data.array).toBe(boxes.bounds);
     }
+    const hidden = lines.object.children.filter((_, d) => d < 2 || d > 4);
+    expect(hidden.every((o) => !o.visible)).toBe(true);
   });
 });

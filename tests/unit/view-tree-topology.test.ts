@@ -81,6 +81,18 @@ describe('topologyOf', () => {
     const broken = { ...boxes, isLeaf: boxes.isLeaf.slice() };
     const lastLevel = broken.depthStart[broken.depthStart.length - 2];
     broken.isLeaf[lastLevel] = 0; // a deepest-level node claims to be inner
-    expect(() => topologyOf(broken)).toThrow(/inner node \d+ at depth \d+ has no children/);
+    const id = broken.nodeIds[lastLevel];
+    // Its "left child" (the next id) is not one level deeper, or there is no next id at all.
+    expect(() => topologyOf(broken)).toThrow(
+      new RegExp(`node ${id + 1} is listed at depth \\d+, but its parent ${id}|inner node ${id} has no right child`),
+    );
+  });
+
+  it('rejects a box list that is not one tree (a leaf flag flipped to inner high up), naming a node', () => {
+    const boxes = boxSetOf(buildBVH(randomMesh(6, 40), { maxLeafSize: 2 }));
+    const broken = { ...boxes, isLeaf: boxes.isLeaf.slice() };
+    const firstLeaf = broken.isLeaf.indexOf(1);
+    broken.isLeaf[firstLeaf] = 0;
+    expect(() => topologyOf(broken)).toThrow(/node \d+/);
   });
 });
