@@ -98,6 +98,8 @@ async function navigate(page, scene) {
 
 /** Input event to the next frame drawn (renderCount grows), in the page's clock. */
 async function onScreen(page, act) {
+  // From an idle page: the previous action's frames (seconds each in software WebGL on this mesh) are done.
+  await page.waitForTimeout(3000);
   const before = await page.evaluate(() => window.__bvhlab.renderCount());
   const t0 = await page.evaluate(() => performance.now());
   await act();

@@ -285,11 +285,19 @@ export class Visualizer {
 
   /** A scene (or the user's file) is on screen: every mode drops what belonged to the previous tree. */
   sceneReady(
-    ready: { boxes: BoxSet; stats: TreeStats; positions: Float32Array; indices: Uint32Array },
+    ready: {
+      boxes: BoxSet;
+      stats: TreeStats;
+      positions: Float32Array;
+      indices: Uint32Array;
+      attributes?: { aim: [number, number, number] };
+    },
     effects: readonly SceneEffect[] = ['build', 'rays'],
   ): void {
     this.player.setTimeline(null);
-    this.setTree({ ...ready, topo: topologyOf(ready.boxes), effects: new Set(effects) });
+    const { boxes, stats, positions, indices } = ready;
+    const aim = ready.attributes?.aim;
+    this.setTree({ boxes, stats, positions, indices, aim, topo: topologyOf(boxes), effects: new Set(effects) });
     for (const [m, { input }] of this.modes) {
       const allowed = this.modeAllowed(m);
       input.disabled = !allowed;

@@ -9,6 +9,8 @@ import type { Visualizer, VisualizerSnapshot } from './app';
 export interface BVHLabTestHooks {
   renderCount(): number;
   visibleBoxCount(): number;
+  /** Node ids of the boxes drawn now and the instance ranges (per depth) that draw them. */
+  drawnBoxes(): ReturnType<SceneView['drawnBoxes']>;
   /** Renders a frame now and reads it back in the same task: RGBA rows, bottom row first. */
   readPixels(): { width: number; height: number; data: Uint8Array };
   /** The visualizer's mode, player cursor, hovered/selected nodes, ray and heatmap (null before it exists). */
@@ -35,6 +37,7 @@ export function installTestHooks(
   window.__bvhlab = {
     renderCount: () => view.renderCount,
     visibleBoxCount: () => view.visibleBoxCount(),
+    drawnBoxes: () => view.drawnBoxes(),
     readPixels() {
       view.render();
       const gl = view.renderer.getContext();

@@ -9,6 +9,10 @@
  * are drawn: no data is rewritten or uploaded. An instance range is addressed by an attribute offset into the one
  * shared GPU buffer (WebGL 2 has no base instance), so every draw of every range shares that one upload.
  *
+ * Each level is cut into chunks of at most CHUNK_BOXES boxes, each its own GPU buffer, uploaded the first time it is
+ * drawn and at most `budget` bytes of new chunks per frame (pump): a slider move to the deepest levels of the 871k
+ * dragon (14 MB of boxes) fills in over a few frames instead of blocking one task. Levels never shown never upload.
+ *
  * Only the `only` filter (the nodes a recorded build has created so far, or the boxes one ray touched) picks boxes
  * one by one: the chosen boxes are copied into a second, compact buffer, in the same order, and drawn the same way.
  */
@@ -87,48 +91,97 @@ function unitBox(): { position: THREE.BufferAttribute; index: THREE.BufferAttrib
   };
 }
 
-interface Level {
+/** Boxes per chunk: 24 B each, so 768 KB per GPU buffer. */
+export const CHUNK_BOXES = 32768;
+
+interface Drawn {
   object: THREE.LineSegments;
   geometry: THREE.InstancedBufferGeometry;
-  material: THREE.ShaderMaterial;
-  /** What the level's attributes point at now (attributes are replaced only when this changes). */
+  /** What the attributes point at now (attributes are replaced only when this changes). */
   bound: { buffer: THREE.InstancedInterleavedBuffer; start: number } | null;
 }
 
+/** Part of one level of the full box list, in its own GPU buffer. */
+interface Chunk extends Drawn {
+  depth: number;
+  /** Box indices [start, end) of the full list. */
+  start: number;
+  end: number;
+  buffer: THREE.InstancedInterleavedBuffer;
+  /** Drawn in some frame already, so its buffer is on the GPU. */
+  uploaded: boolean;
+  /** Instances wanted now: [first, first + count) of the chunk (count 0: not drawn). */
+  first: number;
+  count: number;
+}
+
+function drawnObject(unit: ReturnType<typeof unitBox>, material: THREE.Material): Drawn {
+  const geometry = new THREE.InstancedBufferGeometry();
+  geometry.setAttribute('position', unit.position);
+  geometry.setIndex(unit.index);
+  geometry.instanceCount = 0;
+  const object = new THREE.LineSegments(geometry, material);
+  object.frustumCulled = false;
+  object.renderOrder = 1;
+  object.visible = false;
+  return { object, geometry, bound: null };
+}
+
+/** Points an object's boxMin / boxMax at instance `start` of `buffer` (new attribute objects: a new binding). */
+function bind(d: Drawn, buffer: THREE.InstancedInterleavedBuffer, start: number): void {
+  if (d.bound && d.bound.buffer === buffer && d.bound.start === start) return;
+  d.geometry.setAttribute('boxMin', new THREE.InterleavedBufferAttribute(buffer, 3, 6 * start));
+  d.geometry.setAttribute('boxMax', new THREE.InterleavedBufferAttribute(buffer, 3, 6 * start + 3));
+  d.bound = { buffer, start };
+}
+
 export class BoxLines {
-  /** The group of per-depth line objects (added to the scene as one). */
+  /** The group of line objects (added to the scene as one). */
   readonly object: THREE.Group;
   private readonly boxes: BoxSet;
-  private readonly all: THREE.InstancedInterleavedBuffer;
+  private readonly chunks: Chunk[] = [];
+  /** Per level: one object drawing that level's part of the compact subset buffer. */
+  private readonly subsetLevels: Drawn[] = [];
   private subset: THREE.InstancedInterleavedBuffer | null = null;
-  private readonly levels: Level[] = [];
+  private readonly materials: THREE.ShaderMaterial[] = [];
   private readonly dimmed: THREE.ShaderMaterial;
   private dimmedOn = false;
   private ranges: InstanceRange[] = [];
   private shown = 0;
   private filter: BoxFilter;
 
-  constructor(boxes: BoxSet) {
+  /** `chunkBoxes`: boxes per GPU buffer (tests use small ones to see chunks split levels). */
+  constructor(boxes: BoxSet, chunkBoxes = CHUNK_BOXES) {
     this.boxes = boxes;
+    // No renderOrder on the group: three.js sorts by a group's order before its members', and the overlay's group
+    // (order 0) must still draw over the boxes (members at order 1, as one line object had before).
     this.object = new THREE.Group();
-    this.object.renderOrder = 1;
-    // A box list of length 0 still needs a buffer to point at; it is never drawn.
-    const data = boxes.bounds.length > 0 ? boxes.bounds : new Float32Array(6);
-    this.all = new THREE.InstancedInterleavedBuffer(data, 6, 1);
     const unit = unitBox();
     this.dimmed = lineMaterial(DIMMED_BOX_COLOR, 0.45);
-    for (let d = 0; d < boxes.depthStart.length - 1; d++) {
-      const geometry = new THREE.InstancedBufferGeometry();
-      geometry.setAttribute('position', unit.position);
-      geometry.setIndex(unit.index);
-      geometry.instanceCount = 0;
+    const { depthStart, bounds } = boxes;
+    for (let d = 0; d < depthStart.length - 1; d++) {
       const material = lineMaterial(depthColor(d), 0.9);
-      const object = new THREE.LineSegments(geometry, material);
-      object.frustumCulled = false;
-      object.renderOrder = 1;
-      object.visible = false;
-      this.object.add(object);
-      this.levels.push({ object, geometry, material, bound: null });
+      this.materials.push(material);
+      for (let start = depthStart[d]; start < depthStart[d + 1]; start += chunkBoxes) {
+        const end = Math.min(depthStart[d + 1], start + chunkBoxes);
+        // A view of the transferred list, not a copy: each chunk uploads its own part.
+        const buffer = new THREE.InstancedInterleavedBuffer(bounds.subarray(6 * start, 6 * end), 6, 1);
+        const chunk: Chunk = {
+          ...drawnObject(unit, material),
+          depth: d,
+          start,
+          end,
+          buffer,
+          uploaded: false,
+          first: 0,
+          count: 0,
+        };
+        this.chunks.push(chunk);
+        this.object.add(chunk.object);
+      }
+      const sub = drawnObject(unit, material);
+      this.subsetLevels.push(sub);
+      this.object.add(sub.object);
     }
     this.filter = { minDepth: 0, maxDepth: this.maxDepth, leavesOnly: false, only: null };
     this.apply();
@@ -156,7 +209,8 @@ export class BoxLines {
   /** Fades every box to one grey so traversal or build highlights stand out (false: colour by depth). */
   setDimmed(dimmed: boolean): void {
     this.dimmedOn = dimmed;
-    for (const l of this.levels) l.object.material = dimmed ? this.dimmed : l.material;
+    for (const c of this.chunks) c.object.material = dimmed ? this.dimmed : this.materials[c.depth];
+    this.subsetLevels.forEach((l, d) => (l.object.material = dimmed ? this.dimmed : this.materials[d]));
   }
 
   get isDimmed(): boolean {
@@ -173,8 +227,8 @@ export class BoxLines {
   }
 
   /** The depth range clamped to the levels present: [lo, hi) of levels. */
-  private levelSpan(): [number, number] {
-    const levels = this.levels.length;
+  levelSpan(): [number, number] {
+    const levels = this.boxes.depthStart.length - 1;
     const lo = Math.max(0, Math.min(Math.floor(this.filter.minDepth), levels));
     const hi = Math.max(lo, Math.min(Math.floor(this.filter.maxDepth) + 1, levels));
     return [lo, hi];
@@ -183,37 +237,88 @@ export class BoxLines {
   private apply(): void {
     const { depthStart, leafStart } = this.boxes;
     const [lo, hi] = this.levelSpan();
-    const ranges: InstanceRange[] = [];
+    let ranges: InstanceRange[] = [];
+    for (const c of this.chunks) c.count = 0;
+    for (const l of this.subsetLevels) l.object.visible = false;
     if (this.filter.only === null) {
-      // The common case: per level one contiguous range of the full buffer. No per-box work at all.
+      // The common case: per level one contiguous range of the full list. No per-box work at all.
       for (let d = lo; d < hi; d++) {
         const start = this.filter.leavesOnly ? leafStart[d] : depthStart[d];
         ranges.push({ depth: d, buffer: 'all', start, count: depthStart[d + 1] - start });
       }
+      for (const c of this.chunks) {
+        if (c.depth < lo || c.depth >= hi) continue;
+        const r = ranges[c.depth - lo];
+        const a = Math.max(r.start, c.start);
+        const b = Math.min(r.start + r.count, c.end);
+        if (b > a) {
+          c.first = a - c.start;
+          c.count = b - a;
+        }
+      }
     } else {
-      ranges.push(...this.fillSubset(lo, hi));
-    }
-    for (const l of this.levels) l.object.visible = false;
-    let shown = 0;
-    for (const r of ranges) {
-      if (r.count === 0) continue;
-      const level = this.levels[r.depth];
-      this.bind(level, r.buffer === 'all' ? this.all : this.subset!, r.start);
-      level.geometry.instanceCount = r.count;
-      level.object.visible = true;
-      shown += r.count;
+      ranges = this.fillSubset(lo, hi);
+      for (const r of ranges) {
+        if (r.count === 0) continue;
+        const level = this.subsetLevels[r.depth];
+        bind(level, this.subset!, r.start);
+        level.geometry.instanceCount = r.count;
+        level.object.visible = true;
+      }
     }
     this.ranges = ranges.filter((r) => r.count > 0);
-    this.shown = shown;
+    this.shown = this.ranges.reduce((s, r) => s + r.count, 0);
+    this.pump(Infinity, false);
+  }
+
+  /**
+   * Shows the wanted chunks: those already on the GPU, and new ones while `budget` bytes allow (they upload in the
+   * next frame drawn). Returns true while some wanted chunk waits for a later frame. The first new chunk is always
+   * allowed, so every call makes progress. `upload` false: only chunks already uploaded (no new ones).
+   */
+  pump(budget: number, upload = true): boolean {
+    let left = budget;
+    let waiting = false;
+    let first = true;
+    for (const c of this.chunks) {
+      if (c.count === 0) {
+        c.object.visible = false;
+        continue;
+      }
+      if (!c.uploaded) {
+        const bytes = (c.end - c.start) * 24;
+        if (!upload || (!first && bytes > left)) {
+          c.object.visible = false;
+          waiting = true;
+          continue;
+        }
+        first = false;
+        left -= bytes;
+        c.uploaded = true;
+      }
+      bind(c, c.buffer, c.first);
+      c.geometry.instanceCount = c.count;
+      c.object.visible = true;
+    }
+    return waiting;
   }
 
   /** Copies the boxes passing the filter into the compact subset buffer, by level; returns the levels' ranges. */
   private fillSubset(lo: number, hi: number): InstanceRange[] {
     const { depthStart, bounds } = this.boxes;
-    if (!this.subset) {
-      const buf = new THREE.InstancedInterleavedBuffer(new Float32Array(Math.max(6, bounds.length)), 6, 1);
+    let need = 0;
+    for (let d = lo; d < hi; d++) for (let b = depthStart[d]; b < depthStart[d + 1]; b++) if (this.passes(b, d)) need++;
+    if (!this.subset || this.subset.count < need) {
+      // Grown by doubling: a new buffer uploads in full, so it is sized to what is drawn, not to the whole tree.
+      const boxes = Math.max(64, need, 2 * (this.subset?.count ?? 0));
+      const buf = new THREE.InstancedInterleavedBuffer(
+        new Float32Array(6 * Math.min(boxes, bounds.length / 6 || 1)),
+        6,
+        1,
+      );
       buf.setUsage(THREE.DynamicDrawUsage);
       this.subset = buf;
+      for (const l of this.subsetLevels) l.bound = null;
     }
     const out = this.subset.array as Float32Array;
     const ranges: InstanceRange[] = [];
@@ -232,14 +337,6 @@ export class BoxLines {
     this.subset.addUpdateRange(0, Math.max(6, 6 * k));
     this.subset.needsUpdate = true;
     return ranges;
-  }
-
-  /** Points a level's boxMin / boxMax at instance `start` of `buffer` (new attribute objects: a new binding). */
-  private bind(level: Level, buffer: THREE.InstancedInterleavedBuffer, start: number): void {
-    if (level.bound && level.bound.buffer === buffer && level.bound.start === start) return;
-    level.geometry.setAttribute('boxMin', new THREE.InterleavedBufferAttribute(buffer, 3, 6 * start));
-    level.geometry.setAttribute('boxMax', new THREE.InterleavedBufferAttribute(buffer, 3, 6 * start + 3));
-    level.bound = { buffer, start };
   }
 
   /** The instance ranges drawn now, one per non-empty level (tests and the test hooks read them). */
@@ -262,7 +359,7 @@ export class BoxLines {
     return out;
   }
 
-  /** Number of boxes currently drawn. */
+  /** Number of boxes drawn (once every wanted chunk is uploaded, which takes a few frames at most). */
   visibleCount(): number {
     return this.shown;
   }
@@ -273,10 +370,9 @@ export class BoxLines {
   }
 
   dispose(): void {
-    for (const l of this.levels) {
-      l.geometry.dispose();
-      l.material.dispose();
-    }
+    for (const c of this.chunks) c.geometry.dispose();
+    for (const l of this.subsetLevels) l.geometry.dispose();
+    for (const m of this.materials) m.dispose();
     this.dimmed.dispose();
   }
 }

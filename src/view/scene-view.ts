@@ -7,7 +7,8 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { BoxSet, MeshAttributes } from '../worker/protocol';
-import { BoxLines, type BoxFilter } from './box-lines';
+import { BoxLines, type BoxFilter, type InstanceRange } from './box-lines';
+import { MeshUpload, UPLOAD_BYTES_PER_FRAME } from './mesh-upload';
 import { OverlayBoxes, type OverlayBox } from './overlay-boxes';
 import { BACKGROUND, MESH_COLOR } from './palette';
 import { RayLayer, type Vec3 } from './ray-layer';
@@ -47,7 +48,22 @@ export interface HeatmapImage {
   rgba: Uint8ClampedArray;
 }
 
+/** The lit mesh's material (also used to compile its shader program ahead of the first scene). */
+function meshMaterial(): THREE.MeshStandardMaterial {
+  return new THREE.MeshStandardMaterial({
+    color: MESH_COLOR,
+    roughness: 0.75,
+    metalness: 0,
+    side: THREE.DoubleSide,
+    polygonOffset: true,
+    polygonOffsetFactor: 1,
+    polygonOffsetUnits: 1,
+  });
+}
+
 const CLICK_SLOP_PX = 5;
+/** Meshes with more bytes than this (positions, normals, indices) upload a slice per frame (mesh-upload.ts). */
+const SPLIT_UPLOAD_BYTES = 4 * 1024 * 1024;
 const HANDLE_GRAB_PX = 16;
 
 export class SceneView {
@@ -60,6 +76,9 @@ export class SceneView {
   private readonly labelLayer: HTMLElement;
   private labels: { label: ViewLabel; el: HTMLElement }[] = [];
   private mesh: THREE.Mesh | null = null;
+  /** The mesh on the CPU, for picking (the drawn geometry may live on the GPU only). */
+  private pickMesh: THREE.Mesh | null = null;
+  private upload: MeshUpload | null = null;
   private boxes: BoxLines | null = null;
   private boxSet: BoxSet | null = null;
   private sphere = new THREE.Sphere(new THREE.Vector3(), 1);
@@ -83,6 +102,7 @@ export class SceneView {
   private readonly raycaster = new THREE.Raycaster();
   /** Frames drawn so far (tests read it to prove that a still scene draws nothing). */
   renderCount = 0;
+  private sizeKey = '';
   private frameProbes: ((t: { render: number; present: number }) => void)[] = [];
 
   constructor(private readonly container: HTMLElement) {
@@ -138,6 +158,36 @@ export class SceneView {
     this.resizeObserver.observe(container);
     this.watchPixelRatio();
     this.resize();
+    this.warmShaders();
+  }
+
+  /**
+   * Compiles the shader programs the first scene needs (the lit mesh, the box lines, the overlay and the ray layer)
+   * now, while the worker is still fetching and building: compiled on first use, they held up the first frame of
+   * the 871k dragon by about 0.6 s in software WebGL. Stand-ins with the same materials are compiled and taken out
+   * of the scene; three.js keeps the programs, keyed by the material settings, for the real objects.
+   */
+  private warmShaders(): void {
+    const tri = new THREE.BufferGeometry();
+    tri.setAttribute('position', new THREE.BufferAttribute(new Float32Array(9), 3));
+    tri.setAttribute('normal', new THREE.BufferAttribute(new Float32Array(9), 3));
+    tri.setIndex(new THREE.BufferAttribute(new Uint32Array([0, 1, 2]), 1));
+    const material = meshMaterial();
+    const mesh = new THREE.Mesh(tri, material);
+    mesh.visible = false;
+    const one = new Uint32Array([0, 1]);
+    const lines = new BoxLines({
+      bounds: new Float32Array(6),
+      nodeIds: new Uint32Array(1),
+      depthStart: one,
+      leafStart: new Uint32Array([0]),
+      isLeaf: new Uint8Array([1]),
+    });
+    this.scene.add(mesh, lines.object);
+    // Taken out of the scene but not disposed: three.js frees a program when the last material using it is
+    // disposed, and these keep the programs alive for the scenes to come.
+    const done = () => this.scene.remove(mesh, lines.object);
+    this.renderer.compileAsync(this.scene, this.camera).then(done, done);
   }
 
   setIntents(intents: ViewIntents): void {
@@ -167,33 +217,40 @@ export class SceneView {
 
   setData(data: SceneData): void {
     this.clear();
-    const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.BufferAttribute(data.positions, 3));
-    geometry.setIndex(new THREE.BufferAttribute(data.indices, 1));
-    if (data.attributes) {
+    const attributes = data.attributes ?? null;
+    const cpu = new THREE.BufferGeometry();
+    cpu.setAttribute('position', new THREE.BufferAttribute(data.positions, 3));
+    cpu.setIndex(new THREE.BufferAttribute(data.indices, 1));
+    if (attributes) {
       // Derived in the worker: the main thread only uploads them.
-      geometry.setAttribute('normal', new THREE.BufferAttribute(data.attributes.normals, 3));
-      const { center, radius } = data.attributes.sphere;
-      geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(...center), radius);
+      cpu.setAttribute('normal', new THREE.BufferAttribute(attributes.normals, 3));
+      const { center, radius } = attributes.sphere;
+      cpu.boundingSphere = new THREE.Sphere(new THREE.Vector3(...center), radius);
     } else {
-      geometry.computeVertexNormals();
-      geometry.computeBoundingSphere();
+      cpu.computeVertexNormals();
+      cpu.computeBoundingSphere();
     }
-    const material = new THREE.MeshStandardMaterial({
-      color: MESH_COLOR,
-      roughness: 0.75,
-      metalness: 0,
-      side: THREE.DoubleSide,
-      polygonOffset: true,
-      polygonOffsetFactor: 1,
-      polygonOffsetUnits: 1,
-    });
+    let geometry = cpu;
+    const bytes = data.positions.byteLength * 2 + data.indices.byteLength;
+    if (bytes > SPLIT_UPLOAD_BYTES) {
+      // Big: the GPU copy is filled a slice per frame (render() drives it); picking reads the CPU copy.
+      const normals = cpu.getAttribute('normal').array as Float32Array;
+      this.upload = new MeshUpload(this.renderer, data.positions, normals, data.indices);
+      geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', this.upload.position as unknown as THREE.BufferAttribute);
+      geometry.setAttribute('normal', this.upload.normal as unknown as THREE.BufferAttribute);
+      geometry.setIndex(this.upload.index as unknown as THREE.BufferAttribute);
+      geometry.boundingSphere = cpu.boundingSphere!.clone();
+      geometry.setDrawRange(0, 0);
+    }
+    const material = meshMaterial();
     this.mesh = new THREE.Mesh(geometry, material);
+    this.pickMesh = geometry === cpu ? this.mesh : new THREE.Mesh(cpu, material);
     this.scene.add(this.mesh);
     this.boxSet = data.boxes;
     this.boxes = new BoxLines(data.boxes);
     this.scene.add(this.boxes.object);
-    this.sphere = geometry.boundingSphere?.clone() ?? new THREE.Sphere();
+    this.sphere = cpu.boundingSphere?.clone() ?? new THREE.Sphere();
     if (!(this.sphere.radius > 0)) this.sphere.radius = 1;
     this.ray.setMesh(data.positions, data.indices, this.sphere.radius);
     this.overlay.setDashScale(this.sphere.radius * 0.02);
@@ -265,6 +322,13 @@ export class SceneView {
   setOverlay(boxes: readonly OverlayBox[]): void {
     this.overlay.set(boxes);
     this.requestRender();
+  }
+
+  /** Node ids of the boxes drawn now, and the instance ranges drawing them (tests). */
+  drawnBoxes(): { nodes: number[]; ranges: InstanceRange[] } {
+    return this.boxes
+      ? { nodes: this.boxes.drawnNodeIds(), ranges: this.boxes.drawnRanges() }
+      : { nodes: [], ranges: [] };
   }
 
   visibleBoxCount(): number {
@@ -362,8 +426,8 @@ export class SceneView {
   /** Where the ray through a client point meets the mesh, or else the plane through the centre facing the camera. */
   aimPoint(clientX: number, clientY: number): { point: Vec3; onMesh: boolean } {
     const ray = this.pointerRay(clientX, clientY);
-    if (this.mesh) {
-      const hits = this.raycaster.intersectObject(this.mesh, false);
+    if (this.pickMesh) {
+      const hits = this.raycaster.intersectObject(this.pickMesh, false);
       if (hits.length > 0) {
         const p = hits[0].point;
         return { point: [p.x, p.y, p.z], onMesh: true };
@@ -387,8 +451,9 @@ export class SceneView {
     let best = -1;
     let bestDepth = -1;
     let bestT = Infinity;
-    const levels = set.depthStart.length - 1;
-    for (let d = 0; d < levels; d++) {
+    // Only the levels drawn can be hit: the default range keeps this to the top few levels even on big trees.
+    const [lo, hi] = boxes.levelSpan();
+    for (let d = lo; d < hi; d++) {
       for (let b = set.depthStart[d]; b < set.depthStart[d + 1]; b++) {
         if (d < bestDepth || !boxes.isShown(b, d)) continue;
         const o = b * 6;
@@ -530,7 +595,13 @@ export class SceneView {
 
   private resize(): void {
     const { width: w, height: h } = this.cssSize();
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const ratio = Math.min(window.devicePixelRatio || 1, 2);
+    // Resizing the drawing buffer reallocates it (hundreds of ms in software WebGL), even to the same size: only
+    // a real change of size or density does it. The ResizeObserver also fires for layout changes that keep the size.
+    const key = `${w}x${h}@${ratio}`;
+    if (key === this.sizeKey) return;
+    this.sizeKey = key;
+    this.renderer.setPixelRatio(ratio);
     this.renderer.setSize(w, h, false);
     this.renderer.domElement.style.width = '100%';
     this.renderer.domElement.style.height = '100%';
@@ -610,6 +681,36 @@ export class SceneView {
   }
 
   /**
+   * Uploads the next slice of pending GPU data (box chunks first: the top levels are the coarse first picture, then
+   * the mesh), at most UPLOAD_BYTES_PER_FRAME per frame. Returns true while more is left for later frames.
+   */
+  private feedGpu(): boolean {
+    let more = false;
+    let budget = UPLOAD_BYTES_PER_FRAME;
+    if (this.boxes && this.boxes.object.visible) {
+      more = this.boxes.pump(budget);
+      if (more) budget = 0;
+    }
+    const up = this.upload;
+    if (up && this.mesh) {
+      if (!up.done && budget > 0) up.step(budget);
+      // Drawn once complete: drawing a growing part of it every frame kept the GPU (software WebGL: the GPU
+      // process) busy, and the next slice's upload then waited for it on the main thread. Until then the first
+      // picture is the coarse one, the tree's top boxes.
+      this.mesh.visible = up.done;
+      this.mesh.geometry.setDrawRange(0, up.done ? Infinity : 0);
+      if (up.done) this.upload = null;
+      else more = true;
+    }
+    return more;
+  }
+
+  /** True while GPU uploads are still being spread over frames (tests wait for the full picture). */
+  get uploading(): boolean {
+    return this.upload !== null || (this.boxes !== null && this.boxes.pump(0, false));
+  }
+
+  /**
    * Resolves once the next frame is drawn and on screen: `render` = ms in that render call (GPU buffers created and
    * uploaded for new data, draw calls issued), `present` = ms from its end to the next animation frame.
    */
@@ -623,6 +724,7 @@ export class SceneView {
   /** Draws now (used by requestRender, and by tests that read pixels in the same task). */
   render(): void {
     const t0 = performance.now();
+    if (this.feedGpu()) this.requestRender();
     this.renderer.clear();
     this.renderer.render(this.scene, this.camera);
     if (this.heatQuad.visible) this.renderer.render(this.heatScene, this.heatCamera);
@@ -643,8 +745,12 @@ export class SceneView {
     if (this.mesh) {
       this.scene.remove(this.mesh);
       this.mesh.geometry.dispose();
+      if (this.pickMesh && this.pickMesh !== this.mesh) this.pickMesh.geometry.dispose();
       (this.mesh.material as THREE.Material).dispose();
       this.mesh = null;
+      this.pickMesh = null;
+      this.upload?.dispose();
+      this.upload = null;
     }
     if (this.boxes) {
       this.scene.remove(this.boxes.object);

@@ -25,7 +25,16 @@ export interface TreeTopology {
   maxDepth: number;
 }
 
+/** The worker's topology when the box set carries one (no per-node work here), else worked out from the boxes. */
 export function topologyOf(boxes: BoxSet): TreeTopology {
+  const t = boxes.topology;
+  const n = boxes.nodeIds.length;
+  if (t && t.depth.length === n) return { nodeCount: n, ...t, maxDepth: Math.max(0, boxes.depthStart.length - 2) };
+  return topologyFromBoxes(boxes);
+}
+
+/** The topology from the box list alone (leaf flags in node-id order, see above). */
+export function topologyFromBoxes(boxes: BoxSet): TreeTopology {
   const n = boxes.nodeIds.length;
   const levels = boxes.depthStart.length - 1;
   const depth = new Int32Array(n);

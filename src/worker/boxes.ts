@@ -9,7 +9,7 @@
  */
 import { NODE_WORDS, isLeaf, rightChild } from '../core/format';
 import type { BVH } from '../core/types';
-import type { BoxSet } from './protocol';
+import type { BoxSet, BoxTopology } from './protocol';
 
 export function boxSetOf(bvh: BVH): BoxSet {
   const n = bvh.nodeCount;
@@ -59,5 +59,28 @@ export function boxSetOf(bvh: BVH): BoxSet {
     bounds[b + 4] = f32[o + 4];
     bounds[b + 5] = f32[o + 5];
   }
-  return { bounds, nodeIds, depthStart, leafStart, isLeaf: leaf };
+  return { bounds, nodeIds, depthStart, leafStart, isLeaf: leaf, topology: topologyOfTree(bvh, depth, nodeIds) };
+}
+
+/** The tree's shape per node id, read from the node format (the page's tree view needs it; it never reads nodes). */
+function topologyOfTree(bvh: BVH, depth: Uint32Array, nodeIds: Uint32Array): BoxTopology {
+  const n = bvh.nodeCount;
+  const u32 = bvh.u32;
+  const parent = new Int32Array(n).fill(-1);
+  const left = new Int32Array(n).fill(-1);
+  const right = new Int32Array(n).fill(-1);
+  const leafCount = new Int32Array(n);
+  const boxOf = new Int32Array(n);
+  for (let i = 0; i < n; i++) {
+    if (isLeaf(u32, i)) continue;
+    const r = rightChild(u32, i);
+    left[i] = i + 1;
+    right[i] = r;
+    parent[i + 1] = i;
+    parent[r] = i;
+  }
+  // Children have larger ids than their parent (depth-first), so a backward pass sums the leaves.
+  for (let i = n - 1; i >= 0; i--) leafCount[i] = left[i] < 0 ? 1 : leafCount[left[i]] + leafCount[right[i]];
+  for (let b = 0; b < n; b++) boxOf[nodeIds[b]] = b;
+  return { depth: new Int32Array(depth.buffer, depth.byteOffset, n), parent, left, right, leafCount, boxOf };
 }

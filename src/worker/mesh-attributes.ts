@@ -5,6 +5,7 @@
  *   normals: per vertex, the sum of the unnormalised face normals (cross products, so larger faces weigh more) of
  *            the triangles using it, normalised; a vertex no triangle uses gets (0, 0, 0).
  *   sphere:  centre = centre of the bounding box of the vertices, radius = the largest distance from it to a vertex.
+ *   aim:     what the app's default ray aims at (the centroid nearest the centre), a loop over every triangle.
  */
 import type { MeshAttributes } from './protocol';
 
@@ -43,7 +44,32 @@ export function meshAttributesOf(positions: Float32Array, indices: Uint32Array):
       normals[v + 2] /= len;
     }
   }
-  return { normals, sphere: boundingSphereOf(positions) };
+  const sphere = boundingSphereOf(positions);
+  return { normals, sphere, aim: nearestCentroid(positions, indices, sphere.center) };
+}
+
+/** Centroid of the triangle whose centroid is nearest to `c` (c itself for a mesh without triangles). */
+export function nearestCentroid(
+  positions: Float32Array,
+  indices: Uint32Array,
+  c: [number, number, number],
+): [number, number, number] {
+  let best: [number, number, number] = [c[0], c[1], c[2]];
+  let bestD = Infinity;
+  for (let t = 0; t < indices.length; t += 3) {
+    const a = 3 * indices[t];
+    const b = 3 * indices[t + 1];
+    const d = 3 * indices[t + 2];
+    const x = (positions[a] + positions[b] + positions[d]) / 3;
+    const y = (positions[a + 1] + positions[b + 1] + positions[d + 1]) / 3;
+    const z = (positions[a + 2] + positions[b + 2] + positions[d + 2]) / 3;
+    const dist = (x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2;
+    if (dist < bestD) {
+      bestD = dist;
+      best = [x, y, z];
+    }
+  }
+  return best;
 }
 
 export function boundingSphereOf(positions: Float32Array): MeshAttributes['sphere'] {

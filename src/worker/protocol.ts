@@ -121,6 +121,18 @@ export interface BoxSet {
   leafStart: Uint32Array;
   /** 1 where the box is a leaf. */
   isLeaf: Uint8Array;
+  /** The tree's shape per node id, worked out in the worker so the page does not (src/view/tree-topology.ts). */
+  topology?: BoxTopology;
+}
+
+/** Per node id: depth, parent (-1 for the root), children (-1 for leaves), leaves below, index in the BoxSet. */
+export interface BoxTopology {
+  depth: Int32Array;
+  parent: Int32Array;
+  left: Int32Array;
+  right: Int32Array;
+  leafCount: Int32Array;
+  boxOf: Int32Array;
 }
 
 /**
@@ -146,6 +158,8 @@ export interface MeshAttributes {
   normals: Float32Array;
   /** Bounding sphere: centre of the bounding box and the largest distance from it to a vertex. */
   sphere: { center: [number, number, number]; radius: number };
+  /** The centroid of the triangle nearest the sphere's centre: where the default ray aims (it hits the mesh). */
+  aim: [number, number, number];
 }
 
 export interface TreeStats {
@@ -232,13 +246,9 @@ export type FromWorker =
   | { type: 'error'; gen: number; message: string };
 
 function boxTransferables(b: BoxSet): Transferable[] {
-  return [
-    b.bounds.buffer,
-    b.nodeIds.buffer,
-    b.depthStart.buffer,
-    b.leafStart.buffer,
-    b.isLeaf.buffer,
-  ] as Transferable[];
+  const t = [b.bounds.buffer, b.nodeIds.buffer, b.depthStart.buffer, b.leafStart.buffer, b.isLeaf.buffer];
+  if (b.topology) for (const a of Object.values(b.topology) as Int32Array[]) t.push(a.buffer);
+  return t as Transferable[];
 }
 
 /** The buffers of a message that are transferred rather than copied. */

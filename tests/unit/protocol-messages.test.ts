@@ -57,12 +57,15 @@ describe('protocol', () => {
     };
     const sent = Array.from(mesh.positions);
     const transfer = transferablesOf(msg);
-    // positions, normals, indices, and the box set's bounds, nodeIds, depthStart, leafStart and isLeaf.
-    expect(transfer).toHaveLength(8);
+    // positions, normals, indices, the box set's bounds, nodeIds, depthStart, leafStart and isLeaf, and its
+    // topology's depth, parent, left, right, leafCount and boxOf.
+    expect(transfer).toHaveLength(14);
+    const topology = msg.boxes.topology!;
     const got = structuredClone(msg, { transfer });
     expect(mesh.positions.byteLength).toBe(0);
     expect(mesh.indices!.byteLength).toBe(0);
     expect(msg.attributes.normals.byteLength).toBe(0);
+    for (const a of Object.values(topology)) expect(a.byteLength).toBe(0);
     if (got.type !== 'scene-ready') throw new Error('wrong message type');
     expect(Array.from(got.positions)).toEqual(sent);
     expect(got.indices.length).toBe(150);

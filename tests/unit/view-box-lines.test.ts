@@ -4,6 +4,7 @@
  * independent walk of the node format (recursion from the root: depth and leaf of every node), not the box list.
  */
 import fc from 'fast-check';
+import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
 import { buildBVH, isLeaf, rightChild, NODE_WORDS, type BVH, type Strategy } from '../../src/core';
 import { icosphere } from '../../src/core/testing';
@@ -129,30 +130,60 @@ describe('BoxLines', () => {
     expect(lines.drawnRanges().every((r) => r.buffer === 'subset')).toBe(true);
     // The compact buffer holds the masked boxes' own bounds, in drawn order.
     const drawn = lines.drawnNodeIds();
-    const group = lines.object.children[2] as unknown as {
-      geometry: { getAttribute(n: string): { data: { array: Float32Array } } };
-    };
-    const data = group.geometry.getAttribute('boxMin').data.array;
+    const visible = lines.object.children.find((o) => o.visible) as THREE.LineSegments;
+    const min = visible.geometry.getAttribute('boxMin') as THREE.InterleavedBufferAttribute;
+    const data = min.data.array as Float32Array;
     for (let k = 0; k < drawn.length; k++) {
       for (let w = 0; w < 6; w++) expect(data[6 * k + w]).toBe(bvh.f32[drawn[k] * NODE_WORDS + w]);
     }
   });
 
-  it('points each drawn level at its own instances: attribute offsets in the one shared buffer', () => {
-    const lines = new BoxLines(boxes);
-    lines.setDepthRange(2, 4);
-    for (const r of lines.drawnRanges()) {
-      const level = lines.object.children[r.depth] as unknown as {
-        visible: boolean;
-        geometry: { instanceCount: number; getAttribute(n: string): { offset: number; data: { array: Float32Array } } };
-      };
-      expect(level.visible).toBe(true);
-      expect(level.geometry.instanceCount).toBe(r.count);
-      expect(level.geometry.getAttribute('boxMin').offset).toBe(6 * r.start);
-      expect(level.geometry.getAttribute('boxMax').offset).toBe(6 * r.start + 3);
-      expect(level.geometry.getAttribute('boxMin').data.array).toBe(boxes.bounds);
+  it('draws each wanted range from the chunks that hold it: attribute offsets into views of the one box list', () => {
+    for (const chunk of [5, 7, 1000]) {
+      const lines = new BoxLines(boxes, chunk);
+      for (const leavesOnly of [false, true]) {
+        lines.setFilter({ minDepth: 2, maxDepth: 5, leavesOnly, only: null });
+        expect(lines.pump(Infinity)).toBe(false);
+        // Every visible object draws instances [first, first + count) of a view into boxes.bounds.
+        const drawn: number[] = [];
+        for (const o of lines.object.children) {
+          if (!o.visible) continue;
+          const g = (o as THREE.LineSegments).geometry as THREE.InstancedBufferGeometry;
+          const min = g.getAttribute('boxMin') as THREE.InterleavedBufferAttribute;
+          const max = g.getAttribute('boxMax') as THREE.InterleavedBufferAttribute;
+          const view = min.data.array as Float32Array;
+          expect(view.buffer).toBe(boxes.bounds.buffer);
+          expect(view.length).toBeLessThanOrEqual(6 * chunk);
+          expect(max.offset).toBe(min.offset + 3);
+          const first = view.byteOffset / 24 + min.offset / 6;
+          for (let k = 0; k < g.instanceCount; k++) drawn.push(boxes.nodeIds[first + k]);
+        }
+        expect(sorted(drawn)).toEqual(expected(bvh, 2, 5, leavesOnly));
+      }
     }
-    const hidden = lines.object.children.filter((_, d) => d < 2 || d > 4);
-    expect(hidden.every((o) => !o.visible)).toBe(true);
+  });
+
+  it('uploads new chunks within a byte budget per frame, always making progress', () => {
+    const lines = new BoxLines(boxes, 4);
+    lines.setDepthRange(0, 99);
+    const budget = 4 * 24 * 3;
+    const bytesOf = (o: THREE.Object3D) =>
+      (
+        ((o as THREE.LineSegments).geometry.getAttribute('boxMin') as THREE.InterleavedBufferAttribute).data
+          .array as Float32Array
+      ).byteLength;
+    let seen = new Set<THREE.Object3D>();
+    let more = true;
+    while (more) {
+      more = lines.pump(budget);
+      const now = new Set(lines.object.children.filter((o) => o.visible));
+      const fresh = [...now].filter((o) => !seen.has(o));
+      expect(fresh.length).toBeGreaterThan(0);
+      const bytes = fresh.reduce((s, o) => s + bytesOf(o), 0);
+      expect(fresh.length === 1 || bytes <= budget).toBe(true);
+      for (const o of seen) expect(now.has(o)).toBe(true);
+      seen = now;
+    }
+    expect(sorted(lines.drawnNodeIds())).toEqual(expected(bvh, 0, 99, false));
   });
 });

@@ -5,7 +5,7 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { buildBVH, isLeaf, rightChild, type Mesh, type Strategy } from '../../src/core';
-import { pathTo, topologyOf } from '../../src/view/tree-topology';
+import { pathTo, topologyFromBoxes, topologyOf, type TreeTopology } from '../../src/view/tree-topology';
 import { boxSetOf } from '../../src/worker/boxes';
 
 function randomMesh(seed: number, n: number): Mesh {
@@ -37,7 +37,14 @@ describe('topologyOf', () => {
         fc.integer({ min: 1, max: 6 }),
         (seed, n, strategy, maxLeafSize) => {
           const bvh = buildBVH(randomMesh(seed, n), { strategy, maxLeafSize });
-          const topo = topologyOf(boxSetOf(bvh));
+          // Both ways: the worker's (read from the nodes) and the page's fallback (from the box list alone).
+          const set = boxSetOf(bvh);
+          const fromBoxes = topologyFromBoxes(set);
+          const topo: TreeTopology = topologyOf(set);
+          for (const k of ['depth', 'parent', 'left', 'right', 'leafCount', 'boxOf'] as const) {
+            expect(Array.from(fromBoxes[k])).toEqual(Array.from(topo[k]));
+          }
+          for (let b = 0; b < bvh.nodeCount; b++) expect(topo.boxOf[set.nodeIds[b]]).toBe(b);
           expect(topo.nodeCount).toBe(bvh.nodeCount);
           let leaves = 0;
           for (let i = 0; i < bvh.nodeCount; i++) {
@@ -83,7 +90,7 @@ describe('topologyOf', () => {
     broken.isLeaf[lastLevel] = 0; // a deepest-level node claims to be inner
     const id = broken.nodeIds[lastLevel];
     // Its "left child" (the next id) is not one level deeper, or there is no next id at all.
-    expect(() => topologyOf(broken)).toThrow(
+    expect(() => topologyFromBoxes(broken)).toThrow(
       new RegExp(`node ${id + 1} is listed at depth \\d+, but its parent ${id}|inner node ${id} has no right child`),
     );
   });
@@ -93,6 +100,6 @@ describe('topologyOf', () => {
     const broken = { ...boxes, isLeaf: boxes.isLeaf.slice() };
     const firstLeaf = broken.isLeaf.indexOf(1);
     broken.isLeaf[firstLeaf] = 0;
-    expect(() => topologyOf(broken)).toThrow(/node \d+/);
+    expect(() => topologyFromBoxes(broken)).toThrow(/node \d+/);
   });
 });

@@ -144,7 +144,7 @@ export class RayMode implements ModeController {
     this.touched = null;
     this.preview = null;
     this.aim = null;
-    this.defaultRay = this.makeDefaultRay(this.aimTarget(tree.positions, tree.indices));
+    this.defaultRay = this.makeDefaultRay(tree.aim ?? this.aimTarget(tree.positions, tree.indices));
     const s = this.ctx.store.get();
     this.controls.show(toWire(s.ray ?? this.defaultRay));
     this.record(s);

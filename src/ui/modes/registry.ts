@@ -37,6 +37,8 @@ export interface ShownTree {
   stats: TreeStats;
   positions: Float32Array;
   indices: Uint32Array;
+  /** Where the default ray aims, worked out in the worker (src/worker/mesh-attributes.ts), when it was. */
+  aim?: Vec3;
   effects: ReadonlySet<SceneEffect>;
 }
 
