@@ -1,7 +1,7 @@
 import tseslint from 'typescript-eslint';
 
 export default tseslint.config(
-  { ignores: ['dist/', 'node_modules/', 'src/wasm/assembly/', 'build/', 'test-results/', 'playwright-report/', '**/*.wasm'] },
+  { ignores: ['dist/', 'node_modules/', 'src/wasm/assembly/', 'build/', 'test-results/', 'playwright-report/', '**/*.wasm', 'generated/'] },
   ...tseslint.configs.recommended,
   {
     rules: {

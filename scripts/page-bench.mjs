@@ -75,7 +75,6 @@ async function newPage(browser) {
 }
 
 const ready = (page, id) => page.waitForSelector(`body[data-scene="${id}"][data-ready="true"]`, { state: 'attached' });
-const text = async (page, id) => (await page.getByTestId(id).textContent())?.trim();
 const nextFrame = (page) =>
   page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(performance.now())))));
 
