@@ -1,10 +1,14 @@
 /**
  * `bvhlab bench MESH...`: our four build strategies against three-mesh-bvh (SAH and CENTER), measured
- * side by side in one run: build time (median of --repeat builds), SAH cost (our formula for both),
+ * side by side in one run: the cold build time (the first build in a fresh process, what a user waits for: median
+ * of --cold processes per builder, run interleaved, the headline), the warm build time (median of --repeat builds
+ * in this process after warm-up builds), SAH cost (our formula for both),
  * closest-hit Mrays/s on camera rays and on seeded incoherent rays, the ours/theirs ratios, and a
  * correctness check: how many of our hits disagree with three-mesh-bvh's (t within 1e-4 relative),
  * so a fast but wrong result shows as wrong.
  */
+import { spawnSync } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
 import type { BufferGeometry } from 'three';
 import type { MeshBVH } from 'three-mesh-bvh';
 import type { BuildOptions, Mesh, Strategy } from '../core/types';
@@ -19,6 +23,7 @@ import { type ThreeStrategy, buildThreeBvh, meshGeometry, threeSahCost, traceThr
 
 const DEFAULT_RAYS = 200_000;
 const DEFAULT_REPEAT = 3;
+const DEFAULT_COLD = 3;
 const DEFAULT_LEAF = 4;
 const T_TOLERANCE = 1e-4;
 const THREE_STRATEGIES: readonly ThreeStrategy[] = ['SAH', 'CENTER'];
@@ -27,7 +32,12 @@ export interface BuilderResult {
   builder: string;
   /** The strategy the engine reports it really used (ours only). */
   builtStrategy?: string;
+  /** Warm: median of the in-process builds (after warm-up builds). */
   buildMs: number;
+  /** Cold: median of one build per fresh process (absent with --cold 0). */
+  coldBuildMs?: number;
+  /** The cold builds themselves, in round order. */
+  coldBuilds?: number[];
   sahCost: number;
   cameraMrays: number;
   incoherentMrays: number;
@@ -40,8 +50,10 @@ export interface BuilderResult {
 export interface Ratio {
   ours: Strategy;
   theirs: ThreeStrategy;
-  /** ours / theirs build time (below 1: we build faster). */
+  /** ours / theirs warm build time (below 1: we build faster). */
   buildTime: number;
+  /** ours / theirs cold build time (first build in a fresh process each). */
+  coldBuildTime?: number;
   /** ours / theirs Mrays/s (above 1: we trace faster). */
   cameraMrays: number;
   incoherentMrays: number;
@@ -153,13 +165,41 @@ function threeContender(mesh: Mesh, strategy: ThreeStrategy, leaf: number): Cont
   };
 }
 
+/**
+ * One build per fresh process for every builder, `rounds` times, interleaved (round k starts k builders later, so a
+ * slow phase of the shared machine hits all alike): `bvhlab stats MESH --json` for ours (the engine loads, and the
+ * WASM one warms up, while the mesh is read, as in the page), `stats --three` for three-mesh-bvh.
+ */
+function coldBuilds(arg: string, core: string, leaf: number, rounds: number, log: (s: string) => void): number[][] {
+  const bin = fileURLToPath(new URL('../../bin/bvhlab.mjs', import.meta.url));
+  const jobs: string[][] = [
+    ...STRATEGIES.map((s) => ['--core', core, '--strategy', s]),
+    ...THREE_STRATEGIES.map((s) => ['--three', s]),
+  ];
+  const times: number[][] = jobs.map(() => []);
+  for (let k = 0; k < rounds; k++) {
+    log(`bench: ${arg}: cold builds (a fresh process each), round ${k + 1}/${rounds}`);
+    for (let j = 0; j < jobs.length; j++) {
+      const i = (j + k) % jobs.length;
+      const run = spawnSync(process.execPath, [bin, 'stats', arg, ...jobs[i], '--leaf', String(leaf), '--json'], {
+        encoding: 'utf8',
+        maxBuffer: 1 << 20,
+      });
+      if (run.status !== 0) throw new Error(`cold build ${jobs[i].join(' ')} failed: ${run.stderr.trim()}`);
+      times[i].push((JSON.parse(run.stdout) as { buildMs: number }).buildMs);
+    }
+  }
+  return times;
+}
+
 async function benchMesh(
   name: string,
   mesh: Mesh,
   engine: Engine,
-  opts: { rays: number; repeat: number; leaf: number; seed: number },
+  opts: { rays: number; repeat: number; leaf: number; seed: number; cold: number },
   log: (s: string) => void,
 ): Promise<MeshBench> {
+  const cold = opts.cold > 0 ? coldBuilds(name, engine.name, opts.leaf, opts.cold, log) : null;
   const tris = triangleCount(mesh);
   const box = meshBounds(mesh);
   const sets: Record<'camera' | 'incoherent', RaySet> = {
@@ -214,6 +254,7 @@ async function benchMesh(
     builder: c.label,
     ...(c.builtStrategy ? { builtStrategy: c.builtStrategy() } : {}),
     buildMs: median(buildTimes[i]),
+    ...(cold ? { coldBuildMs: median(cold[i]), coldBuilds: cold[i] } : {}),
     sahCost: c.sahCost(),
     cameraMrays: mrays(opts.rays, median(traceTimes[i].camera)),
     incoherentMrays: mrays(opts.rays, median(traceTimes[i].incoherent)),
@@ -236,6 +277,7 @@ async function benchMesh(
         ours: STRATEGIES[i],
         theirs: s,
         buildTime: o.buildMs / t.buildMs,
+        ...(o.coldBuildMs !== undefined && t.coldBuildMs ? { coldBuildTime: o.coldBuildMs / t.coldBuildMs } : {}),
         cameraMrays: o.cameraMrays / t.cameraMrays,
         incoherentMrays: o.incoherentMrays / t.incoherentMrays,
       });
@@ -248,14 +290,20 @@ function pad(s: string, n: number, left = false): string {
   return left ? s.padStart(n) : s.padEnd(n);
 }
 
-function formatTable(b: MeshBench, opts: { rays: number; repeat: number; leaf: number }, core: string): string[] {
+function formatTable(
+  b: MeshBench,
+  opts: { rays: number; repeat: number; leaf: number; cold: number },
+  core: string,
+): string[] {
   const lines: string[] = [];
+  const coldNote = opts.cold > 0 ? `cold = median of ${opts.cold} fresh processes; ` : '';
   lines.push(
-    `${b.mesh}: ${b.triangles.toLocaleString('en-US')} triangles; ${opts.rays.toLocaleString('en-US')} camera + ${opts.rays.toLocaleString('en-US')} incoherent rays; leaf size ${opts.leaf}; build = median of ${opts.repeat}; ${core} core`,
+    `${b.mesh}: ${b.triangles.toLocaleString('en-US')} triangles; ${opts.rays.toLocaleString('en-US')} camera + ${opts.rays.toLocaleString('en-US')} incoherent rays; leaf size ${opts.leaf}; ${coldNote}warm = median of ${opts.repeat} in-process builds; ${core} core`,
   );
   lines.push(
     pad('builder', 24) +
-      pad('build ms', 11, true) +
+      pad('cold ms', 10, true) +
+      pad('warm ms', 10, true) +
       pad('SAH cost', 10, true) +
       pad('camera Mray/s', 15, true) +
       pad('incoh. Mray/s', 15, true) +
@@ -267,7 +315,8 @@ function formatTable(b: MeshBench, opts: { rays: number; repeat: number; leaf: n
       r.builtStrategy && r.builder !== `ours ${r.builtStrategy}` ? `${r.builder} (=${r.builtStrategy})` : r.builder;
     lines.push(
       pad(name, 24) +
-        pad(r.buildMs.toFixed(1), 11, true) +
+        pad(r.coldBuildMs !== undefined ? r.coldBuildMs.toFixed(1) : '–', 10, true) +
+        pad(r.buildMs.toFixed(1), 10, true) +
         pad(r.sahCost.toFixed(2), 10, true) +
         pad(r.cameraMrays.toFixed(3), 15, true) +
         pad(r.incoherentMrays.toFixed(3), 15, true) +
@@ -282,10 +331,11 @@ function formatTable(b: MeshBench, opts: { rays: number; repeat: number; leaf: n
     );
   }
   lines.push(
-    'ours / three-mesh-bvh   build time (<1 faster)   camera Mray/s (>1 faster)   incoherent Mray/s (>1 faster)',
+    'ours / three-mesh-bvh   cold build (<1 faster)   warm build (<1 faster)   camera Mray/s (>1 faster)   incoherent Mray/s (>1 faster)',
   );
   lines.push(
     pad('', 24) +
+      pad('vs SAH   vs CENTER', 24, true) +
       pad('vs SAH   vs CENTER', 24, true) +
       pad('vs SAH   vs CENTER', 28, true) +
       pad('vs SAH   vs CENTER', 32, true),
@@ -293,8 +343,11 @@ function formatTable(b: MeshBench, opts: { rays: number; repeat: number; leaf: n
   for (const s of STRATEGIES) {
     const [a, c] = THREE_STRATEGIES.map((t) => b.ratios.find((r) => r.ours === s && r.theirs === t)!);
     const pair = (x: number, y: number) => `${x.toFixed(2).padStart(6)}   ${y.toFixed(2).padStart(9)}`;
+    const coldPair =
+      a.coldBuildTime !== undefined && c.coldBuildTime !== undefined ? pair(a.coldBuildTime, c.coldBuildTime) : '–';
     lines.push(
       pad(s, 24) +
+        pad(coldPair, 24, true) +
         pad(pair(a.buildTime, c.buildTime), 24, true) +
         pad(pair(a.cameraMrays, c.cameraMrays), 28, true) +
         pad(pair(a.incoherentMrays, c.incoherentMrays), 32, true),
@@ -309,6 +362,7 @@ export async function benchCommand(argv: string[], io: Output): Promise<void> {
     json: { type: 'boolean' },
     rays: { type: 'int', min: 1, max: 50_000_000 },
     repeat: { type: 'int', min: 1, max: 1000 },
+    cold: { type: 'int', min: 0, max: 100 },
     leaf: { type: 'int', min: 1, max: 255 },
     seed: { type: 'int', min: 0, max: 0xffffffff },
   });
@@ -316,6 +370,7 @@ export async function benchCommand(argv: string[], io: Output): Promise<void> {
   const opts = {
     rays: (flags.rays as number | undefined) ?? DEFAULT_RAYS,
     repeat: (flags.repeat as number | undefined) ?? DEFAULT_REPEAT,
+    cold: (flags.cold as number | undefined) ?? DEFAULT_COLD,
     leaf: (flags.leaf as number | undefined) ?? DEFAULT_LEAF,
     seed: (flags.seed as number | undefined) ?? 1,
   };
@@ -337,6 +392,7 @@ export async function benchCommand(argv: string[], io: Output): Promise<void> {
         core: engine.name,
         rays: opts.rays,
         repeat: opts.repeat,
+        cold: opts.cold,
         leafSize: opts.leaf,
         seed: opts.seed,
         meshes: results,

@@ -3,19 +3,56 @@ import { parseArgs } from './args';
 import { STATS_USAGE } from './usage';
 import { BUILD_FLAGS, CORE_FLAG, type Output, buildOptionsFrom, engineFrom, timeMs } from './common';
 import { UsageError } from './errors';
-import { loadMeshArg } from './load';
+import type { FlagValues } from './args';
+import { loadMeshArg, triangleCount } from './load';
+import type { MeshBVH } from 'three-mesh-bvh';
+import type { ThreeStrategy } from './three-bvh';
 import type { EngineTree } from './engine';
 import { instanceStats, isInstanceSceneArg } from './instances';
 
+/**
+ * `stats MESH --three SAH|CENTER`: one build by three-mesh-bvh instead (for the cold comparison of `bench`, which
+ * runs each builder's first build in a fresh process), with its build time and its SAH cost in our formula.
+ */
+async function threeStats(arg: string, strategy: ThreeStrategy, flags: FlagValues, io: Output): Promise<void> {
+  if (strategy !== 'SAH' && strategy !== 'CENTER') throw new UsageError(`--three takes SAH or CENTER, not ${strategy}`);
+  // Loaded only here: three-mesh-bvh is a dev dependency, the other commands never need it.
+  const { buildThreeBvh, meshGeometry, threeSahCost } = await import('./three-bvh');
+  const mesh = await loadMeshArg(arg);
+  const leaf = (flags.leaf as number | undefined) ?? 4;
+  const geometry = meshGeometry(mesh);
+  let bvh: MeshBVH | null = null;
+  const buildMs = timeMs(() => (bvh = buildThreeBvh(geometry, strategy, leaf)));
+  const triangles = triangleCount(mesh);
+  const result = { builder: `three-mesh-bvh ${strategy}`, triangles, buildMs, sahCost: threeSahCost(bvh!, triangles) };
+  io.out(flags.json ? JSON.stringify(result) : `three-mesh-bvh ${strategy}: buildMs ${buildMs.toFixed(1)}`);
+}
+
 export async function statsCommand(argv: string[], io: Output): Promise<void> {
-  const { positionals, flags } = parseArgs(argv, { ...CORE_FLAG, ...BUILD_FLAGS, json: { type: 'boolean' } });
+  const { positionals, flags } = parseArgs(argv, {
+    ...CORE_FLAG,
+    ...BUILD_FLAGS,
+    json: { type: 'boolean' },
+    three: { type: 'string', choices: ['SAH', 'CENTER'] },
+  });
   if (positionals.length !== 1) throw new UsageError(`stats takes one MESH argument (usage: ${STATS_USAGE})`);
   if (isInstanceSceneArg(positionals[0])) {
     const core = (flags.core as 'ts' | 'wasm' | undefined) ?? 'ts';
     return instanceStats(positionals[0], buildOptionsFrom(flags), core, flags.json === true, io);
   }
-  const engine = await engineFrom(flags);
-  const mesh = await loadMeshArg(positionals[0]);
+  if (flags.three !== undefined) return threeStats(positionals[0], flags.three as ThreeStrategy, flags, io);
+  // The engine loads (and the WASM one warms up: tier-up builds on a small mesh) while the mesh file is read.
+  let warmUpMs = 0;
+  let warmed = false;
+  const loading = engineFrom(flags).then((e) => {
+    const w = (e as { warmUp?: () => { buildsMs: number } }).warmUp;
+    if (typeof w === 'function') {
+      warmUpMs = w.call(e).buildsMs;
+      warmed = true;
+    }
+    return e;
+  });
+  const [engine, mesh] = await Promise.all([loading, loadMeshArg(positionals[0])]);
   const options = buildOptionsFrom(flags);
   let tree: EngineTree | null = null;
   const buildMs = timeMs(() => {
@@ -32,6 +69,8 @@ export async function statsCommand(argv: string[], io: Output): Promise<void> {
     sahCost: m.sahCost,
     buildMs,
     bytes: m.bytes,
+    // The WASM engine's warm-up before this first build, overlapped with reading the mesh (absent for TS).
+    ...(warmed ? { warmUpMs } : {}),
   };
   engine.dispose(built);
   if (flags.json) {

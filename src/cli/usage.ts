@@ -1,8 +1,8 @@
 /** Usage lines of the CLI commands (kept apart so `--help` loads no command code). */
 export const BENCH_USAGE =
-  'bvhlab bench MESH... [--rays N] [--repeat N] [--leaf N] [--seed N] [--json] [--core ts|wasm]';
+  'bvhlab bench MESH... [--rays N] [--repeat N] [--cold N] [--leaf N] [--seed N] [--json] [--core ts|wasm]';
 export const STATS_USAGE =
-  'bvhlab stats MESH|SCENE.json [--strategy median|sah-sweep|sah-binned|lbvh] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
+  'bvhlab stats MESH|SCENE.json [--strategy median|sah-sweep|sah-binned|lbvh] [--bins N] [--leaf N] [--json] [--core ts|wasm] [--three SAH|CENTER]';
 export const TRACE_USAGE =
   'bvhlab trace MESH|SCENE.json --rays RAYS.json [--strategy ...] [--bins N] [--leaf N] [--any] [--triangle watertight|moller] [--json] [--core ts|wasm]';
 export const COMPARE_USAGE =

@@ -71,8 +71,53 @@ export interface WasmRays {
 /** Any ray: warmUp only needs a query to run, not its answer. */
 const WARM_UP_RAY: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 1, tMin: 0, tMax: Infinity };
 
+/**
+ * Triangles of the warm-up builds: enough loop iterations for V8 to tier the builders' functions up from the
+ * baseline compiler (Liftoff) to the optimizing one (TurboFan) before the real build, a few ms each.
+ */
+export const WARM_UP_TRIANGLES = 16_384;
+
+/** About how many bytes of linear memory a build of n triangles uses (wasm-core.ts layout: scene + scratch). */
+export function buildBytesFor(triangles: number): number {
+  // positions (~6 B/tri for a closed mesh), indices 12, prims 4, nodes 64 (2n - 1 nodes of 32 B), leaf-order
+  // triangles 36, records 32, work stack 16, median keys 8, plus slack.
+  return Math.ceil(triangles * 180) + (1 << 20);
+}
+
+/** A seeded soup of small random triangles in the unit cube (the same every time). */
+function warmUpMesh(n: number): Mesh {
+  let s = 0x9e3779b9;
+  const rnd = () => (s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32;
+  const positions = new Float32Array(9 * n);
+  for (let t = 0; t < n; t++) {
+    const x = rnd();
+    const y = rnd();
+    const z = rnd();
+    for (let v = 0; v < 3; v++) {
+      positions[9 * t + 3 * v] = x + 0.01 * rnd();
+      positions[9 * t + 3 * v + 1] = y + 0.01 * rnd();
+      positions[9 * t + 3 * v + 2] = z + 0.01 * rnd();
+    }
+  }
+  return { positions, indices: null };
+}
+
+export interface WarmUpReport {
+  /** Time of the warm-up builds. */
+  buildsMs: number;
+  /** Time of growing and first-touching the memory for the expected mesh. */
+  memoryMs: number;
+}
+
 export interface WasmEngine extends Engine {
   readonly name: 'wasm';
+  /**
+   * Gets the engine ready for a first build of about `expectedTriangles` triangles (0: unknown): runs small builds
+   * with every WASM strategy (so the hot functions are compiled by the optimizing tier) and grows the memory to what
+   * that build needs, touching each page (so the build does not pay for either). Meant to run while the mesh is
+   * still downloading or parsing. Returns what it took.
+   */
+  warmUp(expectedTriangles?: number): WarmUpReport;
   /** The core underneath, for BVH-level calls (build/trace/refit any BVH object, TS-built ones included). */
   readonly core: WasmCore;
   /** Per-ray queries and heatmaps for the worker (see WasmRays). */
@@ -90,10 +135,19 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
     heatmap: (bvh, req) => core.heatmap(bvh, null, req),
     warmUp: (bvh) => void core.anyHit(bvh, null, WARM_UP_RAY),
   };
+  const warmUp = (expectedTriangles = 0): WarmUpReport => {
+    const t0 = performance.now();
+    const mesh = warmUpMesh(WARM_UP_TRIANGLES);
+    for (const strategy of WASM_STRATEGIES) core.release(core.build(mesh, { strategy, maxLeafSize: 4 }));
+    const t1 = performance.now();
+    if (expectedTriangles > 0) core.preallocate(buildBytesFor(expectedTriangles));
+    return { buildsMs: t1 - t0, memoryMs: performance.now() - t1 };
+  };
   return {
     name: 'wasm',
     core,
     rays,
+    warmUp,
     build(mesh: Mesh, buildOptions: BuildOptions): EngineTree {
       const strategy = buildOptions.strategy ?? 'sah-binned';
       if (WASM_STRATEGIES.includes(strategy)) return new WasmTree(core.build(mesh, buildOptions), mesh, 'wasm');

@@ -5,6 +5,10 @@
  *
  * The module imports its memory (env.memory) so the glue can cap the maximum size (maxMemoryMiB): the
  * out-of-memory error path is then testable with a small cap.
+ *
+ * Cold start: the browser compiles while the bytes download (WebAssembly.compileStreaming), and the compiled module
+ * is kept for the process or worker, so a second engine (a worker restart, tests) instantiates without compiling
+ * again. compileModule() can be called early (the worker does, before the mesh arrives) to start that work.
  */
 
 /** A closest-hit batch kernel: rays in (6 f32 each), t and triangle index out, all by pointer. */
@@ -117,6 +121,36 @@ function isNode(): boolean {
   return typeof process !== 'undefined' && typeof process.versions === 'object' && !!process.versions.node;
 }
 
+/** The compiled module, compiled once per process or worker. */
+let compiled: Promise<WebAssembly.Module> | null = null;
+
+/** Compiles bvh.wasm (streaming in the browser), once; later calls share the result. */
+export function compileModule(): Promise<WebAssembly.Module> {
+  if (!compiled) {
+    compiled = compileFresh();
+    // A failed compile (a network error) is not cached: the next call tries again.
+    compiled.catch(() => (compiled = null));
+  }
+  return compiled;
+}
+
+async function compileFresh(): Promise<WebAssembly.Module> {
+  if (!(isNode() && WASM_URL.protocol === 'file:') && typeof WebAssembly.compileStreaming === 'function') {
+    const res = fetch(WASM_URL);
+    try {
+      // Compiles while the bytes arrive; needs the server to send application/wasm (Vite does).
+      return await WebAssembly.compileStreaming(res);
+    } catch (e) {
+      const r = await res;
+      if (!r.ok) throw new Error(`cannot load the WASM core from ${WASM_URL.href}: HTTP ${r.status}`);
+      // A wrong MIME type (some static servers): compile the bytes instead. Any other error is real.
+      if (!(e instanceof TypeError)) throw e;
+      return WebAssembly.compile(await (await fetch(WASM_URL)).arrayBuffer());
+    }
+  }
+  return WebAssembly.compile(await readWasmBytes());
+}
+
 async function readWasmBytes(): Promise<BufferSource> {
   if (isNode() && WASM_URL.protocol === 'file:') {
     // Hidden from the bundler: these imports only ever run under Node.
@@ -137,8 +171,13 @@ async function readWasmBytes(): Promise<BufferSource> {
 export async function loadWasm(options: LoadOptions = {}): Promise<LoadedWasm> {
   const maxPages = options.maxMemoryMiB !== undefined ? Math.max(2, Math.floor(options.maxMemoryMiB * 16)) : undefined;
   const memory = new WebAssembly.Memory(maxPages !== undefined ? { initial: 2, maximum: maxPages } : { initial: 2 });
-  const src = options.source ?? (await readWasmBytes());
-  const module = src instanceof WebAssembly.Module ? src : await WebAssembly.compile(src);
+  const src = options.source;
+  const module =
+    src === undefined
+      ? await compileModule()
+      : src instanceof WebAssembly.Module
+        ? src
+        : await WebAssembly.compile(src);
   const instance = await WebAssembly.instantiate(module, { env: { memory } });
   return { exports: instance.exports as unknown as WasmExports, memory };
 }

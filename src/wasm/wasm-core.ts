@@ -395,6 +395,17 @@ export class WasmCore {
     if (this.scene !== null && this.scene.bvh === bvh) this.scene = null;
   }
 
+  /**
+   * Grows linear memory to hold `bytes` past the heap base now and touches every page, so a coming build pays for
+   * neither (fresh pages are mapped on first write). What the engine's warm-up calls while a mesh downloads.
+   */
+  preallocate(bytes: number): void {
+    const end = this.base + bytes;
+    if (this.ex.ensureMemory(end) < 0) return; // the build will report what it needs, if it needs that much
+    const u8 = new Uint8Array(this.memory.buffer);
+    for (let i = this.base; i < Math.min(end, u8.length); i += 4096) u8[i] = 0;
+  }
+
   private reserve(end: number): void {
     if (this.ex.ensureMemory(end) < 0) {
       this.scene = null;

@@ -90,6 +90,12 @@ function unwrapBuilt(r: unknown): { bvh: BVH; builder: EngineName } {
  */
 export const PRELOAD_MIN_TRIANGLES = 1000;
 
+/**
+ * Meshes from which preload() also warms the engine up (tier-up builds of about 10 ms, memory for the mesh): for
+ * smaller ones the warm-up would take longer than it saves.
+ */
+export const WARM_UP_MIN_TRIANGLES = 100_000;
+
 /** Used when src/wasm/engine.ts does not say. */
 export const DEFAULT_WASM_THRESHOLD = 200_000;
 
@@ -104,6 +110,13 @@ function defaultWasmLoader(): WasmLoader | null {
   return load ? (load as WasmLoader) : null;
 }
 
+interface LoadedEngine {
+  engine: Engine;
+  threshold: number;
+  /** The WASM engine's warm-up (src/wasm/engine.ts), when it has one. */
+  warmUp?: (expectedTriangles: number) => void;
+}
+
 export interface EnginePick {
   engine: Engine;
   /** Why the choice differs from what was asked (WASM unavailable), or null. */
@@ -112,11 +125,13 @@ export interface EnginePick {
 
 /** Picks and loads engines; caches the WASM engine once loaded. */
 export class EngineSelector {
-  private wasm: Promise<{ engine: Engine; threshold: number } | string> | null = null;
+  private wasm: Promise<LoadedEngine | string> | null = null;
+  /** The largest mesh the WASM engine was warmed up for (warming again for a smaller one gains nothing). */
+  private warmedFor = 0;
 
   constructor(private readonly loader: WasmLoader | null = defaultWasmLoader()) {}
 
-  private loadWasm(): Promise<{ engine: Engine; threshold: number } | string> {
+  private loadWasm(): Promise<LoadedEngine | string> {
     if (this.wasm) return this.wasm;
     const loader = this.loader;
     this.wasm = (async () => {
@@ -135,7 +150,9 @@ export class EngineSelector {
           build: (mesh, options) => unwrapBuilt(raw(mesh, options)),
           rays: raysOf(made) ?? tsRays,
         };
-        return { engine, threshold };
+        const warm = (made as { warmUp?: unknown }).warmUp;
+        const warmUp = typeof warm === 'function' ? (n: number) => void warm.call(made, n) : undefined;
+        return { engine, threshold, warmUp };
       } catch (err) {
         return `the WASM core failed to load (${err instanceof Error ? err.message : String(err)})`;
       }
@@ -149,7 +166,14 @@ export class EngineSelector {
    */
   preload(choice: EngineChoice, expectedTriangles: number): void {
     if (choice === 'ts' || !this.loader) return;
-    if (choice === 'wasm' || expectedTriangles >= PRELOAD_MIN_TRIANGLES) void this.loadWasm();
+    if (choice !== 'wasm' && expectedTriangles < PRELOAD_MIN_TRIANGLES) return;
+    void this.loadWasm().then((w) => {
+      // Warm-up builds and memory for a big mesh, while its file is still downloading or parsing.
+      if (typeof w !== 'string' && expectedTriangles >= WARM_UP_MIN_TRIANGLES && expectedTriangles > this.warmedFor) {
+        this.warmedFor = expectedTriangles;
+        w.warmUp?.(Number.isFinite(expectedTriangles) ? expectedTriangles : 0);
+      }
+    });
   }
 
   async pick(choice: EngineChoice, triangles: number): Promise<EnginePick> {

@@ -217,7 +217,7 @@ describe('bvhlab CLI', { timeout: 240_000 }, () => {
   });
 
   it('bench --json: per strategy results, three-mesh-bvh baselines, ratios, and no disagreements', () => {
-    const run = bvhlab('bench', path('scene.ply'), '--rays', '300', '--repeat', '1', '--json');
+    const run = bvhlab('bench', path('scene.ply'), '--rays', '300', '--repeat', '1', '--cold', '1', '--json');
     expect(run.code).toBe(0);
     const out = JSON.parse(run.stdout);
     expect(out).toMatchObject({ core: 'ts', rays: 300, repeat: 1 });
@@ -235,8 +235,10 @@ describe('bvhlab CLI', { timeout: 240_000 }, () => {
       'three-mesh-bvh CENTER',
     ]);
     for (const b of [...m.ours, ...m.threeMeshBvh]) {
-      for (const key of ['buildMs', 'sahCost', 'cameraMrays', 'incoherentMrays'])
+      for (const key of ['buildMs', 'coldBuildMs', 'sahCost', 'cameraMrays', 'incoherentMrays'])
         expect(Number.isFinite(b[key])).toBe(true);
+      // One cold build per builder: one fresh process each (--cold 1).
+      expect(b.coldBuilds).toHaveLength(1);
       expect(b.sahCost).toBeGreaterThan(0);
       // Same rays, same triangles: the hit counts must match three-mesh-bvh's exactly.
       expect(b.cameraHits).toBe(m.threeMeshBvh[0].cameraHits);
@@ -246,10 +248,11 @@ describe('bvhlab CLI', { timeout: 240_000 }, () => {
     expect(m.threeMeshBvh[0].incoherentHits).toBeGreaterThan(0);
     expect(m.ratios).toHaveLength(8);
     for (const ratio of m.ratios) {
-      for (const key of ['buildTime', 'cameraMrays', 'incoherentMrays']) expect(ratio[key]).toBeGreaterThan(0);
+      for (const key of ['buildTime', 'coldBuildTime', 'cameraMrays', 'incoherentMrays'])
+        expect(ratio[key]).toBeGreaterThan(0);
     }
     // The table (without --json) goes to stdout, progress to stderr.
-    const table = bvhlab('bench', path('scene.obj'), '--rays', '100', '--repeat', '1');
+    const table = bvhlab('bench', path('scene.obj'), '--rays', '100', '--repeat', '1', '--cold', '0');
     expect(table.code).toBe(0);
     expect(table.stdout).toMatch(/three-mesh-bvh SAH/);
     expect(table.stdout).toMatch(/ours \/ three-mesh-bvh/);
