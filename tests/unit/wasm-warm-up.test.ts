@@ -6,7 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { buildBVH } from '../../src/core';
 import { icosphere } from '../../src/core/testing';
-import { buildBytesFor, createWasmEngine, WARM_UP_TRIANGLES } from '../../src/wasm/engine';
+import { buildBytesFor, createWasmEngine, WARM_UP_TRIANGLES, type WasmTree } from '../../src/wasm/engine';
 import { compileModule } from '../../src/wasm/load';
 
 describe('WASM warm-up', () => {
@@ -17,7 +17,7 @@ describe('WASM warm-up', () => {
     expect(engine.core.memoryBytes).toBeGreaterThanOrEqual(buildBytesFor(200_000));
     const mesh = icosphere(4);
     for (const strategy of ['median', 'sah-binned', 'lbvh'] as const) {
-      const ours = engine.build(mesh, { strategy, maxLeafSize: 4 });
+      const ours = engine.build(mesh, { strategy, maxLeafSize: 4 }) as WasmTree;
       const ref = buildBVH(mesh, { strategy, maxLeafSize: 4 });
       expect(ours.bvh.nodeCount).toBe(ref.nodeCount);
       expect(new Uint8Array(ours.bvh.buffer)).toEqual(new Uint8Array(ref.buffer));
