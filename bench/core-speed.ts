@@ -164,12 +164,12 @@ if (only !== 'build') {
   const three4 = new MeshBVH(threeGeometry(), { strategy: SAH, targetLeafSize: 4 } as never);
   const three10 = threeSah!;
   const box = meshBounds(mesh);
-  const sets: [string, Float32Array][] = [
+  const sets: [string, Float64Array][] = [
     ['camera', cameraRays(box, RAYS)],
     ['incoherent', incoherentRays(box, RAYS, 1)],
   ];
   const ray = new THREE.Ray();
-  const traceThree = (t: MeshBVH, rays: Float32Array, outT: Float32Array): number => {
+  const traceThree = (t: MeshBVH, rays: Float64Array, outT: Float64Array): number => {
     let hits = 0;
     for (let i = 0; i < RAYS; i++) {
       const o = 6 * i;
@@ -181,9 +181,9 @@ if (only !== 'build') {
     }
     return hits;
   };
-  const outA = new Float32Array(RAYS);
-  const outB = new Float32Array(RAYS);
-  const outThree = new Float32Array(RAYS);
+  const outA = new Float64Array(RAYS);
+  const outB = new Float64Array(RAYS);
+  const outThree = new Float64Array(RAYS);
   const primA = new Int32Array(RAYS);
   const primB = new Int32Array(RAYS);
   const zero = () => ({ boxTests: 0, triangleTests: 0, nodesVisited: 0 });

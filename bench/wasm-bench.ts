@@ -76,9 +76,9 @@ function boundsOf(mesh: Mesh): { lo: number[]; hi: number[]; ctr: number[]; diag
 }
 
 /** Pinhole camera on +z looking at the bbox centre, 40 degree field of view (as bench/core-speed.ts). */
-function cameraRays(mesh: Mesh, n: number): Float32Array {
+function cameraRays(mesh: Mesh, n: number): Float64Array {
   const { ctr, diag } = boundsOf(mesh);
-  const rays = new Float32Array(6 * n);
+  const rays = new Float64Array(6 * n);
   const side = Math.round(Math.sqrt(n));
   for (let i = 0; i < n; i++) {
     const px = ((i % side) + 0.5) / side - 0.5;
@@ -93,11 +93,11 @@ function cameraRays(mesh: Mesh, n: number): Float32Array {
 }
 
 /** Origins uniform on a sphere of radius = bbox diagonal around the centre, aimed at uniform points in the bbox. */
-function incoherentRays(mesh: Mesh, n: number, seed = 12345): Float32Array {
+function incoherentRays(mesh: Mesh, n: number, seed = 12345): Float64Array {
   const { lo, hi, ctr, diag } = boundsOf(mesh);
   let s = seed;
   const rnd = (): number => (s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 4294967296;
-  const rays = new Float32Array(6 * n);
+  const rays = new Float64Array(6 * n);
   for (let i = 0; i < n; i++) {
     const z = 2 * rnd() - 1,
       phi = 2 * Math.PI * rnd(),
@@ -177,7 +177,7 @@ function sphere(n: number): Mesh {
   return { positions, indices: new Uint32Array(idx) };
 }
 
-function sameHits(aT: Float32Array, aP: Int32Array, bT: Float32Array, bP: Int32Array): number {
+function sameHits(aT: Float64Array, aP: Int32Array, bT: Float64Array, bP: Int32Array): number {
   let diff = 0;
   for (let i = 0; i < aP.length; i++) if (aP[i] !== bP[i] || !Object.is(aT[i], bT[i])) diff++;
   return diff;
@@ -265,7 +265,7 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
   // The first refit of a resident tree also builds its leaf-order vertex indices (once per tree): warm up. A batch
   // of rays first, as in a scene that casts rays: its traversal entries (binary and four-wide) then exist, and
   // every refit below keeps them in step.
-  core.traceClosest(wasmRefitTree, moved, incoherentRays(moved, 1000), new Float32Array(1000), new Int32Array(1000));
+  core.traceClosest(wasmRefitTree, moved, incoherentRays(moved, 1000), new Float64Array(1000), new Int32Array(1000));
   core.refit(wasmRefitTree, moved);
   core.profileClock = cpuMs;
   for (let r = 0; r < (dragonPart('refit') ? Math.max(RUNS, 9) : 0); r++) {
@@ -274,7 +274,7 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
     rf.wasm.push(timeIt(() => core.refit(wasmRefitTree, moved)));
     rf.kernel.push(core.lastRefitKernelMs);
     // The first uncounted batch after a refit brings the traversal entries up to date (each timed alone).
-    core.traceClosest(wasmRefitTree, moved, oneRay, new Float32Array(1), new Int32Array(1));
+    core.traceClosest(wasmRefitTree, moved, oneRay, new Float64Array(1), new Int32Array(1));
     rf.wide.push(core.lastWideRefreshMs);
     rf.aux.push(core.lastAuxRefreshMs);
     rf.ts.push(timeIt(() => refit(tsRefitTree, moved)));
@@ -318,9 +318,9 @@ if (dragonPart('build') || dragonPart('refit') || dragonPart('trace')) {
   ] as const) {
     if (!dragonPart('trace')) break;
     const n = rays.length / 6;
-    const wT = new Float32Array(n),
+    const wT = new Float64Array(n),
       wP = new Int32Array(n),
-      tT = new Float32Array(n),
+      tT = new Float64Array(n),
       tP = new Int32Array(n);
     // Warm-up: uploads the tree to WASM once, gathers the TS leaf-order triangles once.
     core.traceClosest(wasmTree, mesh, rays, wT, wP);
@@ -417,13 +417,13 @@ if ((only === 'all' || only === '2m') && !args.includes('--skip-2m')) {
   const times: number[] = [];
   for (let r = 0; r < 3; r++) times.push(timeIt(() => (tree = core.build(knot, { strategy: 'sah-binned' }))));
   const rays = incoherentRays(knot, 100_000, 99);
-  const wT = new Float32Array(100_000),
+  const wT = new Float64Array(100_000),
     wP = new Int32Array(100_000);
   let hits = 0;
   const tt = timeIt(() => (hits = core.traceClosest(tree, knot, rays, wT, wP)));
   // Cross-check a slice of the rays with the TS core on the same tree.
   const k = 5000;
-  const tT = new Float32Array(k),
+  const tT = new Float64Array(k),
     tP = new Int32Array(k);
   traceClosestBatch(tree, knot, rays.subarray(0, 6 * k), tT, tP);
   const diff = sameHits(wT.subarray(0, k), wP.subarray(0, k), tT, tP);
@@ -444,7 +444,7 @@ if (only === 'all' || only === 'threshold') {
     const m = sphere(target);
     const n = (m.indices as Uint32Array).length / 3;
     const rays = incoherentRays(m, 4096, 5);
-    const oT = new Float32Array(4096),
+    const oT = new Float64Array(4096),
       oP = new Int32Array(4096);
     const tw: number[] = [],
       tt: number[] = [];

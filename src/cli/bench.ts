@@ -56,12 +56,12 @@ export interface MeshBench {
 }
 
 interface RaySet {
-  rays: Float32Array;
+  rays: Float64Array;
   count: number;
 }
 
 /** Number of rays whose results differ: hit vs miss, or t off by more than T_TOLERANCE relative. */
-export function countDisagreements(a: Float32Array, b: Float32Array): number {
+export function countDisagreements(a: Float64Array, b: Float64Array): number {
   let n = 0;
   for (let i = 0; i < a.length; i++) {
     const x = a[i];
@@ -85,14 +85,14 @@ const mrays = (count: number, ms: number) => (ms > 0 ? count / (ms * 1000) : Inf
 interface Contender {
   label: string;
   builtStrategy?: () => string;
-  warmUp(prefix: Mesh, rays: Float32Array): void;
+  warmUp(prefix: Mesh, rays: Float64Array): void;
   /** Builds a new tree (replacing the previous one); returns the build time in ms (preparation excluded). */
   build(): number;
   sahCost(): number;
   /** Makes the current tree ready for queries (untimed; see Engine.prepare). */
   prepare(): void;
   /** Closest hits of `rays` into outT (Infinity on a miss); returns the hit count. */
-  trace(rays: Float32Array, outT: Float32Array): number;
+  trace(rays: Float64Array, outT: Float64Array): number;
   dispose(): void;
 }
 
@@ -102,7 +102,7 @@ function oursContender(engine: Engine, mesh: Mesh, strategy: Strategy, leaf: num
   let tree: EngineTree | null = null;
   let outPrim = new Int32Array(0);
   const current = () => tree as EngineTree;
-  const trace = (t: EngineTree, rays: Float32Array, outT: Float32Array) => {
+  const trace = (t: EngineTree, rays: Float64Array, outT: Float64Array) => {
     if (outPrim.length < outT.length) outPrim = new Int32Array(outT.length);
     return engine.traceClosest(t, rays, outT, outPrim, traceOptions);
   };
@@ -111,7 +111,7 @@ function oursContender(engine: Engine, mesh: Mesh, strategy: Strategy, leaf: num
     builtStrategy: () => current().strategy,
     warmUp(prefix, rays) {
       const t = engine.build(prefix, options);
-      trace(t, rays, new Float32Array(rays.length / 6));
+      trace(t, rays, new Float64Array(rays.length / 6));
       engine.dispose(t);
     },
     build() {
@@ -136,7 +136,7 @@ function threeContender(mesh: Mesh, strategy: ThreeStrategy, leaf: number): Cont
   return {
     label: `three-mesh-bvh ${strategy}`,
     warmUp(prefix, rays) {
-      traceThree(buildThreeBvh(meshGeometry(prefix), strategy, leaf), rays, new Float32Array(rays.length / 6));
+      traceThree(buildThreeBvh(meshGeometry(prefix), strategy, leaf), rays, new Float64Array(rays.length / 6));
     },
     build() {
       bvh = null;
@@ -189,7 +189,7 @@ async function benchMesh(
       buildTimes[i].push(contenders[i].build());
     }
   }
-  const outT = contenders.map(() => ({ camera: new Float32Array(opts.rays), incoherent: new Float32Array(opts.rays) }));
+  const outT = contenders.map(() => ({ camera: new Float64Array(opts.rays), incoherent: new Float64Array(opts.rays) }));
   const traceTimes = contenders.map(() => ({ camera: [] as number[], incoherent: [] as number[] }));
   const hits = contenders.map(() => ({ camera: 0, incoherent: 0 }));
   for (const kind of ['camera', 'incoherent'] as const) {

@@ -48,19 +48,19 @@ export interface Engine {
   build(mesh: Mesh, options: BuildOptions): EngineTree;
   metrics(tree: EngineTree): EngineMetrics;
   /**
-   * Closest hits: `rays` holds 6 floats per ray (origin, direction; t in units of the direction,
-   * tMin 0, tMax Infinity). Writes outT (Infinity on a miss) and outPrim (input triangle index, -1 on
-   * a miss); returns the number of hits.
+   * Closest hits: `rays` holds 6 doubles per ray (origin, direction; t in units of the direction,
+   * tMin 0, tMax Infinity). Writes outT (the f64 distance, Infinity on a miss) and outPrim (input triangle
+   * index, -1 on a miss); returns the number of hits.
    */
   traceClosest(
     tree: EngineTree,
-    rays: Float32Array,
-    outT: Float32Array,
+    rays: Float64Array,
+    outT: Float64Array,
     outPrim: Int32Array,
     options: TraceOptions,
   ): number;
   /** Any-hit (occlusion) queries: outHit[i] = 1 when ray i hits anything, else 0; returns the number of hits. */
-  traceAny(tree: EngineTree, rays: Float32Array, outHit: Uint8Array, options: TraceOptions): number;
+  traceAny(tree: EngineTree, rays: Float64Array, outHit: Uint8Array, options: TraceOptions): number;
   /**
    * Makes the tree ready for queries without answering any (the WASM engine uploads it into its linear memory,
    * which holds one tree at a time, and lays out its traversal entries; the TS engine lays out its child-pair

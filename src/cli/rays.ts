@@ -1,16 +1,17 @@
 /**
  * Ray sets for the CLI: reading and checking RAYS.json, and the two benchmark sets (a pinhole
  * camera framing the mesh, and seeded incoherent rays from a surrounding sphere into the box).
- * Rays are 6 floats (origin, direction) per ray in one Float32Array, the layout the engines take.
+ * Rays are 6 doubles (origin, direction) per ray in one Float64Array, the layout the engines take: a ray far from
+ * the origin keeps its low bits (an f32 origin at 1.5e5 would be rounded to a multiple of 0.0156).
  */
 import { mulberry32 } from '../core/random';
 import type { Mesh } from '../core/types';
 import { CliError } from './errors';
 
 /** Checks parsed RAYS.json (`[[ox,oy,oz,dx,dy,dz], ...]`) and packs it; errors name the bad ray. */
-export function packRaysJson(fileName: string, doc: unknown): Float32Array {
+export function packRaysJson(fileName: string, doc: unknown): Float64Array {
   if (!Array.isArray(doc)) throw new CliError(`${fileName}: expected a JSON array of rays [[ox,oy,oz,dx,dy,dz], ...]`);
-  const rays = new Float32Array(doc.length * 6);
+  const rays = new Float64Array(doc.length * 6);
   for (let i = 0; i < doc.length; i++) {
     const r: unknown = doc[i];
     if (!Array.isArray(r) || r.length !== 6) {
@@ -18,10 +19,9 @@ export function packRaysJson(fileName: string, doc: unknown): Float32Array {
     }
     for (let k = 0; k < 6; k++) {
       const x: unknown = r[k];
-      if (typeof x !== 'number' || !Number.isFinite(x) || !Number.isFinite(Math.fround(x))) {
-        throw new CliError(
-          `${fileName}: ray ${i} component ${k} is not a finite (float32) number: ${JSON.stringify(x)}`,
-        );
+      // Any finite double is a ray component, also one beyond the f32 range (the cores compute in f64).
+      if (typeof x !== 'number' || !Number.isFinite(x)) {
+        throw new CliError(`${fileName}: ray ${i} component ${k} is not a finite number: ${JSON.stringify(x)}`);
       }
       rays[6 * i + k] = x;
     }
@@ -63,7 +63,7 @@ function centerAndDiagonal(box: Box): { c: number[]; diag: number } {
   return { c, diag };
 }
 
-function normalizeInto(out: Float32Array, at: number, dx: number, dy: number, dz: number): void {
+function normalizeInto(out: Float64Array, at: number, dx: number, dy: number, dz: number): void {
   const len = Math.hypot(dx, dy, dz) || 1;
   out[at] = dx / len;
   out[at + 1] = dy / len;
@@ -74,7 +74,7 @@ function normalizeInto(out: Float32Array, at: number, dx: number, dy: number, dz
  * `count` primary rays of a pinhole camera (60° vertical field of view, square image) placed on an
  * oblique axis so the bounding sphere of `box` fills the view. Directions are unit length.
  */
-export function cameraRays(box: Box, count: number): Float32Array {
+export function cameraRays(box: Box, count: number): Float64Array {
   const { c, diag } = centerAndDiagonal(box);
   const radius = Math.max(diag / 2, 1e-6);
   const fov = Math.PI / 3;
@@ -92,7 +92,7 @@ export function cameraRays(box: Box, count: number): Float32Array {
   const w = Math.max(1, Math.ceil(Math.sqrt(count)));
   const h = Math.max(1, Math.ceil(count / w));
   const half = Math.tan(fov / 2);
-  const rays = new Float32Array(count * 6);
+  const rays = new Float64Array(count * 6);
   for (let i = 0; i < count; i++) {
     const px = i % w;
     const py = (i / w) | 0;
@@ -117,11 +117,11 @@ export function cameraRays(box: Box, count: number): Float32Array {
  * `count` incoherent rays: origins uniform on a sphere of radius = box diagonal around the box
  * centre, each aimed at a uniform random point inside the box. Seeded; directions are unit length.
  */
-export function incoherentRays(box: Box, count: number, seed: number): Float32Array {
+export function incoherentRays(box: Box, count: number, seed: number): Float64Array {
   const { c, diag } = centerAndDiagonal(box);
   const radius = Math.max(diag, 1e-6);
   const rand = seededRandom(seed);
-  const rays = new Float32Array(count * 6);
+  const rays = new Float64Array(count * 6);
   for (let i = 0; i < count; i++) {
     // Uniform direction on the sphere: z uniform in [-1, 1], azimuth uniform (Archimedes).
     const z = 2 * rand() - 1;

@@ -81,7 +81,7 @@ export function threeSahCost(bvh: MeshBVH, triangleCount: number, costTraversal 
 const ray = new Ray(new Vector3(), new Vector3());
 
 /** Closest hits with raycastFirst (double-sided, like our core). outT = distance (= t for unit directions). */
-export function traceThree(bvh: MeshBVH, rays: Float32Array, outT: Float32Array): number {
+export function traceThree(bvh: MeshBVH, rays: Float64Array, outT: Float64Array): number {
   const n = rays.length / 6;
   let hits = 0;
   for (let i = 0; i < n; i++) {

@@ -11,7 +11,7 @@ import { packRaysJson } from './rays';
 
 const MAX_TEXT_LINES = 50;
 
-async function readRays(path: string): Promise<Float32Array> {
+async function readRays(path: string): Promise<Float64Array> {
   let text: string;
   try {
     text = await readFile(path, 'utf8');
@@ -68,7 +68,8 @@ export async function traceCommand(argv: string[], io: Output): Promise<void> {
     });
     hits = Array.from(outHit, (h) => h === 1);
   } else {
-    const outT = new Float32Array(n);
+    // f64: the JSON prints t as the double the core computed.
+    const outT = new Float64Array(n);
     const outPrim = new Int32Array(n);
     ms = timeMs(() => {
       hitCount = engine.traceClosest(tree, rays, outT, outPrim, options);

@@ -69,7 +69,7 @@ export function createTsEngine(): Engine & { refit(tree: EngineTree): RefitResul
     prepare(tree: EngineTree): void {
       // One batch ray lays out the tree's child-pair entries and leaf-order triangles (cached per tree).
       const t = asTsTree(tree);
-      traceClosestBatch(t.bvh, t.mesh, prepareRay, new Float32Array(1), new Int32Array(1));
+      traceClosestBatch(t.bvh, t.mesh, prepareRay, new Float64Array(1), new Int32Array(1));
     },
     refit(tree: EngineTree): RefitResult {
       const t = asTsTree(tree);
@@ -79,4 +79,4 @@ export function createTsEngine(): Engine & { refit(tree: EngineTree): RefitResul
   };
 }
 
-const prepareRay = new Float32Array([0, 0, 0, 0, 0, 1]);
+const prepareRay = new Float64Array([0, 0, 0, 0, 0, 1]);

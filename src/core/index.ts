@@ -15,7 +15,7 @@
  * Queries (results always report INPUT-order triangle indices; ties at equal t go to the lowest index)
  *   closestHit(bvh, mesh, ray, hit, options?): boolean   fills hit {t, prim, u, v}; prim -1, t Infinity on a miss
  *   anyHit(bvh, mesh, ray, options?): boolean
- *   traceClosestBatch(bvh, mesh, rays, outT, outPrim, options?): number   6 floats per ray, tMin 0, tMax Infinity
+ *   traceClosestBatch(bvh, mesh, rays, outT, outPrim, options?): number   6 doubles per ray (Float64Array), f64 t, tMin 0, tMax Infinity
  *   options.triangle 'watertight' (default, Woop et al. 2013) | 'moller'; options.counters are ADDED to.
  *   A NaN or infinite ray component, a zero direction or tMin > tMax is a miss. Hits have finite t in
  *   [tMin, tMax]; zero-area triangles never hit.

@@ -7,7 +7,7 @@
  * out-of-memory error path is then testable with a small cap.
  */
 
-/** A closest-hit batch kernel: rays in (6 f32 each), t and triangle index out, all by pointer. */
+/** A closest-hit batch kernel: rays in (6 f64 each), t (f64) and triangle index out, all by pointer. */
 type ClosestKernel = (
   nodes: number,
   nodeCount: number,

@@ -10,7 +10,7 @@
  *               on first trace) | then, added on first use: traversal entries (node map 4 B/node + 64 B per
  *               inner node, assembly/aux.ts) and leaf-order vertex indices for refit (12 B/tri)
  *   transient:  build scratch (records 32 B/tri, work stack 16 B/tri, median keys 8 B/tri, bins + side stack)
- *               or a ray chunk (rays 24 B, outT 4 B, outPrim 4 B per ray) and the traversal stack.
+ *               or a ray chunk (rays 48 B = 6 f64, outT 8 B f64, outPrim 4 B per ray) and the traversal stack.
  * The scene stays resident: tracing the tree that was last built, traced or refitted uploads nothing.
  * That cache is keyed on object identity (the BVH, its buffer, the mesh arrays); after changing a tree or
  * mesh in place outside this core, call invalidate().
@@ -129,7 +129,9 @@ export interface WasmTraceOptions {
   tMax?: number;
 }
 
-/** Rays per WASM call: bounds the transient memory of a batch (24 + 8 B per ray) whatever the batch size. */
+/** Bytes per batch ray in linear memory: origin and direction as 6 f64 (never rounded to f32). */
+const RAY_BYTES = 48;
+/** Rays per WASM call: bounds the transient memory of a batch (48 + 12 B per ray) whatever the batch size. */
 const RAY_CHUNK = 1 << 16;
 const MIB = 1024 * 1024;
 
@@ -140,7 +142,7 @@ const align16 = (x: number): number => (x + 15) & ~15;
  * absolute floor). Such rays walk nearly the same nodes one after another, which stay in cache, so the batch walks
  * one ray at a time; otherwise it keeps several rays in flight to overlap their cache misses.
  */
-export function coherentBatch(rays: Float32Array, count: number): boolean {
+export function coherentBatch(rays: Float64Array, count: number): boolean {
   if (count < 2) return true;
   const samples = Math.min(64, count - 1);
   let coherent = 0;
@@ -328,7 +330,7 @@ export class WasmCore {
    * Whether a batch walks with several rays in flight: uncounted, on a tree with four-wide entries, and incoherent
    * rays unless interleaveRays says otherwise. Reserves the slots' stacks at stackPtr when it does.
    */
-  private inFlight(s: Scene, counted: boolean, rays: Float32Array, count: number, stackPtr: number): boolean {
+  private inFlight(s: Scene, counted: boolean, rays: Float64Array, count: number, stackPtr: number): boolean {
     if (counted || s.wideCount === 0 || !this.usesWide()) return false;
     const on = this.interleaveRays === 'auto' ? !coherentBatch(rays, count) : this.interleaveRays;
     if (on) this.reserve(stackPtr + this.ex.interleavedStackBytes(s.maxDepth));
@@ -404,6 +406,9 @@ export class WasmCore {
 
   private f32(ptr: number, len: number): Float32Array {
     return new Float32Array(this.memory.buffer, ptr, len);
+  }
+  private f64(ptr: number, len: number): Float64Array {
+    return new Float64Array(this.memory.buffer, ptr, len);
   }
   private u32(ptr: number, len: number): Uint32Array {
     return new Uint32Array(this.memory.buffer, ptr, len);
@@ -634,14 +639,14 @@ export class WasmCore {
   }
 
   /**
-   * Closest hits of a batch: rays = 6 f32 per ray (origin, direction). outT gets the distance (Infinity on a
-   * miss), outPrim the input triangle index (-1 on a miss). Returns the number of hits.
+   * Closest hits of a batch: rays = 6 f64 per ray (origin, direction), as traceClosestBatch of the TS core. outT gets
+   * the f64 distance (Infinity on a miss), outPrim the input triangle index (-1 on a miss). Returns the number of hits.
    */
   traceClosest(
     bvh: BVH,
     mesh: Mesh,
-    rays: Float32Array,
-    outT: Float32Array,
+    rays: Float64Array,
+    outT: Float64Array,
     outPrim: Int32Array,
     options?: WasmTraceOptions,
   ): number {
@@ -655,8 +660,8 @@ export class WasmCore {
     const tMax = options?.tMax ?? Infinity;
     const chunk = Math.min(RAY_CHUNK, Math.max(count, 1));
     const raysPtr = s.end;
-    const tPtr = align16(raysPtr + chunk * 24);
-    const primPtr = align16(tPtr + chunk * 4);
+    const tPtr = align16(raysPtr + chunk * RAY_BYTES);
+    const primPtr = align16(tPtr + chunk * 8);
     const stackPtr = align16(primPtr + chunk * 4);
     this.reserve(stackPtr + batchStackBytes(s.maxDepth));
     const counters = options?.counters ?? null;
@@ -668,10 +673,10 @@ export class WasmCore {
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
-      this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
+      this.f64(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
       if (interleaved) this.traceInFlight(s, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale, 0);
       else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, tPtr, primPtr, stackPtr, test, tMin, tMax, scale);
-      outT.set(this.f32(tPtr, m), r0);
+      outT.set(this.f64(tPtr, m), r0);
       const p = new Int32Array(this.memory.buffer, primPtr, m);
       outPrim.set(p, r0);
       for (let i = 0; i < m; i++) if (p[i] >= 0) hits++;
@@ -687,7 +692,7 @@ export class WasmCore {
   }
 
   /** Any hit within [tMin, tMax] per ray: outHit[r] = 1 or 0. Returns the number of rays that hit. */
-  traceAny(bvh: BVH, mesh: Mesh, rays: Float32Array, outHit: Uint8Array, options?: WasmTraceOptions): number {
+  traceAny(bvh: BVH, mesh: Mesh, rays: Float64Array, outHit: Uint8Array, options?: WasmTraceOptions): number {
     const count = (rays.length / 6) | 0;
     if (outHit.length < count) throw new RangeError(`output array holds fewer than ${count} rays`);
     const s = this.useScene(bvh, mesh);
@@ -697,7 +702,7 @@ export class WasmCore {
     const tMax = options?.tMax ?? Infinity;
     const chunk = Math.min(RAY_CHUNK, Math.max(count, 1));
     const raysPtr = s.end;
-    const hitPtr = align16(raysPtr + chunk * 24);
+    const hitPtr = align16(raysPtr + chunk * RAY_BYTES);
     const stackPtr = align16(hitPtr + chunk);
     this.reserve(stackPtr + batchStackBytes(s.maxDepth));
     const counters = options?.counters ?? null;
@@ -709,7 +714,7 @@ export class WasmCore {
     let hits = 0;
     for (let r0 = 0; r0 < count; r0 += chunk) {
       const m = Math.min(chunk, count - r0);
-      this.f32(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
+      this.f64(raysPtr, m * 6).set(rays.subarray(r0 * 6, (r0 + m) * 6));
       if (interleaved) this.traceInFlight(s, raysPtr, m, hitPtr, 0, stackPtr, test, tMin, tMax, scale, 1);
       else kernel(s.nodes, s.nodeCount, s.prims, s.tri, raysPtr, m, hitPtr, stackPtr, test, tMin, tMax, scale);
       const h = new Uint8Array(this.memory.buffer, hitPtr, m);

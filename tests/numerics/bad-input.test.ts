@@ -134,17 +134,17 @@ describe('bad-input/rays', () => {
   for (const cfg of CONFIGS)
     it(`bad-input/batch with NaN, zero and infinite rays/${cfg.name}`, () => {
       const bvh = treeFor(mesh, cfg.strategy);
-      const rays = Float32Array.from([
+      const rays = Float64Array.from([
         ...[0.25, 0.25, -1, NaN, 0, 1],
         ...[0.25, 0.25, -1, 0, 0, 0],
         ...[0.25, 0.25, -1, 0, 0, Infinity],
         ...[0.25, 0.25, -1, 0, 0, 1], // the one good ray: hits triangle 0 at t = 1
       ]);
-      const outT = new Float32Array(4);
+      const outT = new Float64Array(4);
       const outPrim = new Int32Array(4);
       expect(traceClosestBatch(bvh, mesh, rays, outT, outPrim, cfg)).toBe(1);
       expect(Array.from(outPrim)).toEqual([-1, -1, -1, 0]);
       expect(Array.from(outT)).toEqual([Infinity, Infinity, Infinity, 1]);
-      expect(() => traceClosestBatch(bvh, mesh, rays, new Float32Array(3), outPrim, cfg)).toThrow(RangeError);
+      expect(() => traceClosestBatch(bvh, mesh, rays, new Float64Array(3), outPrim, cfg)).toThrow(RangeError);
     });
 });

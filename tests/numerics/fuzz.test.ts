@@ -94,7 +94,7 @@ describe('fuzz', () => {
             const bvh = buildBVH(mesh, { strategy: cfg.strategy, maxLeafSize: leaf });
             const hit = newHit();
             const rays = rs.map((r) => rayFor(r, s));
-            const flat = new Float32Array(rays.length * 6);
+            const flat = new Float64Array(rays.length * 6);
             for (let i = 0; i < rays.length; i++) {
               const r = rays[i];
               const counters = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
@@ -105,8 +105,8 @@ describe('fuzz', () => {
               expect(counters.nodesVisited).toBeLessThanOrEqual(countPiercedNodes(bvh.f32, bvh.nodeCount, r));
               flat.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], i * 6);
             }
-            // The batch API on the same rays rounded to f32 agrees with closestHit on those rounded rays.
-            const outT = new Float32Array(rays.length);
+            // The batch API on the same f64 rays agrees with closestHit, t bit for bit.
+            const outT = new Float64Array(rays.length);
             const outPrim = new Int32Array(rays.length);
             traceClosestBatch(bvh, mesh, flat, outT, outPrim, cfg);
             for (let i = 0; i < rays.length; i++) {
@@ -119,6 +119,7 @@ describe('fuzz', () => {
                 cfg,
               );
               expect(outPrim[i]).toBe(ok ? hit.prim : -1);
+              expect(outT[i]).toBe(ok ? hit.t : Infinity);
             }
           },
         ),

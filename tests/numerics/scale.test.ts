@@ -57,7 +57,7 @@ const scenes: ScaledScene[] = [
   scaled('cube r=1000 translated to 1e7', cube, 1000, [-1e7, 1e7, 5e6], [0.1, -0.2, 0.3]),
 ];
 
-const cache = new Map<string, { rays: RefRay[]; summaries: ReturnType<typeof prepareJudge>[]; flat: Float32Array }>();
+const cache = new Map<string, { rays: RefRay[]; summaries: ReturnType<typeof prepareJudge>[]; flat: Float64Array }>();
 function randomRaysOf(scene: ScaledScene) {
   let c = cache.get(scene.name);
   if (!c) {
@@ -87,16 +87,17 @@ describe('scale', () => {
         // The ray set is not vacuous: most rays aim at a triangle.
         expect(hits).toBeGreaterThan(rays.length / 2);
       });
-      it(`scale/${scene.name}/batch (f32 rays) agrees with closestHit/${cfg.name}`, () => {
+      it(`scale/${scene.name}/batch agrees with closestHit/${cfg.name}`, () => {
         const { rays, flat } = randomRaysOf(scene);
         const bvh = treeFor(scene.mesh, cfg.strategy);
-        const outT = new Float32Array(rays.length);
+        const outT = new Float64Array(rays.length);
         const outPrim = new Int32Array(rays.length);
         traceClosestBatch(bvh, scene.mesh, flat, outT, outPrim, { triangle: cfg.triangle });
         const hit = newHit();
         for (let i = 0; i < rays.length; i++) {
           const ok = closestHit(bvh, scene.mesh, rays[i], hit, { triangle: cfg.triangle });
           expect(outPrim[i]).toBe(ok ? hit.prim : -1);
+          expect(outT[i]).toBe(ok ? hit.t : Infinity);
         }
       });
       it(`scale/${scene.name}/edge and vertex rays from inside/${cfg.name}`, () => {
@@ -138,18 +139,18 @@ describe('scale: WASM batch kernels', () => {
       it(`scale/${scene.name}/WASM batch equals the TS batch/${cfg.name}`, () => {
         const { flat: random } = randomRays(scene.mesh, 300, 22);
         const edge = scene.inside.flatMap((o) => edgeAndVertexRays(scene.mesh, o, [0.5, 1 / 3]));
-        const flat = new Float32Array(random.length + 6 * edge.length);
+        const flat = new Float64Array(random.length + 6 * edge.length);
         flat.set(random);
         edge.forEach((r, i) => flat.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], random.length + 6 * i));
         const n = flat.length / 6;
         const bvh = treeFor(scene.mesh, cfg.strategy);
-        const refT = new Float32Array(n);
+        const refT = new Float64Array(n);
         const refP = new Int32Array(n);
         traceClosestBatch(bvh, scene.mesh, flat, refT, refP, { triangle: cfg.triangle });
         expect(refP.filter((p) => p >= 0).length).toBeGreaterThan(n / 2);
         for (const interleave of [false, true]) {
           core.interleaveRays = interleave;
-          const t = new Float32Array(n);
+          const t = new Float64Array(n);
           const p = new Int32Array(n);
           const h = new Uint8Array(n);
           core.traceClosest(bvh, scene.mesh, flat, t, p, { triangle: cfg.triangle });

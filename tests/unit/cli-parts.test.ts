@@ -44,6 +44,12 @@ describe('parseArgs', () => {
 describe('RAYS.json', () => {
   it('packs valid rays and names the first bad one', () => {
     expect(Array.from(packRaysJson('r.json', [[1, 2, 3, 0, 0, -2]]))).toEqual([1, 2, 3, 0, 0, -2]);
+    // Doubles stay doubles: an origin that is no f32 value, and finite components beyond the f32 range, are kept.
+    const far = [150000.01, -250000.02, 1e39, 1e-50, 0, -1e300];
+    const packed = packRaysJson('r.json', [far]);
+    expect(packed).toBeInstanceOf(Float64Array);
+    expect(Array.from(packed)).toEqual(far);
+    expect(Math.fround(150000.01)).not.toBe(150000.01);
     const cases: [unknown, RegExp][] = [
       [{ rays: [] }, /expected a JSON array/],
       [
@@ -54,7 +60,14 @@ describe('RAYS.json', () => {
         /ray 1 must be an array of 6 numbers/,
       ],
       [[[0, 0, 0, 1, 0, null]], /ray 0 component 5 is not a finite/],
-      [[[0, 0, 1e39, 1, 0, 0]], /ray 0 component 2 is not a finite \(float32\)/],
+      [[[0, 0, 0, 1, 0, 1e999]], /ray 0 component 5 is not a finite number: null/],
+      [
+        [
+          [0, 0, 0, 1, 0, 0],
+          [0, 0, 0, 1, 'x', 0],
+        ],
+        /ray 1 component 4 is not a finite number: "x"/,
+      ],
       [
         [
           [0, 0, 0, 1, 0, 0],
@@ -118,8 +131,8 @@ describe('benchmark rays', () => {
   });
 
   it('countDisagreements: hit vs miss and t beyond 1e-4 relative count, equal and close t do not', () => {
-    const a = new Float32Array([1, Infinity, 2, 10, 5, Infinity]);
-    const b = new Float32Array([1, Infinity, Infinity, 10.0005, 5.01, 3]);
+    const a = new Float64Array([1, Infinity, 2, 10, 5, Infinity]);
+    const b = new Float64Array([1, Infinity, Infinity, 10.0005, 5.01, 3]);
     expect(countDisagreements(a, b)).toBe(3);
   });
 });

@@ -73,7 +73,7 @@ describe('node format', () => {
       expect(h).toEqual({ t: Infinity, prim: -1, u: 0, v: 0 });
       expect(anyHit(empty, none, ray)).toBe(false);
       expect(
-        traceClosestBatch(empty, none, new Float32Array([0, 0, 1, 0, 0, -1]), new Float32Array(1), new Int32Array(1)),
+        traceClosestBatch(empty, none, new Float64Array([0, 0, 1, 0, 0, -1]), new Float64Array(1), new Int32Array(1)),
       ).toBe(0);
       expect(refit(empty, none)).toEqual({ sahCost: 0, buildSahCost: 0, qualityRatio: 1 });
       const one = buildBVH({ positions: new Float32Array(A), indices: null }, { strategy });

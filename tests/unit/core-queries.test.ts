@@ -123,9 +123,9 @@ describe('closest hit and any hit equal brute force', () => {
     fc.assert(
       fc.property(caseArb, ({ mesh, rays }) => {
         const bvh = buildBVH(mesh, { strategy: 'sah-binned' });
-        const buf = new Float32Array(rays.length * 6);
+        const buf = new Float64Array(rays.length * 6);
         rays.forEach((r, i) => buf.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], 6 * i));
-        const outT = new Float32Array(rays.length);
+        const outT = new Float64Array(rays.length);
         const outPrim = new Int32Array(rays.length);
         const hits = traceClosestBatch(bvh, mesh, buf, outT, outPrim);
         let expected = 0;
@@ -144,7 +144,7 @@ describe('closest hit and any hit equal brute force', () => {
           };
           bruteForceClosestHit(mesh, ray, g);
           expect(outPrim[i]).toBe(g.prim);
-          expect(outT[i]).toBe(g.prim >= 0 ? Math.fround(g.t) : Infinity);
+          expect(outT[i]).toBe(g.prim >= 0 ? g.t : Infinity);
           if (g.prim >= 0) expected++;
         });
         expect(hits).toBe(expected);
@@ -288,8 +288,8 @@ describe('robustness', () => {
         expect(anyHit(bvh, mesh, ray)).toBe(false);
         expect(bruteForceClosestHit(mesh, ray, h)).toBe(false);
       }
-      const rays = new Float32Array([NaN, 0, 0, 0, 0, -1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0, -1]);
-      const outT = new Float32Array(3);
+      const rays = new Float64Array([NaN, 0, 0, 0, 0, -1, 1, 1, 1, 0, 0, 0, 1, 1, 1, 0, 0, -1]);
+      const outT = new Float64Array(3);
       const outPrim = new Int32Array(3);
       expect(traceClosestBatch(bvh, mesh, rays, outT, outPrim)).toBe(1);
       expect(Array.from(outPrim.slice(0, 2))).toEqual([-1, -1]);

@@ -29,7 +29,7 @@ beforeAll(async () => {
 describe('WASM engine', () => {
   it('answers like the TS engine (build, metrics, closest and any hits)', () => {
     const ts = createTsEngine();
-    const rays = new Float32Array(6 * 64);
+    const rays = new Float64Array(6 * 64);
     for (let i = 0; i < 64; i++) rays.set([-0.2 + i * 0.006, 0.1, 1, 0, 0, -1], 6 * i);
     for (const strategy of ['median', 'sah-binned', 'sah-sweep', 'lbvh'] as const) {
       const wt = engine.build(bunnyMesh, { strategy });
@@ -37,7 +37,7 @@ describe('WASM engine', () => {
       expect(wt.strategy).toBe(strategy);
       expect(engine.metrics(wt)).toEqual(ts.metrics(tt));
       const opts = { triangle: 'watertight' as const, counters: null };
-      const [t1, p1, t2, p2] = [new Float32Array(64), new Int32Array(64), new Float32Array(64), new Int32Array(64)];
+      const [t1, p1, t2, p2] = [new Float64Array(64), new Int32Array(64), new Float64Array(64), new Int32Array(64)];
       const hits = engine.traceClosest(wt, rays, t1, p1, opts);
       expect(hits).toBe(ts.traceClosest(tt, rays, t2, p2, opts));
       expect(hits).toBeGreaterThan(10);
@@ -57,10 +57,10 @@ describe('WASM engine', () => {
     const r = engine.refit(tree);
     // A pure translation keeps the tree as good as built (up to f32 rounding of the moved coordinates).
     expect(r.qualityRatio).toBeCloseTo(1, 5);
-    const t = new Float32Array(1);
+    const t = new Float64Array(1);
     const p = new Int32Array(1);
     // A ray that hits the moved bunny only.
-    const rays = new Float32Array([-0.02, 10.11, 1, 0, 0, -1]);
+    const rays = new Float64Array([-0.02, 10.11, 1, 0, 0, -1]);
     expect(engine.traceClosest(tree, rays, t, p, { triangle: 'watertight', counters: null })).toBe(1);
   });
 
@@ -78,9 +78,9 @@ describe('WASM memory limits', () => {
     const small = strip(1000);
     const tree = core.build(small, { strategy: 'sah-binned' });
     expect(tree.nodeCount).toBeGreaterThan(0);
-    const t = new Float32Array(1);
+    const t = new Float64Array(1);
     const p = new Int32Array(1);
-    expect(core.traceClosest(tree, small, new Float32Array([10.25, 0.25, 5, 0, 0, -1]), t, p)).toBe(1);
+    expect(core.traceClosest(tree, small, new Float64Array([10.25, 0.25, 5, 0, 0, -1]), t, p)).toBe(1);
     expect(p[0]).toBe(10);
   });
 

@@ -47,12 +47,13 @@ function expectSameTree(ts: BVH, wasm: BVH): void {
   expect(wasm.buildSahCost).toBe(ts.buildSahCost);
 }
 
-const tBits = (a: Float32Array): number[] => Array.from(new Uint32Array(a.buffer, a.byteOffset, a.length));
+/** The bit patterns of f64 distances (so -0 / +0 and NaN payloads would show). */
+const tBits = (a: Float64Array): bigint[] => Array.from(new BigUint64Array(a.buffer, a.byteOffset, a.length));
 
 /** Closest hits through both cores on both trees; every combination must agree bit for bit. */
-function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float32Array, triangle: TriangleTest): void {
+function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float64Array, triangle: TriangleTest): void {
   const n = rays.length / 6;
-  const refT = new Float32Array(n);
+  const refT = new Float64Array(n);
   const refP = new Int32Array(n);
   const tsCounters = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
   traceClosestBatch(tsTree, mesh, rays, refT, refP, { triangle, counters: tsCounters });
@@ -62,7 +63,7 @@ function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float32Arr
     ['wasm tree, ts trace', wasmTree, 'ts'],
   ];
   for (const [label, tree, by] of combos) {
-    const t = new Float32Array(n);
+    const t = new Float64Array(n);
     const p = new Int32Array(n);
     const counters = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
     if (by === 'wasm') core.traceClosest(tree, mesh, rays, t, p, { triangle, counters });
@@ -78,7 +79,7 @@ function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float32Arr
     core.interleaveRays = interleave;
     try {
       for (const tree of [wasmTree, tsTree]) {
-        const t = new Float32Array(n);
+        const t = new Float64Array(n);
         const p = new Int32Array(n);
         const label = `four-wide walk, interleaved ${interleave}`;
         core.traceClosest(tree, mesh, rays, t, p, { triangle });
@@ -112,7 +113,7 @@ function expectSameHits(mesh: Mesh, tsTree: BVH, wasmTree: BVH, rays: Float32Arr
 }
 
 /** Deterministic pseudo-random rays through the box of a mesh (LCG, so failures reproduce). */
-function raysThrough(mesh: Mesh, n: number, seed: number): Float32Array {
+function raysThrough(mesh: Mesh, n: number, seed: number): Float64Array {
   const p = mesh.positions;
   const lo = [Infinity, Infinity, Infinity];
   const hi = [-Infinity, -Infinity, -Infinity];
@@ -122,7 +123,7 @@ function raysThrough(mesh: Mesh, n: number, seed: number): Float32Array {
   }
   let s = seed >>> 0 || 1;
   const rnd = (): number => (s = (Math.imul(s, 1664525) + 1013904223) >>> 0) / 2 ** 32;
-  const rays = new Float32Array(6 * n);
+  const rays = new Float64Array(6 * n);
   for (let i = 0; i < n; i++) {
     const o = [0, 1, 2].map((k) => lo[k] + (rnd() * 3 - 1) * (hi[k] - lo[k] || 1));
     const target = [0, 1, 2].map((k) => lo[k] + rnd() * (hi[k] - lo[k]));
@@ -203,7 +204,7 @@ describe('WASM core: identical trees on the bunny', () => {
     const tsTree = buildBVH(moved, { strategy: 'sah-binned' });
     const wasmTree = core.build(moved, { strategy: 'sah-binned' });
     const n = 400;
-    const t = new Float32Array(n);
+    const t = new Float64Array(n);
     const p = new Int32Array(n);
     const counters = () => ({ boxTests: 0, triangleTests: 0, nodesVisited: 0 });
     // A counted and an uncounted batch on this tree only (another tree would take its place in WASM memory): its
@@ -218,7 +219,7 @@ describe('WASM core: identical trees on the bunny', () => {
     }
     expect(core.refit(wasmTree, moved)).toEqual(refit(tsTree, moved));
     const rays = raysThrough(moved, n, 6);
-    const refT = new Float32Array(n);
+    const refT = new Float64Array(n);
     const refP = new Int32Array(n);
     const refC = counters();
     traceClosestBatch(tsTree, moved, rays, refT, refP, { counters: refC });
@@ -262,9 +263,10 @@ const meshArb: fc.Arbitrary<Mesh> = fc
     };
   });
 
+// Ray components are any doubles (the batch layout is f64: most are no f32 value), vertices f32 values.
 const rayComp = fc.oneof(
   { weight: 1, arbitrary: fc.constantFrom(0, -0) },
-  { weight: 3, arbitrary: fc.double({ min: -12, max: 12, noNaN: true }).map((x) => Math.fround(x)) },
+  { weight: 3, arbitrary: fc.double({ min: -12, max: 12, noNaN: true }) },
   { weight: 1, arbitrary: fc.integer({ min: -4, max: 4 }).map((k) => k / 2) },
 );
 const raysArb = fc.array(fc.tuple(rayComp, rayComp, rayComp, rayComp, rayComp, rayComp), {
@@ -298,7 +300,7 @@ describe('WASM core: property-based parity with the TS core', () => {
         raysArb,
         fc.constantFrom<TriangleTest>('watertight', 'moller'),
         (mesh, opts, r, test) => {
-          const rays = new Float32Array(r.flat());
+          const rays = new Float64Array(r.flat());
           const tsTree = buildBVH(mesh, opts);
           const wasmTree = core.build(mesh, opts);
           expectSameHits(mesh, tsTree, wasmTree, rays, test);
@@ -334,9 +336,9 @@ describe('WASM core: edge cases', () => {
     const empty: Mesh = { positions: new Float32Array(0), indices: new Uint32Array(0) };
     const tree = core.build(empty, { strategy: 'sah-binned' });
     expect(tree.nodeCount).toBe(0);
-    const t = new Float32Array(1);
+    const t = new Float64Array(1);
     const p = new Int32Array(1);
-    expect(core.traceClosest(tree, empty, new Float32Array([0, 0, 0, 1, 0, 0]), t, p)).toBe(0);
+    expect(core.traceClosest(tree, empty, new Float64Array([0, 0, 0, 1, 0, 0]), t, p)).toBe(0);
     expect(p[0]).toBe(-1);
     expect(t[0]).toBe(Infinity);
   });
@@ -346,12 +348,12 @@ describe('WASM core: edge cases', () => {
     const depth = tsTree.maxDepth;
     const bare: BVH = { ...tsTree, maxDepth: undefined, leafTriangles: undefined };
     const rays = raysThrough(bunnyMesh, 300, 9);
-    const refT = new Float32Array(300);
+    const refT = new Float64Array(300);
     const refP = new Int32Array(300);
     traceClosestBatch(tsTree, bunnyMesh, rays, refT, refP);
     for (const interleave of [false, true]) {
       core.interleaveRays = interleave;
-      const t = new Float32Array(300);
+      const t = new Float64Array(300);
       const p = new Int32Array(300);
       core.traceClosest(bare, bunnyMesh, rays, t, p);
       core.interleaveRays = 'auto';
@@ -390,11 +392,11 @@ describe('coherentBatch (picks one ray at a time or several in flight)', () => {
   });
   it('parallel rays from scattered origins are not (their nodes differ)', () => {
     const n = 1000;
-    const rays = new Float32Array(6 * n);
+    const rays = new Float64Array(6 * n);
     for (let i = 0; i < n; i++) rays.set([Math.sin(i) * 5, Math.cos(i * 1.3) * 5, 10, 0, 0, -1], 6 * i);
     expect(coherentBatch(rays, n)).toBe(false);
   });
   it('a single ray counts as coherent', () => {
-    expect(coherentBatch(new Float32Array([0, 0, 0, 1, 0, 0]), 1)).toBe(true);
+    expect(coherentBatch(new Float64Array([0, 0, 0, 1, 0, 0]), 1)).toBe(true);
   });
 });

@@ -403,14 +403,16 @@ export function anyHit(bvh: BVH, mesh: Mesh, ray: Ray, options?: QueryOptions): 
 }
 
 /**
- * Closest hits of many rays: `rays` holds 6 floats per ray (origin, direction), tMin 0, tMax Infinity.
- * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
+ * Closest hits of many rays: `rays` holds 6 doubles per ray (origin, direction), tMin 0, tMax Infinity. Doubles,
+ * not f32: an f32 origin far from the scene's origin loses its low bits before any arithmetic runs (the f32
+ * spacing at 1.5e5 is 0.0156), so a batch ray answers exactly as closestHit answers the same ray.
+ * Writes outT (the f64 distance, Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
  */
 export function traceClosestBatch(
   bvh: BVH,
   mesh: Mesh,
-  rays: Float32Array,
-  outT: Float32Array,
+  rays: Float64Array,
+  outT: Float64Array,
   outPrim: Int32Array,
   options?: QueryOptions,
 ): number {
@@ -420,8 +422,8 @@ export function traceClosestBatch(
 function traceBatch(
   bvh: BVH,
   mesh: Mesh,
-  rays: Float32Array,
-  outT: Float32Array,
+  rays: Float64Array,
+  outT: Float64Array,
   outPrim: Int32Array,
   options: QueryOptions | undefined,
   pairs: ChildPairs,

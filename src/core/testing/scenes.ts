@@ -322,15 +322,15 @@ export function meshBounds(mesh: Mesh): number[] {
 /**
  * Random rays for a mesh: each aims from a random point on a sphere around the mesh at a random point
  * inside triangle `prim` (so most of them hit something), or, for a fraction `missFraction`, at a random
- * point of the bounding box's surroundings. Returned as a flat Float32Array of (ox, oy, oz, dx, dy, dz)
- * per ray, already f32 (the batch API's format), with the same values as f64 RefRays.
+ * point of the bounding box's surroundings. Returned as a flat Float64Array of (ox, oy, oz, dx, dy, dz)
+ * per ray (the batch API's format) and as RefRays with the same values.
  */
 export function randomRays(
   mesh: Mesh,
   count: number,
   seed = 7,
   missFraction = 0.2,
-): { flat: Float32Array; rays: RefRay[] } {
+): { flat: Float64Array; rays: RefRay[] } {
   const rng = makeRng(seed);
   const b = meshBounds(mesh);
   const cx = (b[0] + b[3]) / 2,
@@ -339,7 +339,7 @@ export function randomRays(
   const radius = Math.max(Math.hypot(b[3] - b[0], b[4] - b[1], b[5] - b[2]), 1e-30);
   const p = mesh.positions;
   const nTri = mesh.indices ? mesh.indices.length / 3 : p.length / 9;
-  const flat = new Float32Array(count * 6);
+  const flat = new Float64Array(count * 6);
   const rays: RefRay[] = [];
   for (let r = 0; r < count; r++) {
     // Origin on a sphere of one scene diagonal around the centre.

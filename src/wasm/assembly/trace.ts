@@ -1,6 +1,7 @@
 // Batch ray queries (closest hit, any hit) over a BVH in the shared node format (src/core/format.ts).
-// Rays come in as 6 f32 per ray (origin, direction) in linear memory; hits go out through outT/outPrim
-// (closest) or outHit (any): one call per batch, no per-ray JS call. The exact per-ray queries of the page
+// Rays come in as 6 f64 per ray (origin, direction) in linear memory, never rounded to f32 (far from the origin an
+// f32 origin loses its low bits: 0.0156 at 1.5e5); hits go out through outT (f64 distance) / outPrim (closest) or
+// outHit (any): one call per batch, no per-ray JS call. The exact per-ray queries of the page
 // (f64 rays, barycentrics and per-ray counters, heatmaps) are in rays.ts, on the same traversal loops.
 //
 // Robustness (same rules as the TypeScript core):
@@ -107,15 +108,18 @@ function comp(x: f64, y: f64, z: f64, k: i32): f64 {
   return k == 0 ? x : k == 1 ? y : z;
 }
 
-/** Batch rays: loads ray r (6 f32: origin, direction) and prepares it (see prepareRay). */
+/** Bytes per batch ray: origin and direction as 6 f64. */
+const RAY_BYTES: usize = 48;
+
+/** Batch rays: loads ray r (6 f64: origin, direction) and prepares it (see prepareRay). */
 function setupRay(rays: usize, r: u32, tMin: f64, tMax: f64): bool {
-  const p = rays + <usize>r * 24;
-  ox = <f64>load<f32>(p);
-  oy = <f64>load<f32>(p, 4);
-  oz = <f64>load<f32>(p, 8);
-  dx = <f64>load<f32>(p, 12);
-  dy = <f64>load<f32>(p, 16);
-  dz = <f64>load<f32>(p, 20);
+  const p = rays + <usize>r * RAY_BYTES;
+  ox = load<f64>(p);
+  oy = load<f64>(p, 8);
+  oz = load<f64>(p, 16);
+  dx = load<f64>(p, 24);
+  dy = load<f64>(p, 32);
+  dz = load<f64>(p, 40);
   return prepareLoaded(tMin, tMax);
 }
 
@@ -808,10 +812,13 @@ function f32Up(x: f64): f32 {
  * the range where that test is provably looser than the f64 one (the ray then takes the binary f64 walk).
  *
  * Why the f32 test enters every box the f64 test enters, so the same triangles meet the same f64 triangle test and
- * the answer is unchanged: with S = |origin|max + scene magnitude, every distance along an axis is at most ~S; the
- * f32 rounding of the padded origin, of the subtraction and of the product (and of the inverse) moves a slab
- * distance by at most ~4 * 2^-24 * S * |inv|, while the padding of 2^-20 S moves it outward by 2^-20 S |inv| (the f64
- * test's own padding and error are below 2^-39 S |inv|). So near distances come out lower and far distances higher
+ * the answer is unchanged: with S = |origin|max + scene magnitude, taken from the f64 ray as given (its origin is
+ * never rounded to f32 before this point), every distance along an axis is at most ~S |inv|; the f32 rounding of
+ * the padded origin (at most 2^-24 S: relative to the origin's magnitude, whatever its low bits), of the
+ * subtraction and of the product (and of the inverse) moves a slab distance by at most ~4 * 2^-24 * S * |inv|,
+ * while the padding of 2^-20 S = 16 * 2^-24 S moves it outward by 2^-20 S |inv| (the f64 test's own padding and
+ * error are below 2^-39 S |inv|). Only the box test is f32: each triangle test and each reported t uses the f64
+ * origin and direction (ox..dz), so a ray far from the scene's origin loses nothing there. So near distances come out lower and far distances higher
  * than the f64 test's, with a margin of about 2^-21 relative that also covers rounding the far scale, tMin (rounded
  * down) and the limit (rounded up). The margin argument needs the values to stay normal f32: S in [2^-100, 2^100]
  * and S |inv| in [2^-100, 2^100] on every axis with a finite inverse (an infinite one, a zero direction component,
@@ -1092,18 +1099,18 @@ function closestBatch(
 ): void {
   deferBoxConstants = !counting && wideBase != 0;
   for (let r: u32 = 0; r < rayCount; r++) {
-    let t: f32 = Infinity;
+    let t: f64 = Infinity;
     let prim: i32 = -1;
     if (setupRay(rays, r, tMin, tMax)) {
       if (!counting && wideBase != 0) traverseWide(nodes, nodeCount, prims, tri, stack, test, tMax, false);
       else if (auxBase != 0) traverseAux(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
       else traverse(nodes, nodeCount, prims, tri, stack, test, tMax, false, counting);
       if (resK >= 0) {
-        t = <f32>resT;
+        t = resT;
         prim = load<i32>(prims + ((<usize>resK) << 2));
       }
     }
-    store<f32>(outT + ((<usize>r) << 2), t);
+    store<f64>(outT + ((<usize>r) << 3), t);
     store<i32>(outPrim + ((<usize>r) << 2), prim);
   }
   deferBoxConstants = false;
@@ -1186,7 +1193,7 @@ function boxEntry2(a: usize, b: usize, limit: f64): void {
 }
 
 /**
- * Closest hit for rays [0, rayCount) within [tMin, tMax]: outT[r] = distance as f32 (Infinity on a miss),
+ * Closest hit for rays [0, rayCount) (6 f64 each) within [tMin, tMax]: outT[r] = distance as f64 (Infinity on a miss),
  * outPrim[r] = input triangle index (-1 on a miss). `stack` holds maxDepth + 1 entries of 16 B.
  */
 export function traceClosest(
@@ -1290,13 +1297,13 @@ function writeAnswer<ANY>(r: u32, prims: usize, outT: usize, outPrim: usize): vo
   if (isBoolean<ANY>()) {
     store<u8>(outT + <usize>r, resK >= 0 ? 1 : 0);
   } else {
-    let t: f32 = Infinity;
+    let t: f64 = Infinity;
     let prim: i32 = -1;
     if (resK >= 0) {
-      t = <f32>resT;
+      t = resT;
       prim = load<i32>(prims + ((<usize>resK) << 2));
     }
-    store<f32>(outT + ((<usize>r) << 2), t);
+    store<f64>(outT + ((<usize>r) << 3), t);
     store<i32>(outPrim + ((<usize>r) << 2), prim);
   }
 }
