@@ -78,11 +78,11 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
         });
       }
     }
-    // The batch API takes f64 rays with tMin 0, tMax Infinity: it must agree with closestHit on the same rays, t bit for bit.
+    // The batch API takes f64 rays with tMin 0, tMax Infinity: it must agree with closestHit, t bit for bit.
     const batchable = cases.filter((c) => c.ray.tMin === 0 && c.ray.tMax === Infinity);
     if (batchable.length === 0) return;
     for (const cfg of CONFIGS) {
-      it(`${group}/batch agrees with closestHit/${cfg.name}`, () => {
+      it(`${group}/batch agrees with closestHit on f64 rays/${cfg.name}`, () => {
         const bvh = treeFor(mesh, cfg.strategy, build);
         const flat = new Float64Array(batchable.length * 6);
         batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
@@ -93,8 +93,8 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
         const hit = newHit();
         batchable.forEach((c, i) => {
           const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
-          const flatRay = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
-          const ok = closestHit(bvh, mesh, flatRay, hit, { triangle: cfg.triangle });
+          const f64Ray = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
+          const ok = closestHit(bvh, mesh, f64Ray, hit, { triangle: cfg.triangle });
           if (ok) expectedHits++;
           expect(outPrim[i], `${c.name}: batch prim`).toBe(ok ? hit.prim : -1);
           expect(outT[i], `${c.name}: batch t`).toBe(ok ? hit.t : Infinity);
@@ -104,30 +104,33 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
       // The WASM batch kernels (their uncounted walk tests boxes in f32 over the four-wide entries, see walkWide and
       // wideRay in src/wasm/assembly/trace.ts; one ray at a time and several in flight) on the same f64 rays and
       // the same tree: exactly the TS core's answers, closest and any hit.
-      it.each([false, true])(`${group}/WASM batch agrees with closestHit/${cfg.name}/interleaved %s`, (interleave) => {
-        const core = wasmCore!;
-        core.interleaveRays = interleave;
-        const bvh = treeFor(mesh, cfg.strategy, build);
-        const flat = new Float64Array(batchable.length * 6);
-        batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
-        const outT = new Float64Array(batchable.length);
-        const outPrim = new Int32Array(batchable.length);
-        const outAny = new Uint8Array(batchable.length);
-        core.traceClosest(bvh, mesh, flat, outT, outPrim, { triangle: cfg.triangle });
-        core.traceAny(bvh, mesh, flat, outAny, { triangle: cfg.triangle });
-        const hit = newHit();
-        batchable.forEach((c, i) => {
-          const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
-          const flatRay = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
-          const ok = closestHit(bvh, mesh, flatRay, hit, { triangle: cfg.triangle });
-          expect(outPrim[i], `${c.name}: WASM batch prim`).toBe(ok ? hit.prim : -1);
-          expect(outT[i], `${c.name}: WASM batch t`).toBe(ok ? hit.t : Infinity);
-          expect(outAny[i], `${c.name}: WASM any hit`).toBe(
-            anyHit(bvh, mesh, flatRay, { triangle: cfg.triangle }) ? 1 : 0,
-          );
-        });
-        core.interleaveRays = 'auto';
-      });
+      it.each([false, true])(
+        `${group}/WASM batch agrees with closestHit on f64 rays/${cfg.name}/interleaved %s`,
+        (interleave) => {
+          const core = wasmCore!;
+          core.interleaveRays = interleave;
+          const bvh = treeFor(mesh, cfg.strategy, build);
+          const flat = new Float64Array(batchable.length * 6);
+          batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
+          const outT = new Float64Array(batchable.length);
+          const outPrim = new Int32Array(batchable.length);
+          const outAny = new Uint8Array(batchable.length);
+          core.traceClosest(bvh, mesh, flat, outT, outPrim, { triangle: cfg.triangle });
+          core.traceAny(bvh, mesh, flat, outAny, { triangle: cfg.triangle });
+          const hit = newHit();
+          batchable.forEach((c, i) => {
+            const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
+            const f64Ray = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
+            const ok = closestHit(bvh, mesh, f64Ray, hit, { triangle: cfg.triangle });
+            expect(outPrim[i], `${c.name}: WASM batch prim`).toBe(ok ? hit.prim : -1);
+            expect(outT[i], `${c.name}: WASM batch t`).toBe(ok ? hit.t : Infinity);
+            expect(outAny[i], `${c.name}: WASM any hit`).toBe(
+              anyHit(bvh, mesh, f64Ray, { triangle: cfg.triangle }) ? 1 : 0,
+            );
+          });
+          core.interleaveRays = 'auto';
+        },
+      );
     }
   });
 }
