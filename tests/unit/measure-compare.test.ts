@@ -51,7 +51,7 @@ const host = (engine: 'ts' | 'wasm') => ({
   makeEngine: async (name: 'ts' | 'wasm') => (await loadEngine(name)) as MeasureEngine,
 });
 
-const ray = (f: Float32Array, i: number): Ray => ({
+const ray = (f: Float64Array, i: number): Ray => ({
   ox: f[6 * i],
   oy: f[6 * i + 1],
   oz: f[6 * i + 2],
@@ -76,7 +76,7 @@ describe('comparison measurement', () => {
     const r = await runComparison(soup(mesh), options, host('ts'));
     const w = weldMesh(soup(mesh));
     const aimed = surfaceAimedRays(w, options.leakRays, options.seed + 1, 0.05);
-    const leakFlat = new Float32Array(6 * aimed.length);
+    const leakFlat = new Float64Array(6 * aimed.length);
     aimed.forEach((a, i) => leakFlat.set([a.ox, a.oy, a.oz, a.dx, a.dy, a.dz], 6 * i));
     const miss = edgeMissRays(soup(mesh), options.leakRays, options.seed + 2, 0.05);
     expect(r.rows.map((x) => x.triangle)).toEqual(['watertight', 'moller']);
@@ -109,7 +109,7 @@ describe('comparison measurement', () => {
     const camera = cameraRays(options.camera);
     for (const row of r.rows.filter((x) => x.kind === 'build')) {
       const bvh = buildBVH(mesh, { strategy: row.strategy, bins: row.bins ?? undefined, maxLeafSize: row.leafSize });
-      const count = (rays: Float32Array) => {
+      const count = (rays: Float64Array) => {
         const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
         const h: Hit = { t: 0, prim: -1, u: 0, v: 0 };
         const n = rays.length / 6;

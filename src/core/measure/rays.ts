@@ -20,11 +20,11 @@ export function positionBounds(positions: Float32Array): number[] {
   return b;
 }
 
-/** Camera rays (6 f32 each), pixel centres blended from the four corner directions exactly as computeHeatmap does. */
-export function cameraRays(req: HeatmapRequest): Float32Array {
+/** Camera rays (6 f64 each), pixel centres blended from the four corner directions exactly as computeHeatmap does. */
+export function cameraRays(req: HeatmapRequest): Float64Array {
   const { width: w, height: h } = req;
   const c = req.corners;
-  const out = new Float32Array(6 * w * h);
+  const out = new Float64Array(6 * w * h);
   let k = 0;
   for (let j = 0; j < h; j++) {
     const v = (j + 0.5) / h;
@@ -127,22 +127,22 @@ export function weldMesh(mesh: Mesh): Mesh & { indices: Uint32Array } {
  * at `distance` (fraction of the diagonal) away. The ray meets f's plane only there, outside f, so reporting f is a
  * false hit whatever else lies along the ray (the right answer is usually the neighbour across the edge). Rays within
  * about 12 degrees of f's plane are not used. Returns
- * the rays (6 f32 each) and the triangle each must not hit.
+ * the rays (6 f64 each) and the triangle each must not hit.
  */
 export function edgeMissRays(
   mesh: Mesh,
   count: number,
   seed = 5,
   distance = 0.05,
-): { flat: Float32Array; triangle: Int32Array } {
+): { flat: Float64Array; triangle: Int32Array } {
   const p = mesh.positions;
   const nt = mesh.indices ? mesh.indices.length / 3 : p.length / 9;
   const vi = (f: number, k: number): number => 3 * (mesh.indices ? mesh.indices[3 * f + k] : 3 * f + k);
-  if (nt === 0 || count <= 0) return { flat: new Float32Array(0), triangle: new Int32Array(0) };
+  if (nt === 0 || count <= 0) return { flat: new Float64Array(0), triangle: new Int32Array(0) };
   const bb = positionBounds(p);
   const r = distance * Math.hypot(bb[3] - bb[0], bb[4] - bb[1], bb[5] - bb[2]);
   const rng = mulberry32(seed);
-  const flat = new Float32Array(6 * count);
+  const flat = new Float64Array(6 * count);
   const triangle = new Int32Array(count);
   let n = 0;
   for (let attempt = 0; n < count && attempt < 4 * count; attempt++) {

@@ -64,14 +64,14 @@ function buildOptionsOf(c: MeasureConfig): BuildOptions {
   return o;
 }
 
-/** Flat f32 rays (6 per ray) of the aimed rays. */
-function flatten(rays: { ox: number; oy: number; oz: number; dx: number; dy: number; dz: number }[]): Float32Array {
-  const f = new Float32Array(6 * rays.length);
+/** Flat f64 rays (6 per ray) of the aimed rays. */
+function flatten(rays: { ox: number; oy: number; oz: number; dx: number; dy: number; dz: number }[]): Float64Array {
+  const f = new Float64Array(6 * rays.length);
   rays.forEach((r, i) => f.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], 6 * i));
   return f;
 }
 
-function rayAt(flat: Float32Array, i: number): PlainRay {
+function rayAt(flat: Float64Array, i: number): PlainRay {
   const o = 6 * i;
   return { origin: [flat[o], flat[o + 1], flat[o + 2]], direction: [flat[o + 3], flat[o + 4], flat[o + 5]] };
 }
@@ -111,8 +111,8 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   // Ray sets, made once for every configuration.
   const camera = cameraRays(options.camera);
   const incoherent = randomRays(mesh, options.incoherentRays, options.seed, 0.2).flat;
-  let leak: Float32Array = new Float32Array(0);
-  let miss: { flat: Float32Array; triangle: Int32Array } = { flat: new Float32Array(0), triangle: new Int32Array(0) };
+  let leak: Float64Array = new Float64Array(0);
+  let miss: { flat: Float64Array; triangle: Int32Array } = { flat: new Float64Array(0), triangle: new Int32Array(0) };
   if (configs.some((c) => c.leaks) && options.leakRays > 0 && triangles > 0) {
     const welded = weldMesh(mesh);
     leak = flatten(surfaceAimedRays(welded, options.leakRays, options.seed + 1, 0.05));
@@ -142,10 +142,10 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   };
 
   const maxRays = Math.max(camera.length, incoherent.length, leak.length, miss.flat.length) / 6;
-  const outT = new Float32Array(maxRays);
+  const outT = new Float64Array(maxRays);
   const outPrim = new Int32Array(maxRays);
   /** Answers of configurations another one compares with: [camera t, camera prim, incoherent t, incoherent prim]. */
-  const answers = new Map<string, [Float32Array, Int32Array, Float32Array, Int32Array]>();
+  const answers = new Map<string, [Float64Array, Int32Array, Float64Array, Int32Array]>();
   const compared = new Set(configs.map((c) => c.compareWith).filter((x): x is string => x !== null));
   const rows: MeasureRow[] = [];
   let kept: Kept | null = null;
@@ -153,7 +153,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   const timedTrace = async (
     engine: MeasureEngine,
     tree: MeasureTree,
-    rays: Float32Array,
+    rays: Float64Array,
     triangle: MeasureConfig['triangle'],
   ): Promise<number> => {
     const n = rays.length / 6;
@@ -266,7 +266,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
       if (c.compareWith) {
         const ref = answers.get(c.compareWith);
         if (ref) {
-          const cmp = (a: Float32Array, b: Float32Array, p: Int32Array, q: Int32Array): void => {
+          const cmp = (a: Float64Array, b: Float64Array, p: Int32Array, q: Int32Array): void => {
             const ab = new Uint32Array(a.buffer, a.byteOffset, a.length);
             const bb = new Uint32Array(b.buffer, b.byteOffset, b.length);
             for (let i = 0; i < a.length; i++) if (ab[i] !== bb[i] || p[i] !== q[i]) mismatches++;

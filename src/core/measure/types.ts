@@ -29,11 +29,11 @@ export interface MeasureEngine {
   readonly name: EngineName;
   build(mesh: Mesh, options: BuildOptions): MeasureTree;
   metrics(tree: MeasureTree): { nodes: number; leaves: number; maxDepth: number; sahCost: number; bytes: number };
-  /** 6 f32 per ray, tMin 0, tMax Infinity; counters (when given) are ADDED to. Returns the hit count. */
+  /** 6 f64 per ray (f64 t out), tMin 0, tMax Infinity; counters (when given) are ADDED to. Returns the hit count. */
   traceClosest(
     tree: MeasureTree,
-    rays: Float32Array,
-    outT: Float32Array,
+    rays: Float64Array,
+    outT: Float64Array,
     outPrim: Int32Array,
     options: { triangle: TriangleTest; counters: MeasureCounters | null },
   ): number;
