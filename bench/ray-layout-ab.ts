@@ -108,7 +108,9 @@ function incoherentRays(mesh: Mesh, n: number, seed = 12345): Float64Array {
 
 const fmt = (x: number, d = 1): string => x.toFixed(d);
 console.log(`ray layout A/B: new = this checkout (f64 rays and t), old = ${OLD} (f32); ${RUNS} rounds, CPU ms`);
-console.log('| mesh | rays | core | old ms (median, IQR) | new ms (median, IQR) | new/old per round: median (min-max) |');
+console.log(
+  '| mesh | rays | core | old ms (median, IQR) | new ms (median, IQR) | new/old per round: median (min-max) |',
+);
 console.log('|---|---|---|---|---|---|');
 for (const name of MESHES) {
   const loaded = loadNamed(name);
