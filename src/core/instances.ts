@@ -74,7 +74,8 @@ const ENTRY_NAMES = ['m00', 'm01', 'm02', 'm03', 'm10', 'm11', 'm12', 'm13', 'm2
 export function invertTransform(m: ArrayLike<number>, o: number, inv: Float64Array, oi: number): string | null {
   for (let k = 0; k < TRANSFORM_FLOATS; k++) {
     const x = m[o + k];
-    if (typeof x !== 'number' || x - x !== 0) {
+    // x - x is 0 only for a finite number (NaN for NaN, +-Infinity, and anything that is not a number).
+    if (x - x !== 0) {
       const what = typeof x !== 'number' ? `not a number (${String(x)})` : x !== x ? 'NaN' : 'infinite';
       return `transform entry ${ENTRY_NAMES[k]} is ${what}`;
     }
@@ -93,7 +94,8 @@ export function invertTransform(m: ArrayLike<number>, o: number, inv: Float64Arr
   const B = f * g - d * k;
   const C = d * h - e * g;
   const det = a * A + b * B + c * C;
-  const rows = Math.hypot(a, b, c) * Math.hypot(d, e, f) * Math.hypot(g, h, k);
+  // Row lengths by sqrt of sums (Math.hypot is several times slower, and this runs per instance per frame).
+  const rows = Math.sqrt(a * a + b * b + c * c) * Math.sqrt(d * d + e * e + f * f) * Math.sqrt(g * g + h * h + k * k);
   if (!(Math.abs(det) > rows * SINGULAR_RATIO) || !(rows < Infinity)) {
     return `transform is singular (determinant ${det})`;
   }
@@ -220,7 +222,13 @@ export const tlasBuilderTS: TlasBuilder = (scene) => {
   scene.tlas = buildTlas(boxes, scene.tlasOptions);
 };
 
-/** Checks n transforms and returns their inverses; throws an InstanceError naming the first bad instance. */
+// Grow-only scratch for the inverses of a frame (checked in full before the scene takes them).
+let inverseScratch = new Float64Array(0);
+
+/**
+ * Checks n transforms and returns their inverses (in module scratch, valid until the next call); throws an
+ * InstanceError naming the first bad instance.
+ */
 export function inverseTransforms(transforms: ArrayLike<number>, n: number): Float64Array {
   if (transforms.length !== TRANSFORM_FLOATS * n) {
     throw new InstanceError(
@@ -228,7 +236,8 @@ export function inverseTransforms(transforms: ArrayLike<number>, n: number): Flo
       `expected ${TRANSFORM_FLOATS * n} transform floats for ${n} instances, got ${transforms.length}`,
     );
   }
-  const inv = new Float64Array(TRANSFORM_FLOATS * n);
+  if (inverseScratch.length < TRANSFORM_FLOATS * n) inverseScratch = new Float64Array(TRANSFORM_FLOATS * n);
+  const inv = inverseScratch.subarray(0, TRANSFORM_FLOATS * n);
   for (let i = 0; i < n; i++) {
     const problem = invertTransform(transforms, TRANSFORM_FLOATS * i, inv, TRANSFORM_FLOATS * i);
     if (problem !== null) throw new InstanceError(i, `instance ${i}: ${problem}`);

@@ -1,0 +1,108 @@
+/**
+ * The motion scenes' simulations (src/effects/motion/deform.ts, src/effects/instances/tumble.ts), checked against
+ * hand-derived properties: the twist-and-breathe is the rest pose at its zero phase and smooth (small time steps
+ * move vertices a little), a non-finite result names its vertex, drifting parts move rigidly (every triangle of a
+ * cluster by the same offset) and apart; tumbling transforms are a rotation times the instance's signed uniform
+ * scale (M M^T = s^2 I, det M = s^3), so some are mirrored, and the TLAS accepts them.
+ */
+import { describe, expect, it } from 'vitest';
+import { buildBVH } from '../../src/core/index';
+import { createInstanceScene, setInstanceTransforms } from '../../src/core/instances';
+import { icosphere, torus } from '../../src/core/testing/scenes';
+import {
+  driftApartAt,
+  frameOf,
+  makeDriftApart,
+  makeTwistBreathe,
+  twistBreatheAt,
+} from '../../src/effects/motion/deform';
+import { makeTumble, tumbleAt } from '../../src/effects/instances/tumble';
+
+describe('twist and breathe', () => {
+  const mesh = torus(24, 12);
+  const m = makeTwistBreathe(mesh.positions, 7);
+  it('moves every vertex smoothly and stays within a bounded distance of the rest pose', () => {
+    const a = new Float32Array(mesh.positions.length);
+    const b = new Float32Array(mesh.positions.length);
+    expect(twistBreatheAt(m, 1.0, a)).toBe(-1);
+    expect(twistBreatheAt(m, 1.0 + 1 / 240, b)).toBe(-1);
+    const { radius } = frameOf(mesh.positions);
+    let maxStep = 0;
+    let maxFromRest = 0;
+    let moved = 0;
+    for (let i = 0; i < a.length; i += 3) {
+      maxStep = Math.max(maxStep, Math.hypot(a[i] - b[i], a[i + 1] - b[i + 1], a[i + 2] - b[i + 2]));
+      const d = Math.hypot(
+        a[i] - mesh.positions[i],
+        a[i + 1] - mesh.positions[i + 1],
+        a[i + 2] - mesh.positions[i + 2],
+      );
+      maxFromRest = Math.max(maxFromRest, d);
+      if (d > 1e-4 * radius) moved++;
+    }
+    expect(maxStep).toBeLessThan(0.02 * radius);
+    expect(maxFromRest).toBeLessThan(1.5 * radius);
+    expect(moved).toBeGreaterThan(0.9 * (a.length / 3));
+  });
+  it('names the first vertex that comes out non-finite', () => {
+    const rest = mesh.positions.slice();
+    rest[3 * 5 + 1] = NaN;
+    const bad = { ...m, rest };
+    expect(twistBreatheAt(bad, 0.5, new Float32Array(rest.length))).toBe(5);
+  });
+});
+
+describe('drift apart', () => {
+  it('moves each cluster rigidly, clusters apart, and comes back at the period', () => {
+    const mesh = icosphere(3);
+    const d = makeDriftApart(mesh, 3, 12);
+    const out = new Float32Array(d.rest.length);
+    expect(driftApartAt(d, 3, out)).toBe(-1);
+    const offset = new Map<number, number[]>();
+    for (let t = 0; t < d.clusterOf.length; t++) {
+      for (let k = 9 * t; k < 9 * t + 9; k += 3) {
+        const o = [out[k] - d.rest[k], out[k + 1] - d.rest[k + 1], out[k + 2] - d.rest[k + 2]];
+        const c = d.clusterOf[t];
+        const seen = offset.get(c);
+        if (seen === undefined) offset.set(c, o);
+        else for (let a = 0; a < 3; a++) expect(Math.abs(o[a] - seen[a])).toBeLessThan(1e-5);
+      }
+    }
+    expect(offset.size).toBeGreaterThan(6);
+    const norms = [...offset.values()].map((o) => Math.hypot(...o));
+    expect(Math.min(...norms)).toBeGreaterThan(0.05);
+    driftApartAt(d, 12, out);
+    for (let i = 0; i < out.length; i++) expect(Math.abs(out[i] - d.rest[i])).toBeLessThan(1e-5);
+  });
+});
+
+describe('tumble', () => {
+  it('writes rotation x signed uniform scale transforms that the TLAS accepts, some mirrored', () => {
+    const n = 400;
+    const t = makeTumble(n, 11, 20, 1);
+    const xf = new Float64Array(12 * n);
+    tumbleAt(t, 2.5, xf);
+    let mirrored = 0;
+    for (let i = 0; i < n; i++) {
+      const m = xf.subarray(12 * i, 12 * i + 12);
+      const s = t.params[13 * i + 5];
+      const rows = [0, 4, 8].map((o) => [m[o], m[o + 1], m[o + 2]]);
+      for (let a = 0; a < 3; a++) {
+        for (let b = 0; b < 3; b++) {
+          const dot = rows[a][0] * rows[b][0] + rows[a][1] * rows[b][1] + rows[a][2] * rows[b][2];
+          expect(Math.abs(dot - (a === b ? s * s : 0))).toBeLessThan(1e-9);
+        }
+      }
+      const det =
+        m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8]) + m[2] * (m[4] * m[9] - m[5] * m[8]);
+      expect(Math.abs(det - s * s * s)).toBeLessThan(1e-9);
+      if (det < 0) mirrored++;
+    }
+    expect(mirrored).toBeGreaterThan(20);
+    const blas = { bvh: buildBVH(icosphere(1)), mesh: icosphere(1) };
+    const scene = createInstanceScene([blas], new Array(n).fill(0), xf);
+    tumbleAt(t, 2.6, xf);
+    setInstanceTransforms(scene, xf);
+    expect(scene.tlas.nodeCount).toBe(2 * n - 1);
+  });
+});
