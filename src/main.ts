@@ -64,6 +64,14 @@ function boot(): void {
     onError(message) {
       panel.setError(message);
     },
+    // Not errors (the engine fell back to TS, WASM rays moved to TS): the status line says them.
+    onNotice(message) {
+      panel.setStatus(message);
+    },
+    // The tree's stats once its traversal entries are laid out (protocol.ts 'tree-stats').
+    onTreeStats(stats) {
+      panel.setStats(stats);
+    },
   });
   const session = Session.fromClient(client);
   // The visualizer lays out the page (view, player, tree view, panel) and draws the state through the modes.

@@ -6,6 +6,7 @@
 import type { EngineChoice, TreeStats } from '../worker/protocol';
 
 import { el } from './dom';
+import { STAT_LABELS, statTexts } from './stat-rows';
 
 export interface PanelCallbacks {
   onDepthRange(min: number, max: number): void;
@@ -22,25 +23,12 @@ const ENGINE_OPTIONS: [EngineChoice, string][] = [
   ['wasm', 'WebAssembly core'],
 ];
 
-const STAT_ROWS: [keyof TreeStats | 'bytesPerNode' | 'twoLeavesMinusOne', string][] = [
-  ['triangles', 'Triangles'],
-  ['nodes', 'Nodes'],
-  ['leaves', 'Leaves'],
-  ['twoLeavesMinusOne', '2 · leaves − 1'],
-  ['maxDepth', 'Depth'],
-  ['sahCost', 'SAH cost'],
-  ['bytes', 'Tree bytes'],
-  ['bytesPerNode', 'Bytes / node'],
-  ['buildMs', 'Build time'],
-  ['strategy', 'Strategy'],
-  ['rays', 'Rays answered by'],
-];
-
 export class Panel {
   readonly root: HTMLElement;
   private readonly title: HTMLElement;
   private readonly purpose: HTMLElement;
   private readonly statCells = new Map<string, HTMLElement>();
+  private readonly statTerms = new Map<string, HTMLElement>();
   private readonly depthMin: HTMLInputElement;
   private readonly depthMax: HTMLInputElement;
   private readonly depthMinOut: HTMLOutputElement;
@@ -68,10 +56,12 @@ export class Panel {
     this.error = el('div', { class: 'error', role: 'alert', 'data-testid': 'error' });
 
     const stats = el('dl', { class: 'stats', 'data-testid': 'stats' });
-    for (const [key, label] of STAT_ROWS) {
+    for (const [key, label] of STAT_LABELS) {
+      const dt = el('dt', {}, label);
       const dd = el('dd', { 'data-testid': `stat-${key}` }, '–');
-      stats.append(el('dt', {}, label), dd);
+      stats.append(dt, dd);
       this.statCells.set(key, dd);
+      this.statTerms.set(key, dt);
     }
 
     const range = (id: string, label: string) => {
@@ -169,29 +159,16 @@ export class Panel {
     this.error.textContent = message;
   }
 
+  /** Shows the tree's measured stats (stat-rows.ts); a row with nothing to say is hidden. */
   setStats(s: TreeStats): void {
-    const fmt = new Intl.NumberFormat('en-US');
-    const put = (k: string, v: string) => {
-      const cell = this.statCells.get(k);
-      if (cell) cell.textContent = v;
-    };
-    put('triangles', fmt.format(s.triangles));
-    put('nodes', fmt.format(s.nodes));
-    put('leaves', fmt.format(s.leaves));
-    // The article's "about 2n - 1 nodes": every inner node has two children, so nodes = 2 * leaves - 1 exactly.
-    const expected = 2 * s.leaves - 1;
-    put(
-      'twoLeavesMinusOne',
-      s.leaves ? `${fmt.format(expected)} ${expected === s.nodes ? '= nodes' : '≠ nodes'}` : '–',
-    );
-    put('maxDepth', String(s.maxDepth));
-    put('sahCost', s.sahCost.toFixed(2));
-    put('bytes', fmt.format(s.bytes));
-    put('bytesPerNode', s.nodes ? (s.nodeBytes / s.nodes).toFixed(1) : '–');
-    put('buildMs', `${s.buildMs.toFixed(1)} ms (${s.engine})`);
-    put('strategy', s.strategy);
-    // The heatmap and the fast answer of a recorded ray run on the core that built the tree.
-    put('rays', s.rays);
+    const texts = statTexts(s);
+    for (const [key, text] of Object.entries(texts)) {
+      const cell = this.statCells.get(key);
+      if (!cell) continue;
+      cell.textContent = text;
+      cell.hidden = text === '';
+      this.statTerms.get(key)!.hidden = text === '';
+    }
   }
 
   /** Sets the depth sliders' bounds to the tree's depth and selects [min, max]. */

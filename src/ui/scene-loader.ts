@@ -46,7 +46,7 @@ export interface SceneLoaderParts {
 
 export class SceneLoader {
   /** What the page shows now (null until the first load); a failed load leaves it as it was. */
-  private shown: { key: string; triangles: number; state: AppState } | null = null;
+  private shown: { key: string; triangles: number; engineNotice: string | null; state: AppState } | null = null;
   private inflight: string | null = null;
   /** A copy of the user's file, so it can be built again with other settings (the original is transferred). */
   private file: { name: string; bytes: ArrayBuffer; size: string } | null = null;
@@ -57,8 +57,11 @@ export class SceneLoader {
     parts.store.subscribe((s) => this.follow(s));
   }
 
+  /** "Ready: N triangles.", with an engine fallback (WASM failed to load) kept as long as the scene is shown. */
   readyStatus(): string {
-    return this.shown ? `Ready: ${this.shown.triangles.toLocaleString('en-US')} triangles.` : '';
+    const s = this.shown;
+    if (!s) return '';
+    return `Ready: ${s.triangles.toLocaleString('en-US')} triangles.${s.engineNotice ? ` ${s.engineNotice}` : ''}`;
   }
 
   /** Loads what the current state asks for (the first load, after the state was read from the URL). */
@@ -148,7 +151,12 @@ export class SceneLoader {
     const { store, gallery } = this.parts;
     const id = `file:${f.name}`;
     // A new file becomes the state's scene first (so the modes see the new state), then goes on screen.
-    this.shown = { key, triangles: ready.stats.triangles, state: s ?? store.get() };
+    this.shown = {
+      key,
+      triangles: ready.stats.triangles,
+      engineNotice: ready.stats.engineNotice,
+      state: s ?? store.get(),
+    };
     if (store.get().scene !== id) store.set({ scene: id });
     this.shown.state = { ...store.get() };
     const n = ready.stats.triangles.toLocaleString('en-US');
@@ -159,7 +167,7 @@ export class SceneLoader {
   }
 
   private show(ready: SceneReady, scene: SceneDescription, key: string, s: Readonly<AppState>): void {
-    this.shown = { key, triangles: ready.stats.triangles, state: { ...s } };
+    this.shown = { key, triangles: ready.stats.triangles, engineNotice: ready.stats.engineNotice, state: { ...s } };
     this.put(ready, scene.camera, scene.title, scene.purpose, scene.id, [...scene.effects]);
   }
 

@@ -5,6 +5,7 @@
  */
 import type { RayStepState } from '../app/ray-timeline';
 import type { RayResult } from '../worker/protocol';
+import type { Agreement } from './agreement';
 import { CLOSEST_HIT_COLOR, HIT_COLOR, MISS_COLOR, PRUNED_COLOR, cssHex } from '../view/palette';
 import { el, fmtInt, fmtRatio } from './dom';
 import { formatT } from './narrate';
@@ -24,6 +25,7 @@ export class TracePanel {
   private readonly cells = new Map<string, HTMLElement>();
   private readonly stack: HTMLOListElement;
   private readonly stackEmpty: HTMLElement;
+  private readonly agreement: HTMLElement;
 
   constructor() {
     this.root = el('section', { class: 'trace-panel', 'aria-label': 'This ray' });
@@ -35,6 +37,7 @@ export class TracePanel {
     }
     this.stack = el('ol', { class: 'stack', 'data-testid': 'stack', 'aria-label': 'Traversal stack, top first' });
     this.stackEmpty = el('p', { class: 'hint' }, 'empty');
+    this.agreement = el('p', { class: 'agreement', 'data-testid': 'ray-agreement' });
     const key = el('ul', { class: 'key', 'aria-label': 'Key to the 3D view' });
     const item = (cls: string, color: number, text: string) => {
       const li = el('li');
@@ -50,6 +53,7 @@ export class TracePanel {
     this.root.append(
       el('h2', {}, 'This ray'),
       dl,
+      this.agreement,
       el('h2', {}, 'Stack'),
       this.stack,
       this.stackEmpty,
@@ -63,7 +67,17 @@ export class TracePanel {
     this.cells.get(k)!.textContent = v;
   }
 
+  /** The fast answer checked against the recording (agreement.ts); a disagreement is announced as an alert. */
+  showAgreement(a: Agreement | null): void {
+    this.agreement.textContent = a ? a.text : '';
+    this.agreement.hidden = a === null;
+    this.agreement.classList.toggle('warning', a !== null && !a.agree);
+    if (a && !a.agree) this.agreement.setAttribute('role', 'alert');
+    else this.agreement.removeAttribute('role');
+  }
+
   clear(): void {
+    this.showAgreement(null);
     for (const [k] of ROWS) this.put(k, '–');
     this.stack.replaceChildren();
     this.stackEmpty.hidden = false;

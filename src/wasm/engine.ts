@@ -66,6 +66,8 @@ export interface WasmRays {
    * fresh memory for a 2M-triangle tree), so the worker can do it while the user looks at the new scene.
    */
   warmUp(bvh: BVH): void;
+  /** Bytes of the traversal entries laid out in linear memory for the tree (0 before its first query). */
+  traversalBytes(bvh: BVH): number;
 }
 
 /** Any ray: warmUp only needs a query to run, not its answer. */
@@ -89,6 +91,7 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
     anyHit: (bvh, ray, options) => core.anyHit(bvh, null, ray, options),
     heatmap: (bvh, req) => core.heatmap(bvh, null, req),
     warmUp: (bvh) => void core.anyHit(bvh, null, WARM_UP_RAY),
+    traversalBytes: (bvh) => core.traversalBytes(bvh),
   };
   return {
     name: 'wasm',

@@ -392,6 +392,20 @@ export class WasmCore {
     this.scene = null;
   }
 
+  /**
+   * Bytes of linear memory holding the traversal entries laid out for `bvh` (node -> entry map, binary entries, and
+   * the four-wide entries with their source addresses once a batch used them); 0 when `bvh` is not resident or has
+   * not been queried yet. Spans of the regions placed in prepareTraversal, alignment padding excluded.
+   */
+  traversalBytes(bvh: BVH): number {
+    const s = this.scene;
+    if (s === null || s.bvh !== bvh) return 0;
+    let bytes = 0;
+    if (s.aux !== 0) bytes += s.nodeCount * 4 + ((s.nodeCount + 1) >> 1) * 64;
+    if (s.wideCap !== 0) bytes += s.wideCap * (128 + 16);
+    return bytes;
+  }
+
   /** Drop the resident scene if it is `bvh` (its memory is reused by the next call). */
   release(bvh: BVH): void {
     if (this.scene !== null && this.scene.bvh === bvh) this.scene = null;

@@ -17,6 +17,7 @@ import {
   type ProgressPhase,
   type RequestType,
   type ToWorker,
+  type TreeStats,
   type WireBuildOptions,
   type WireRay,
   type CompareRequest,
@@ -48,6 +49,8 @@ export interface WorkerClientEvents {
   onError(message: string): void;
   /** Information that is not an error (e.g. engine fallback, worker restarted). */
   onNotice?(message: string): void;
+  /** The scene tree's stats again once its traversal entries are laid out (see 'tree-stats' in protocol.ts). */
+  onTreeStats?(stats: TreeStats): void;
 }
 
 /** The part of Worker the client uses (tests pass an in-process fake). */
@@ -93,6 +96,8 @@ export class BVHWorkerClient {
   private committed: Recipe | null = null;
   /** Generation of an internal restore request (its reply is not handed to anyone). */
   private restoreGen = -1;
+  /** Generation of the latest scene request the page made (its late 'tree-stats' is applied, no older one). */
+  private sceneGen = -1;
   /** Number of times the worker was restarted (crash or hard cancel). */
   restarts = 0;
   /** Waiters for the worker's compare-cancelled acknowledgement, by generation. */
@@ -162,6 +167,12 @@ export class BVHWorkerClient {
   }
 
   private receive(msg: FromWorker): void {
+    if (msg.type === 'tree-stats') {
+      // Follows the scene-ready it completes, whose request has resolved: applied unless a newer scene request
+      // was made since (or it is the restore of a restarted worker, whose tree the page already shows).
+      if (msg.gen === this.sceneGen) this.events.onTreeStats?.(msg.stats);
+      return;
+    }
     if (msg.type === 'compare-cancelled') {
       this.compareAcks.get(msg.gen)?.();
       this.compareAcks.delete(msg.gen);
@@ -211,6 +222,7 @@ export class BVHWorkerClient {
     const gen = ++this.gen;
     const msg = make(gen);
     const lane = laneOf(msg.type);
+    if (lane === 'scene') this.sceneGen = gen;
     for (const [g, p] of this.pending) {
       if (supersedes(lane, laneOf(p.type))) {
         this.pending.delete(g);

@@ -1,22 +1,20 @@
 /**
- * The engine the worker builds scene trees with: the TypeScript core, or the WASM core (src/wasm/engine.ts, when
- * present) behind the same interface. 'auto' picks WASM for meshes of at least WASM_TRIANGLE_THRESHOLD triangles;
- * the user can force either. When WASM is asked for but cannot load, the TS core is used and the reason is given.
+ * The engine the worker builds scene trees with: the TypeScript core, or the WASM core (src/wasm/engine.ts) behind
+ * the same interface. 'auto' picks WASM for meshes of at least WASM_TRIANGLE_THRESHOLD triangles; the user can force
+ * either. When WASM cannot load, the TS core is used and the reason is given (in auto mode too, whatever the size:
+ * the page says so in its stats and status line).
  * Recorded builds and rays always run the instrumented TypeScript core (src/core/record): the trees are identical
  * by the mirror rules, and only the TS code carries the recorder hooks. The scene's other rays (the fast answer of a
- * recorded ray, the heatmap) are answered by the engine that built the tree (Engine.rays): WASM when WASM built it.
- *
- * Contract expected from src/wasm/engine.ts (any one of these exports is accepted):
- *   export const WASM_TRIANGLE_THRESHOLD: number
- *   export async function createWasmEngine(): Promise<{ build(mesh: Mesh, options: BuildOptions): BVH | { bvh: BVH } }>
- *   (or loadWasmEngine / createEngine with the same shape, or an exported object `wasmEngine` with build()).
- * Optionally the engine has `rays` (see RayEngine: closestHit, anyHit, heatmap on a tree carrying leafTriangles);
- * without it the TS core answers the rays of WASM-built trees too.
+ * recorded ray, the heatmap) are answered by the scene's engine (Engine.rays): WASM when the WASM engine was picked,
+ * whichever core built the tree (the queries read any tree in the shared node format).
  */
 import { anyHit, buildBVH, closestHit, type Hit, type QueryOptions, type Ray } from '../core';
+import { traversalEntryBytes } from '../core/query/traverse';
 import { computeHeatmap, type HeatmapRequest, type HeatmapResult } from '../core/heatmap';
 import type { BVH, BuildOptions, Mesh } from '../core/types';
 import type { EngineChoice, EngineName } from './protocol';
+import type * as WasmEngineModule from '../wasm/engine';
+import type { WasmTree } from '../wasm/engine';
 
 /**
  * Answers rays on a tree that carries its leaf-order triangles (bvh.leafTriangles; the worker's mesh has gone to
@@ -29,6 +27,8 @@ export interface RayEngine {
   heatmap(bvh: BVH, req: HeatmapRequest): HeatmapResult;
   /** Prepares the tree for queries ahead of the first one (its traversal entries). */
   warmUp(bvh: BVH): void;
+  /** Bytes of the traversal entries this engine laid out for the tree (0 before its first query). */
+  traversalBytes(bvh: BVH): number;
 }
 
 export interface Engine {
@@ -44,13 +44,25 @@ const EMPTY_MESH: Mesh = { positions: new Float32Array(0), indices: null };
 /** Any ray: a warm-up only needs a query to run, not its answer. */
 const WARM_UP_RAY: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 1, tMin: 0, tMax: Infinity };
 
+/**
+ * The worker's trees must carry their leaf-order triangles: without them a query would gather the copy from the
+ * empty mesh and every ray would miss, silently. A tree that lacks them is a bug in the code that made it: say so.
+ */
+export function requireLeafTriangles(bvh: BVH): BVH {
+  const tris = bvh.leafTriangles;
+  if (tris === undefined || tris.length !== 9 * bvh.primIndices.length)
+    throw new Error('the tree lacks its leaf-order triangle copy (bvh.leafTriangles): its rays cannot be answered');
+  return bvh;
+}
+
 export const tsRays: RayEngine = {
   name: 'ts',
-  closestHit: (bvh, ray, hit, options) => closestHit(bvh, EMPTY_MESH, ray, hit, options),
-  anyHit: (bvh, ray, options) => anyHit(bvh, EMPTY_MESH, ray, options),
-  heatmap: (bvh, req) => computeHeatmap(bvh, EMPTY_MESH, req),
+  closestHit: (bvh, ray, hit, options) => closestHit(requireLeafTriangles(bvh), EMPTY_MESH, ray, hit, options),
+  anyHit: (bvh, ray, options) => anyHit(requireLeafTriangles(bvh), EMPTY_MESH, ray, options),
+  heatmap: (bvh, req) => computeHeatmap(requireLeafTriangles(bvh), EMPTY_MESH, req),
   // The first query of a tree lays out its traversal entries (src/core/query/child-pairs.ts): do it now.
-  warmUp: (bvh) => void anyHit(bvh, EMPTY_MESH, WARM_UP_RAY),
+  warmUp: (bvh) => void anyHit(requireLeafTriangles(bvh), EMPTY_MESH, WARM_UP_RAY),
+  traversalBytes: (bvh) => traversalEntryBytes(bvh),
 };
 
 export const tsEngine: Engine = {
@@ -59,47 +71,18 @@ export const tsEngine: Engine = {
   rays: tsRays,
 };
 
-/** The engine's `rays` when it has the three query methods, else null. */
-function raysOf(made: { rays?: unknown }): RayEngine | null {
-  const r = made.rays as Partial<RayEngine> | undefined;
-  if (!r || typeof r.closestHit !== 'function' || typeof r.anyHit !== 'function' || typeof r.heatmap !== 'function')
-    return null;
-  const q = r as RayEngine;
-  return {
-    name: 'wasm',
-    closestHit: (bvh, ray, hit, options) => q.closestHit(bvh, ray, hit, options),
-    anyHit: (bvh, ray, options) => q.anyHit(bvh, ray, options),
-    heatmap: (bvh, req) => q.heatmap(bvh, req),
-    warmUp: typeof r.warmUp === 'function' ? (bvh) => q.warmUp(bvh) : () => {},
-  };
+/** What the worker needs from src/wasm/engine.ts. */
+export interface WasmModule {
+  WASM_TRIANGLE_THRESHOLD: number;
+  createWasmEngine: typeof WasmEngineModule.createWasmEngine;
 }
-
-/** Accepts what a WASM engine's build() returns: a BVH, or a tree object holding one ({ bvh, builder }). */
-function unwrapBuilt(r: unknown): { bvh: BVH; builder: EngineName } {
-  const o = r as { bvh?: BVH; builder?: string; nodeCount?: number };
-  if (o && o.bvh && typeof o.bvh.nodeCount === 'number')
-    return { bvh: o.bvh, builder: o.builder === 'ts' ? 'ts' : 'wasm' };
-  if (o && typeof o.nodeCount === 'number') return { bvh: r as BVH, builder: 'wasm' };
-  throw new Error('the WASM engine returned something that is not a tree');
-}
-
-/** Used when src/wasm/engine.ts does not say. */
-export const DEFAULT_WASM_THRESHOLD = 200_000;
-
-type WasmModule = Record<string, unknown>;
 export type WasmLoader = () => Promise<WasmModule>;
 
-// import.meta.glob (not import()) so the build does not fail while src/wasm/engine.ts does not exist yet.
-const wasmModules = import.meta.glob('../wasm/engine.ts');
-
-function defaultWasmLoader(): WasmLoader | null {
-  const load = wasmModules['../wasm/engine.ts'];
-  return load ? (load as WasmLoader) : null;
-}
+const defaultWasmLoader: WasmLoader = () => import('../wasm/engine');
 
 export interface EnginePick {
   engine: Engine;
-  /** Why the choice differs from what was asked (WASM unavailable), or null. */
+  /** Why the choice differs from what was asked or what auto would pick (WASM unavailable), or null. */
   notice: string | null;
 }
 
@@ -107,7 +90,8 @@ export interface EnginePick {
 export class EngineSelector {
   private wasm: Promise<{ engine: Engine; threshold: number } | string> | null = null;
 
-  constructor(private readonly loader: WasmLoader | null = defaultWasmLoader()) {}
+  /** loader null: a build without the WASM core (tests of the TS-only paths); auto then picks TS and says nothing. */
+  constructor(private readonly loader: WasmLoader | null = defaultWasmLoader) {}
 
   private loadWasm(): Promise<{ engine: Engine; threshold: number } | string> {
     if (this.wasm) return this.wasm;
@@ -116,19 +100,24 @@ export class EngineSelector {
       if (!loader) return 'the WASM core is not part of this build';
       try {
         const mod = await loader();
-        const threshold =
-          typeof mod.WASM_TRIANGLE_THRESHOLD === 'number' ? mod.WASM_TRIANGLE_THRESHOLD : DEFAULT_WASM_THRESHOLD;
-        const factory = (mod.createWasmEngine ?? mod.loadWasmEngine ?? mod.createEngine) as (() => unknown) | undefined;
-        const made = (factory ? await factory() : mod.wasmEngine) as { build?: unknown; rays?: unknown } | undefined;
-        if (!made || typeof made.build !== 'function')
-          return 'src/wasm/engine.ts exports no engine with a build() method';
-        const raw = made.build.bind(made) as (mesh: Mesh, options: BuildOptions) => unknown;
+        const made = await mod.createWasmEngine();
+        const rays = made.rays;
         const engine: Engine = {
           name: 'wasm',
-          build: (mesh, options) => unwrapBuilt(raw(mesh, options)),
-          rays: raysOf(made) ?? tsRays,
+          build: (mesh, options) => {
+            const tree = made.build(mesh, options) as WasmTree;
+            return { bvh: tree.bvh, builder: tree.builder };
+          },
+          rays: {
+            name: 'wasm',
+            closestHit: (bvh, ray, hit, options) => rays.closestHit(bvh, ray, hit, options),
+            anyHit: (bvh, ray, options) => rays.anyHit(bvh, ray, options),
+            heatmap: (bvh, req) => rays.heatmap(bvh, req),
+            warmUp: (bvh) => rays.warmUp(bvh),
+            traversalBytes: (bvh) => rays.traversalBytes(bvh),
+          },
         };
-        return { engine, threshold };
+        return { engine, threshold: mod.WASM_TRIANGLE_THRESHOLD };
       } catch (err) {
         return `the WASM core failed to load (${err instanceof Error ? err.message : String(err)})`;
       }
@@ -141,8 +130,9 @@ export class EngineSelector {
     if (choice === 'auto' && !this.loader) return { engine: tsEngine, notice: null };
     const w = await this.loadWasm();
     if (typeof w === 'string') {
-      const wanted = choice === 'wasm' || triangles >= DEFAULT_WASM_THRESHOLD;
-      return { engine: tsEngine, notice: wanted ? `WASM engine unavailable: ${w}; using the TypeScript core.` : null };
+      // Said in auto mode too, at any size: the failed module cannot tell its threshold, and a silent fallback
+      // would leave the stats claiming a choice that was never made.
+      return { engine: tsEngine, notice: `WASM engine unavailable: ${w}; using the TypeScript core.` };
     }
     if (choice === 'wasm' || triangles >= w.threshold) return { engine: w.engine, notice: null };
     return { engine: tsEngine, notice: null };

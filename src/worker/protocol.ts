@@ -118,6 +118,18 @@ export interface BoxSet {
   isLeaf: Uint8Array;
 }
 
+/** The bytes a tree occupies in the worker, by part, each the byteLength of the buffer that holds it. */
+export interface TreeBytes {
+  /** The node array (32 B per node by the format, src/core/format.ts). */
+  nodes: number;
+  /** The leaf-order index: primIndices[k] = input triangle of the k-th primitive. */
+  index: number;
+  /** The leaf-order triangle copy the queries read (9 f32 per triangle). */
+  leafTriangles: number;
+  /** The traversal entries the ray engine laid out for the tree (0 until its first query). */
+  traversal: number;
+}
+
 export interface TreeStats {
   triangles: number;
   nodes: number;
@@ -125,15 +137,19 @@ export interface TreeStats {
   maxDepth: number;
   meanLeafDepth: number;
   sahCost: number;
+  /** The sum of bytesByPart. */
   bytes: number;
-  /** Bytes of the node array alone (nodes * 32). */
-  nodeBytes: number;
+  bytesByPart: TreeBytes;
+  /** The builder's leaf size limit (nodes = 2n - 1 for n triangles exactly when it is 1). */
+  maxLeafSize: number;
   buildMs: number;
   strategy: Strategy;
   /** The core that built the tree. */
   engine: EngineName;
-  /** The core that answers the tree's rays (heatmap, the fast answer of a recorded ray): the builder. */
+  /** The core that answers the tree's rays (heatmap, the fast answer of a recorded ray): the scene's engine. */
   rays: EngineName;
+  /** Why the engine is not the one asked for or auto's pick (the WASM core failed to load), or null. */
+  engineNotice: string | null;
 }
 
 export type ProgressPhase = 'load' | 'build' | 'record';
@@ -185,7 +201,14 @@ export type FromWorker =
       recorded: RayResult;
       /** What the fast path (closestHit / anyHit with counters) found for the same ray on the same tree. */
       fast: RayResult;
+      /** The core that gave the fast answer. */
+      fastEngine: EngineName;
     }
+  /**
+   * The tree's stats again once its ray engine has laid out its traversal entries (sent after scene-ready, whose
+   * stats count them as 0 because the layout runs while the page draws the new scene).
+   */
+  | { type: 'tree-stats'; gen: number; stats: TreeStats }
   | { type: 'heatmap-ready'; gen: number; result: HeatmapResult }
   | { type: 'compare-progress'; gen: number; progress: MeasureProgress }
   | { type: 'compare-row'; gen: number; row: MeasureRow }

@@ -28,6 +28,7 @@ import {
   type Lane,
   type RayResult,
   type ToWorker,
+  type TreeBytes,
   type TreeStats,
   type WireBuildOptions,
 } from './protocol';
@@ -50,8 +51,10 @@ interface CurrentScene {
   bvh: BVH;
   triangles: number;
   soup: Mesh | null;
-  /** Answers the tree's rays: the engine that built it (WASM rays for a WASM-built tree). */
+  /** Answers the tree's rays: the scene's engine (TS once WASM rays have failed). */
   rays: RayEngine;
+  /** Why the scene's engine is not the one asked for (WASM unavailable), or null: kept for every later tree's stats. */
+  engineNotice: string | null;
 }
 
 const LANES: readonly Lane[] = ['scene', 'record', 'heatmap', 'compare'];
@@ -72,9 +75,26 @@ export function soupFromTree(bvh: BVH): Mesh {
   return { positions: out, indices: null };
 }
 
-/** `engine` built the tree; `rays` answers its rays (the builder by default). */
-export function statsOf(bvh: BVH, buildMs: number, engine: Engine['name'], rays: Engine['name'] = engine): TreeStats {
+/** What a tree occupies by part, each from the byteLength of its buffer; traversal entries as `rays` laid them out. */
+export function bytesOf(bvh: BVH, rays: RayEngine): TreeBytes {
+  return {
+    nodes: bvh.buffer.byteLength,
+    index: bvh.primIndices.byteLength,
+    leafTriangles: bvh.leafTriangles ? bvh.leafTriangles.byteLength : 0,
+    traversal: rays.traversalBytes(bvh),
+  };
+}
+
+/** `engine` built the tree; `rays` answers its rays; `engineNotice` says why that is not the engine asked for. */
+export function statsOf(
+  bvh: BVH,
+  buildMs: number,
+  engine: Engine['name'],
+  rays: RayEngine = tsRays,
+  engineNotice: string | null = null,
+): TreeStats {
   const m = computeMetrics(bvh);
+  const bytesByPart = bytesOf(bvh, rays);
   return {
     triangles: m.triangles,
     nodes: m.nodes,
@@ -82,13 +102,28 @@ export function statsOf(bvh: BVH, buildMs: number, engine: Engine['name'], rays:
     maxDepth: m.maxDepth,
     meanLeafDepth: m.meanLeafDepth,
     sahCost: m.sahCost,
-    bytes: m.bytes,
-    nodeBytes: bvh.nodeCount * 32,
+    bytes: bytesByPart.nodes + bytesByPart.index + bytesByPart.leafTriangles + bytesByPart.traversal,
+    bytesByPart,
+    maxLeafSize: bvh.maxLeafSize,
     buildMs,
     strategy: bvh.strategy,
     engine,
-    rays,
+    rays: rays.name,
+    engineNotice,
   };
+}
+
+/**
+ * Gives a tree that is about to become the scene's its leaf-order triangle copy, from `mesh` (the loaded mesh, or
+ * the soup a recorded build ran on), unless it has a complete one: the worker's queries read only that copy.
+ */
+export function withLeafTriangles(bvh: BVH, mesh: Mesh): BVH {
+  if (!bvh.leafTriangles || bvh.leafTriangles.length !== 9 * bvh.primIndices.length) {
+    if (triangleCountOf(mesh) !== bvh.triangleCount)
+      throw new Error(`the tree has ${bvh.triangleCount} triangles but its mesh ${triangleCountOf(mesh)}`);
+    bvh.leafTriangles = gatherLeafTriangles(mesh, bvh.primIndices, new Float32Array(9 * bvh.primIndices.length));
+  }
+  return bvh;
 }
 
 export interface Runtime {
@@ -213,14 +248,13 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       onProgress: (fraction) => send({ type: 'progress', gen: job.gen, phase: 'build', fraction }),
     });
     const buildMs = performance.now() - t0;
-    if (!bvh.leafTriangles || bvh.leafTriangles.length !== 9 * bvh.primIndices.length) {
-      bvh.leafTriangles = gatherLeafTriangles(mesh, bvh.primIndices, new Float32Array(9 * bvh.primIndices.length));
-    }
-    const rays = builder === pick.engine.name ? pick.engine.rays : tsRays;
-    const stats = statsOf(bvh, buildMs, builder, rays.name);
+    withLeafTriangles(bvh, mesh);
+    // The scene's engine answers its rays, whichever core built the tree (WASM hands sah-sweep to the TS builder).
+    const rays = pick.engine.rays;
+    const stats = statsOf(bvh, buildMs, builder, rays, pick.notice);
     await yieldToEvents();
     if (stale(job)) return;
-    scene = { sceneId, bvh, triangles, soup: null, rays };
+    scene = { sceneId, bvh, triangles, soup: null, rays, engineNotice: pick.notice };
     let indices = mesh.indices;
     if (!indices) {
       indices = new Uint32Array(mesh.positions.length / 3);
@@ -235,9 +269,18 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       boxes: boxSetOf(bvh),
       stats,
     });
-    // Warm the WASM ray engine while the user looks at the new scene: its first query lays out the traversal
-    // entries (about 0.4 s of fresh memory on a 2M-triangle mesh), which would otherwise delay the first cast ray.
-    answerRays(scene, job.gen, (r) => r.warmUp(bvh));
+    // Warm the ray engine while the user looks at the new scene: its first query lays out the traversal entries
+    // (about 0.4 s of fresh memory on a 2M-triangle WASM tree), which would otherwise delay the first cast ray.
+    // Then the stats again, with the entries' bytes.
+    const sc = scene;
+    answerRays(sc, job.gen, (r) => r.warmUp(bvh));
+    if (!stale(job)) send({ type: 'tree-stats', gen: job.gen, stats: { ...stats, ...freshStats(sc) } });
+  }
+
+  /** The parts of the scene tree's stats that the ray engine changes (entries laid out, or rays moved to TS). */
+  function freshStats(sc: CurrentScene): Pick<TreeStats, 'bytes' | 'bytesByPart' | 'rays'> {
+    const s = statsOf(sc.bvh, 0, 'ts', sc.rays);
+    return { bytes: s.bytes, bytesByPart: s.bytesByPart, rays: s.rays };
   }
 
   /**
@@ -285,15 +328,17 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       onProgress: (fraction) => send({ type: 'progress', gen: job.gen, phase: 'record', fraction }),
     });
     const buildMs = performance.now() - t0;
-    const stats = statsOf(bvh, buildMs, 'ts');
+    let stats = statsOf(bvh, buildMs, 'ts', tsRays, sc.engineNotice);
     writer.buildDone(stats.nodes, stats.leaves, stats.maxDepth, stats.sahCost, stats.triangles);
     writer.flush();
     for (const b of held) postBatch(job.gen, 'build', b);
     let boxes = null;
     if (job.commit) {
-      // The recorded tree (built by the TS core) becomes the scene's tree; the TS core answers its rays.
-      sc.bvh = bvh;
-      sc.rays = tsRays;
+      // The recorded tree (built by the TS core from the soup) becomes the scene's tree, with the leaf-order
+      // triangle copy every query reads, answered by the scene's engine as the tree it replaces was.
+      sc.bvh = withLeafTriangles(bvh, sc.soup);
+      answerRays(sc, job.gen, (r) => r.warmUp(bvh));
+      stats = { ...stats, ...freshStats(sc) };
       boxes = boxSetOf(bvh);
     }
     send({ type: 'build-recorded', gen: job.gen, eventCount: writer.eventCount, batches, stats, boxes });
@@ -324,7 +369,15 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       });
       fast = { hit: fh.prim >= 0, prim: fh.prim, t: fh.t, u: fh.u, v: fh.v, ...fc };
     }
-    send({ type: 'ray-recorded', gen: job.gen, eventCount: writer.eventCount, recorded, fast });
+    // sc.rays after the query: a failing WASM query was answered by TS (and the rays stay there).
+    send({
+      type: 'ray-recorded',
+      gen: job.gen,
+      eventCount: writer.eventCount,
+      recorded,
+      fast,
+      fastEngine: sc.rays.name,
+    });
   }
 
   return {

@@ -102,13 +102,21 @@ test('the stats readout matches the bunny: 3,674 triangles', async ({ page }) =>
   expect(nodes).toBeGreaterThanOrEqual(2 * Math.ceil(3674 / 4) - 1);
   expect(nodes).toBeLessThanOrEqual(2 * 3674 - 1);
   expect(Number(await page.getByTestId('stat-maxDepth').textContent())).toBeGreaterThan(5);
-  await expect(page.getByTestId('stat-bytesPerNode')).toHaveText('32.0');
-  // A binary tree: nodes = 2 * leaves - 1, shown live.
+  // Nodes against the article's 2n − 1 for n = 3,674 triangles.
   const leaves = Number((await page.getByTestId('stat-leaves').textContent())!.replace(/,/g, ''));
   expect(nodes).toBe(2 * leaves - 1);
-  await expect(page.getByTestId('stat-twoLeavesMinusOne')).toHaveText(
-    `${(2 * leaves - 1).toLocaleString('en-US')} = nodes`,
+  await expect(page.getByTestId('stat-twoNMinusOne')).toContainText(
+    `7,347: nodes are ${((100 * nodes) / 7347).toFixed(1)}% of 2n − 1`,
   );
+  // Tree bytes: the parts shown add up to the total shown (each part is its buffer's byteLength).
+  const bytes = async (id: string) =>
+    Number((await page.getByTestId(id).textContent())!.split(' ')[0].replace(/,/g, ''));
+  await expect(page.getByTestId('stat-bytesTraversal')).toContainText('(');
+  const parts = await Promise.all(
+    ['stat-bytesNodes', 'stat-bytesIndex', 'stat-bytesLeafTriangles', 'stat-bytesTraversal'].map(bytes),
+  );
+  expect(await bytes('stat-bytes')).toBe(sum(parts));
+  expect(parts[2]).toBe(36 * 3674);
   await expect(page.getByTestId('stat-buildMs')).toContainText('ms');
 });
 

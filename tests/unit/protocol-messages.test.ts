@@ -6,7 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { buildBVH } from '../../src/core';
 import { boxSetOf } from '../../src/worker/boxes';
-import { EngineSelector, tsEngine } from '../../src/worker/engine';
+import { EngineSelector } from '../../src/worker/engine';
 import { EventWriter, type EventBatch, toWire } from '../../src/worker/event-codec';
 import { laneOf, requestTransferables, supersedes, transferablesOf, type FromWorker } from '../../src/worker/protocol';
 import { statsOf } from '../../src/worker/runtime';
@@ -81,11 +81,10 @@ describe('protocol', () => {
 });
 
 describe('engine choice', () => {
-  const fakeWasm = { name: 'wasm-fake', build: tsEngine.build };
   it('auto picks WASM at or above the threshold, TS below; the user can force either', async () => {
     const sel = new EngineSelector(async () => ({
+      ...(await import('../../src/wasm/engine')),
       WASM_TRIANGLE_THRESHOLD: 1000,
-      createWasmEngine: async () => fakeWasm,
     }));
     expect((await sel.pick('auto', 999)).engine.name).toBe('ts');
     expect((await sel.pick('auto', 1000)).engine.name).toBe('wasm');
@@ -93,7 +92,7 @@ describe('engine choice', () => {
     expect((await sel.pick('wasm', 10)).engine.name).toBe('wasm');
   });
 
-  it('falls back to TS with a message when WASM fails to load or is missing', async () => {
+  it('falls back to TS with a message when WASM fails to load, in auto mode too (at any size)', async () => {
     const broken = new EngineSelector(async () => {
       throw new Error('CompileError: bad magic');
     });
@@ -102,11 +101,14 @@ describe('engine choice', () => {
     expect(p.notice).toMatch(
       /WASM engine unavailable: the WASM core failed to load \(CompileError: bad magic\); using the TypeScript core/,
     );
-    expect((await broken.pick('auto', 10)).notice).toBeNull();
+    // Below the 200k triangles the old code used as auto's threshold when the module could not say: no longer silent.
+    for (const n of [10, 3674, 199_999, 200_000]) {
+      const auto = await broken.pick('auto', n);
+      expect(auto.engine.name).toBe('ts');
+      expect(auto.notice).toMatch(/WASM engine unavailable: the WASM core failed to load \(CompileError: bad magic\)/);
+    }
     const missing = new EngineSelector(null);
     expect((await missing.pick('wasm', 10)).notice).toMatch(/not part of this build/);
     expect((await missing.pick('auto', 10)).notice).toBeNull();
-    const noEngine = new EngineSelector(async () => ({ WASM_TRIANGLE_THRESHOLD: 1 }));
-    expect((await noEngine.pick('wasm', 10)).notice).toMatch(/exports no engine/);
   });
 });

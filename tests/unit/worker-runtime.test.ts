@@ -40,7 +40,6 @@ describe('worker runtime + client', () => {
     const ready = await session.loadScene('rand-300', BUILD);
     expect(ready.stats.triangles).toBe(300);
     expect(ready.stats.engine).toBe('ts');
-    expect(ready.stats.nodeBytes).toBe(32 * ready.stats.nodes);
     expect(ready.indices.length).toBe(900);
     expect(ready.boxes.nodeIds.length).toBe(ready.stats.nodes);
     expect(h.meshes[0].positions.byteLength).toBe(0); // detached in the worker: moved, not copied
@@ -312,17 +311,18 @@ describe('worker runtime: a scene built by the WASM engine answers its rays with
     session.dispose();
   });
 
-  it('a committed recorded build (a TS-built tree) is answered by the TS core, and the stats say so', async () => {
+  it('a committed recorded build (a TS-built tree) is still answered by WASM, the scene engine, and the stats say so', async () => {
     const { session, calls } = wasmSession();
     await session.loadScene('rand-300', BUILD, 'wasm');
     const rec = session.recordBuild(BUILD, { commit: true });
     const done = await rec.done;
     expect(done.stats.engine).toBe('ts');
-    expect(done.stats.rays).toBe('ts');
+    expect(done.stats.rays).toBe('wasm');
     const tl = await session.recordRay(RAY);
+    expect(tl.result.fastEngine).toBe('wasm');
     expect(tl.result.recorded).toEqual(tl.result.fast);
     await session.heatmap(req);
-    expect(calls).toEqual({ closestHit: 0, anyHit: 0, heatmap: 0 });
+    expect(calls).toEqual({ closestHit: 1, anyHit: 0, heatmap: 1 });
     session.dispose();
   });
 
@@ -348,13 +348,17 @@ describe('worker runtime: a scene built by the WASM engine answers its rays with
     session.dispose();
   });
 
-  it('a strategy WASM does not build (handed to the TS builder) is answered by the TS core', async () => {
+  it('a strategy WASM does not build (handed to the TS builder) is answered by WASM, as the TS core answers it', async () => {
     const { session, calls } = wasmSession();
     const ready = await session.loadScene('rand-200', { strategy: 'sah-sweep' }, 'wasm');
     expect(ready.stats.engine).toBe('ts');
-    expect(ready.stats.rays).toBe('ts');
-    await session.heatmap(req);
-    expect(calls.heatmap).toBe(0);
+    expect(ready.stats.rays).toBe('wasm');
+    const heat = await session.heatmap(req);
+    expect(calls.heatmap).toBe(1);
+    const mesh = randomMesh(200, 200, false, true);
+    const expected = computeHeatmap(buildBVH(mesh, { strategy: 'sah-sweep' }), mesh, req);
+    expect(heat.boxTests).toEqual(expected.boxTests);
+    expect(heat.hit).toEqual(expected.hit);
     session.dispose();
   });
 });

@@ -107,6 +107,12 @@ export function invalidateTraversalCache(bvh: BVH): void {
   pairCache.delete(bvh);
 }
 
+/** Bytes of the child-pair entries the queries laid out for this tree (their buffer), 0 before its first query. */
+export function traversalEntryBytes(bvh: BVH): number {
+  const p = pairCache.get(bvh);
+  return p === undefined || p.source !== bvh.f32 || p.nodeCount !== bvh.nodeCount ? 0 : p.f32.buffer.byteLength;
+}
+
 /** Starts a ray: no hit yet (hitF, hitI), limit = farLimit(tMax). */
 function resetHit(tMax: number): void {
   let limit = tMax + Math.abs(tMax) * TWO_GAMMA3; // farLimit(tMax), inlined

@@ -17,6 +17,7 @@ import { describeTraversalEvent, prunedLabel } from '../narrate';
 import { RayControls } from '../ray-controls';
 import { TracePanel } from '../trace-panel';
 import { MARK_PRUNED_BEYOND, MARK_PRUNED_MISSED, MARK_SKIPPED, MARK_STACK, MARK_VISITED } from '../tree-view';
+import { agreementOf } from '../agreement';
 import type { DrawFrame, ModeContext, ModeController, ShownTree } from './registry';
 import { registerMode } from './registry';
 
@@ -179,6 +180,7 @@ export class RayMode implements ModeController {
     const job = this.ctx.session.recordRay(toWire(ray), { triangle }).then((tl) => {
       if (this.recordedFor?.ray !== ray || this.ctx.tree() !== tree) return;
       this.recorded = tl;
+      this.trace.showAgreement(agreementOf(tl.result.recorded, tl.result.fast, tl.result.fastEngine));
       const touched = new Uint8Array(tree.topo.nodeCount);
       for (const b of tl.final().boxes) touched[b.node] = 1;
       this.touched = touched;

@@ -1,0 +1,43 @@
+/**
+ * The check the page makes on every cast ray: the fast query (the scene's ray engine: WASM for a WASM scene) and
+ * the recorded TypeScript traversal must give the same answer, the same hit distance and the same counts. Pure
+ * function of the worker's reply (no DOM); the trace panel shows its sentence, as a warning when they differ.
+ */
+import type { EngineName, RayResult } from '../worker/protocol';
+import { formatT } from './narrate';
+
+export interface Agreement {
+  agree: boolean;
+  text: string;
+}
+
+const CORE = { ts: 'TypeScript', wasm: 'WASM' } as const;
+
+function answer(r: RayResult, anyHit: boolean): string {
+  if (anyHit) return r.hit ? 'blocked' : 'not blocked';
+  return r.hit ? `triangle ${r.prim} at t = ${formatT(r.t)}` : 'no hit';
+}
+
+/** Field by field: the answer (any-hit: only whether something is hit), then the three counters. */
+function differences(recorded: RayResult, fast: RayResult, anyHit: boolean): string[] {
+  const keys: (keyof RayResult)[] = anyHit
+    ? ['hit', 'boxTests', 'triangleTests', 'nodesVisited']
+    : ['hit', 'prim', 't', 'u', 'v', 'boxTests', 'triangleTests', 'nodesVisited'];
+  return keys.filter((k) => !Object.is(recorded[k], fast[k])).map((k) => `${k} ${fast[k]} vs ${recorded[k]}`);
+}
+
+export function agreementOf(recorded: RayResult, fast: RayResult, fastEngine: EngineName, anyHit = false): Agreement {
+  const diff = differences(recorded, fast, anyHit);
+  const who = fastEngine === 'wasm' ? 'Both cores agree' : 'The fast TypeScript query and the recorded traversal agree';
+  if (diff.length === 0) {
+    const what = anyHit ? answer(fast, true) : fast.hit ? answer(fast, false) : 'the ray hits nothing';
+    return {
+      agree: true,
+      text: `${who}: ${what}, after the same ${fast.boxTests} box and ${fast.triangleTests} triangle tests.`,
+    };
+  }
+  return {
+    agree: false,
+    text: `Warning: the ${CORE[fastEngine]} query and the recorded TypeScript traversal disagree: ${CORE[fastEngine]} says ${answer(fast, anyHit)}, the recording ${answer(recorded, anyHit)} (${diff.join(', ')}).`,
+  };
+}

@@ -1,0 +1,83 @@
+/**
+ * What the panel's tree stats say, row by row, from the TreeStats of the tree on screen: every figure is one the
+ * worker measured on that tree (the bytes are its buffers' byteLength), never a constant of the format.
+ *
+ * The article claims "about 2n − 1 nodes" for n primitives. That is exact for one triangle per leaf (a binary tree
+ * with n leaves has n − 1 inner nodes); with up to L triangles per leaf there are fewer leaves than triangles, and
+ * the tree has 2 · leaves − 1 nodes. The rows show the claim against the tree, with that one-line why.
+ */
+import type { TreeStats } from '../worker/protocol';
+import { fmtInt } from './dom';
+
+export type StatKey =
+  | 'triangles'
+  | 'nodes'
+  | 'twoNMinusOne'
+  | 'leaves'
+  | 'maxDepth'
+  | 'sahCost'
+  | 'bytes'
+  | 'bytesNodes'
+  | 'bytesIndex'
+  | 'bytesLeafTriangles'
+  | 'bytesTraversal'
+  | 'buildMs'
+  | 'strategy'
+  | 'rays'
+  | 'engineNotice';
+
+export const STAT_LABELS: [StatKey, string][] = [
+  ['triangles', 'Triangles (n)'],
+  ['nodes', 'Nodes'],
+  ['twoNMinusOne', '2n − 1'],
+  ['leaves', 'Leaves'],
+  ['maxDepth', 'Depth'],
+  ['sahCost', 'SAH cost'],
+  ['bytes', 'Tree bytes'],
+  ['bytesNodes', '· nodes'],
+  ['bytesIndex', '· triangle index'],
+  ['bytesLeafTriangles', '· leaf triangle copy'],
+  ['bytesTraversal', '· traversal entries'],
+  ['buildMs', 'Build time'],
+  ['strategy', 'Strategy'],
+  ['rays', 'Rays answered by'],
+  ['engineNotice', 'Engine note'],
+];
+
+const CORE_NAME = { ts: 'TypeScript', wasm: 'WASM' } as const;
+
+function perTriangle(bytes: number, n: number): string {
+  return n > 0 ? ` (${(bytes / n).toFixed(1)} B / triangle)` : '';
+}
+
+/** The text of every row ('' hides the row: an engine note only when there is one). */
+export function statTexts(s: TreeStats): Record<StatKey, string> {
+  const n = s.triangles;
+  const two = 2 * n - 1;
+  const b = s.bytesByPart;
+  const leafNote =
+    s.leaves === n
+      ? 'one triangle per leaf: nodes = 2n − 1 exactly'
+      : `leaves of up to ${s.maxLeafSize} triangles (${(n / Math.max(1, s.leaves)).toFixed(2)} on average) make fewer leaves than triangles, so nodes = 2 · leaves − 1 = ${fmtInt(2 * s.leaves - 1)}; exact at leaf size 1`;
+  return {
+    triangles: fmtInt(n),
+    nodes: fmtInt(s.nodes),
+    twoNMinusOne:
+      n > 0
+        ? `${fmtInt(two)}: nodes ${s.nodes === two ? '=' : `are ${((100 * s.nodes) / two).toFixed(1)}% of`} 2n − 1 (${leafNote})`
+        : '–',
+    leaves: fmtInt(s.leaves),
+    maxDepth: String(s.maxDepth),
+    sahCost: s.sahCost.toFixed(2),
+    bytes: `${fmtInt(s.bytes)}${perTriangle(s.bytes, n)}`,
+    bytesNodes: `${fmtInt(b.nodes)}${s.nodes > 0 ? ` (${(b.nodes / s.nodes).toFixed(1)} B / node)` : ''}`,
+    bytesIndex: `${fmtInt(b.index)}${perTriangle(b.index, n)}`,
+    bytesLeafTriangles: `${fmtInt(b.leafTriangles)}${perTriangle(b.leafTriangles, n)}`,
+    bytesTraversal:
+      b.traversal > 0 ? `${fmtInt(b.traversal)} (${CORE_NAME[s.rays]})` : 'not laid out yet (made by the first query)',
+    buildMs: `${s.buildMs.toFixed(1)} ms (${s.engine})`,
+    strategy: s.strategy,
+    rays: s.rays,
+    engineNotice: s.engineNotice ?? '',
+  };
+}
