@@ -55,7 +55,7 @@ beforeAll(() => {
   writeFileSync(path('scene.json'), JSON.stringify(doc));
   // The oracle's scene: the same meshes (the PLY text holds the f32 values exactly) and transforms.
   oracleScene = createInstanceScene([blasOf(rock), blasOf(shard)], [0, 1, 0, 1], transforms.flat());
-  // Rays with f32-exact components (the CLI reads rays as f32), aimed at triangles of every instance, plus misses.
+  // Rays aimed at triangles of every instance, plus misses (f32-exact components; the CLI reads rays as doubles).
   for (let s = 1; rays.length < 40; s++) {
     const r = aimedRay(oracleScene, s * 31);
     const f = [r.ox, r.oy, r.oz, r.dx, r.dy, r.dz].map(Math.fround);
