@@ -69,6 +69,17 @@ function growStack(): void {
 export interface RecordedQueryOptions extends QueryOptions {
   /** Stop at the first accepted hit (shadow ray), like anyHit. */
   anyHit?: boolean;
+  /**
+   * Teaching variant (the article's pitfall 3): when both children are hit, descend into the one entered LATER and
+   * push the nearer one. Same answer, usually more box tests. Only the recorded traversal has it: the fast path
+   * always goes near-first, so its loop carries no extra branch.
+   */
+  farFirst?: boolean;
+  /**
+   * Teaching variant (the article's pitfall 2): boxes are tested against the ray's own tMax, never against the
+   * closest hit so far, and popped subtrees are always entered. Same answer, every box the ray pierces is tested.
+   */
+  noClosestHitPruning?: boolean;
 }
 
 /**
@@ -84,6 +95,8 @@ export function recordTraversal(
   options?: RecordedQueryOptions,
 ): boolean {
   const anyHit = options?.anyHit === true;
+  const farFirst = options?.farFirst === true;
+  const pruneByHit = options?.noClosestHitPruning !== true;
   hit.t = Infinity;
   hit.prim = -1;
   hit.u = 0;
@@ -108,6 +121,8 @@ export function recordTraversal(
   let bu = 0;
   let bv = 0;
   let limit = farLimit(best);
+  // The distance boxes are tested against: the closest hit so far (limit), or the ray's tMax when not pruning by it.
+  let boxLimit = limit;
   let nBox = 0;
   let nTri = 0;
   let nNodes = 0;
@@ -142,6 +157,7 @@ export function recordTraversal(
               bu = pr.u;
               bv = pr.v;
               limit = farLimit(best);
+              if (pruneByHit) boxLimit = limit;
               rec.closestHitImproved(prim, best, bu, bv);
               if (anyHit) {
                 sp = 0;
@@ -155,13 +171,14 @@ export function recordTraversal(
           rec.nodeEntered(node, sp);
           const left = node + 1;
           const right = u32[o + 6];
-          const tl = testBox(rec, f32, left, node, limit);
-          const tr = testBox(rec, f32, right, node, limit);
+          const tl = testBox(rec, f32, left, node, boxLimit);
+          const tr = testBox(rec, f32, right, node, boxLimit);
           nBox += 2;
           if (tl !== Infinity) {
             if (tr !== Infinity) {
               if (sp === stackNode.length) growStack();
-              if (tr < tl) {
+              // Near child first (tr < tl: right is nearer); farFirst inverts the choice, ties included.
+              if (farFirst ? !(tr < tl) : tr < tl) {
                 rec.childOrder(node, right, left);
                 stackNode[sp] = left;
                 stackT[sp++] = tl;
@@ -193,7 +210,7 @@ export function recordTraversal(
           sp--;
           const n = stackNode[sp];
           rec.popped(n, sp);
-          if (stackT[sp] <= limit) {
+          if (stackT[sp] <= boxLimit) {
             node = n;
             found = true;
             break;
