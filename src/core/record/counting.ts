@@ -25,7 +25,7 @@ export class CountingRecorder implements TraversalRecorder {
   boxTested(node: number, parent: number, hit: boolean): void {
     if (parent === -1 && node === 0) this.rootHit = hit;
   }
-  childOrder(): void {}
+  childOrder(_node: number, _first: number, _second: number): void {}
   pushed(_node: number, stackDepth: number): void {
     this.pushes++;
     if (stackDepth > this.maxStackDepth) this.maxStackDepth = stackDepth;
@@ -40,8 +40,8 @@ export class CountingRecorder implements TraversalRecorder {
       this.trianglesSkippedBeyond += trianglesSkipped;
     }
   }
-  nodeEntered(): void {}
-  leafEntered(): void {}
+  nodeEntered(_node: number, _stackDepth: number): void {}
+  leafEntered(_node: number, _first: number, _count: number): void {}
   triangleTested(): void {}
   closestHitImproved(): void {}
   done(): void {}

@@ -1,0 +1,191 @@
+/**
+ * The lesson engine as pure functions over a lesson, a step index, the live facts and the app state: resolving a
+ * step into the full state it shows (what a deep link reproduces), deep links, validation of authored lessons,
+ * answers to questions and task completion. No DOM: the UI in ./ui calls these.
+ */
+import { CONTROL_IDS } from './controls';
+import { FACT_NAMES, type FactName, type Facts, type MeasureKind } from './facts';
+import { FACT_SOURCE } from './fact-sources';
+import { templateRefs } from './narrate';
+import type { Lesson, LessonStep, ResolvedState, Sentence, StepState } from './types';
+import { findScene } from '../scenes/registry';
+
+export const STEP_DEFAULTS: Omit<ResolvedState, 'scene'> = {
+  mode: 'ray',
+  strategy: 'sah-binned',
+  bins: 16,
+  leafSize: 4,
+  ray: null,
+  step: 'end',
+  depth: [0, 5],
+  camera: null,
+  selected: -1,
+};
+
+/** Clamps a step index into the lesson (NaN or junk -> 0). */
+export function clampStep(lesson: Lesson, n: number): number {
+  if (!Number.isFinite(n)) return 0;
+  return Math.max(0, Math.min(lesson.steps.length - 1, Math.trunc(n)));
+}
+
+/** The full state of step n: defaults, then the lesson's base, then the step's own state. */
+export function resolveStep(lesson: Lesson, n: number): ResolvedState {
+  const step = lesson.steps[clampStep(lesson, n)];
+  const scene = findScene(step.state?.scene ?? lesson.base.scene);
+  const sceneBuild = scene?.build;
+  const fromScene: Partial<ResolvedState> = sceneBuild
+    ? {
+        strategy: sceneBuild.strategy,
+        bins: sceneBuild.bins ?? STEP_DEFAULTS.bins,
+        leafSize: sceneBuild.maxLeafSize ?? STEP_DEFAULTS.leafSize,
+      }
+    : {};
+  return { ...STEP_DEFAULTS, ...fromScene, ...lesson.base, ...step.state } as ResolvedState;
+}
+
+/** The state a task's "show me" or an edit produces: the step's state with a patch on top. */
+export function applyPatch(s: ResolvedState, patch: StepState): ResolvedState {
+  return { ...s, ...patch } as ResolvedState;
+}
+
+/** The deep link of a step (relative: works in the full page and in the embed page alike). */
+export function stepHref(lessonId: string, n: number): string {
+  return `?lesson=${encodeURIComponent(lessonId)}&step=${n}`;
+}
+
+/** Parses ?lesson=&step= (step defaults to null: "resume where you left off"). */
+export function parseLessonQuery(search: string): { lesson: string | null; step: number | null } {
+  const p = new URLSearchParams(search);
+  const lesson = p.get('lesson');
+  const raw = p.get('step');
+  const step = raw !== null && /^\d+$/.test(raw) ? Number(raw) : null;
+  return { lesson: lesson && lesson.length > 0 ? lesson : null, step };
+}
+
+/** The measurements a step needs: those it asks for, plus those its facts imply. */
+export function measuresOf(step: LessonStep): MeasureKind[] {
+  const need = new Set<MeasureKind>(step.measure ?? []);
+  for (const text of sentencesOf(step)) {
+    for (const name of templateRefs(text).facts) {
+      const src = FACT_SOURCE[name as FactName];
+      if (src && src !== 'tree' && src !== 'ray') need.add(src);
+    }
+  }
+  for (const b of step.bars ?? []) {
+    const src = FACT_SOURCE[b];
+    if (src && src !== 'tree' && src !== 'ray') need.add(src);
+  }
+  if (step.toggles?.length) need.add('variants');
+  if (step.panel === 'sah') need.add('sah');
+  return [...need];
+}
+
+/** Every template text of a step (narration, question, task), for validation and measurement. */
+export function sentencesOf(step: LessonStep): string[] {
+  const texts = (list: readonly Sentence[] | undefined) =>
+    (list ?? []).map((s) => (typeof s === 'string' ? s : s.text));
+  return [
+    ...texts(step.narration),
+    ...(step.question
+      ? [
+          step.question.prompt,
+          step.question.why,
+          ...texts(step.question.reveal),
+          ...step.question.choices.map((c) => c.label),
+        ]
+      : []),
+    ...(step.task ? [step.task.prompt, step.task.hint, ...texts(step.task.praise)] : []),
+  ];
+}
+
+function vecOk(v: unknown): boolean {
+  return Array.isArray(v) && v.length === 3 && v.every((x) => typeof x === 'number' && Number.isFinite(x));
+}
+
+/** Problems with one resolved state for its scene (empty when valid). */
+export function stateProblems(s: ResolvedState): string[] {
+  const p: string[] = [];
+  const scene = findScene(s.scene);
+  if (!scene) return [`unknown scene "${s.scene}"`];
+  const effects = new Set(scene.effects);
+  if (s.mode === 'ray' && !effects.has('rays')) p.push(`scene ${s.scene} has no rays, so mode "ray" is not offered`);
+  if (s.mode === 'build' && !effects.has('build')) p.push(`scene ${s.scene} has no build mode`);
+  if (!['median', 'sah-sweep', 'sah-binned', 'lbvh'].includes(s.strategy)) p.push(`unknown strategy ${s.strategy}`);
+  if (!Number.isInteger(s.bins) || s.bins < 2 || s.bins > 256) p.push(`bins ${s.bins} outside 2..256`);
+  if (!Number.isInteger(s.leafSize) || s.leafSize < 1 || s.leafSize > 64)
+    p.push(`leafSize ${s.leafSize} outside 1..64`);
+  if (s.ray) {
+    if (!vecOk(s.ray.origin) || !vecOk(s.ray.direction)) p.push('ray origin and direction must be 3 finite numbers');
+    else if (s.ray.direction.every((d) => d === 0)) p.push('ray direction is zero');
+  }
+  if (s.step !== 'end' && (!Number.isInteger(s.step) || s.step < -1))
+    p.push(`step ${String(s.step)} must be >= -1 or "end"`);
+  const [d0, d1] = s.depth;
+  if (!Number.isInteger(d0) || !Number.isInteger(d1) || d0 < 0 || d1 < d0)
+    p.push(`depth [${d0}, ${d1}] is not a range`);
+  if (s.camera && (!vecOk(s.camera.position) || !vecOk(s.camera.target))) p.push('camera needs position and target');
+  if (!Number.isInteger(s.selected) || s.selected < -1) p.push(`selected ${s.selected} must be a node id or -1`);
+  return p;
+}
+
+/** Every problem of an authored lesson, each naming the step (empty when valid). */
+export function validateLesson(lesson: Lesson): string[] {
+  const out: string[] = [];
+  if (!/^[a-z0-9-]+$/.test(lesson.id)) out.push(`lesson id "${lesson.id}" must be lowercase words and dashes`);
+  if (lesson.steps.length === 0) out.push(`${lesson.id}: no steps`);
+  lesson.steps.forEach((step, i) => {
+    const where = `${lesson.id} step ${i} (${step.title})`;
+    const s = resolveStep(lesson, i);
+    for (const p of stateProblems(s)) out.push(`${where}: ${p}`);
+    if (step.narration.length === 0) out.push(`${where}: no narration`);
+    for (const text of sentencesOf(step)) {
+      const refs = templateRefs(text);
+      for (const u of refs.unknown) out.push(`${where}: unknown fact or format {${u}} in "${text}"`);
+      for (const name of refs.facts) {
+        if (FACT_SOURCE[name as FactName] === 'ray' && !s.ray)
+          out.push(`${where}: {${name}} needs a ray, the step has none`);
+      }
+    }
+    for (const c of step.controls ?? []) if (!CONTROL_IDS.includes(c)) out.push(`${where}: unknown control "${c}"`);
+    for (const b of step.bars ?? []) if (!FACT_NAMES.includes(b)) out.push(`${where}: unknown bar fact "${b}"`);
+    if (step.panel === 'bars' && !(step.bars && step.bars.length > 0)) out.push(`${where}: panel "bars" without bars`);
+    if ((step.panel === 'slab' || step.toggles?.length) && !s.ray) out.push(`${where}: panel needs a ray`);
+    if (step.panel === 'boxes' && s.scene !== 'flat-2d')
+      out.push(`${where}: the boxes panel draws the flat-2d scene only`);
+    if (step.question && step.question.choices.length < 2) out.push(`${where}: a question needs two or more choices`);
+    if (step.task && !(step.task.hintAfter > 0)) out.push(`${where}: task hintAfter must be > 0 seconds`);
+    if (lesson.tour && !(step.seconds && step.seconds > 0)) out.push(`${where}: a tour step needs seconds`);
+  });
+  if (lesson.tour) {
+    const total = lesson.steps.reduce((t, s) => t + (s.seconds ?? 0), 0);
+    if (total > 60) out.push(`${lesson.id}: the tour lasts ${total} s, over 60 s`);
+  }
+  return out;
+}
+
+/** Which choices are right for these facts. */
+export function correctChoices(step: LessonStep, f: Facts): number[] {
+  const q = step.question;
+  if (!q) return [];
+  const out: number[] = [];
+  q.choices.forEach((c, i) => {
+    try {
+      if (c.correct(f)) out.push(i);
+    } catch {
+      /* a choice that cannot be judged on these facts is not right */
+    }
+  });
+  return out;
+}
+
+/** Whether a step's task is done for this state (false when there is no task or facts are missing). */
+export function taskDone(step: LessonStep, f: Facts, s: ResolvedState): boolean {
+  if (!step.task) return false;
+  try {
+    return step.task.done(f, s) === true;
+  } catch {
+    return false;
+  }
+}
+
+export { FACT_NAMES };

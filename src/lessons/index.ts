@@ -1,0 +1,18 @@
+/** The lessons in order, and the tour. Add a lesson here after writing it in ./content (docs/lessons.md). */
+import { bruteForce } from './content/brute-force';
+import { medianSplit } from './content/median-split';
+import { numbers } from './content/numbers';
+import { pruning } from './content/pruning';
+import { sahLesson } from './content/sah';
+import { slabTest } from './content/slab-test';
+import { tour } from './content/tour';
+import { traversal } from './content/traversal';
+import type { Lesson } from './types';
+
+export const LESSONS: readonly Lesson[] = [bruteForce, slabTest, pruning, medianSplit, sahLesson, traversal, numbers];
+export const TOUR: Lesson = tour;
+
+export function findLesson(id: string | null): Lesson | undefined {
+  if (id === null) return undefined;
+  return id === TOUR.id ? TOUR : LESSONS.find((l) => l.id === id);
+}

@@ -1,0 +1,132 @@
+/**
+ * The lesson format: a lesson is data (an ordered list of steps), and each step is a state of the app plus words.
+ * Authors write lessons as typed data files in ./content (see docs/lessons.md); the engine (engine.ts) resolves a
+ * step into the app state, the narration (narrate.ts) turns templates into sentences from the live facts
+ * (facts.ts) of the run on screen, and the lesson UI (ui/) shows it. Pure types: no DOM.
+ */
+import type { Strategy } from '../core/types';
+import type { ControlId } from './controls';
+import type { FactName, Facts, MeasureKind } from './facts';
+
+export type Vec3 = [number, number, number];
+
+/** A ray as the app state holds it. */
+export interface LessonRay {
+  origin: Vec3;
+  direction: Vec3;
+}
+
+/** The part of the app state (src/app/state.ts) a lesson step sets. Omitted fields take the lesson's base. */
+export interface StepState {
+  scene?: string;
+  mode?: 'ray' | 'build';
+  strategy?: Strategy;
+  bins?: number;
+  leafSize?: number;
+  ray?: LessonRay | null;
+  /** Timeline cursor of the mode: -1 = before the first event, 'end' = the last event. */
+  step?: number | 'end';
+  /** Box depths drawn, [min, max]. */
+  depth?: [number, number];
+  camera?: { position: Vec3; target: Vec3 } | null;
+  /** Highlighted node in the 3D view and the tree view (-1 = none). */
+  selected?: number;
+}
+
+/** Which 2D picture the step shows next to (or instead of) the 3D view. */
+export type Panel2D =
+  /** The ray against the root box from above (x and z), the slab intervals per axis, and the slab code. */
+  | 'slab'
+  /** The flat scene from above: triangles, the boxes at the step's depths, the tree growing beside it, the ray. */
+  | 'boxes'
+  /** The SAH cost of every candidate plane at the root, with the chosen minimum and the leaf cost. */
+  | 'sah'
+  /** Bars of measured figures (the facts named in `bars`). */
+  | 'bars';
+
+/**
+ * A narration sentence: a template with {fact} or {fact|format} placeholders (formats in narrate.ts), shown only
+ * when every fact it names is known for the run on screen, and when its `when` (if any) holds.
+ */
+export type Sentence = string | { text: string; when: (f: Facts) => boolean };
+
+export interface Choice {
+  label: string;
+  /** Whether this choice is right, decided from the live facts (never a fixed answer key). */
+  correct: (f: Facts) => boolean;
+  /** A node in the 2D view that stands for this choice: clicking its box answers with this choice. */
+  node?: (f: Facts) => number;
+}
+
+/** Predict, then reveal: asked before the answer is shown; any choice reveals the live result. */
+export interface Question {
+  prompt: string;
+  choices: Choice[];
+  /** Shown after an answer (right or wrong), from the live facts. */
+  reveal: Sentence[];
+  /** One line: why the answer is what it is. */
+  why: string;
+}
+
+/** A task the learner does; the engine notices when it is done. */
+export interface Task {
+  prompt: string;
+  /** Done when this holds for the current state and its facts. */
+  done: (f: Facts, s: ResolvedState) => boolean;
+  hint: string;
+  /** Seconds before the hint appears. */
+  hintAfter: number;
+  /** The state change that does the task ("show me"). */
+  showMe: (f: Facts, s: ResolvedState) => StepState;
+  /** Said once the task is done (templates allowed). */
+  praise: Sentence[];
+}
+
+/** Traversal variants a step lets the learner toggle (lesson 6): measured with the recorded traversal's options. */
+export type Toggle = 'farFirst' | 'noClosestHitPruning';
+
+export interface LessonStep {
+  title: string;
+  state?: StepState;
+  narration: Sentence[];
+  /** Extra measurements this step's narration needs (the basic tree and ray facts are always measured). */
+  measure?: MeasureKind[];
+  /** The 2D picture, if any; '3d' alone otherwise. */
+  panel?: Panel2D;
+  /** For panel 'bars': the facts to draw, in order. */
+  bars?: FactName[];
+  /** For panel 'slab': which axes the code walk shows (default x, y, z). */
+  question?: Question;
+  task?: Task;
+  /** Controls the learner may use at this step (others are disabled while the step is shown). */
+  controls?: ControlId[];
+  toggles?: Toggle[];
+  /** Tour only: how long the step stays on screen, seconds. */
+  seconds?: number;
+}
+
+export interface Lesson {
+  id: string;
+  title: string;
+  /** One line for the lesson list. */
+  summary: string;
+  /** The state every step starts from. */
+  base: StepState & { scene: string };
+  steps: LessonStep[];
+  /** The tour: steps advance by themselves after `seconds`. */
+  tour?: boolean;
+}
+
+/** A step's full state: base and step merged, with defaults (what a deep link reproduces). */
+export interface ResolvedState {
+  scene: string;
+  mode: 'ray' | 'build';
+  strategy: Strategy;
+  bins: number;
+  leafSize: number;
+  ray: LessonRay | null;
+  step: number | 'end';
+  depth: [number, number];
+  camera: { position: Vec3; target: Vec3 } | null;
+  selected: number;
+}

@@ -1,0 +1,147 @@
+/**
+ * Lessons are data, and this checks the data against the engine and the real scenes:
+ *  - every lesson (and the tour) validates: each step's state is valid for its scene, every scene, control, fact
+ *    and format it names exists, and a broken lesson is reported (the validator can fail);
+ *  - every narration template renders on the scene its step names, from facts measured on the real mesh: every
+ *    unconditional sentence has all its facts, no placeholder is left, each question has exactly one right choice
+ *    for the live facts, and each task is not done at the start of its step but is done by its "show me";
+ *  - the template renderer drops a sentence whose fact is missing (hand-written cases).
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import {
+  correctChoices,
+  measuresOf,
+  resolveStep,
+  taskDone,
+  validateLesson,
+  applyPatch,
+  stepHref,
+  parseLessonQuery,
+} from '../../src/lessons/engine';
+import { LESSONS, TOUR } from '../../src/lessons/index';
+import { TreeCache, measureFacts } from '../../src/lessons/measure';
+import { renderNarration, renderSentence, templateRefs } from '../../src/lessons/narrate';
+import type { Facts } from '../../src/lessons/facts';
+import type { Lesson, ResolvedState } from '../../src/lessons/types';
+import { loadSceneMesh } from '../../src/scenes/load';
+
+const ALL: Lesson[] = [...LESSONS, TOUR];
+const caches = new Map<string, TreeCache>();
+
+beforeAll(async () => {
+  const scenes = new Set<string>();
+  for (const l of ALL) l.steps.forEach((_s, i) => scenes.add(resolveStep(l, i).scene));
+  for (const id of scenes) caches.set(id, new TreeCache(await loadSceneMesh(id)));
+});
+
+/** Facts for a state, with the expensive timed measurements left out where only their presence matters. */
+function factsFor(s: ResolvedState, measure: ReturnType<typeof measuresOf>): Facts {
+  const f = measureFacts(caches.get(s.scene)!, {
+    strategy: s.strategy,
+    bins: s.bins,
+    leafSize: s.leafSize,
+    ray: s.ray,
+    measure,
+  });
+  if (f.boxTests !== undefined) f.toggledBoxTests = f.boxTests;
+  return f;
+}
+
+describe('lesson data', () => {
+  it('every lesson and the tour validate', () => {
+    for (const l of ALL) expect(validateLesson(l), l.id).toEqual([]);
+    expect(new Set(ALL.map((l) => l.id)).size).toBe(ALL.length);
+  });
+
+  it('the validator reports broken lessons', () => {
+    const broken: Lesson = {
+      id: 'Broken Lesson',
+      title: 'x',
+      summary: 'x',
+      base: { scene: 'no-such-scene' },
+      steps: [{ title: 'a', narration: ['{noSuchFact} and {boxTests|weird}'], controls: ['nope' as never] }],
+    };
+    const p = validateLesson(broken).join('\n');
+    expect(p).toMatch(/lesson id/);
+    expect(p).toMatch(/unknown scene "no-such-scene"/);
+    const bad2: Lesson = {
+      id: 'bad',
+      title: 'x',
+      summary: 'x',
+      base: { scene: 'centroid-fan', mode: 'ray', ray: { origin: [0, 0, 0], direction: [0, 0, 0] } },
+      steps: [
+        { title: 'a', narration: ['{noSuchFact} and {boxTests|weird} {'], controls: ['nope' as never], panel: 'boxes' },
+      ],
+    };
+    const q = validateLesson(bad2).join('\n');
+    expect(q).toMatch(/has no rays/);
+    expect(q).toMatch(/direction is zero/);
+    expect(q).toMatch(/\{noSuchFact\}/);
+    expect(q).toMatch(/boxTests\|weird/);
+    expect(q).toMatch(/stray brace/);
+    expect(q).toMatch(/unknown control "nope"/);
+    expect(q).toMatch(/flat-2d scene only/);
+    const tooLong: Lesson = { ...TOUR, id: 'long', steps: TOUR.steps.map((s) => ({ ...s, seconds: 20 })) };
+    expect(validateLesson(tooLong).join('\n')).toMatch(/over 60 s/);
+  });
+
+  it('the tour lasts under 60 seconds', () => {
+    const total = TOUR.steps.reduce((t, s) => t + (s.seconds ?? 0), 0);
+    expect(total).toBeGreaterThan(0);
+    expect(total).toBeLessThanOrEqual(60);
+  });
+});
+
+describe('narration renders from measured facts on every scene it names', () => {
+  for (const lesson of ALL) {
+    it(`${lesson.id}: every step`, () => {
+      lesson.steps.forEach((step, i) => {
+        const where = `${lesson.id} step ${i}`;
+        const s = resolveStep(lesson, i);
+        const f = factsFor(s, measuresOf(step));
+        for (const sentence of step.narration) {
+          if (typeof sentence === 'string')
+            expect(renderSentence(sentence, f), `${where}: "${sentence}"`).not.toBeNull();
+        }
+        const text = renderNarration(step.narration, f);
+        expect(text.length, where).toBeGreaterThan(20);
+        expect(text, where).not.toMatch(/[{}]|NaN|undefined/);
+        if (step.question) {
+          expect(correctChoices(step, f), `${where}: exactly one right choice`).toHaveLength(1);
+          for (const c of step.question.choices) expect(renderSentence(c.label, f), where).not.toBeNull();
+          expect(renderNarration(step.question.reveal, f).length, where).toBeGreaterThan(10);
+        }
+        if (step.task) {
+          expect(taskDone(step, f, s), `${where}: task not done at the start`).toBe(false);
+          const shown = applyPatch(s, step.task.showMe(f, s));
+          const g = factsFor(shown, measuresOf(step));
+          expect(taskDone(step, g, shown), `${where}: show me does the task`).toBe(true);
+          expect(renderNarration(step.task.praise, g).length, where).toBeGreaterThan(10);
+        }
+      });
+    });
+  }
+});
+
+describe('templates and links', () => {
+  it('drops a sentence whose fact is absent, formats the others', () => {
+    const f: Facts = { boxTests: 37, triangles: 3674, ratio: undefined } as Facts;
+    expect(renderSentence('{boxTests} boxes, not {triangles}', f)).toBe('37 boxes, not 3,674');
+    expect(renderSentence('{boxTests} boxes and {triangleTests} triangles', f)).toBeNull();
+    expect(renderSentence({ text: 'hit', when: (g) => g.hit === 1 }, f)).toBeNull();
+    expect(renderNarration(['{boxTests} boxes.', 'Missing {hitT}.', 'Plain.'], f)).toBe('37 boxes. Plain.');
+    expect(renderSentence('{skippedPct|pct}', { skippedPct: 99.86 })).toBe('99.9%');
+    expect(renderSentence('{speedRatio|x}', { speedRatio: 1.0693 })).toBe('1.1x');
+    expect(renderSentence('{bruteFrameTests|words}', { bruteFrameTests: 7_618_406_400 })).toBe('7.62 billion');
+    expect(renderSentence('{sahAxis|axis}', { sahAxis: 2 })).toBe('z');
+    expect(templateRefs('{a} {boxTests|f9}').unknown).toEqual(['a', 'boxTests|f9']);
+  });
+
+  it('deep links round-trip', () => {
+    expect(stepHref('slab-test', 3)).toBe('?lesson=slab-test&step=3');
+    expect(parseLessonQuery('?lesson=slab-test&step=3')).toEqual({ lesson: 'slab-test', step: 3 });
+    expect(parseLessonQuery('?lesson=sah')).toEqual({ lesson: 'sah', step: null });
+    expect(parseLessonQuery('?lesson=sah&step=-2')).toEqual({ lesson: 'sah', step: null });
+    expect(parseLessonQuery('?scene=bunny')).toEqual({ lesson: null, step: null });
+  });
+});
