@@ -458,6 +458,7 @@ export class StateStore {
  */
 export function stateToSearch(s: AppState, keep: string | URLSearchParams = ''): string {
   const kept = new URLSearchParams(keep);
+  if (s.lesson !== null) return lessonSearch(s.lesson, s.lessonStep, kept);
   const params = new URLSearchParams();
   const base = defaultState(s.scene);
   // The scene first, in the form the scene links use (scale scenes off the presets: ?scene=shape&triangles=n).
@@ -487,6 +488,7 @@ export function stateFromSearch(search: string): { state: AppState; problems: st
   } catch {
     return { state: defaultState(), problems: ['the query string could not be read'] };
   }
+  if (params.has('lesson')) return lessonFromSearch(params);
   // The scene decides the other fields' defaults, so it is read first (with the scene links' own rules).
   const sceneText = params.get('scene');
   let scene = DEFAULT_SCENE_ID;
@@ -524,4 +526,37 @@ export function stateFromSearch(search: string): { state: AppState; problems: st
 /** The search of a page location without its embed options (for "Open in BVH Lab" and copied links). */
 export function shareableSearch(s: AppState): string {
   return stateToSearch(s);
+}
+
+// ---- lesson deep links ----
+
+/**
+ * A lesson step's link is `?lesson=<id>&step=<n>` (the lesson issue's format): the step's own data says the rest of
+ * the state (src/lessons resolves it), so nothing else is written. In such a link `step` is the lesson step, not the
+ * timeline cursor; page parameters in `kept` are carried over.
+ */
+function lessonSearch(lesson: string, step: number, kept: URLSearchParams): string {
+  const params = new URLSearchParams({ lesson, step: String(step) });
+  for (const [k, v] of kept) if (isPageParam(k) && k !== 'triangles' && !params.has(k)) params.set(k, v);
+  return `?${params.toString()}`;
+}
+
+/** Reads a lesson link: the lesson id and its step (0 when absent or bad: lesson mode then resumes saved progress). */
+function lessonFromSearch(params: URLSearchParams): { state: AppState; problems: string[] } {
+  const problems: string[] = [];
+  const state = defaultState();
+  const l = checkLesson(params.get('lesson'));
+  if (l.ok) state.lesson = l.value;
+  else problems.push(`lesson: ${l.why}`);
+  const stepText = params.get('step');
+  if (stepText !== null) {
+    const c = integer(0, 9999)(readInt(stepText));
+    if (c.ok) state.lessonStep = c.value;
+    else problems.push(`step: ${c.why}; starting at the first step`);
+  }
+  for (const [name] of params) {
+    if (name !== 'lesson' && name !== 'step' && !isPageParam(name))
+      problems.push(`${name}: a lesson link sets the whole state from its step, so ${name} is ignored`);
+  }
+  return { state, problems };
 }

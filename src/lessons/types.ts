@@ -5,16 +5,15 @@
  * (facts.ts) of the run on screen, and the lesson UI (ui/) shows it. Pure types: no DOM.
  */
 import type { Strategy } from '../core/types';
+import type { AppState } from '../app/state';
 import type { ControlId } from './controls';
 import type { FactName, Facts, MeasureKind } from './facts';
 
-export type Vec3 = [number, number, number];
+export type { Vec3 } from '../app/state';
+import type { Vec3 } from '../app/state';
 
 /** A ray as the app state holds it. */
-export interface LessonRay {
-  origin: Vec3;
-  direction: Vec3;
-}
+export type LessonRay = NonNullable<AppState['ray']>;
 
 /** The part of the app state (src/app/state.ts) a lesson step sets. Omitted fields take the lesson's base. */
 export interface StepState {
@@ -66,6 +65,8 @@ export interface Question {
   reveal: Sentence[];
   /** One line: why the answer is what it is. */
   why: string;
+  /** The step's 2D picture would give the answer away: it is drawn only once the learner has answered. */
+  hidesPanel?: boolean;
 }
 
 /** A task the learner does; the engine notices when it is done. */

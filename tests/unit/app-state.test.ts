@@ -54,8 +54,9 @@ const stateArb: fc.Arbitrary<AppState> = fc.record({
     { nil: null },
   ),
   selected: fc.integer({ min: -1, max: 1_000_000 }),
-  lesson: fc.option(fc.stringMatching(/^[a-z0-9][a-z0-9-]{0,20}$/), { nil: null }),
-  lessonStep: fc.integer({ min: 0, max: 9999 }),
+  // A lesson link carries only the lesson and its step (the step's data is the rest): tested on its own below.
+  lesson: fc.constant(null),
+  lessonStep: fc.constant(0),
 });
 
 describe('URL <-> state round trip', () => {
@@ -105,6 +106,36 @@ describe('URL <-> state round trip', () => {
     expect(stateToSearch(r.state, '?embed=1&controls=0&origin=https://a.example&junk=2')).toBe(
       '?scene=bunny&embed=1&controls=0&origin=https%3A%2F%2Fa.example',
     );
+  });
+});
+
+describe('lesson links', () => {
+  it('?lesson=<id>&step=<n> is the whole link of a lesson step, and reads back as that lesson and step', () => {
+    fc.assert(
+      fc.property(
+        stateArb,
+        fc.stringMatching(/^[a-z0-9][a-z0-9-]{0,20}$/),
+        fc.integer({ min: 0, max: 9999 }),
+        (s, id, n) => {
+          const search = stateToSearch({ ...s, lesson: id, lessonStep: n });
+          expect(search).toBe(`?lesson=${id}&step=${n}`);
+          const back = stateFromSearch(search);
+          expect(back.problems).toEqual([]);
+          expect(back.state.lesson).toBe(id);
+          expect(back.state.lessonStep).toBe(n);
+        },
+      ),
+      { numRuns: 100 },
+    );
+  });
+
+  it('names a bad step and the parameters a lesson link ignores; keeps page options', () => {
+    const r = stateFromSearch('?lesson=slab-test&step=x&scene=bunny&embed=1');
+    expect(r.state.lesson).toBe('slab-test');
+    expect(r.state.lessonStep).toBe(0);
+    expect(r.problems.join('\n')).toMatch(/step: expected an integer/);
+    expect(r.problems.join('\n')).toMatch(/scene: a lesson link sets the whole state/);
+    expect(stateToSearch(r.state, '?embed=1')).toBe('?lesson=slab-test&step=0&embed=1');
   });
 });
 

@@ -47,7 +47,7 @@ export const bruteForce: Lesson = {
         prompt: 'How many boxes will this ray test on its way to the bunny?',
         choices: aboutChoices('boxTests', [6, 60, 600], 'boxes'),
         reveal: [
-          'It tested {boxTests} boxes and {triangleTests} triangles: {testsTotal} tests instead of {bruteTests}, {reduction|f1} times fewer.',
+          'It tested {boxTests} boxes and {triangleTests} triangles, not {triangles}: {testsTotal} tests instead of {bruteTests}, {reduction|f1} times fewer.',
         ],
         why: 'A box the ray misses rules out everything inside it with one test.',
       },

@@ -13,11 +13,7 @@ export const numbers: Lesson = {
       title: 'How many nodes?',
       panel: 'bars',
       bars: ['leaves', 'nodes', 'twoLeavesMinusOne'],
-      narration: [
-        'Every inner node has exactly two children, so a binary tree always has one inner node fewer than leaves.',
-        'This tree: {leaves} leaves, {inner} inner nodes, {nodes} nodes; 2 x {leaves} - 1 = {twoLeavesMinusOne}.',
-        'With one triangle per leaf it would be 2n - 1 = {twoTrianglesMinusOne}; leaves of up to {leafSize} triangles make it smaller.',
-      ],
+      narration: ['The tree on screen was built over the bunny with leaves of up to {leafSize} triangles.'],
       question: {
         prompt: 'The tree has {leaves} leaves. How many nodes in all?',
         choices: [
@@ -25,8 +21,12 @@ export const numbers: Lesson = {
           { label: '{twoLeavesMinusOne}', correct: (f) => f.nodes === f.twoLeavesMinusOne },
           { label: '{triangles}', correct: (f) => f.nodes === f.triangles },
         ],
-        reveal: ['{nodes} nodes: the node buffer holds exactly that many.'],
-        why: 'Each split turns one leaf into an inner node with two leaves: +1 leaf and +1 inner node every time.',
+        reveal: [
+          'This tree: {leaves} leaves, {inner} inner nodes, {nodes} nodes; 2 x {leaves} - 1 = {twoLeavesMinusOne}.',
+          'With one triangle per leaf it would be 2n - 1 = {twoTrianglesMinusOne}; leaves of up to {leafSize} triangles make it smaller.',
+        ],
+        why: 'Every inner node has exactly two children, so each split adds one leaf and one inner node: one inner node fewer than leaves.',
+        hidesPanel: true,
       },
     },
     {

@@ -40,12 +40,7 @@ export const pruning: Lesson = {
     {
       title: 'A hit: what was skipped',
       narration: [
-        'This ray does hit the bunny. Along the way, {prunedMissed} box tests missed, and each miss skipped a whole subtree: {trianglesSkippedMissed} triangles never looked at.',
-        {
-          text: '{prunedBeyond} more subtrees were skipped because they start beyond the closest hit already found ({trianglesSkippedBeyond} triangles).',
-          when: (f) => (f.prunedBeyond ?? 0) > 0,
-        },
-        'It tested {triangleTests} triangles in all.',
+        'This ray does hit the bunny. On its way, every box test that missed skipped the whole subtree below that box.',
       ],
       question: {
         prompt: 'What share of the triangles does this ray never test?',
@@ -54,7 +49,14 @@ export const pruning: Lesson = {
           { label: 'about 90%', correct: (f) => (f.skippedPct ?? 0) >= 50 && (f.skippedPct ?? 0) < 99 },
           { label: 'more than 99%', correct: (f) => (f.skippedPct ?? 0) >= 99 },
         ],
-        reveal: ['{trianglesSkipped} of {triangles} triangles, {skippedPct|pct}, were skipped without a test.'],
+        reveal: [
+          '{trianglesSkipped} of {triangles} triangles, {skippedPct|pct}, were skipped without a test; it tested {triangleTests}.',
+          '{prunedMissed} missed boxes skipped {trianglesSkippedMissed} triangles.',
+          {
+            text: '{prunedBeyond} more subtrees were skipped because they start beyond the closest hit already found ({trianglesSkippedBeyond} triangles).',
+            when: (f) => (f.prunedBeyond ?? 0) > 0,
+          },
+        ],
         why: 'Each descent keeps roughly half of what is left, so a few misses near the top remove almost everything.',
       },
     },

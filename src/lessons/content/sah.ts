@@ -35,6 +35,7 @@ export const sahLesson: Lesson = {
           'The cheapest plane puts {sahBestIndex} of {triangles} triangles on one side, at cost {sahBestCost|f2}; the median plane would cost {sahMedianCost|f2}.',
         ],
         why: 'Cutting the outlier off leaves a small box around the cluster, and few rays enter the big empty gap.',
+        hidesPanel: true,
       },
     },
     {
