@@ -488,7 +488,9 @@ export function stateFromSearch(search: string): { state: AppState; problems: st
   } catch {
     return { state: defaultState(), problems: ['the query string could not be read'] };
   }
-  if (params.has('lesson')) return lessonFromSearch(params);
+  // A lesson link (a valid lesson id): its step says the rest. A bad id is reported below like any bad field.
+  const lessonText = params.get('lesson');
+  if (lessonText !== null && lessonText !== '' && checkLesson(lessonText).ok) return lessonFromSearch(params);
   // The scene decides the other fields' defaults, so it is read first (with the scene links' own rules).
   const sceneText = params.get('scene');
   let scene = DEFAULT_SCENE_ID;
@@ -545,9 +547,7 @@ function lessonSearch(lesson: string, step: number, kept: URLSearchParams): stri
 function lessonFromSearch(params: URLSearchParams): { state: AppState; problems: string[] } {
   const problems: string[] = [];
   const state = defaultState();
-  const l = checkLesson(params.get('lesson'));
-  if (l.ok) state.lesson = l.value;
-  else problems.push(`lesson: ${l.why}`);
+  state.lesson = params.get('lesson');
   const stepText = params.get('step');
   if (stepText !== null) {
     const c = integer(0, 9999)(readInt(stepText));
