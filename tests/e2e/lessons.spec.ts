@@ -1,0 +1,227 @@
+/**
+ * Lesson mode end to end (Chromium, production build):
+ *  - every step of every lesson (and the tour) opened by its deep link shows its narration, has the scene it names
+ *    drawn in the 3D view (and its 2D picture when it has one), and logs no console error;
+ *  - the first screen offers the lessons and the tour; the lesson list links are deep links;
+ *  - one lesson walked end to end by keyboard alone;
+ *  - a prediction answered wrong, then right, judged against the app's own stats panel (the page's BVH worker,
+ *    not the lessons worker that judges the answer);
+ *  - a task done by hand (typing a ray in the 2D view) and by "show me";
+ *  - progress resumes after a reload;
+ *  - the tour plays to its end in at most 60 s of lesson time (its clock sped up 10x).
+ */
+import { expect, test, type Page } from '@playwright/test';
+import { LESSONS, TOUR } from '../../src/lessons/index';
+import { resolveStep } from '../../src/lessons/engine';
+
+function watchErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  page.on('pageerror', (e) => errors.push(e.message));
+  return errors;
+}
+
+async function stepShown(page: Page, lesson: string, step: number, scene: string): Promise<void> {
+  await expect(page.locator('body')).toHaveAttribute('data-lesson', lesson);
+  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', String(step));
+  await expect(page.getByTestId('lesson-panel')).toHaveAttribute('data-facts', 'ready', { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-scene', scene, { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+}
+
+test('every step of every lesson opens by its deep link, narrated and drawn, without console errors', async ({ page }) => {
+  test.setTimeout(600_000);
+  const errors = watchErrors(page);
+  for (const lesson of [...LESSONS, TOUR]) {
+    for (let n = 0; n < lesson.steps.length; n++) {
+      const where = `${lesson.id} step ${n}`;
+      const s = resolveStep(lesson, n);
+      await page.goto(`./?lesson=${lesson.id}&step=${n}`);
+      await stepShown(page, lesson.id, n, s.scene);
+      const narration = page.getByTestId('lesson-narration');
+      await expect(narration, where).not.toHaveText('');
+      await expect(narration, where).not.toContainText('Measuring');
+      expect(await narration.textContent(), where).not.toMatch(/[{}]|NaN|undefined/);
+      await expect(page.getByTestId('lesson-step-title'), where).toContainText(lesson.steps[n].title);
+      // The 3D view drew frames of the scene.
+      expect(await page.evaluate(() => window.__bvhlab!.renderCount()), where).toBeGreaterThan(0);
+      if (lesson.steps[n].panel && !lesson.steps[n].question?.hidesPanel) {
+        const drawn = Number(await page.getByTestId('lesson-2d').getAttribute('data-drawn'));
+        expect(drawn, `${where}: 2D picture`).toBeGreaterThan(3);
+      }
+      expect(page.url(), where).toContain(`lesson=${lesson.id}&step=${n}`);
+    }
+  }
+  expect(errors).toEqual([]);
+});
+
+test('the first screen offers the lessons and the tour; the lesson list links are deep links', async ({ page }) => {
+  const errors = watchErrors(page);
+  await page.goto('./');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.getByTestId('start-lessons')).toHaveAttribute('href', `?lesson=${LESSONS[0].id}&step=0`);
+  await expect(page.getByTestId('start-tour')).toHaveAttribute('href', `?lesson=${TOUR.id}&step=0`);
+  await page.getByTestId('start-lessons').click();
+  await stepShown(page, LESSONS[0].id, 0, resolveStep(LESSONS[0], 0).scene);
+  const links = page.getByTestId('lesson-list').locator('a');
+  await expect(links).toHaveCount(LESSONS.length + 1);
+  for (const [i, l] of [...LESSONS, TOUR].entries()) {
+    await expect(links.nth(i)).toHaveAttribute('href', `?lesson=${l.id}&step=0`);
+  }
+  expect(await page.getByTestId('lesson-list').evaluate((e) => e.tagName)).toBe('NAV');
+  expect(errors).toEqual([]);
+});
+
+test('a lesson walked end to end by keyboard alone', async ({ page }) => {
+  const lesson = LESSONS.find((l) => l.id === 'slab-test')!;
+  await page.goto(`./?lesson=${lesson.id}&step=0`);
+  await stepShown(page, lesson.id, 0, 'flat-2d');
+  const narration = page.getByTestId('lesson-narration');
+  let previous = await narration.textContent();
+  // Next by the N key, then by Tab-ing to the Next button and pressing Enter, alternately.
+  for (let n = 1; n < lesson.steps.length; n++) {
+    if (n % 2 === 1) {
+      await page.locator('body').click({ position: { x: 2, y: 2 } }); // focus the page itself, not a control
+      await page.keyboard.press('n');
+    } else {
+      await page.getByTestId('lesson-prev').focus();
+      await page.keyboard.press('Tab'); // prev -> position text is not focusable -> next
+      await expect(page.getByTestId('lesson-next')).toBeFocused();
+      await page.keyboard.press('Enter');
+    }
+    await stepShown(page, lesson.id, n, resolveStep(lesson, n).scene);
+    await expect(narration).not.toHaveText(previous ?? '');
+    previous = await narration.textContent();
+    await expect(page.getByTestId('lesson-steps').locator('[aria-current="step"]')).toHaveText(lesson.steps[n].title);
+  }
+  // The slab code can be walked by keyboard too: the executing line moves.
+  await page.goto(`./?lesson=${lesson.id}&step=1`);
+  await stepShown(page, lesson.id, 1, 'flat-2d');
+  const executing = page.locator('.slab-code code.executing');
+  const last = await executing.textContent();
+  await page.getByTestId('slab-prev').focus();
+  await page.keyboard.press('Enter');
+  await expect(executing).not.toHaveText(last ?? '');
+  await expect(page.getByTestId('slab-prev')).toBeFocused();
+  // Back by P.
+  await page.locator('body').click({ position: { x: 2, y: 2 } });
+  await page.keyboard.press('p');
+  await stepShown(page, lesson.id, 0, 'flat-2d');
+  // The narration is announced without taking focus.
+  await expect(narration).toHaveAttribute('role', 'status');
+});
+
+test('a prediction answered wrong, then right, judged against the stats panel', async ({ page }) => {
+  const lesson = LESSONS.find((l) => l.id === 'numbers')!;
+  await page.goto(`./?lesson=numbers&step=0`);
+  await stepShown(page, 'numbers', 0, resolveStep(lesson, 0).scene);
+  await expect(page.getByTestId('stat-nodes')).not.toHaveText('');
+  const nodes = (await page.getByTestId('stat-nodes').textContent())!.trim();
+  const choices = page.getByTestId('lesson-question').getByRole('button');
+  const labels = await choices.allTextContents();
+  const right = labels.findIndex((t) => t.trim() === nodes);
+  const wrong = labels.findIndex((t) => t.trim() !== nodes);
+  expect(right).toBeGreaterThanOrEqual(0);
+  await choices.nth(wrong).click();
+  await expect(page.getByTestId('lesson-reveal')).toHaveAttribute('data-verdict', 'wrong');
+  await expect(page.getByTestId('lesson-reveal')).toContainText(`${nodes} nodes`);
+  // Not a dead end: another answer can be given, and Next works either way.
+  await choices.nth(right).click();
+  await expect(page.getByTestId('lesson-reveal')).toHaveAttribute('data-verdict', 'right');
+  await expect(page.getByTestId('lesson-next')).toBeEnabled();
+});
+
+test('a task done by hand and by "show me"', async ({ page }) => {
+  const lesson = LESSONS.find((l) => l.id === 'slab-test')!;
+  const n = lesson.steps.findIndex((s) => s.task);
+  await page.goto(`./?lesson=slab-test&step=${n}`);
+  await stepShown(page, 'slab-test', n, 'flat-2d');
+  const task = page.getByTestId('lesson-task');
+  await expect(task).toHaveAttribute('data-done', 'false');
+  // By hand: a ray from beside the box, going away from it (typed, no drag needed).
+  await page.getByTestId('lesson-ray-x').fill('-1.6');
+  await page.getByTestId('lesson-ray-z').fill('1.3');
+  await page.getByTestId('lesson-ray-angle').fill('150');
+  await page.getByTestId('lesson-ray-apply').click();
+  await expect(task).toHaveAttribute('data-done', 'true');
+  await expect(page.getByTestId('lesson-task-done')).toContainText('Missed');
+  // By "show me", on a fresh visit of the step.
+  await page.goto(`./?lesson=pruning&step=0`);
+  await stepShown(page, 'pruning', 0, 'bunny');
+  await expect(page.getByTestId('lesson-task')).toHaveAttribute('data-done', 'false');
+  await page.getByTestId('lesson-show-me').click();
+  await expect(page.getByTestId('lesson-task')).toHaveAttribute('data-done', 'true');
+  await expect(page.getByTestId('lesson-task-done')).toContainText('3,674');
+});
+
+test('progress resumes after a reload', async ({ page }) => {
+  await page.goto('./?lesson=pruning&step=0');
+  await stepShown(page, 'pruning', 0, 'bunny');
+  await page.getByTestId('lesson-next').click();
+  await stepShown(page, 'pruning', 1, 'bunny');
+  await page.getByTestId('lesson-next').click();
+  await stepShown(page, 'pruning', 2, 'bunny');
+  await page.reload();
+  await stepShown(page, 'pruning', 2, 'bunny');
+  // A link without a step resumes too, and the first screen offers to resume.
+  await page.goto('./?lesson=pruning');
+  await stepShown(page, 'pruning', 2, 'bunny');
+  await page.goto('./');
+  await expect(page.getByTestId('resume-lessons')).toHaveAttribute('href', '?lesson=pruning&step=2');
+});
+
+test('the tour plays to its end within 60 s of lesson time', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchErrors(page);
+  await page.goto('./?lesson=tour&step=0&tourRate=10');
+  await stepShown(page, 'tour', 0, resolveStep(TOUR, 0).scene);
+  const controls = page.getByTestId('tour-controls');
+  await expect(controls).toHaveAttribute('data-state', 'playing');
+  const seen = new Set<string>();
+  for (;;) {
+    seen.add((await page.locator('body').getAttribute('data-lesson-step')) ?? '');
+    if ((await controls.getAttribute('data-state')) === 'ended') break;
+    await page.waitForTimeout(100);
+  }
+  expect(seen.size).toBeGreaterThanOrEqual(TOUR.steps.length - 1);
+  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', String(TOUR.steps.length - 1));
+  const ms = Number(await controls.getAttribute('data-lesson-ms'));
+  expect(ms).toBeGreaterThan(0);
+  expect(ms).toBeLessThanOrEqual(60_000);
+  // Pause and scrub: K pauses, the scrubber moves back to an earlier step.
+  await page.getByTestId('tour-play').click();
+  await expect(controls).toHaveAttribute('data-state', 'playing');
+  await page.locator('body').click({ position: { x: 2, y: 2 } });
+  await page.keyboard.press('k');
+  await expect(controls).toHaveAttribute('data-state', 'paused');
+  await page.getByTestId('tour-scrub').fill('15');
+  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', '2');
+  await expect(page.getByTestId('tour-speak')).not.toBeChecked();
+  expect(errors).toEqual([]);
+});
+
+test('screenshots of one step of each lesson and of the tour (docs/images/lessons)', async ({ page }) => {
+  test.skip(!process.env.BVHLAB_LESSON_SCREENSHOTS, 'set BVHLAB_LESSON_SCREENSHOTS=1 to write them');
+  test.setTimeout(300_000);
+  await page.setViewportSize({ width: 1400, height: 860 });
+  const picks: [string, number][] = [
+    ['brute-force', 2],
+    ['slab-test', 3],
+    ['pruning', 2],
+    ['median-split', 2],
+    ['sah', 2],
+    ['traversal', 3],
+    ['numbers', 3],
+    ['tour', 2],
+  ];
+  for (const [id, n] of picks) {
+    const lesson = [...LESSONS, TOUR].find((l) => l.id === id)!;
+    await page.goto(`./?lesson=${id}&step=${n}${id === 'tour' ? '&tourRate=0.0001' : ''}`);
+    await stepShown(page, id, n, resolveStep(lesson, n).scene);
+    if (lesson.steps[n].question) await page.getByTestId('lesson-question').getByRole('button').first().click();
+    await page.waitForTimeout(1500);
+    await page.screenshot({ path: `docs/images/lessons/${id}.png` });
+  }
+});
