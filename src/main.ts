@@ -21,6 +21,7 @@ import { ShareLink } from './ui/share-link';
 import { installTestHooks } from './ui/test-hooks';
 import { SceneView } from './view/scene-view';
 import { BVHWorkerClient } from './worker/client';
+import { mountLessons } from './lessons/ui/mount';
 
 function boot(): void {
   const app = document.getElementById('app');
@@ -108,6 +109,10 @@ function boot(): void {
 
   const share = new ShareLink(store);
   header.append(share.root);
+
+  // Lesson mode: a lesson link (?lesson=<id>&step=<n>) writes its step's state into the store before the first
+  // scene load, so the page loads the lesson's scene directly.
+  mountLessons(store, app, header);
 
   visualizer.showNotices(problems);
   // A URL that had to be adjusted (unknown scene, clamped count, bad parameter) is replaced by the one shown.

@@ -31,7 +31,9 @@ async function stepShown(page: Page, lesson: string, step: number, scene: string
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
 }
 
-test('every step of every lesson opens by its deep link, narrated and drawn, without console errors', async ({ page }) => {
+test('every step of every lesson opens by its deep link, narrated and drawn, without console errors', async ({
+  page,
+}) => {
   test.setTimeout(600_000);
   const errors = watchErrors(page);
   for (const lesson of [...LESSONS, TOUR]) {
