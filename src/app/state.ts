@@ -70,6 +70,8 @@ export const DEFAULT_DEPTH: [number, number] = [0, 5];
 export const MAX_DEPTH = 64;
 export const MAX_BINS = 256;
 export const MAX_LEAF_SIZE = 64;
+/** A step that means "the last step of whatever timeline is shown" (lessons use it): clamped without a notice. */
+export const LAST_STEP = 2 ** 31 - 1;
 
 /** Mode ids and the scene effect each needs (null: any scene). */
 const modeIds = new Map<string, SceneEffect | null>([

@@ -5,17 +5,17 @@
  */
 export const CONTROLS = {
   /** Casting and editing the ray (the ray panel, clicking the mesh). */
-  ray: { label: 'ray controls', selector: '[data-testid="ray-controls"]' },
+  ray: { label: 'ray controls', selector: '.ray-controls' },
   /** The step player (play, step, scrub). */
-  player: { label: 'step player', selector: '[data-testid="player"]' },
+  player: { label: 'step player', selector: '.player' },
   /** The mode switch (ray, build, heatmap). */
   mode: { label: 'mode switch', selector: '.modes' },
   /** The build strategy picker and "Watch the build". */
-  build: { label: 'build controls', selector: '[data-testid="build-panel"]' },
+  build: { label: 'build controls', selector: '.build-panel' },
   /** The scene gallery. */
   gallery: { label: 'scene gallery', selector: '[data-testid="gallery"]' },
   /** The box depth filter. */
-  depth: { label: 'depth filter', selector: '[data-testid="depth-controls"]' },
+  depth: { label: 'depth filter', selector: 'label.range' },
   /** Dragging and typing the ray in the lesson's 2D view. */
   ray2d: { label: '2D ray handles', selector: '[data-testid="lesson-ray-2d"]' },
 } as const;

@@ -7,7 +7,7 @@
  * Data flows one way: the app state (src/app/state.ts) -> this shell and the mode controllers -> view, tree view,
  * panels; user input -> store.set(). The scene loader (scene-loader.ts) calls sceneReady() after each load.
  */
-import type { AppState, StateStore } from '../app/state';
+import { LAST_STEP, type AppState, type StateStore } from '../app/state';
 import type { Session } from '../app/session';
 import type { WorkTracker } from '../app/work';
 import type { SceneEffect } from '../scenes/registry';
@@ -223,7 +223,7 @@ export class Visualizer {
   private attachTimeline(autoplay: boolean): void {
     const tl = this.active()?.timeline?.() ?? null;
     const step = this.store.get().step;
-    if (tl && step > tl.length - 1) {
+    if (tl && step > tl.length - 1 && step !== LAST_STEP) {
       this.addNotice(
         `step: ${step} is beyond the last step of this timeline (${tl.length - 1}); showing the last step.`,
       );

@@ -8,7 +8,7 @@
  *
  * Keys (when no text field has focus): N or Page Down = next step, P or Page Up = previous step.
  */
-import type { AppState, StateStore } from '../../app/state';
+import { LAST_STEP, type AppState, type StateStore } from '../../app/state';
 import { CONTROLS, type ControlId } from '../controls';
 import { clampStep, correctChoices, measuresOf, resolveStep, stepHref, taskDone } from '../engine';
 import type { Facts } from '../facts';
@@ -21,7 +21,7 @@ import { TourControls } from './tour';
 import { View2D } from './view2d';
 
 /** state.step for "the last event": the app clamps the cursor to its timeline. */
-export const STEP_END = 2 ** 31 - 1;
+export const STEP_END = LAST_STEP;
 
 /** The app-state patch a resolved lesson state writes. */
 export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
