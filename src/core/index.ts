@@ -37,6 +37,17 @@
  *   new PreparedRay(); prepareRay(pr, ox, oy, oz, dx, dy, dz, tMin, tMax, sceneScale(bvh)): boolean; farLimit(best)
  *   intersectRayAABB(pr, f32, wordOffset, limit): entry t or Infinity (box grown by the ray's pad, see ray.ts)
  *   intersectRayTriangleWatertight / intersectRayTriangleMoller(pr, tMax, verts, a, b, c): boolean (pr.t/u/v)
+ *
+ * Proximity queries (collision, culling, nearest point; pure TS, exact or exactly equal to their brute force)
+ *   collide(bvhA, meshA, bvhB, meshB, transform | null, options?): Uint32Array   intersecting triangle pairs [i, j, ...]
+ *                                                  sorted (i in A); transform = B's 3x4 row-major placement; options
+ *                                                  first (early out), counters, recorder (CollideRecorder)
+ *   trianglesIntersect(t1, o1, t2, o2): boolean    exact closed triangle-triangle test (degenerate ones included)
+ *   orient3d / orient2d / planeSign                exact signs (filtered, BigInt fallback)
+ *   frustumCull(bvh, mesh, planes, options?): Uint32Array   conservative visible set; frustumPlanesFromMatrix(m)
+ *   nearestPoint(bvh, mesh, x, y, z, hit, options?): boolean   closest point, hit {prim, distance, x, y, z}
+ *   trianglesWithin(bvh, mesh, x, y, z, radius, options?): Uint32Array   every triangle within radius, ascending
+ *   bruteForceCollide / bruteForceCull / bruteForceNearest / bruteForceWithin: the references
  */
 export { MeshError } from './errors';
 export type { MeshErrorKind } from './errors';
@@ -72,3 +83,22 @@ export { sahCost, computeMetrics } from './metrics';
 export type { BVHMetrics } from './metrics';
 export * from './format';
 export type { Mesh, Strategy, TriangleTest, BuildOptions, BVH, BuildRecorder, SplitKind } from './types';
+export { collide, transformPoint, validateTransform, sortedPairs } from './query/collide';
+export type { Transform3x4, CollideOptions, CollideCounters } from './query/collide';
+export { trianglesIntersect } from './query/tri-tri';
+export { orient3d, orient2d, planeSign, exactStats } from './query/exact';
+export {
+  frustumCull,
+  frustumPlanesFromMatrix,
+  classifyBox,
+  triangleBox,
+  validatePlanes,
+  BOX_INSIDE,
+  BOX_STRADDLING,
+} from './query/cull';
+export type { CullOptions, CullCounters } from './query/cull';
+export { nearestPoint, trianglesWithin, closestPointOnTriangle } from './query/nearest';
+export type { NearestHit, NearestOptions, NearestCounters } from './query/nearest';
+export { bruteForceCollide, bruteForceCull, bruteForceNearest, bruteForceWithin } from './query/proximity-brute';
+export type { CollideRecorder, CullRecorder, NearestRecorder } from './record/query-recorders';
+export { CULL_INSIDE, CULL_OUTSIDE, CULL_STRADDLING } from './record/query-recorders';
