@@ -6,7 +6,15 @@ import { MeshFileError } from '../mesh/errors';
 import { type Output, processOutput } from './common';
 import { CliError } from './errors';
 import { BUILTIN_IDS } from './load';
-import { BENCH_USAGE, COMPARE_USAGE, STATS_USAGE, TRACE_USAGE } from './usage';
+import {
+  BENCH_USAGE,
+  COLLIDE_USAGE,
+  COMPARE_USAGE,
+  CULL_USAGE,
+  NEAREST_USAGE,
+  STATS_USAGE,
+  TRACE_USAGE,
+} from './usage';
 
 const HELP = `bvhlab: build and query bounding volume hierarchies over triangle meshes
 
@@ -15,6 +23,9 @@ usage:
   ${TRACE_USAGE}
   ${BENCH_USAGE}
   ${COMPARE_USAGE}
+  ${COLLIDE_USAGE}
+  ${NEAREST_USAGE}
+  ${CULL_USAGE}
 
 MESH is a .ply, .obj, .stl, .glb or .gltf file (optionally gzipped) or a builtin mesh:
   ${BUILTIN_IDS.join(', ')}
@@ -24,6 +35,11 @@ A scene of instances is a .json file accepted wherever MESH is (stats, trace):
   matrix. stats reports the TLAS and each BLAS; trace reports { t, prim, instance } per hit (t in world space,
   prim the triangle within that instance's mesh). --strategy/--bins apply to both levels, --leaf to the BLASes.
 RAYS.json is [[ox,oy,oz,dx,dy,dz], ...]; t is in units of the given direction.
+T.json is B's placement in A's space, a row-major 3x4 matrix [[a,b,c,tx],[d,e,f,ty],[g,h,i,tz]]; collide prints
+every intersecting triangle pair [i, j] (i in A, j in B), sorted; touching counts, the test is exact.
+P.json is [[x,y,z], ...]: nearest prints each point's distance, triangle and closest point.
+F.json is six planes [[a,b,c,d], ...], inside where a*x+b*y+c*z+d >= 0: cull prints the triangles whose boxes
+are not wholly outside any plane (conservative: never omits a triangle that meets the frustum).
 --json prints only JSON on stdout (progress goes to stderr).`;
 
 type Command = (argv: string[], io: Output) => Promise<void>;
@@ -34,6 +50,9 @@ const COMMANDS: Record<string, () => Promise<Command>> = {
   trace: async () => (await import('./trace')).traceCommand,
   bench: async () => (await import('./bench')).benchCommand,
   compare: async () => (await import('./compare')).compareCommand,
+  collide: async () => (await import('./proximity')).collideCommand,
+  nearest: async () => (await import('./proximity')).nearestCommand,
+  cull: async () => (await import('./proximity')).cullCommand,
 };
 
 /** Runs the CLI; returns the exit code. */
@@ -45,7 +64,9 @@ export async function main(argv: string[], io: Output = processOutput): Promise<
   }
   const load = Object.prototype.hasOwnProperty.call(COMMANDS, command) ? COMMANDS[command] : undefined;
   if (!load) {
-    io.err(`bvhlab: unknown command "${command}" (expected stats, trace, bench or compare; see bvhlab --help)`);
+    io.err(
+      `bvhlab: unknown command "${command}" (expected stats, trace, bench, compare, collide, nearest or cull; see bvhlab --help)`,
+    );
     return 2;
   }
   if (rest.includes('--help') || rest.includes('-h')) {

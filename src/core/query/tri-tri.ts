@@ -167,26 +167,18 @@ export function trianglesIntersect(t1: ArrayLike<number>, o1: number, t2: ArrayL
     P[9 + k] = t2[o2 + k];
   }
   if (boxesDisjoint()) return false;
-  const proper1 = !collinear(0, 1, 2);
-  const proper2 = !collinear(3, 4, 5);
-  // Signs of each triangle's vertices against the other's plane; all strictly on one side = apart (Möller 1997).
-  let a0 = 0;
-  let a1 = 0;
-  let a2 = 0;
-  if (proper2) {
-    a0 = o3(3, 4, 5, 0);
-    a1 = o3(3, 4, 5, 1);
-    a2 = o3(3, 4, 5, 2);
-    if (a0 * a1 > 0 && a1 * a2 > 0) return false;
-  }
-  let b0 = 0;
-  let b1 = 0;
-  let b2 = 0;
-  if (proper1) {
-    b0 = o3(0, 1, 2, 3);
-    b1 = o3(0, 1, 2, 4);
-    b2 = o3(0, 1, 2, 5);
-    if (b0 * b1 > 0 && b1 * b2 > 0) return false;
-  }
+  // Signs of each triangle's vertices against the other's plane; all strictly on one side = apart (Moller 1997).
+  // A degenerate triangle spans no plane: every sign against it is exactly 0, so it never rejects here.
+  const a0 = o3(3, 4, 5, 0);
+  const a1 = o3(3, 4, 5, 1);
+  const a2 = o3(3, 4, 5, 2);
+  if (a0 * a1 > 0 && a1 * a2 > 0) return false;
+  const b0 = o3(0, 1, 2, 3);
+  const b1 = o3(0, 1, 2, 4);
+  const b2 = o3(0, 1, 2, 5);
+  if (b0 * b1 > 0 && b1 * b2 > 0) return false;
+  // A nonzero sign proves the triangle spans a plane; only all-zero signs need the collinearity test.
+  const proper2 = a0 !== 0 || a1 !== 0 || a2 !== 0 || !collinear(3, 4, 5);
+  const proper1 = b0 !== 0 || b1 !== 0 || b2 !== 0 || !collinear(0, 1, 2);
   return edgesMeet(0, 3, proper2, a0, a1, a2) || edgesMeet(3, 0, proper1, b0, b1, b2);
 }

@@ -1,0 +1,132 @@
+/**
+ * `bvhlab collide A B`, `bvhlab nearest MESH --points P.json`, `bvhlab cull MESH --frustum F.json`: the proximity
+ * queries of the core (src/core/query/collide.ts, nearest.ts, cull.ts) from the command line, with --json output
+ * for checking against other tools. Answers are in input triangle order (file order).
+ */
+import { buildBVH } from '../core/build/index';
+import { collide } from '../core/query/collide';
+import { frustumCull } from '../core/query/cull';
+import { nearestPoint, type NearestHit } from '../core/query/nearest';
+import type { Mesh } from '../core/types';
+import { parseArgs } from './args';
+import { BUILD_FLAGS, type Output, buildOptionsFrom, timeMs } from './common';
+import { CliError, UsageError } from './errors';
+import { parsePlanes, parsePoints, parseTransform, readJsonFile } from './json-input';
+import { loadMeshArg, triangleCount } from './load';
+
+const MAX_TEXT_LINES = 50;
+
+function rethrowRange(e: unknown): never {
+  if (e instanceof RangeError) throw new CliError(e.message);
+  throw e;
+}
+
+export async function collideCommand(argv: string[], io: Output): Promise<void> {
+  const { positionals, flags } = parseArgs(argv, {
+    ...BUILD_FLAGS,
+    transform: { type: 'string' },
+    first: { type: 'boolean' },
+    json: { type: 'boolean' },
+  });
+  if (positionals.length !== 2) throw new UsageError('collide takes two mesh arguments A B (see bvhlab --help)');
+  const path = flags.transform as string | undefined;
+  const transform = path === undefined ? null : parseTransform(path, await readJsonFile(path));
+  const a = await loadMeshArg(positionals[0]);
+  const b = await loadMeshArg(positionals[1]);
+  const options = buildOptionsFrom(flags);
+  const bvhA = buildBVH(a, options);
+  const bvhB = buildBVH(b, options);
+  const counters = { boxPairTests: 0, trianglePairTests: 0 };
+  let flat: Uint32Array = new Uint32Array(0);
+  let ms = 0;
+  try {
+    ms = timeMs(() => {
+      flat = collide(bvhA, a, bvhB, b, transform, { counters, first: flags.first === true });
+    });
+  } catch (e) {
+    rethrowRange(e);
+  }
+  const pairs: [number, number][] = [];
+  for (let k = 0; k < flat.length; k += 2) pairs.push([flat[k], flat[k + 1]]);
+  const stats = {
+    trianglesA: triangleCount(a),
+    trianglesB: triangleCount(b),
+    boxPairTests: counters.boxPairTests,
+    trianglePairTests: counters.trianglePairTests,
+    bruteForcePairTests: triangleCount(a) * triangleCount(b),
+    ms,
+  };
+  if (flags.json) {
+    io.out(JSON.stringify({ pairs, stats }));
+    return;
+  }
+  for (const [i, j] of pairs.slice(0, MAX_TEXT_LINES)) io.out(`A triangle ${i} meets B triangle ${j}`);
+  if (pairs.length > MAX_TEXT_LINES) io.out(`... ${pairs.length - MAX_TEXT_LINES} more pairs (use --json for all)`);
+  io.out(
+    `${pairs.length} intersecting pairs, ${ms.toFixed(2)} ms, ${stats.boxPairTests} box pair tests, ${stats.trianglePairTests} triangle pair tests (brute force: ${stats.bruteForcePairTests})`,
+  );
+}
+
+async function treeFor(argv: string[], extra: Record<string, { type: 'string' }>) {
+  const { positionals, flags } = parseArgs(argv, { ...BUILD_FLAGS, ...extra, json: { type: 'boolean' } });
+  if (positionals.length !== 1) throw new UsageError('takes one MESH argument (see bvhlab --help)');
+  return { positionals, flags };
+}
+
+export async function nearestCommand(argv: string[], io: Output): Promise<void> {
+  const { positionals, flags } = await treeFor(argv, { points: { type: 'string' } });
+  if (flags.points === undefined) throw new UsageError('nearest needs --points P.json (see bvhlab --help)');
+  const path = flags.points as string;
+  const points = parsePoints(path, await readJsonFile(path));
+  const mesh: Mesh = await loadMeshArg(positionals[0]);
+  const bvh = buildBVH(mesh, buildOptionsFrom(flags));
+  const n = points.length / 3;
+  const counters = { boxTests: 0, triangleTests: 0 };
+  const results: { distance: number | null; prim: number; point: [number, number, number] | null }[] = [];
+  const hit: NearestHit = { prim: -1, distance: Infinity, x: 0, y: 0, z: 0 };
+  const ms = timeMs(() => {
+    for (let i = 0; i < n; i++) {
+      nearestPoint(bvh, mesh, points[3 * i], points[3 * i + 1], points[3 * i + 2], hit, { counters });
+      results.push(
+        hit.prim < 0
+          ? { distance: null, prim: -1, point: null }
+          : { distance: hit.distance, prim: hit.prim, point: [hit.x, hit.y, hit.z] },
+      );
+    }
+  });
+  const stats = { points: n, triangles: triangleCount(mesh), ...counters, ms };
+  if (flags.json) {
+    io.out(JSON.stringify({ results, stats }));
+    return;
+  }
+  results.slice(0, MAX_TEXT_LINES).forEach((r, i) => {
+    if (r.point === null) io.out(`point ${i}: no triangles`);
+    else io.out(`point ${i}: distance ${r.distance} to triangle ${r.prim} at (${r.point.join(', ')})`);
+  });
+  if (n > MAX_TEXT_LINES) io.out(`... ${n - MAX_TEXT_LINES} more points (use --json for all)`);
+  io.out(
+    `${n} points, ${ms.toFixed(2)} ms, ${counters.boxTests} box tests, ${counters.triangleTests} triangle tests (brute force: ${n * stats.triangles})`,
+  );
+}
+
+export async function cullCommand(argv: string[], io: Output): Promise<void> {
+  const { positionals, flags } = await treeFor(argv, { frustum: { type: 'string' } });
+  if (flags.frustum === undefined) throw new UsageError('cull needs --frustum F.json (see bvhlab --help)');
+  const path = flags.frustum as string;
+  const planes = parsePlanes(path, await readJsonFile(path));
+  const mesh = await loadMeshArg(positionals[0]);
+  const bvh = buildBVH(mesh, buildOptionsFrom(flags));
+  const counters = { nodesClassified: 0, trianglesTested: 0, trianglesAccepted: 0 };
+  let visible: Uint32Array = new Uint32Array(0);
+  const ms = timeMs(() => {
+    visible = frustumCull(bvh, mesh, planes, { counters });
+  });
+  const stats = { triangles: triangleCount(mesh), visible: visible.length, ...counters, ms };
+  if (flags.json) {
+    io.out(JSON.stringify({ visible: Array.from(visible), stats }));
+    return;
+  }
+  io.out(
+    `${visible.length} of ${stats.triangles} triangles may be visible, ${ms.toFixed(2)} ms, ${counters.nodesClassified} node boxes classified, ${counters.trianglesTested} triangle boxes tested, ${counters.trianglesAccepted} accepted with their subtree`,
+  );
+}
