@@ -24,3 +24,4 @@ export { buildBinned, binnedScratchBytes } from './build-binned';
 export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
 export { buildAux, buildWide, refreshWide, wideBound } from './aux';
 export { instanceRecords, traceInstances } from './instances';
+export { transformB, collidePairs, nearestPoints, proximityCounter } from './proximity';
