@@ -95,8 +95,8 @@ async function benchMesh(name: string, wasm: WasmProximity): Promise<void> {
   const ours = buildBVH(mesh, { strategy: 'sah-binned', maxLeafSize: 4 });
   const geomA = meshGeometry(mesh);
   const geomB = meshGeometry(mesh);
-  const threeA = new MeshBVH(geomA, { strategy: SAH, maxLeafSize: 4 } as never);
-  const threeB = new MeshBVH(geomB, { strategy: SAH, maxLeafSize: 4 } as never);
+  const threeA = new MeshBVH(geomA, { strategy: SAH, targetLeafSize: 4 });
+  const threeB = new MeshBVH(geomB, { strategy: SAH, targetLeafSize: 4 });
   (geomB as BufferGeometry & { boundsTree?: MeshBVH }).boundsTree = threeB;
 
   // Query points: a seeded cloud in the mesh's box grown by half its size.

@@ -8,10 +8,10 @@
  * comes back flagged and is decided here by the TS exact test (trianglesIntersect) on the same doubles, so exactness
  * costs the WASM path nothing on pairs that are clearly apart or clearly crossing.
  *
- * Runs in its own instance of the WASM module (own linear memory), so it never disturbs WasmCore's resident scene.
- * Layout from heapBase: A (nodes 32 B/node, leaf triangles 36 B/tri) | B (nodes, leaf triangles, transformed
+ * Runs in its own instances of the WASM module (own linear memories: one for collision, one for nearest point), so
+ * it never disturbs WasmCore's resident scene and each query keeps its trees resident. Collision layout from heapBase: A (nodes 32 B/node, leaf triangles 36 B/tri) | B (nodes, leaf triangles, transformed
  * triangles 72 B/tri, transformed boxes 48 B/node) | transform (96 B) | pair stack (8 B per entry, one per node of
- * A and B: the descent depth is at most depthA + depthB) | out (12 B per pair). Nearest uses its own layout: nodes |
+ * A and B: the descent depth is at most depthA + depthB) | out (12 B per pair). Nearest's layout: nodes |
  * prims | leaf triangles | stack (12 B per node) | points (24 B) | answers (40 B per point). Trees stay resident
  * while the same BVH objects are queried again.
  */
@@ -112,15 +112,24 @@ export class WasmProximity {
   private constructor(
     private readonly wasm: WasmExports & ProximityExports,
     private readonly memory: WebAssembly.Memory,
+    private readonly nearWasm: WasmExports & ProximityExports,
+    private readonly nearMemory: WebAssembly.Memory,
   ) {}
 
+  /** Two module instances: collision and nearest point each keep their trees resident in their own memory. */
   static async create(options?: LoadOptions): Promise<WasmProximity> {
-    const { exports, memory } = await loadWasm(options);
-    return new WasmProximity(exports as WasmExports & ProximityExports, memory);
+    const a = await loadWasm(options);
+    const b = await loadWasm(options);
+    return new WasmProximity(
+      a.exports as WasmExports & ProximityExports,
+      a.memory,
+      b.exports as WasmExports & ProximityExports,
+      b.memory,
+    );
   }
 
-  private ensure(bytes: number): void {
-    if (this.wasm.ensureMemory(bytes) < 0) {
+  private ensure(bytes: number, wasm: WasmExports = this.wasm): void {
+    if (wasm.ensureMemory(bytes) < 0) {
       throw new RangeError(`mesh too large for WASM memory: needs ${Math.ceil(bytes / MIB)} MiB`);
     }
   }
@@ -157,8 +166,6 @@ export class WasmProximity {
     u8.set(new Uint8Array(ta.buffer, ta.byteOffset, 36 * nA), triA);
     u8.set(new Uint8Array(b.buffer, 0, 32 * b.nodeCount), nodesB);
     u8.set(new Uint8Array(tb.buffer, tb.byteOffset, 36 * nB), triB);
-    // The nearest layout shares the same memory: it must be rewritten next time.
-    this.nearestLayout = null;
     const layout = {
       a,
       b,
@@ -261,7 +268,7 @@ export class WasmProximity {
     const L = this.nearestLayout;
     if (L !== null && L.bvh === bvh && L.buf === bvh.buffer && L.pointCap >= pointCap) return L;
     const n = bvh.primIndices.length;
-    let p = this.wasm.heapBase();
+    let p = this.nearWasm.heapBase();
     const nodes = p;
     p = align16(p + 32 * bvh.nodeCount);
     const prims = p;
@@ -274,15 +281,13 @@ export class WasmProximity {
     p = align16(p + 24 * pointCap);
     const answers = p;
     p = align16(p + 40 * pointCap);
-    this.ensure(p);
-    const u8 = new Uint8Array(this.memory.buffer);
+    this.ensure(p, this.nearWasm);
+    const u8 = new Uint8Array(this.nearMemory.buffer);
     u8.set(new Uint8Array(bvh.buffer, 0, 32 * bvh.nodeCount), nodes);
     u8.set(new Uint8Array(bvh.primIndices.buffer, bvh.primIndices.byteOffset, 4 * n), prims);
     u8.set(new Uint8Array(tri.buffer, tri.byteOffset, 36 * n), triP);
     const layout = { bvh, buf: bvh.buffer, nodes, prims, tri: triP, stack, points, answers, pointCap };
     this.nearestLayout = layout;
-    // The collide layout shares the same memory: it must be rewritten next time.
-    this.collideLayout = null;
     return layout;
   }
 
@@ -310,11 +315,22 @@ export class WasmProximity {
     let tris = 0;
     for (let s = 0; s < count; s += L.pointCap) {
       const k = Math.min(L.pointCap, count - s);
-      new Float64Array(this.memory.buffer, L.points, 3 * k).set(points.subarray(3 * s, 3 * (s + k)));
-      this.wasm.nearestPoints(L.nodes, bvh.nodeCount, L.prims, L.tri, L.points, k, r * r, scale, L.stack, L.answers);
-      out.set(new Float64Array(this.memory.buffer, L.answers, 5 * k), 5 * s);
-      boxes += this.wasm.proximityCounter(2);
-      tris += this.wasm.proximityCounter(3);
+      new Float64Array(this.nearMemory.buffer, L.points, 3 * k).set(points.subarray(3 * s, 3 * (s + k)));
+      this.nearWasm.nearestPoints(
+        L.nodes,
+        bvh.nodeCount,
+        L.prims,
+        L.tri,
+        L.points,
+        k,
+        r * r,
+        scale,
+        L.stack,
+        L.answers,
+      );
+      out.set(new Float64Array(this.nearMemory.buffer, L.answers, 5 * k), 5 * s);
+      boxes += this.nearWasm.proximityCounter(2);
+      tris += this.nearWasm.proximityCounter(3);
     }
     const c = options?.counters;
     if (c !== null && c !== undefined) {

@@ -201,6 +201,37 @@ export class EventWriter implements BuildRecorder, TraversalRecorder {
     return off;
   }
 
+  /**
+   * One event of any kind with its columns given directly: for encoders outside this file (the proximity queries'
+   * recorders in proximity-events.ts), so their kinds need no method here.
+   */
+  raw(kind: number, a: number, b: number, c: number, d: number, e: number, x: number, y: number, z: number): void {
+    const i = this.slot(kind);
+    const bt = this.batch;
+    bt.a[i] = a;
+    bt.b[i] = b;
+    bt.c[i] = c;
+    bt.d[i] = d;
+    bt.e[i] = e;
+    bt.x[i] = x;
+    bt.y[i] = y;
+    bt.z[i] = z;
+  }
+
+  /** Like raw, with `n` doubles of `values` in the extra pool; column x holds their offset. */
+  rawExtra(kind: number, a: number, b: number, y: number, z: number, values: ArrayLike<number>, n: number): void {
+    const i = this.slot(kind);
+    const bt = this.batch;
+    bt.a[i] = a;
+    bt.b[i] = b;
+    bt.y[i] = y;
+    bt.z[i] = z;
+    const off = this.reserveExtra(n);
+    const ex = bt.extra;
+    for (let k = 0; k < n; k++) ex[off + k] = values[k];
+    bt.x[i] = off;
+  }
+
   // ---- BuildRecorder ----
   nodeCreated(
     node: number,
