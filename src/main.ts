@@ -26,6 +26,8 @@ import { mountLessons } from './lessons/ui/mount';
 function boot(): void {
   const app = document.getElementById('app');
   if (!app) throw new Error('index.html lacks #app');
+  // A sandbox without allow-same-origin: index.html's inline script has said so (and told the host); stop here.
+  if ((window as { __bvhlabSandboxed?: boolean }).__bvhlabSandboxed) return;
 
   const options = readEmbedOptions(location.search);
   const { state: initial, problems } = stateFromSearch(location.search);

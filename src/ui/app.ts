@@ -230,6 +230,7 @@ export class Visualizer {
     }
     this.player.setTimeline(tl, { at: tl ? Math.min(step, tl.length - 1) : -1, autoplay });
     this.update();
+    document.body.dispatchEvent(new CustomEvent('bvhlab:timeline'));
   }
 
   private seekTo(step: number): void {
@@ -302,6 +303,7 @@ export class Visualizer {
     if (s.selected >= 0) this.tree.select(s.selected);
     if (!this.modeAllowed(s.mode)) this.activate(s.mode);
     else this.attachTimeline(false);
+    document.body.dispatchEvent(new CustomEvent('bvhlab:scene'));
   }
 
   private setTree(tree: ShownTree): void {
