@@ -21,10 +21,13 @@ import { ShareLink } from './ui/share-link';
 import { installTestHooks } from './ui/test-hooks';
 import { SceneView } from './view/scene-view';
 import { BVHWorkerClient } from './worker/client';
+import { mountLessons } from './lessons/ui/mount';
 
 function boot(): void {
   const app = document.getElementById('app');
   if (!app) throw new Error('index.html lacks #app');
+  // A sandbox without allow-same-origin: index.html's inline script has said so (and told the host); stop here.
+  if ((window as { __bvhlabSandboxed?: boolean }).__bvhlabSandboxed) return;
 
   const options = readEmbedOptions(location.search);
   const { state: initial, problems } = stateFromSearch(location.search);
@@ -64,6 +67,14 @@ function boot(): void {
     onError(message) {
       panel.setError(message);
     },
+    // Not errors (the engine fell back to TS, WASM rays moved to TS): the status line says them.
+    onNotice(message) {
+      panel.setStatus(message);
+    },
+    // The tree's stats once its traversal entries are laid out (protocol.ts 'tree-stats').
+    onTreeStats(stats) {
+      panel.setStats(stats);
+    },
   });
   const session = Session.fromClient(client);
   // The visualizer lays out the page (view, player, tree view, panel) and draws the state through the modes.
@@ -100,6 +111,10 @@ function boot(): void {
 
   const share = new ShareLink(store);
   header.append(share.root);
+
+  // Lesson mode: a lesson link (?lesson=<id>&step=<n>) writes its step's state into the store before the first
+  // scene load, so the page loads the lesson's scene directly.
+  mountLessons(store, app, header);
 
   visualizer.showNotices(problems);
   // A URL that had to be adjusted (unknown scene, clamped count, bad parameter) is replaced by the one shown.

@@ -11,7 +11,7 @@
  * again. compileModule() can be called early (the worker does, before the mesh arrives) to start that work.
  */
 
-/** A closest-hit batch kernel: rays in (6 f32 each), t and triangle index out, all by pointer. */
+/** A closest-hit batch kernel: rays in (6 f64 each), t (f64) and triangle index out, all by pointer. */
 type ClosestKernel = (
   nodes: number,
   nodeCount: number,

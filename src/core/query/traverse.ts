@@ -107,6 +107,12 @@ export function invalidateTraversalCache(bvh: BVH): void {
   pairCache.delete(bvh);
 }
 
+/** Bytes of the child-pair entries the queries laid out for this tree (their buffer), 0 before its first query. */
+export function traversalEntryBytes(bvh: BVH): number {
+  const p = pairCache.get(bvh);
+  return p === undefined || p.source !== bvh.f32 || p.nodeCount !== bvh.nodeCount ? 0 : p.f32.buffer.byteLength;
+}
+
 /** Starts a ray: no hit yet (hitF, hitI), limit = farLimit(tMax). */
 function resetHit(tMax: number): void {
   let limit = tMax + Math.abs(tMax) * TWO_GAMMA3; // farLimit(tMax), inlined
@@ -403,14 +409,16 @@ export function anyHit(bvh: BVH, mesh: Mesh, ray: Ray, options?: QueryOptions): 
 }
 
 /**
- * Closest hits of many rays: `rays` holds 6 floats per ray (origin, direction), tMin 0, tMax Infinity.
- * Writes outT (Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
+ * Closest hits of many rays: `rays` holds 6 doubles per ray (origin, direction), tMin 0, tMax Infinity. Doubles,
+ * not f32: an f32 origin far from the scene's origin loses its low bits before any arithmetic runs (the f32
+ * spacing at 1.5e5 is 0.0156), so a batch ray answers exactly as closestHit answers the same ray.
+ * Writes outT (the f64 distance, Infinity on a miss) and outPrim (-1 on a miss); returns the number of hits.
  */
 export function traceClosestBatch(
   bvh: BVH,
   mesh: Mesh,
-  rays: Float32Array,
-  outT: Float32Array,
+  rays: Float64Array,
+  outT: Float64Array,
   outPrim: Int32Array,
   options?: QueryOptions,
 ): number {
@@ -420,8 +428,8 @@ export function traceClosestBatch(
 function traceBatch(
   bvh: BVH,
   mesh: Mesh,
-  rays: Float32Array,
-  outT: Float32Array,
+  rays: Float64Array,
+  outT: Float64Array,
   outPrim: Int32Array,
   options: QueryOptions | undefined,
   pairs: ChildPairs,
