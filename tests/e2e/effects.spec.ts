@@ -21,8 +21,17 @@ test('a build-only scene offers no ray and computes none', async ({ page }) => {
   expect(snap.ray).toBeNull();
   expect(snap.recorded).toBe(false);
 
-  // Settled: no frames are drawn while nothing changes.
-  const before = await page.evaluate(() => window.__bvhlab!.renderCount());
+  // Settled: no frames are drawn while nothing changes. The click's hover highlight is one frame, which a cold
+  // SwiftShader may finish well after the click: wait until it is drawn (the count stops moving) first.
+  const frames = () => page.evaluate(() => window.__bvhlab!.renderCount());
+  await expect
+    .poll(async () => {
+      const a = await frames();
+      await page.waitForTimeout(400);
+      return (await frames()) - a;
+    })
+    .toBe(0);
+  const before = await frames();
   await page.waitForTimeout(1500);
   expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(before);
 });
