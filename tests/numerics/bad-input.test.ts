@@ -6,7 +6,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { MeshError, anyHit, buildBVH, closestHit, traceClosestBatch, validateMesh } from '../../src/core/index';
-import { F64_TOLERANCE, judgeClosestHit, meshFrom } from '../../src/core/testing';
+import { F64_TOLERANCE, judgeClosestHit, meshFrom, referenceOutcome } from '../../src/core/testing';
 import type { Mesh } from '../../src/core/types';
 import { CONFIGS, STRATEGIES, newHit, ray, treeFor } from './harness';
 
@@ -146,5 +146,20 @@ describe('bad-input/rays', () => {
       expect(Array.from(outPrim)).toEqual([-1, -1, -1, 0]);
       expect(Array.from(outT)).toEqual([Infinity, Infinity, Infinity, 1]);
       expect(() => traceClosestBatch(bvh, mesh, rays, new Float64Array(3), outPrim, cfg)).toThrow(RangeError);
+    });
+});
+
+// Found by the fuzz once it kept subnormal directions: det = e1 . (d x e2) is 7e-310 here, 1 / det overflows to
+// Infinity, and Moller-Trumbore's u = num * (1 / det) was NaN or infinite: the definite hit was dropped.
+describe('bad-input/Moller-Trumbore with a subnormal det', () => {
+  const m = meshFrom([0, 0, 0.25, 0, 0.25, 0, -0.25, -0.25, -0.25], null);
+  const r = ray(0, 0, 0, -1.112536929253557e-308, 0, 0);
+  for (const cfg of CONFIGS)
+    it(`bad-input/direction -1.1e-308: the hit the float64 reference finds/${cfg.name}`, () => {
+      const hit = { t: 0, prim: -1, u: 0, v: 0 };
+      const ok = closestHit(treeFor(m, cfg.strategy), m, r, hit, cfg);
+      expect(referenceOutcome(m, r, F64_TOLERANCE).kind).toBe('hit');
+      expect(ok).toBe(true);
+      expect(judgeClosestHit(m, r, { hit: ok, t: hit.t, prim: hit.prim }, F64_TOLERANCE)).toBeNull();
     });
 });

@@ -11,11 +11,31 @@
  *              (its misses are leaks, counted in closed-mesh.test.ts, not asserted here).
  *   'judge'    ambiguous by construction (boundary edge, t exactly at a limit): any answer the judge
  *              accepts (see judgeClosestHit) is right, but the core must not throw or report nonsense.
+ *
+ * Each case's `/reference` test checks that the case is what its kind says, so a mislabelled case fails:
+ *   'exact'    the reference finds one answer (and the hand-computed t / prim / miss are that answer);
+ *   'must-hit' the ray can hit (some triangle is a definite or a border hit in [tMin, tMax]) and it meets at
+ *              least two triangles there, as a ray through a shared edge or vertex does;
+ *   'judge'    the reference finds the case ambiguous (else it would be an 'exact' case).
+ *
+ * The TypeScript core computes in float64 from f32 vertices: it is judged at F64_TOLERANCE (2^-40) unless a case
+ * says otherwise, not at the f32 tolerance (2^24 times looser). The WASM batch kernels must equal it bit for bit.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { closestHit, anyHit, traceClosestBatch } from '../../src/core/index';
 import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
-import { judgeClosestHit, referenceOutcome, F32_TOLERANCE, type RefRay, type Tolerance } from '../../src/core/testing';
+import {
+  BORDER,
+  HIT,
+  classifyTriangle,
+  judgeAnyHit,
+  judgeClosestHit,
+  referenceOutcome,
+  triangleCount,
+  F64_TOLERANCE,
+  type RefRay,
+  type Tolerance,
+} from '../../src/core/testing';
 import type { BuildOptions, Mesh } from '../../src/core/types';
 import { CONFIGS, fmtRay, newHit, treeFor } from './harness';
 
@@ -27,7 +47,7 @@ export interface RayCase {
   t?: number;
   prim?: number;
   miss?: boolean;
-  /** Tolerance of the reference for this case (default F32_TOLERANCE). */
+  /** Tolerance of the reference for this case (default F64_TOLERANCE, the TS core's own bound). */
   tol?: Tolerance;
 }
 
@@ -43,12 +63,24 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
     for (const c of cases) {
       // Validate the case itself once: a wrong expectation must fail loudly, not silently pass.
       it(`${group}/${c.name}/reference`, () => {
-        const ref = referenceOutcome(mesh, c.ray, c.tol ?? F32_TOLERANCE);
+        const tol = c.tol ?? F64_TOLERANCE;
+        const ref = referenceOutcome(mesh, c.ray, tol);
         if (c.expect === 'exact') {
           expect(ref.kind, `reference finds "${c.name}" ambiguous`).not.toBe('ambiguous');
           if (c.miss !== undefined) expect(ref.kind === 'miss').toBe(c.miss);
           if (c.t !== undefined) expect(Math.abs(ref.t - c.t)).toBeLessThanOrEqual(ref.tErr);
           if (c.prim !== undefined) expect(ref.prims).toContain(c.prim);
+        } else if (c.expect === 'must-hit') {
+          expect(ref.kind, `"${c.name}" is a definite miss, not a ray through the surface`).not.toBe('miss');
+          expect(judgeAnyHit(mesh, c.ray, true, tol), `"${c.name}" cannot hit anything`).toBeNull();
+          let met = 0;
+          for (let i = 0; i < triangleCount(mesh); i++) {
+            const v = classifyTriangle(mesh, i, c.ray, tol);
+            if (v.status === HIT || v.status === BORDER) met++;
+          }
+          expect(met, `"${c.name}" meets ${met} triangle(s), not a shared edge or vertex`).toBeGreaterThanOrEqual(2);
+        } else {
+          expect(ref.kind, `"${c.name}" is unambiguous: make it an 'exact' case`).toBe('ambiguous');
         }
       });
       for (const cfg of CONFIGS) {
@@ -60,7 +92,7 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
           expect(ok, `closestHit's return value disagrees with hit.prim (${where})`).toBe(hit.prim >= 0);
           const occluded = anyHit(bvh, mesh, c.ray, { triangle: cfg.triangle });
           if (c.expect === 'exact') {
-            const ref = referenceOutcome(mesh, c.ray, c.tol ?? F32_TOLERANCE);
+            const ref = referenceOutcome(mesh, c.ray, c.tol ?? F64_TOLERANCE);
             expect(ok, where).toBe(ref.kind === 'hit');
             expect(occluded, `anyHit disagrees (${where})`).toBe(ref.kind === 'hit');
             if (ok) {
@@ -74,7 +106,9 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
             expect(occluded, `watertight anyHit leak: ${where}`).toBe(true);
           }
           if (c.expect === 'must-hit' && cfg.triangle === 'moller' && !ok) return; // a leak: measured elsewhere
-          expect(judgeClosestHit(mesh, c.ray, { hit: ok, t: hit.t, prim: hit.prim }, c.tol), where).toBeNull();
+          const tol = c.tol ?? F64_TOLERANCE;
+          expect(judgeClosestHit(mesh, c.ray, { hit: ok, t: hit.t, prim: hit.prim }, tol), where).toBeNull();
+          expect(judgeAnyHit(mesh, c.ray, occluded, tol), `anyHit: ${where}`).toBeNull();
         });
       }
     }
@@ -109,26 +143,29 @@ export function runCases(group: string, mesh: Mesh, cases: RayCase[], build: Bui
         (interleave) => {
           const core = wasmCore!;
           core.interleaveRays = interleave;
-          const bvh = treeFor(mesh, cfg.strategy, build);
-          const flat = new Float64Array(batchable.length * 6);
-          batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
-          const outT = new Float64Array(batchable.length);
-          const outPrim = new Int32Array(batchable.length);
-          const outAny = new Uint8Array(batchable.length);
-          core.traceClosest(bvh, mesh, flat, outT, outPrim, { triangle: cfg.triangle });
-          core.traceAny(bvh, mesh, flat, outAny, { triangle: cfg.triangle });
-          const hit = newHit();
-          batchable.forEach((c, i) => {
-            const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
-            const f64Ray = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
-            const ok = closestHit(bvh, mesh, f64Ray, hit, { triangle: cfg.triangle });
-            expect(outPrim[i], `${c.name}: WASM batch prim`).toBe(ok ? hit.prim : -1);
-            expect(outT[i], `${c.name}: WASM batch t`).toBe(ok ? hit.t : Infinity);
-            expect(outAny[i], `${c.name}: WASM any hit`).toBe(
-              anyHit(bvh, mesh, f64Ray, { triangle: cfg.triangle }) ? 1 : 0,
-            );
-          });
-          core.interleaveRays = 'auto';
+          try {
+            const bvh = treeFor(mesh, cfg.strategy, build);
+            const flat = new Float64Array(batchable.length * 6);
+            batchable.forEach((c, i) => flat.set([c.ray.ox, c.ray.oy, c.ray.oz, c.ray.dx, c.ray.dy, c.ray.dz], i * 6));
+            const outT = new Float64Array(batchable.length);
+            const outPrim = new Int32Array(batchable.length);
+            const outAny = new Uint8Array(batchable.length);
+            core.traceClosest(bvh, mesh, flat, outT, outPrim, { triangle: cfg.triangle });
+            core.traceAny(bvh, mesh, flat, outAny, { triangle: cfg.triangle });
+            const hit = newHit();
+            batchable.forEach((c, i) => {
+              const r = { ox: flat[6 * i], oy: flat[6 * i + 1], oz: flat[6 * i + 2], dx: flat[6 * i + 3] };
+              const f64Ray = { ...r, dy: flat[6 * i + 4], dz: flat[6 * i + 5], tMin: 0, tMax: Infinity };
+              const ok = closestHit(bvh, mesh, f64Ray, hit, { triangle: cfg.triangle });
+              expect(outPrim[i], `${c.name}: WASM batch prim`).toBe(ok ? hit.prim : -1);
+              expect(outT[i], `${c.name}: WASM batch t`).toBe(ok ? hit.t : Infinity);
+              expect(outAny[i], `${c.name}: WASM any hit`).toBe(
+                anyHit(bvh, mesh, f64Ray, { triangle: cfg.triangle }) ? 1 : 0,
+              );
+            });
+          } finally {
+            core.interleaveRays = 'auto';
+          }
         },
       );
     }

@@ -15,6 +15,7 @@ import {
   icosphere,
   isClosedOriented,
   judgePrepared,
+  F64_TOLERANCE,
   surfaceAimedRays,
   prepareJudge,
   tessellatedCube,
@@ -75,7 +76,7 @@ function raysOf(scene: ClosedScene): PreparedRays {
     const rays = scene.origins.flatMap((o) => edgeAndVertexRays(scene.mesh, o));
     p = {
       rays,
-      summaries: rays.map((r) => prepareJudge(scene.mesh, r)),
+      summaries: rays.map((r) => prepareJudge(scene.mesh, r, F64_TOLERANCE)),
       crossing: rays.map((r) => crossesAtTarget(scene.mesh, r)),
     };
     prepared.set(scene.name, p);
@@ -125,7 +126,7 @@ describe('closed-mesh', () => {
             leaks.push(`${r.kind} ${r.a}${r.b >= 0 ? `-${r.b}` : ''}: ${fmtRay(r)} -> ${ok ? `t=${hit.t}` : 'miss'}`);
             continue;
           }
-          const why = judgePrepared(scene.mesh, r, summaries[i], { hit: ok, t: hit.t, prim: hit.prim });
+          const why = judgePrepared(scene.mesh, r, summaries[i], { hit: ok, t: hit.t, prim: hit.prim }, F64_TOLERANCE);
           if (why) wrong.push(`${fmtRay(r)}: ${why}`);
         }
         // The crossing filter must leave the hard cases in: at least 90% of the rays are crossings.
@@ -168,7 +169,7 @@ describe('closed-mesh/bunny', () => {
   });
   for (const cfg of CONFIGS)
     it(`closed-mesh/bunny/edge and vertex rays/${cfg.name}`, () => {
-      summaries ??= rays.slice(0, JUDGED).map((r) => prepareJudge(bunny, r));
+      summaries ??= rays.slice(0, JUDGED).map((r) => prepareJudge(bunny, r, F64_TOLERANCE));
       const bvh = treeFor(bunny, cfg.strategy);
       const hit = newHit();
       let leaks = 0;
@@ -180,7 +181,7 @@ describe('closed-mesh/bunny', () => {
           continue;
         }
         if (i < JUDGED) {
-          const why = judgePrepared(bunny, rays[i], summaries[i], { hit: ok, t: hit.t, prim: hit.prim });
+          const why = judgePrepared(bunny, rays[i], summaries[i], { hit: ok, t: hit.t, prim: hit.prim }, F64_TOLERANCE);
           if (why) wrong.push(`${fmtRay(rays[i])}: ${why}`);
         }
       }

@@ -47,29 +47,35 @@ const meshArb = fc
     return { mesh, s };
   });
 
-/** A direction component: often exactly 0 or -0, else a grid value. */
-const dirComp = fc.oneof(
-  fc.constant(0),
-  fc.constant(-0),
-  fc.integer({ min: -8, max: 8 }),
-  fc
-    .double({ min: -1, max: 1, noNaN: true })
-    // Components below 1e-100 are flushed to 0. This fuzz found the "subnormal direction" and "tiny direction
-    // 1e-307" cases, now named tests in bad-input.test.ts (both fixed in the core). Unflushed, it next stops on
-    // the node-visit bound below: with a subnormal origin and direction the core's documented box padding
-    // (2^-40 of the scene scale) admits a node that this oracle's own padding (2^-148 absolute) excludes.
-    .map((x) => (Math.abs(x) < 1e-100 ? 0 : x)),
-);
-const rayArb = fc.record({
-  o: fc.tuple(
-    fc.double({ min: -20, max: 20, noNaN: true }),
-    fc.double({ min: -20, max: 20, noNaN: true }),
-    fc.double({ min: -20, max: 20, noNaN: true }),
-  ),
-  // Aim at a random grid point so that rays often pass through vertices and edges.
-  target: fc.option(point, { freq: 2 }),
-  d: fc.tuple(dirComp, dirComp, dirComp),
-});
+/**
+ * A direction component: often exactly 0 or -0, else a grid value, else any double in [-1, 1], subnormals included
+ * (this fuzz found the "subnormal direction" and "tiny direction 1e-307" cases of bad-input.test.ts). The node-visit
+ * bound below grows the oracle's boxes by the core's documented padding, which such rays would otherwise reach past.
+ *
+ * `tiny`: false flushes components below 1e-100 to 0, for Moller-Trumbore only. Its det = e1 . (d x e2) scales as
+ * |d| |e|^2, and the fuzz meshes' edges reach 2^-62: with |d| below about 1e-270 det is subnormal, has lost bits,
+ * and t = (e2 . q) / det is off by more than any bound a judge can grant (t = 3.9e288 on a ray of 1.9e-297, the
+ * fuzz's counterexample). That is the test's arithmetic, not a bug to fix: the watertight test (the default) has no
+ * such product and takes every direction; the overflow of 1 / det itself is fixed (bad-input.test.ts).
+ */
+const dirComp = (tiny: boolean) =>
+  fc.oneof(
+    fc.constant(0),
+    fc.constant(-0),
+    fc.integer({ min: -8, max: 8 }),
+    fc.double({ min: -1, max: 1, noNaN: true }).map((x) => (tiny || Math.abs(x) >= 1e-100 ? x : 0)),
+  );
+const rayArb = (tiny: boolean) =>
+  fc.record({
+    o: fc.tuple(
+      fc.double({ min: -20, max: 20, noNaN: true }),
+      fc.double({ min: -20, max: 20, noNaN: true }),
+      fc.double({ min: -20, max: 20, noNaN: true }),
+    ),
+    // Aim at a random grid point so that rays often pass through vertices and edges.
+    target: fc.option(point, { freq: 2 }),
+    d: fc.tuple(dirComp(tiny), dirComp(tiny), dirComp(tiny)),
+  });
 
 function rayFor(
   r: { o: [number, number, number]; target: [number, number, number] | null; d: [number, number, number] },
@@ -82,13 +88,20 @@ function rayFor(
   return { ox, oy, oz, dx, dy, dz, tMin: 0, tMax: Infinity };
 }
 
+/** Largest vertex coordinate magnitude: the scene scale of the core's box padding (the root box's, the same). */
+function scaleOf(mesh: Mesh): number {
+  let m = 0;
+  for (const x of mesh.positions) m = Math.max(m, Math.abs(x));
+  return m;
+}
+
 describe('fuzz', () => {
   for (const cfg of CONFIGS) {
     it(`fuzz/random meshes with degenerate triangles vs float64 reference/${cfg.name}`, () => {
       fc.assert(
         fc.property(
           meshArb,
-          fc.array(rayArb, { minLength: 1, maxLength: 12 }),
+          fc.array(rayArb(cfg.triangle === 'watertight'), { minLength: 1, maxLength: 12 }),
           fc.integer({ min: 1, max: 6 }),
           ({ mesh, s }, rs, leaf) => {
             const bvh = buildBVH(mesh, { strategy: cfg.strategy, maxLeafSize: leaf });
@@ -102,7 +115,10 @@ describe('fuzz', () => {
               const why = judgeClosestHit(mesh, r, { hit: ok, t: hit.t, prim: hit.prim }, F64_TOLERANCE);
               expect(why, fmtRay(r)).toBeNull();
               expect(judgeAnyHit(mesh, r, anyHit(bvh, mesh, r, cfg), F64_TOLERANCE), fmtRay(r)).toBeNull();
-              expect(counters.nodesVisited).toBeLessThanOrEqual(countPiercedNodes(bvh.f32, bvh.nodeCount, r));
+              const pad = (Math.max(Math.abs(r.ox), Math.abs(r.oy), Math.abs(r.oz)) + scaleOf(mesh)) * 2 ** -40;
+              expect(counters.nodesVisited).toBeLessThanOrEqual(
+                countPiercedNodes(bvh.f32, bvh.nodeCount, r, 2 ** -20, pad),
+              );
               flat.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], i * 6);
             }
             // The batch API on the same f64 rays agrees with closestHit, t bit for bit.

@@ -1,8 +1,9 @@
 /**
  * Hard cases: scale. The same scenes at 1e-30 and 1e+30, and translated to 1e6 and 1e7 from the origin
  * (where f32 vertices are 1/16 and 1 unit apart). The core stores f32 vertices and boxes (rounded outward)
- * and computes in float64, so it must never miss a hit the float64 reference finds definite at the f32
- * tolerance (docs/numerics.md), and watertight edge/vertex rays from inside must still never leak.
+ * and computes in float64, so it is judged at its own bound: it must never miss a hit the float64 reference
+ * finds definite at F64_TOLERANCE (2^-40, docs/numerics.md), and watertight edge/vertex rays from inside must
+ * still never leak.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { closestHit, traceClosestBatch } from '../../src/core/index';
@@ -11,6 +12,7 @@ import {
   edgeAndVertexRays,
   icosphere,
   judgePrepared,
+  F64_TOLERANCE,
   prepareJudge,
   randomRays,
   tessellatedCube,
@@ -62,7 +64,7 @@ function randomRaysOf(scene: ScaledScene) {
   let c = cache.get(scene.name);
   if (!c) {
     const { rays, flat } = randomRays(scene.mesh, 300, 21);
-    c = { rays, flat, summaries: rays.map((r) => prepareJudge(scene.mesh, r)) };
+    c = { rays, flat, summaries: rays.map((r) => prepareJudge(scene.mesh, r, F64_TOLERANCE)) };
     cache.set(scene.name, c);
   }
   return c;
@@ -80,7 +82,13 @@ describe('scale', () => {
         for (let i = 0; i < rays.length; i++) {
           const ok = closestHit(bvh, scene.mesh, rays[i], hit, { triangle: cfg.triangle });
           if (ok) hits++;
-          const why = judgePrepared(scene.mesh, rays[i], summaries[i], { hit: ok, t: hit.t, prim: hit.prim });
+          const why = judgePrepared(
+            scene.mesh,
+            rays[i],
+            summaries[i],
+            { hit: ok, t: hit.t, prim: hit.prim },
+            F64_TOLERANCE,
+          );
           if (why) wrong.push(`${fmtRay(rays[i])}: ${why}`);
         }
         expect(wrong.slice(0, 5), `${wrong.length} of ${rays.length}`).toEqual([]);

@@ -22,12 +22,16 @@ import { meshArb, rayArb, rng, STRATEGIES } from './core-helpers';
 const SEED = 20261213;
 const newHit = (): Hit => ({ t: 0, prim: 0, u: 0, v: 0 });
 
+/**
+ * The BVH and brute force run the very same f64 triangle test on the same f32 vertices and the same ray, so the
+ * hit they keep must be the same to the bit (t, u, v), not merely close.
+ */
 function expectSameClosest(a: Hit, b: Hit): void {
   expect(a.prim).toBe(b.prim);
   if (b.prim >= 0) {
-    expect(Math.abs(a.t - b.t)).toBeLessThanOrEqual(1e-6 * Math.abs(b.t));
-    expect(a.u).toBeCloseTo(b.u, 9);
-    expect(a.v).toBeCloseTo(b.v, 9);
+    expect(a.t).toBe(b.t);
+    expect(a.u).toBe(b.u);
+    expect(a.v).toBe(b.v);
   } else expect(a.t).toBe(Infinity);
 }
 

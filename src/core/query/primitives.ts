@@ -131,17 +131,23 @@ export function intersectRayTriangleMoller(
   const det = e1x * px + e1y * py + e1z * pz;
   if (det === 0) return false;
   const inv = 1 / det;
+  // A subnormal det (a tiny direction) makes 1 / det overflow, and u, w, t would come out infinite or NaN for a
+  // finite hit: divide by det instead there (found by the fuzz, tests/numerics/fuzz.test.ts; the WASM core mirrors).
+  const huge = !(Math.abs(inv) < Infinity);
   const tx = pr.ox - v0x;
   const ty = pr.oy - v0y;
   const tz = pr.oz - v0z;
-  const u = (tx * px + ty * py + tz * pz) * inv;
+  const uNum = tx * px + ty * py + tz * pz;
+  const u = huge ? uNum / det : uNum * inv;
   if (!(u >= 0 && u <= 1)) return false;
   const qx = ty * e1z - tz * e1y;
   const qy = tz * e1x - tx * e1z;
   const qz = tx * e1y - ty * e1x;
-  const w = (dx * qx + dy * qy + dz * qz) * inv;
+  const wNum = dx * qx + dy * qy + dz * qz;
+  const w = huge ? wNum / det : wNum * inv;
   if (!(w >= 0 && u + w <= 1)) return false;
-  const t = (e2x * qx + e2y * qy + e2z * qz) * inv;
+  const tNum = e2x * qx + e2y * qy + e2z * qz;
+  const t = huge ? tNum / det : tNum * inv;
   // t must be finite: a hit that overflows to Infinity (tiny directions) is no hit.
   if (!(t >= pr.tMin && t <= tMax && t < Infinity)) return false;
   if (isZeroAreaTriangle(v, a, b, c)) return false;

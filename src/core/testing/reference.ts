@@ -386,10 +386,18 @@ export function referenceOutcome(mesh: Mesh, ray: RefRay, tol: Tolerance = F32_T
 
 /**
  * Number of nodes of a flat BVH (format.ts) whose box the ray pierces within [tMin, tMax], each box
- * first inflated by `inflate` times its size plus its magnitude (so rounding never undercounts).
+ * first inflated by `inflate` times its size plus its magnitude (so rounding never undercounts), and by `absPad`
+ * on every side: the absolute padding a core documents for its box tests (the TS core grows every box by
+ * (scene scale + max |origin|) * 2^-40, src/core/query/ray.ts), which no relative inflation covers for tiny boxes.
  * A correct traversal visits only pierced nodes, so this bounds the core's nodesVisited counter.
  */
-export function countPiercedNodes(f32: Float32Array, nodeCount: number, ray: RefRay, inflate = 2 ** -20): number {
+export function countPiercedNodes(
+  f32: Float32Array,
+  nodeCount: number,
+  ray: RefRay,
+  inflate = 2 ** -20,
+  absPad = 0,
+): number {
   let count = 0;
   const o = [ray.ox, ray.oy, ray.oz],
     d = [ray.dx, ray.dy, ray.dz];
@@ -400,7 +408,7 @@ export function countPiercedNodes(f32: Float32Array, nodeCount: number, ray: Ref
       const lo0 = f32[i * 8 + k],
         hi0 = f32[i * 8 + 3 + k];
       // 2^-148: two of the smallest f32 steps, since a box rounded outward from 0 reaches +-2^-149.
-      const pad = inflate * (hi0 - lo0 + Math.abs(lo0) + Math.abs(hi0)) + 2 ** -148;
+      const pad = inflate * (hi0 - lo0 + Math.abs(lo0) + Math.abs(hi0)) + 2 ** -148 + absPad;
       const lo = lo0 - pad,
         hi = hi0 + pad;
       if (d[k] === 0) {

@@ -289,17 +289,22 @@ function hitMoller(tri: usize, tMax: f64): f64 {
   const det = e1x * px + e1y * py + e1z * pz;
   if (det == 0) return NaN;
   const inv = 1.0 / det;
+  // Subnormal det: 1 / det overflows, so divide by det instead (mirrors intersectRayTriangleMoller).
+  const huge = !(Math.abs(inv) < Infinity);
   const tx = ox - v0x,
     ty = oy - v0y,
     tz = oz - v0z;
-  const u = (tx * px + ty * py + tz * pz) * inv;
+  const uNum = tx * px + ty * py + tz * pz;
+  const u = huge ? uNum / det : uNum * inv;
   if (!(u >= 0 && u <= 1)) return NaN;
   const qx = ty * e1z - tz * e1y,
     qy = tz * e1x - tx * e1z,
     qz = tx * e1y - ty * e1x;
-  const w = (dx * qx + dy * qy + dz * qz) * inv;
+  const wNum = dx * qx + dy * qy + dz * qz;
+  const w = huge ? wNum / det : wNum * inv;
   if (!(w >= 0 && u + w <= 1)) return NaN;
-  const t = (e2x * qx + e2y * qy + e2z * qz) * inv;
+  const tNum = e2x * qx + e2y * qy + e2z * qz;
+  const t = huge ? tNum / det : tNum * inv;
   if (!(t >= rayTMin && t <= tMax && t < Infinity)) return NaN;
   if (zeroArea(tri)) return NaN;
   hitNumU = u;
