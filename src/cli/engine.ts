@@ -2,12 +2,9 @@
  * The Engine interface: what the CLI needs from a BVH core (build, metrics, batched closest/any-hit
  * traces), so the TypeScript core and the WASM core are interchangeable behind `--core ts|wasm`.
  *
- * A WASM implementation lives in src/wasm/engine.ts and must export
- *   `createWasmEngine(): Promise<Engine>`
- * (types from this file). Until that file exists, `--core wasm` fails with "the wasm core is not available".
+ * The WASM implementation is src/wasm/engine.ts (createWasmEngine, types from this file); when its module cannot
+ * load (e.g. src/wasm/build/bvh.wasm was not built), `--core wasm` fails with a one-line error saying why.
  */
-import { existsSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import type { BuildOptions, Mesh, Strategy, TriangleTest } from '../core/types';
 import { CliError } from './errors';
 
@@ -75,11 +72,9 @@ export interface Engine {
 /** Loads the engine for `--core`. */
 export async function loadEngine(core: CoreName): Promise<Engine> {
   if (core === 'ts') return (await import('./ts-engine')).createTsEngine();
-  const url = new URL('../wasm/engine.ts', import.meta.url);
-  if (!existsSync(fileURLToPath(url))) throw new CliError('the wasm core is not available', 2);
-  const mod = (await import(url.href)) as { createWasmEngine?: () => Promise<Engine> };
-  if (typeof mod.createWasmEngine !== 'function') {
-    throw new CliError('the wasm core is not available (src/wasm/engine.ts does not export createWasmEngine)', 2);
+  try {
+    return await (await import('../wasm/engine')).createWasmEngine();
+  } catch (err) {
+    throw new CliError(`the wasm core failed to load (${err instanceof Error ? err.message : String(err)})`, 2);
   }
-  return mod.createWasmEngine();
 }

@@ -5,7 +5,7 @@
  */
 import { mulberry32 } from '../../src/core/random';
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -206,14 +206,16 @@ describe('bvhlab CLI', { timeout: 240_000 }, () => {
     expectOneLineError(bvhlab('trace', path('scene.ply'), '--rays', path('scene.ply')), 1, /scene\.ply: invalid JSON/);
   });
 
-  it('--core wasm: the WASM engine, or a one-line "not available" error while it does not exist', () => {
-    const run = bvhlab('stats', path('scene.ply'), '--core', 'wasm', '--json');
-    if (existsSync(join(ROOT, 'src', 'wasm', 'engine.ts'))) {
-      expect(run.code).toBe(0);
-      expect(JSON.parse(run.stdout).triangles).toBe(triangles.length);
-    } else {
-      expectOneLineError(run, 2, /the wasm core is not available/);
-    }
+  it('--core wasm: the WASM engine builds the same tree as the TS core (the mirror rules), reported the same', () => {
+    const wasm = bvhlab('stats', path('scene.ply'), '--core', 'wasm', '--json');
+    const ts = bvhlab('stats', path('scene.ply'), '--core', 'ts', '--json');
+    expect(wasm.code, wasm.stderr).toBe(0);
+    expect(ts.code, ts.stderr).toBe(0);
+    const w = JSON.parse(wasm.stdout);
+    const t = JSON.parse(ts.stdout);
+    expect(w.triangles).toBe(triangles.length);
+    for (const k of ['triangles', 'nodes', 'leaves', 'maxDepth', 'sahCost', 'strategy'])
+      expect(w[k], k).toStrictEqual(t[k]);
   });
 
   it('bench --json: per strategy results, three-mesh-bvh baselines, ratios, and no disagreements', () => {

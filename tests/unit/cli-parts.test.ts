@@ -3,7 +3,7 @@
  * ray sets, the hit comparison, and the three-mesh-bvh node buffer conversion used for its SAH cost.
  */
 import { describe, expect, it } from 'vitest';
-import { NODE_WORDS, isLeaf, primCount, firstPrim, rightChild, sahCost } from '../../src/core/index';
+import { NODE_WORDS, isLeaf, primCount, firstPrim, rightChild } from '../../src/core/index';
 import { parseArgs } from '../../src/cli/args';
 import { countDisagreements } from '../../src/cli/bench';
 import { CliError, UsageError } from '../../src/cli/errors';
@@ -176,8 +176,26 @@ describe('three-mesh-bvh conversion', () => {
       expect(outside).toBe(0);
       expect(visited).toBe(ours.nodeCount);
       expect(Array.from(seen).every((s) => s === 1)).toBe(true);
+      // The SAH cost from three-mesh-bvh's own traversal of its tree (its public traverse(): each node's bounds and,
+      // for a leaf, its triangle count), not through our conversion: half areas, inner nodes at cost 1, leaves
+      // at count, over the root's half area.
+      let inner = 0;
+      let leaf = 0;
+      let root = -1;
+      const half = (b: ArrayLike<number>) =>
+        (b[3] - b[0]) * (b[4] - b[1]) + (b[4] - b[1]) * (b[5] - b[2]) + (b[5] - b[2]) * (b[3] - b[0]);
+      bvh.traverse((_depth: number, isLeafNode: boolean, box: ArrayLike<number>, _offset: number, count: number) => {
+        if (root < 0) root = half(box);
+        if (isLeafNode) leaf += half(box) * count;
+        else inner += half(box);
+        return false;
+      });
+      // The sums run in another order (depth first vs node array): f64 rounding of about 4,000 positive terms
+      // stays under n * 2^-53 = 5e-13 relative, hence 1e-12.
       const cost = threeSahCost(bvh, tris);
-      expect(cost).toBe(sahCost(ours));
+      expect(Math.abs(cost - (inner + leaf) / root)).toBeLessThanOrEqual(1e-12 * cost);
+      const weighted = threeSahCost(bvh, tris, 2, 3);
+      expect(Math.abs(weighted - (2 * inner + 3 * leaf) / root)).toBeLessThanOrEqual(1e-12 * weighted);
       // A sane tree over 3674 triangles with small leaves costs far less than brute force (= 3674).
       expect(cost).toBeGreaterThan(1);
       expect(cost).toBeLessThan(100);
