@@ -361,6 +361,11 @@ export class BVHWorkerClient {
     }
   }
 
+  /** Test aid: the words of the worker's scene tree (node array, leaf-order index), copied. */
+  debugTree(): Promise<Extract<FromWorker, { type: 'debug-tree' }>> {
+    return this.request((gen) => ({ type: 'debug-tree', gen }));
+  }
+
   /** Test aid: makes the worker throw (uncaught) or hang, to exercise the restart path. */
   debugCrash(how: 'throw' | 'hang'): void {
     this.post({ type: 'debug-crash', gen: ++this.gen, how });

@@ -67,7 +67,9 @@ export type ToWorker =
   | { type: 'compare-cancel'; gen: number }
   | { type: 'cancel'; gen: number }
   /** Test aid: makes the worker fail the way a bug would ('throw': an uncaught exception; 'hang' never answers). */
-  | { type: 'debug-crash'; gen: number; how: 'throw' | 'hang' };
+  | { type: 'debug-crash'; gen: number; how: 'throw' | 'hang' }
+  /** Test aid: a copy of the scene tree's words (node array and leaf-order index), to compare trees exactly. */
+  | { type: 'debug-tree'; gen: number };
 
 export interface CompareRequest {
   preset: Preset;
@@ -210,6 +212,8 @@ export type FromWorker =
    */
   | { type: 'tree-stats'; gen: number; stats: TreeStats }
   | { type: 'heatmap-ready'; gen: number; result: HeatmapResult }
+  /** Reply to debug-tree: copies, so the worker's tree stays as it is. */
+  | { type: 'debug-tree'; gen: number; nodes: Uint32Array; primIndices: Uint32Array }
   | { type: 'compare-progress'; gen: number; progress: MeasureProgress }
   | { type: 'compare-row'; gen: number; row: MeasureRow }
   | { type: 'compare-done'; gen: number; summary: CompareSummary }

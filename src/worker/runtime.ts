@@ -223,6 +223,16 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
         });
         return;
       }
+      case 'debug-tree': {
+        const sc = requireScene('the tree');
+        send({
+          type: 'debug-tree',
+          gen: job.gen,
+          nodes: new Uint32Array(sc.bvh.u32.subarray(0, sc.bvh.nodeCount * 8)),
+          primIndices: new Uint32Array(sc.bvh.primIndices),
+        });
+        return;
+      }
       case 'debug-crash':
         if (job.how === 'throw') {
           setTimeout(() => {

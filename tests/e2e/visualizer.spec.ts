@@ -1,15 +1,16 @@
 /**
  * The visualizer end to end, in Chromium against the production build: a ray placed with the numeric inputs is
  * recorded by the worker and stepped through with the player; every step's readouts, every prune and the final hit
- * are checked against the core run here in Node on the same mesh, tree and ray. Also: stepping back, scrubbing,
- * the tree view's hover link to the 3D view, the heatmap and its legend (its totals checked against the core for
+ * are checked against the core run here in Node on the same mesh, tree and ray, and that replay against oracles
+ * of its own (brute force for the closest hit, a slab test written in the spec for every box tested or pruned).
+ * Also: stepping back, scrubbing, the tree view's hover link to the 3D view, the heatmap and its legend (its totals checked against the core for
  * the same camera rays), render-on-demand, and a few golden screenshots of the view.
  *
  * Runs with prefers-reduced-motion: reduce, so nothing autoplays and every frame is the result of a step we asked for.
  */
 import { expect, test, type Page } from '@playwright/test';
 import bunny from 'bunny';
-import { buildBVH, type BVH, type Mesh } from '../../src/core/index';
+import { bruteForceClosestHit, buildBVH, type BVH, type Mesh } from '../../src/core/index';
 import type { TraversalRecorder } from '../../src/core/record/recorder';
 import { recordTraversal } from '../../src/core/record/traverse';
 import { computeHeatmap, type HeatmapRequest } from '../../src/core/heatmap';
@@ -28,6 +29,8 @@ interface Expected {
   boxTests: number;
   triangleTests: number;
   hit: { prim: number; t: number };
+  /** Every box test of the recorded traversal: node, and whether the traversal found the ray in the box. */
+  boxResults: { node: number; hit: boolean }[];
 }
 
 let cachedMesh: { mesh: Mesh; bvh: BVH } | null = null;
@@ -53,8 +56,10 @@ function expectedTraversal(): Expected {
     triangleTestsAfter.push(tri);
     events++;
   };
+  const boxResults: Expected['boxResults'] = [];
   const rec: TraversalRecorder = {
-    boxTested: () => {
+    boxTested: (node, _parent, hit) => {
+      boxResults.push({ node, hit });
       box++;
       step();
     },
@@ -76,8 +81,36 @@ function expectedTraversal(): Expected {
   };
   const hit = { t: Infinity, prim: -1, u: 0, v: 0 };
   recordTraversal(bvh, mesh, { ...RAY, tMin: 0, tMax: Infinity }, hit, rec);
-  return { events, boxTestsAfter, triangleTestsAfter, prunes, boxTests: box, triangleTests: tri, hit };
+  return { events, boxTestsAfter, triangleTestsAfter, prunes, boxTests: box, triangleTests: tri, hit, boxResults };
 }
+
+/**
+ * Where the ray enters a node's box (Infinity if it misses it), the box grown (grow > 0) or shrunk (grow < 0) by |grow| of its size plus magnitude:
+ * the slab test written out here in f64, independent of the core's (its padding lies well within 2^-20).
+ */
+function entryT(f32: Float32Array, node: number, grow: number): number {
+  const o = [RAY.ox, RAY.oy, RAY.oz];
+  const d = [RAY.dx, RAY.dy, RAY.dz];
+  let t0 = 0;
+  let t1 = Infinity;
+  for (let k = 0; k < 3; k++) {
+    const lo0 = f32[node * 8 + k];
+    const hi0 = f32[node * 8 + 3 + k];
+    const pad = grow * (hi0 - lo0 + Math.abs(lo0) + Math.abs(hi0));
+    const lo = lo0 - pad;
+    const hi = hi0 + pad;
+    if (d[k] === 0) {
+      if (o[k] < lo || o[k] > hi) return Infinity;
+      continue;
+    }
+    const a = (lo - o[k]) / d[k];
+    const b = (hi - o[k]) / d[k];
+    t0 = Math.max(t0, Math.min(a, b));
+    t1 = Math.min(t1, Math.max(a, b));
+  }
+  return t0 <= t1 ? t0 : Infinity;
+}
+const pierces = (f32: Float32Array, node: number, grow: number) => entryT(f32, node, grow) < Infinity;
 
 async function open(page: Page) {
   const errors: string[] = [];
@@ -126,6 +159,30 @@ async function pixelsNear(page: Page, x: number, y: number, radius: number, colo
 
 test('a ray typed into the inputs is traversed step by step exactly as the core does it', async ({ page }) => {
   const exp = expectedTraversal();
+  // The replay is judged by oracles of its own: brute force over every triangle finds the same closest hit, and
+  // each box test agrees with a slab test written here (a box the ray surely crosses is a hit, one it surely
+  // misses is a miss; every box the ray crosses before the hit is tested unless an ancestor was pruned).
+  const { mesh, bvh } = bunnyTree();
+  const brute = { t: Infinity, prim: -1, u: 0, v: 0 };
+  bruteForceClosestHit(mesh, { ...RAY, tMin: 0, tMax: Infinity }, brute);
+  expect(exp.hit.prim).toBe(brute.prim);
+  expect(exp.hit.t).toBe(brute.t);
+  for (const b of exp.boxResults) {
+    if (pierces(bvh.f32, b.node, -(2 ** -20))) expect(b.hit, `box of node ${b.node} is crossed`).toBe(true);
+    if (!pierces(bvh.f32, b.node, 2 ** -20)) expect(b.hit, `box of node ${b.node} is missed`).toBe(false);
+  }
+  // A box entered before the closest hit has all its ancestors entered before it too, so none can be pruned
+  // as beyond the hit: the traversal must have tested it.
+  const tested = new Set(exp.boxResults.map((b) => b.node));
+  let before = 0;
+  for (let node = 0; node < bvh.nodeCount; node++) {
+    if (entryT(bvh.f32, node, -(2 ** -20)) >= brute.t * (1 - 2 ** -20)) continue;
+    before++;
+    expect(tested.has(node), `node ${node} is entered before the hit but was never tested`).toBe(true);
+  }
+  expect(before).toBeGreaterThan(3);
+  const missedPrunes = exp.prunes.filter((p) => p.reason === 0).map((p) => p.node);
+  for (const node of missedPrunes) expect(pierces(bvh.f32, node, 2 ** -20), `pruned node ${node}`).toBe(false);
   expect(exp.prunes.some((p) => p.reason === 0)).toBe(true);
   expect(exp.prunes.some((p) => p.reason === 1)).toBe(true);
   const errors = await open(page);
