@@ -7,6 +7,8 @@
  */
 import { expect, test, type Page } from '@playwright/test';
 import type { Session } from '../../src/app/session';
+import bunny from 'bunny';
+import { bruteForceClosestHit } from '../../src/core/index';
 
 declare global {
   interface Window {
@@ -73,19 +75,27 @@ test('a recorded build streams into the page timeline and ends with the tree the
 
 test('a recorded ray in the page equals the fast path, and its timeline shows the stack', async ({ page }) => {
   await openDefault(page);
-  const r = await page.evaluate(async () => {
+  // Aimed by the npm bunny's bounds (about [-5, 5] x [0, 9.7] x [-3.7, 3.8]): through its middle, from in front.
+  const b = bunny as unknown as { positions: number[][]; cells: number[][] };
+  const mesh = { positions: new Float32Array(b.positions.flat()), indices: new Uint32Array(b.cells.flat()) };
+  const lo = [0, 1, 2].map((k) => Math.min(...b.positions.map((p) => p[k])));
+  const hi = [0, 1, 2].map((k) => Math.max(...b.positions.map((p) => p[k])));
+  const ray = {
+    ox: (lo[0] + hi[0]) / 2,
+    oy: (lo[1] + hi[1]) / 2,
+    oz: hi[2] + 1,
+    dx: 0.001,
+    dy: -0.002,
+    dz: -1,
+    tMin: 0,
+    tMax: Infinity,
+  };
+  const want = { t: Infinity, prim: -1, u: 0, v: 0 };
+  bruteForceClosestHit(mesh, ray, want);
+  expect(want.prim).toBeGreaterThanOrEqual(0);
+  const r = await page.evaluate(async (ray) => {
     const s = window.__bvhlabSession!;
-    // The bunny spans about [-0.095, 0.061] x [0.033, 0.187] x [-0.062, 0.059]: shoot through its middle.
-    const tl = await s.recordRay({
-      ox: -0.02,
-      oy: 0.11,
-      oz: 1,
-      dx: 0.001,
-      dy: -0.002,
-      dz: -1,
-      tMin: 0,
-      tMax: Infinity,
-    });
+    const tl = await s.recordRay(ray);
     let maxStack = 0;
     for (let k = 0; k < tl.length; k++) maxStack = Math.max(maxStack, tl.step(1).stack.length);
     const fin = tl.state();
@@ -97,7 +107,9 @@ test('a recorded ray in the page equals the fast path, and its timeline shows th
       visited: fin.visited.length,
       pruned: fin.pruned.length,
     };
-  });
+  }, ray);
+  expect(r.result.fast.prim).toBe(want.prim);
+  expect(r.result.fast.t).toBe(want.t);
   expect(r.result.fast.hit).toBe(true);
   expect(r.result.recorded).toEqual(r.result.fast);
   expect(r.done).toBe(true);

@@ -6,6 +6,7 @@ import bunny from 'bunny';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { createTsEngine } from '../../src/cli/ts-engine';
 import type { Mesh } from '../../src/core/types';
+import { bruteForceClosestHit } from '../../src/core/index';
 import { createWasmEngine, WASM_TRIANGLE_THRESHOLD, type WasmEngine } from '../../src/wasm/engine';
 import { ensureWasmBuilt } from '../../src/wasm/ensure-built.mjs';
 import { createWasmCore } from '../../src/wasm/wasm-core';
@@ -26,11 +27,38 @@ beforeAll(async () => {
   engine = await createWasmEngine();
 }, 120_000);
 
+/** The npm bunny spans about 10 units ([-5, 5] x [0, 9.7] x [-3.7, 3.8]): rays are aimed by its bounds. */
+function boundsOf(mesh: Mesh): { lo: number[]; hi: number[]; mid: number[] } {
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < mesh.positions.length; i++) {
+    lo[i % 3] = Math.min(lo[i % 3], mesh.positions[i]);
+    hi[i % 3] = Math.max(hi[i % 3], mesh.positions[i]);
+  }
+  return { lo, hi, mid: [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2) };
+}
+const box = boundsOf(bunnyMesh);
+
 describe('WASM engine', () => {
   it('answers like the TS engine (build, metrics, closest and any hits)', () => {
     const ts = createTsEngine();
     const rays = new Float64Array(6 * 64);
-    for (let i = 0; i < 64; i++) rays.set([-0.2 + i * 0.006, 0.1, 1, 0, 0, -1], 6 * i);
+    // A row of rays across the bunny's middle (x from side to side at mid height), from in front of it.
+    let bruteHits = 0;
+    for (let i = 0; i < 64; i++) {
+      const x = box.lo[0] + ((i + 0.5) / 64) * (box.hi[0] - box.lo[0]);
+      rays.set([x, box.mid[1], box.hi[2] + 1, 0, 0, -1], 6 * i);
+      const h = { t: Infinity, prim: -1, u: 0, v: 0 };
+      if (
+        bruteForceClosestHit(
+          bunnyMesh,
+          { ox: x, oy: box.mid[1], oz: box.hi[2] + 1, dx: 0, dy: 0, dz: -1, tMin: 0, tMax: Infinity },
+          h,
+        )
+      )
+        bruteHits++;
+    }
+    expect(bruteHits).toBeGreaterThan(20);
     for (const strategy of ['median', 'sah-binned', 'sah-sweep', 'lbvh'] as const) {
       const wt = engine.build(bunnyMesh, { strategy });
       const tt = ts.build(bunnyMesh, { strategy });
@@ -40,7 +68,7 @@ describe('WASM engine', () => {
       const [t1, p1, t2, p2] = [new Float64Array(64), new Int32Array(64), new Float64Array(64), new Int32Array(64)];
       const hits = engine.traceClosest(wt, rays, t1, p1, opts);
       expect(hits).toBe(ts.traceClosest(tt, rays, t2, p2, opts));
-      expect(hits).toBeGreaterThan(10);
+      expect(hits).toBe(bruteHits);
       expect(Array.from(p1)).toEqual(Array.from(p2));
       expect(Array.from(t1)).toEqual(Array.from(t2));
       const [h1, h2] = [new Uint8Array(64), new Uint8Array(64)];
@@ -59,9 +87,24 @@ describe('WASM engine', () => {
     expect(r.qualityRatio).toBeCloseTo(1, 5);
     const t = new Float64Array(1);
     const p = new Int32Array(1);
-    // A ray that hits the moved bunny only.
-    const rays = new Float64Array([-0.02, 10.11, 1, 0, 0, -1]);
+    // A ray through the moved bunny's middle, above the unmoved one (which it misses: brute force).
+    const ray = {
+      ox: box.mid[0],
+      oy: box.mid[1] + 10,
+      oz: box.hi[2] + 1,
+      dx: 0,
+      dy: 0,
+      dz: -1,
+      tMin: 0,
+      tMax: Infinity,
+    };
+    expect(bruteForceClosestHit(bunnyMesh, ray, { t: 0, prim: -1, u: 0, v: 0 })).toBe(false);
+    const want = { t: 0, prim: -1, u: 0, v: 0 };
+    expect(bruteForceClosestHit(mesh, ray, want)).toBe(true);
+    const rays = new Float64Array([ray.ox, ray.oy, ray.oz, 0, 0, -1]);
     expect(engine.traceClosest(tree, rays, t, p, { triangle: 'watertight', counters: null })).toBe(1);
+    expect(p[0]).toBe(want.prim);
+    expect(t[0]).toBe(want.t);
   });
 
   it('exports a positive triangle threshold for the worker', () => {

@@ -9,7 +9,15 @@
 import bunny from 'bunny';
 import fc from 'fast-check';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { anyHit, buildBVH, closestHit, type Hit, type Ray, type TraversalCounters } from '../../src/core/index';
+import {
+  anyHit,
+  bruteForceClosestHit,
+  buildBVH,
+  closestHit,
+  type Hit,
+  type Ray,
+  type TraversalCounters,
+} from '../../src/core/index';
 import { gatherLeafTriangles } from '../../src/core/build/common';
 import { computeHeatmap, type HeatmapRequest } from '../../src/core/heatmap';
 import type { BVH, Mesh, Strategy, TriangleTest } from '../../src/core/types';
@@ -199,15 +207,31 @@ describe('WASM per-ray queries equal the TS core exactly (answers and every coun
   });
 
   it('the bunny: every builder, both tests, rays that are not f32 values', () => {
+    // randomRays start within radius 5 of the origin and aim into [-1.5, 1.5]^3: move and scale them onto the
+    // bunny's bounds (the npm bunny spans about 10 units, its base at y = 0), 1e-9 / 3 keeping them off f32 values.
+    const lo = [Infinity, Infinity, Infinity];
+    const hi = [-Infinity, -Infinity, -Infinity];
+    bunnyMesh.positions.forEach((v, i) => {
+      lo[i % 3] = Math.min(lo[i % 3], v);
+      hi[i % 3] = Math.max(hi[i % 3], v);
+    });
+    const mid = [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2);
+    const s = Math.max(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 3;
     const rays = randomRays(4242, 300).map((r) => ({
       ...r,
-      // Scale into the bunny (about 0.15 across around the origin); keeps full f64 precision.
-      ox: r.ox * 0.05 + 1e-9 / 3,
-      oy: r.oy * 0.05 + 0.1,
-      oz: r.oz * 0.05,
-      tMax: r.tMax === Infinity ? Infinity : r.tMax * 0.05,
-      tMin: r.tMin * 0.05,
+      ox: mid[0] + r.ox * s + 1e-9 / 3,
+      oy: mid[1] + r.oy * s,
+      oz: mid[2] + r.oz * s,
+      tMax: r.tMax === Infinity ? Infinity : r.tMax * s,
+      tMin: r.tMin * s,
     }));
+    // The rays cover the bunny, not only its base: hits above mid height (brute force) number dozens.
+    let high = 0;
+    for (const r of rays) {
+      const h = { t: Infinity, prim: -1, u: 0, v: 0 };
+      if (bruteForceClosestHit(bunnyMesh, r, h) && r.oy + h.t * r.dy > mid[1]) high++;
+    }
+    expect(high).toBeGreaterThan(15);
     for (const bvh of treesOf(bunnyMesh, 4)) {
       for (const triangle of TESTS) expect(expectSameAsTs(bvh, bunnyMesh, rays, triangle)).toBeGreaterThan(30);
     }
