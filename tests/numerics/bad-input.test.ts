@@ -118,7 +118,7 @@ describe('bad-input/rays', () => {
           return;
         }
         if (name === 'subnormal direction') {
-          // Regression test (bug found by the fuzz, reported in /tmp/team/core-bugs.md, fixed by the core): the true
+          // Regression test (bug found by the fuzz, fixed in the core): the true
           // t = 1 / 5e-324 overflows the double range, and the core used to report a hit with t = Infinity, its own
           // miss sentinel ("prim -1, t Infinity on a miss"). A query must never return true with a non-finite t:
           // the defined result here is a miss (a finite t does not exist for this ray).
