@@ -15,7 +15,13 @@
  * prims | leaf triangles | stack (12 B per node) | points (24 B) | answers (40 B per point). Trees stay resident
  * while the same BVH objects are queried again.
  */
-import { sortedPairs, validateTransform, type CollideCounters, type Transform3x4 } from '../core/query/collide';
+import {
+  cannotOverflow,
+  sortedPairs,
+  validateTransform,
+  type CollideCounters,
+  type Transform3x4,
+} from '../core/query/collide';
 import { leafTrianglesOf } from '../core/query/leaf-triangles';
 import type { NearestCounters } from '../core/query/nearest';
 import { sceneScale } from '../core/query/traverse';
@@ -38,8 +44,14 @@ interface ProximityExports {
     nodesA: number,
     triA: number,
     nodesB: number,
+    triBf: number,
     triB: number,
     boxesB: number,
+    boxStamp: number,
+    triStamp: number,
+    epoch: number,
+    xf: number,
+    identity: number,
     stack: number,
     out: number,
     outCap: number,
@@ -75,6 +87,9 @@ interface CollideLayout {
   triB: number;
   triB64: number;
   boxesB: number;
+  boxStamp: number;
+  triStamp: number;
+  epoch: number;
   xf: number;
   stack: number;
   out: number;
@@ -154,6 +169,10 @@ export class WasmProximity {
     p = align16(p + 72 * nB);
     const boxesB = p;
     p = align16(p + 48 * b.nodeCount);
+    const boxStamp = p;
+    p = align16(p + 4 * b.nodeCount);
+    const triStamp = p;
+    p = align16(p + 4 * nB);
     const xf = p;
     p = align16(p + 96);
     const stack = p;
@@ -166,6 +185,7 @@ export class WasmProximity {
     u8.set(new Uint8Array(ta.buffer, ta.byteOffset, 36 * nA), triA);
     u8.set(new Uint8Array(b.buffer, 0, 32 * b.nodeCount), nodesB);
     u8.set(new Uint8Array(tb.buffer, tb.byteOffset, 36 * nB), triB);
+    u8.fill(0, boxStamp, triStamp + 4 * nB);
     const layout = {
       a,
       b,
@@ -177,6 +197,9 @@ export class WasmProximity {
       triB,
       triB64,
       boxesB,
+      boxStamp,
+      triStamp,
+      epoch: 0,
       xf,
       stack,
       out,
@@ -207,25 +230,38 @@ export class WasmProximity {
       const f64 = new Float64Array(this.memory.buffer, L.xf, 12);
       if (transform === null) f64.set([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]);
       else for (let k = 0; k < 12; k++) f64[k] = transform[k];
-      const bad = this.wasm.transformB(
-        L.xf,
-        transform === null ? 1 : 0,
-        L.triB,
-        bvhB.primIndices.length,
-        L.nodesB,
-        bvhB.nodeCount,
-        L.triB64,
-        L.boxesB,
-      );
-      if (bad >= 0) {
-        throw new RangeError(`transformed vertex ${bad % 3} of leaf primitive ${Math.floor(bad / 3)} overflows f64`);
+      if (transform !== null && !cannotOverflow(bvhB, transform)) {
+        // Coordinates near the f64 range: transform every vertex once up front to find (and name) an overflow.
+        const bad = this.wasm.transformB(
+          L.xf,
+          0,
+          L.triB,
+          bvhB.primIndices.length,
+          L.nodesB,
+          bvhB.nodeCount,
+          L.triB64,
+          L.boxesB,
+        );
+        if (bad >= 0) {
+          throw new RangeError(`transformed vertex ${bad % 3} of leaf primitive ${Math.floor(bad / 3)} overflows f64`);
+        }
+      }
+      if (++L.epoch === 0xffffffff) {
+        L.epoch = 1;
+        new Uint8Array(this.memory.buffer).fill(0, L.boxStamp, L.triStamp + 4 * bvhB.primIndices.length);
       }
       const n = this.wasm.collidePairs(
         L.nodesA,
         L.triA,
         L.nodesB,
+        L.triB,
         L.triB64,
         L.boxesB,
+        L.boxStamp,
+        L.triStamp,
+        L.epoch,
+        L.xf,
+        transform === null ? 1 : 0,
         L.stack,
         L.out,
         L.outCap,

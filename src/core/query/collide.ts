@@ -71,6 +71,9 @@ export function transformTriangles(tris: Float32Array, t: Transform3x4, out: Flo
 
 let boxesB = new Float64Array(6 * 64);
 let trisB = new Float64Array(9 * 64);
+let boxStamp = new Uint32Array(64);
+let triStamp = new Uint32Array(64);
+let epoch = 0;
 let stack = new Int32Array(2 * 256);
 let pairs = new Uint32Array(2 * 256);
 let pairCount = 0;
@@ -86,39 +89,50 @@ function pushPair(a: number, b: number): void {
   pairCount++;
 }
 
-/** B's node boxes carried into A's space (min xyz, max xyz per node), grown by the rounding bound. */
-function transformBoxes(bvh: BVH, t: Transform3x4 | null, out: Float64Array): void {
-  const f = bvh.f32;
-  const n = bvh.nodeCount;
-  for (let i = 0; i < n; i++) {
-    const o = 8 * i;
-    const q = 6 * i;
-    if (t === null) {
-      for (let k = 0; k < 6; k++) out[q + k] = f[o + k];
-      continue;
-    }
-    for (let r = 0; r < 3; r++) {
-      let lo = t[4 * r + 3];
-      let hi = lo;
-      let mag = Math.abs(lo);
-      for (let c = 0; c < 3; c++) {
-        const m = t[4 * r + c];
-        const p = m * f[o + c];
-        const s = m * f[o + 3 + c];
-        if (p < s) {
-          lo += p;
-          hi += s;
-        } else {
-          lo += s;
-          hi += p;
-        }
-        mag += Math.abs(p) > Math.abs(s) ? Math.abs(p) : Math.abs(s);
+/** B's node box `i` carried into A's space (min xyz, max xyz at out[6i..]), grown by the rounding bound. */
+function transformBox(f: Float32Array, i: number, t: Transform3x4, out: Float64Array): void {
+  const o = 8 * i;
+  const q = 6 * i;
+  for (let r = 0; r < 3; r++) {
+    let lo = t[4 * r + 3];
+    let hi = lo;
+    let mag = Math.abs(lo);
+    for (let c = 0; c < 3; c++) {
+      const m = t[4 * r + c];
+      const p = m * f[o + c];
+      const s = m * f[o + 3 + c];
+      if (p < s) {
+        lo += p;
+        hi += s;
+      } else {
+        lo += s;
+        hi += p;
       }
-      const margin = TRANSFORM_BOUND * mag + TINY_MARGIN;
-      out[q + r] = lo - margin;
-      out[q + 3 + r] = hi + margin;
+      mag += Math.abs(p) > Math.abs(s) ? Math.abs(p) : Math.abs(s);
     }
+    const margin = TRANSFORM_BOUND * mag + TINY_MARGIN;
+    out[q + r] = lo - margin;
+    out[q + 3 + r] = hi + margin;
   }
+}
+
+/** B's leaf triangle k in A's space (9 f64 at out[9k..]). */
+function transformTriangle(tris: Float32Array, k: number, t: Transform3x4, out: Float64Array): void {
+  for (let v = 3 * k; v < 3 * k + 3; v++) transformPoint(t, tris[3 * v], tris[3 * v + 1], tris[3 * v + 2], out, 3 * v);
+}
+
+/**
+ * True when no transformed coordinate of B can overflow: |T x| <= sum |T_rc| * max|x| + |t_r| stays far from the
+ * f64 range. Otherwise collide transforms (and checks) every vertex first.
+ */
+export function cannotOverflow(bvh: BVH, t: Transform3x4): boolean {
+  let m = 0;
+  for (let k = 0; k < 6; k++) m = Math.max(m, Math.abs(bvh.f32[k]));
+  for (let r = 0; r < 3; r++) {
+    const bound = (Math.abs(t[4 * r]) + Math.abs(t[4 * r + 1]) + Math.abs(t[4 * r + 2])) * m + Math.abs(t[4 * r + 3]);
+    if (!(bound < 1e300)) return false;
+  }
+  return true;
 }
 
 function halfAreaF32(f: Float32Array, o: number): number {
@@ -156,14 +170,36 @@ export function collide(
     const primsB = bvhB.primIndices;
     const triA = leafTrianglesOf(bvhA, meshA);
     const triBf = leafTrianglesOf(bvhB, meshB);
+    // B's boxes and triangles are carried into A's space lazily, the first time the traversal touches them (a
+    // stamp per node / triangle says whether this query did it), so an early-out query pays only for what it visits.
     let triB: Float32Array | Float64Array = triBf;
-    if (transform !== null) {
-      if (trisB.length < triBf.length) trisB = new Float64Array(triBf.length);
-      triB = transformTriangles(triBf, transform, trisB);
+    const lazy = transform !== null;
+    if (lazy) {
+      if (trisB.length < triBf.length) {
+        trisB = new Float64Array(triBf.length);
+        triStamp = new Uint32Array(triBf.length / 9);
+      }
+      if (boxesB.length < 6 * bvhB.nodeCount) {
+        boxesB = new Float64Array(6 * bvhB.nodeCount);
+        boxStamp = new Uint32Array(bvhB.nodeCount);
+      }
+      if (++epoch === 0xffffffff) {
+        epoch = 1;
+        triStamp.fill(0);
+        boxStamp.fill(0);
+      }
+      triB = trisB;
+      if (!cannotOverflow(bvhB, transform)) transformTriangles(triBf, transform, trisB);
     }
-    if (boxesB.length < 6 * bvhB.nodeCount) boxesB = new Float64Array(6 * bvhB.nodeCount);
-    transformBoxes(bvhB, transform, boxesB);
-    const bb = boxesB;
+    const bb: Float32Array | Float64Array = lazy ? boxesB : fb;
+    // Word offset of a B node's box: 6 per node in the transformed copy, 8 per node in the node buffer (min xyz,
+    // max xyz first in both).
+    const bw = lazy ? 6 : 8;
+    const ep = epoch;
+    if (lazy) {
+      boxStamp[0] = ep;
+      transformBox(fb, 0, transform, boxesB);
+    }
     let sp = 0;
     nBox = 1;
     let overlap = !(fa[3] < bb[0] || bb[3] < fa[0] || fa[4] < bb[1] || bb[4] < fa[1] || fa[5] < bb[2] || bb[5] < fa[2]);
@@ -188,6 +224,10 @@ export function collide(
         for (let i = fa0; i < ea; i++) {
           for (let j = fb0; j < eb; j++) {
             nTri++;
+            if (lazy && triStamp[j] !== ep) {
+              triStamp[j] = ep;
+              transformTriangle(triBf, j, transform as Transform3x4, trisB);
+            }
             const hit = trianglesIntersect(triA, 9 * i, triB, 9 * j);
             if (rec !== null) rec.trianglePairTested(primsA[i], primsB[j], hit);
             if (hit) {
@@ -207,7 +247,7 @@ export function collide(
         stack = g;
       }
       if (splitA) {
-        const q = 6 * b;
+        const q = bw * b;
         const r = ua[oa + 6];
         // Right child first on the stack so the left one is visited first (depth-first order).
         for (let k = 0; k < 2; k++) {
@@ -232,7 +272,11 @@ export function collide(
         const r = ub[ob + 6];
         for (let k = 0; k < 2; k++) {
           const c = k === 0 ? r : b + 1;
-          const q = 6 * c;
+          if (lazy && boxStamp[c] !== ep) {
+            boxStamp[c] = ep;
+            transformBox(fb, c, transform as Transform3x4, boxesB);
+          }
+          const q = bw * c;
           nBox++;
           overlap = !(
             fa[oa + 3] < bb[q] ||

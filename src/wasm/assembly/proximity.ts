@@ -191,8 +191,74 @@ function triTri(ta: usize, tb: usize): i32 {
   );
 }
 
+// Lazy transform state of one collidePairs call (B's boxes and triangles are carried into A's space the first time
+// the traversal touches them, as collide.ts does: a stamp per node / triangle equal to `curEpoch` marks them done).
+let curXf: usize = 0;
+let curIdentity: i32 = 0;
+let curEpoch: u32 = 0;
+let curNodesB: usize = 0;
+let curTriBf: usize = 0;
+let curTriB: usize = 0;
+let curBoxesB: usize = 0;
+let curBoxStamp: usize = 0;
+let curTriStamp: usize = 0;
+
+function ensureBox(i: u32): void {
+  const st = curBoxStamp + <usize>i * 4;
+  if (load<u32>(st) == curEpoch) return;
+  store<u32>(st, curEpoch);
+  const o = curNodesB + <usize>i * 32;
+  const q = curBoxesB + <usize>i * 48;
+  if (curIdentity != 0) {
+    for (let k: usize = 0; k < 6; k++) store<f64>(q + 8 * k, <f64>load<f32>(o + 4 * k));
+    return;
+  }
+  for (let r: i32 = 0; r < 3; r++) {
+    const row = curXf + <usize>(32 * r);
+    let lo = load<f64>(row, 24);
+    let hi = lo;
+    let mag = Math.abs(lo);
+    for (let c: i32 = 0; c < 3; c++) {
+      const m = load<f64>(row + 8 * c);
+      const p = m * <f64>load<f32>(o + 4 * c);
+      const s = m * <f64>load<f32>(o + 12 + 4 * c);
+      if (p < s) {
+        lo += p;
+        hi += s;
+      } else {
+        lo += s;
+        hi += p;
+      }
+      mag += Math.abs(p) > Math.abs(s) ? Math.abs(p) : Math.abs(s);
+    }
+    const margin = TRANSFORM_BOUND * mag + TINY_MARGIN;
+    store<f64>(q + 8 * r, lo - margin);
+    store<f64>(q + 24 + 8 * r, hi + margin);
+  }
+}
+
+function ensureTri(j: u32): void {
+  const st = curTriStamp + <usize>j * 4;
+  if (load<u32>(st) == curEpoch) return;
+  store<u32>(st, curEpoch);
+  const src = curTriBf + <usize>j * 36;
+  const dst = curTriB + <usize>j * 72;
+  if (curIdentity != 0) {
+    for (let k: usize = 0; k < 9; k++) store<f64>(dst + 8 * k, <f64>load<f32>(src + 4 * k));
+    return;
+  }
+  const xf = curXf;
+  for (let v: usize = 0; v < 3; v++) {
+    const x = <f64>load<f32>(src + 12 * v), y = <f64>load<f32>(src + 12 * v, 4), z = <f64>load<f32>(src + 12 * v, 8);
+    store<f64>(dst + 24 * v, load<f64>(xf) * x + load<f64>(xf, 8) * y + load<f64>(xf, 16) * z + load<f64>(xf, 24));
+    store<f64>(dst + 24 * v, load<f64>(xf, 32) * x + load<f64>(xf, 40) * y + load<f64>(xf, 48) * z + load<f64>(xf, 56), 8);
+    store<f64>(dst + 24 * v, load<f64>(xf, 64) * x + load<f64>(xf, 72) * y + load<f64>(xf, 80) * z + load<f64>(xf, 88), 16);
+  }
+}
+
 /**
- * Collision broad + narrow phase. Writes (kA, kB, flag) u32 triples to out (flag 1 = intersecting, 2 = undecided)
+ * Collision broad + narrow phase (B's boxes and triangles transformed lazily from triBf / nodesB, see ensureBox,
+ * ensureTri; stamps hold 1 u32 per node / triangle, all != epoch at the first call of a layout). Writes (kA, kB, flag) u32 triples to out (flag 1 = intersecting, 2 = undecided)
  * in traversal order; stops at the first certain pair when firstOnly. Returns the number of triples, or -1 when
  * outCap triples did not suffice (the glue grows out and calls again).
  */
@@ -200,13 +266,29 @@ export function collidePairs(
   nodesA: usize,
   triA: usize,
   nodesB: usize,
+  triBf: usize,
   triB: usize,
   boxesB: usize,
+  boxStamp: usize,
+  triStamp: usize,
+  epoch: u32,
+  xf: usize,
+  identity: i32,
   stack: usize,
   out: usize,
   outCap: u32,
   firstOnly: i32,
 ): i32 {
+  curXf = xf;
+  curIdentity = identity;
+  curEpoch = epoch;
+  curNodesB = nodesB;
+  curTriBf = triBf;
+  curTriB = triB;
+  curBoxesB = boxesB;
+  curBoxStamp = boxStamp;
+  curTriStamp = triStamp;
+  ensureBox(0);
   let nBox: u32 = 1;
   let nTri: u32 = 0;
   let count: u32 = 0;
@@ -233,6 +315,7 @@ export function collidePairs(
       for (let i = fa0; i < ea && !stop; i++) {
         for (let j = fb0; j < eb; j++) {
           nTri++;
+          ensureTri(j);
           const r = triTri(triA + <usize>i * 36, triB + <usize>j * 72);
           if (r != 0) {
             if (count == outCap) {
@@ -272,6 +355,8 @@ export function collidePairs(
     } else {
       const right = load<u32>(nb, 24);
       nBox += 2;
+      ensureBox(right);
+      ensureBox(b + 1);
       if (overlap(na, boxesB + <usize>right * 48)) {
         store<u32>(stack + sp * 8, a);
         store<u32>(stack + sp * 8, right, 4);
