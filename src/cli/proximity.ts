@@ -8,13 +8,19 @@ import { collide } from '../core/query/collide';
 import { frustumCull } from '../core/query/cull';
 import { nearestPoint, type NearestHit } from '../core/query/nearest';
 import type { Mesh } from '../core/types';
-import { parseArgs } from './args';
-import { BUILD_FLAGS, type Output, buildOptionsFrom, timeMs } from './common';
+import { parseArgs, type FlagSpecs } from './args';
+import { BUILD_FLAGS, CORE_FLAG, type Output, buildOptionsFrom, timeMs } from './common';
 import { CliError, UsageError } from './errors';
 import { parsePlanes, parsePoints, parseTransform, readJsonFile } from './json-input';
 import { loadMeshArg, triangleCount } from './load';
 
 const MAX_TEXT_LINES = 50;
+
+/** The WASM proximity kernels (src/wasm/proximity.ts), loaded only for --core wasm. */
+async function wasmProximity() {
+  const { WasmProximity } = await import('../wasm/proximity');
+  return WasmProximity.create();
+}
 
 function rethrowRange(e: unknown): never {
   if (e instanceof RangeError) throw new CliError(e.message);
@@ -24,6 +30,7 @@ function rethrowRange(e: unknown): never {
 export async function collideCommand(argv: string[], io: Output): Promise<void> {
   const { positionals, flags } = parseArgs(argv, {
     ...BUILD_FLAGS,
+    ...CORE_FLAG,
     transform: { type: 'string' },
     first: { type: 'boolean' },
     json: { type: 'boolean' },
@@ -39,9 +46,11 @@ export async function collideCommand(argv: string[], io: Output): Promise<void> 
   const counters = { boxPairTests: 0, trianglePairTests: 0 };
   let flat: Uint32Array = new Uint32Array(0);
   let ms = 0;
+  const wasm = flags.core === 'wasm' ? await wasmProximity() : null;
   try {
+    const opts = { counters, first: flags.first === true };
     ms = timeMs(() => {
-      flat = collide(bvhA, a, bvhB, b, transform, { counters, first: flags.first === true });
+      flat = wasm ? wasm.collide(bvhA, a, bvhB, b, transform, opts) : collide(bvhA, a, bvhB, b, transform, opts);
     });
   } catch (e) {
     rethrowRange(e);
@@ -67,14 +76,14 @@ export async function collideCommand(argv: string[], io: Output): Promise<void> 
   );
 }
 
-async function treeFor(argv: string[], extra: Record<string, { type: 'string' }>) {
+async function treeFor(argv: string[], extra: FlagSpecs) {
   const { positionals, flags } = parseArgs(argv, { ...BUILD_FLAGS, ...extra, json: { type: 'boolean' } });
   if (positionals.length !== 1) throw new UsageError('takes one MESH argument (see bvhlab --help)');
   return { positionals, flags };
 }
 
 export async function nearestCommand(argv: string[], io: Output): Promise<void> {
-  const { positionals, flags } = await treeFor(argv, { points: { type: 'string' } });
+  const { positionals, flags } = await treeFor(argv, { points: { type: 'string' }, ...CORE_FLAG });
   if (flags.points === undefined) throw new UsageError('nearest needs --points P.json (see bvhlab --help)');
   const path = flags.points as string;
   const points = parsePoints(path, await readJsonFile(path));
@@ -84,16 +93,25 @@ export async function nearestCommand(argv: string[], io: Output): Promise<void> 
   const counters = { boxTests: 0, triangleTests: 0 };
   const results: { distance: number | null; prim: number; point: [number, number, number] | null }[] = [];
   const hit: NearestHit = { prim: -1, distance: Infinity, x: 0, y: 0, z: 0 };
+  const answers = new Float64Array(5 * n);
+  const wasm = flags.core === 'wasm' ? await wasmProximity() : null;
   const ms = timeMs(() => {
-    for (let i = 0; i < n; i++) {
-      nearestPoint(bvh, mesh, points[3 * i], points[3 * i + 1], points[3 * i + 2], hit, { counters });
-      results.push(
-        hit.prim < 0
-          ? { distance: null, prim: -1, point: null }
-          : { distance: hit.distance, prim: hit.prim, point: [hit.x, hit.y, hit.z] },
-      );
+    if (wasm) wasm.nearest(bvh, mesh, points, answers, { counters });
+    else {
+      for (let i = 0; i < n; i++) {
+        nearestPoint(bvh, mesh, points[3 * i], points[3 * i + 1], points[3 * i + 2], hit, { counters });
+        answers.set([hit.prim, hit.distance, hit.x, hit.y, hit.z], 5 * i);
+      }
     }
   });
+  for (let i = 0; i < n; i++) {
+    const prim = answers[5 * i];
+    results.push(
+      prim < 0
+        ? { distance: null, prim: -1, point: null }
+        : { distance: answers[5 * i + 1], prim, point: [answers[5 * i + 2], answers[5 * i + 3], answers[5 * i + 4]] },
+    );
+  }
   const stats = { points: n, triangles: triangleCount(mesh), ...counters, ms };
   if (flags.json) {
     io.out(JSON.stringify({ results, stats }));

@@ -8,6 +8,7 @@ export const TRACE_USAGE =
 export const COMPARE_USAGE =
   'bvhlab compare MESH [--core ts|wasm] [--quick] [--knobs strategy,leaf,triangle,engine,refit] [--amplitude A] [--json|--csv]';
 export const COLLIDE_USAGE =
-  'bvhlab collide A B [--transform T.json] [--first] [--strategy ...] [--bins N] [--leaf N] [--json]';
-export const NEAREST_USAGE = 'bvhlab nearest MESH --points P.json [--strategy ...] [--bins N] [--leaf N] [--json]';
+  'bvhlab collide A B [--transform T.json] [--first] [--strategy ...] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
+export const NEAREST_USAGE =
+  'bvhlab nearest MESH --points P.json [--strategy ...] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
 export const CULL_USAGE = 'bvhlab cull MESH --frustum F.json [--strategy ...] [--bins N] [--leaf N] [--json]';

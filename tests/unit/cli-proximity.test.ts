@@ -131,6 +131,22 @@ describe('bvhlab collide / nearest / cull', { timeout: 240_000 }, () => {
     expect(want.length).toBeLessThan(60);
   });
 
+  it('--core wasm gives the same pairs and nearest answers as the TS core', () => {
+    const ts = JSON.parse(
+      bvhlab('collide', path('a.ply'), path('b.ply'), '--transform', path('t.json'), '--json').stdout,
+    );
+    const w = JSON.parse(
+      bvhlab('collide', path('a.ply'), path('b.ply'), '--transform', path('t.json'), '--json', '--core', 'wasm').stdout,
+    );
+    expect(w.pairs).toEqual(ts.pairs);
+    expect(w.stats.boxPairTests).toBe(ts.stats.boxPairTests);
+    const nt = JSON.parse(bvhlab('nearest', path('a.ply'), '--points', path('p.json'), '--json').stdout);
+    const nw = JSON.parse(
+      bvhlab('nearest', path('a.ply'), '--points', path('p.json'), '--json', '--core', 'wasm').stdout,
+    );
+    expect(nw.results).toEqual(nt.results);
+  });
+
   it('bad inputs: one line naming the file and the entry, exit 1; missing flags exit 2', () => {
     const t = bvhlab('collide', path('a.ply'), path('b.ply'), '--transform', path('bad-t.json'));
     expect(t.code).toBe(1);
