@@ -125,6 +125,18 @@ export function orient3d(
     if (det > bound) return 1;
     if (det < -bound) return -1;
   }
+  // Two equal points make two rows of the determinant equal (or one zero): exactly 0, no big integers needed. This
+  // is the common undecided case (triangles of one mesh sharing vertices).
+  if (
+    (ax === dx && ay === dy && az === dz) ||
+    (bx === dx && by === dy && bz === dz) ||
+    (cx === dx && cy === dy && cz === dz) ||
+    (ax === bx && ay === by && az === bz) ||
+    (ax === cx && ay === cy && az === cz) ||
+    (bx === cx && by === cy && bz === cz)
+  ) {
+    return 0;
+  }
   const b = buf12;
   b[0] = ax;
   b[1] = ay;
@@ -154,6 +166,7 @@ export function orient2d(ax: number, ay: number, bx: number, by: number, cx: num
     if (det > bound) return 1;
     if (det < -bound) return -1;
   }
+  if ((ax === cx && ay === cy) || (bx === cx && by === cy) || (ax === bx && ay === by)) return 0;
   exactStats.orient2d++;
   const b = buf6;
   b[0] = ax;
