@@ -21,10 +21,29 @@ export interface CompareJobDeps {
   pickEngine(choice: EngineChoice, triangles: number): Promise<EnginePick>;
 }
 
+/**
+ * The WASM module, compiled once per worker: each engine is a new instance of it (fresh memory, no resident tree),
+ * which is what the cold build measures; recompiling the bytes each time would time the compiler, not the build.
+ */
+let wasmModule: Promise<WebAssembly.Module | null> | null = null;
+
+function compiledWasm(): Promise<WebAssembly.Module | null> {
+  wasmModule ??= (async () => {
+    try {
+      const res = await fetch(new URL('../wasm/build/bvh.wasm', import.meta.url));
+      return res.ok ? await WebAssembly.compile(await res.arrayBuffer()) : null;
+    } catch {
+      return null; // Node (unit tests): the engine reads the file itself
+    }
+  })();
+  return wasmModule;
+}
+
 async function makeEngine(name: EngineName): Promise<MeasureEngine | null> {
   if (name === 'ts') return (await import('../cli/ts-engine')).createTsEngine();
   try {
-    return await (await import('../wasm/engine')).createWasmEngine();
+    const source = await compiledWasm();
+    return await (await import('../wasm/engine')).createWasmEngine(source ? { source } : undefined);
   } catch {
     return null;
   }

@@ -17,12 +17,12 @@ export const BASE = {
 /** Rays and repeats of each preset; 'quick' is for big meshes and says it is less precise. */
 export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWidth: number; cameraHeight: number }> = {
   default: {
-    incoherentRays: 16384,
-    cameraWidth: 128,
-    cameraHeight: 96,
-    leakRays: 20000,
-    repeats: 5,
-    traceRepeats: 5,
+    incoherentRays: 8192,
+    cameraWidth: 96,
+    cameraHeight: 72,
+    leakRays: 10000,
+    repeats: 4,
+    traceRepeats: 4,
     deformAmplitude: 0.02,
     seed: 7,
     knobs: [...ALL_KNOBS],
@@ -45,8 +45,8 @@ export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWi
 };
 
 export const PRESET_NOTE: Record<Preset, string> = {
-  default: 'default: 16,384 incoherent and 128 x 96 camera rays, 20,000 edge rays, 5 repeats',
-  quick: 'quick: 4 times fewer rays and 2 repeats: less precise (wider spread), for big meshes',
+  default: 'default: 8,192 incoherent and 96 x 72 camera rays, 10,000 edge rays, 4 repeats',
+  quick: 'quick: half the rays, 2 build and 3 trace repeats: less precise (wider spread), for big meshes',
 };
 
 /** Options of a preset with the given camera. */

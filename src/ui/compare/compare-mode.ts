@@ -1,0 +1,369 @@
+/**
+ * The comparison mode: what accuracy costs in time, measured on the mesh on screen. Runs the worker's 'compare' job
+ * (src/core/measure: the same code as `bvhlab compare` and `npm run bench:accuracy`) with a progress bar, an ETA
+ * and a cancel button; shows the rows as they arrive, the article's "SAH 1.5-2x faster than median" claim with the
+ * ratio measured here, a Pareto chart and a "total time for N rays" chart (Observable Plot, loaded when the mode
+ * first opens), the tables behind both charts, and JSON / CSV exports. Clicking a point or a row's button opens that
+ * tree in the ray or heatmap mode. The host (the app) provides the worker, the camera and the way to open a tree.
+ */
+import type { HeatmapRequest } from '../../core/heatmap';
+import { PRESET_NOTE, PRESETS, sahOverMedian } from '../../core/measure/index';
+import type { MeasureProgress, MeasureRow, Preset } from '../../core/measure/types';
+import type { CompareListener, CompareStop } from '../../worker/client';
+import type { CompareRequest, CompareSummary, EngineChoice } from '../../worker/protocol';
+import { el } from '../dom';
+import { lowerEnvelope } from './analysis';
+import type { BuildAxis, TraceAxis } from './charts';
+import { baseName, download, exportCsv, exportJson } from './export';
+import { paretoTable, rowLine, rowsTable, totalTimeTable, type RowActions } from './table';
+
+export interface CompareHost {
+  compare(req: CompareRequest, listener: CompareListener): Promise<{ summary: CompareSummary }>;
+  cancelCompare(): Promise<CompareStop>;
+  /** Camera rays of the current view, `width` x `height` of them. */
+  camera(width: number, height: number): HeatmapRequest;
+  engine(): EngineChoice;
+  /** The scene id on screen ('file:<name>' for a file) and its triangle count. */
+  scene(): { id: string; triangles: number };
+  openTree(row: MeasureRow, mode: 'ray' | 'heatmap'): void;
+  showLeak(row: MeasureRow): void;
+}
+
+/** Meshes from this size get the quick preset proposed first (the default one takes about a minute there). */
+const QUICK_FROM_TRIANGLES = 400_000;
+
+type Charts = typeof import('./charts');
+
+export class CompareMode {
+  readonly root: HTMLElement;
+  private readonly runBtn: HTMLButtonElement;
+  private readonly cancelBtn: HTMLButtonElement;
+  private readonly preset: HTMLSelectElement;
+  private readonly presetNote: HTMLElement;
+  private readonly progress: HTMLProgressElement;
+  private readonly eta: HTMLElement;
+  private readonly status: HTMLElement;
+  private readonly claim: HTMLElement;
+  private readonly hoverLine: HTMLElement;
+  private readonly tableBody: HTMLTableSectionElement;
+  private readonly charts: HTMLElement;
+  private readonly paretoBox: HTMLElement;
+  private readonly totalBox: HTMLElement;
+  private readonly paretoData: HTMLElement;
+  private readonly totalData: HTMLElement;
+  private readonly xAxis: HTMLSelectElement;
+  private readonly yAxis: HTMLSelectElement;
+  private readonly exportJsonBtn: HTMLButtonElement;
+  private readonly exportCsvBtn: HTMLButtonElement;
+  private rows: MeasureRow[] = [];
+  private summary: CompareSummary | null = null;
+  private sceneId = '';
+  private running = false;
+  private runId = 0;
+  private plot: Promise<Charts> | null = null;
+  private chartTimer = 0;
+  private readonly actions: RowActions;
+
+  constructor(private readonly host: CompareHost) {
+    this.root = el('section', {
+      class: 'compare',
+      'data-testid': 'compare',
+      'aria-label': 'Comparison of every quality knob',
+    });
+    this.actions = {
+      open: (row, mode) => host.openTree(row, mode),
+      showLeak: (row) => host.showLeak(row),
+      hover: (id) => this.hover(id),
+    };
+    const intro = el(
+      'p',
+      { class: 'compare-intro' },
+      'What accuracy costs in time: every quality knob measured on this mesh, in the worker. Each time is a median of ' +
+        'repeats with its range; the cold build is the first one in a fresh engine.',
+    );
+    const controls = el('div', { class: 'compare-controls' });
+    this.preset = el('select', { 'data-testid': 'compare-preset', id: 'compare-preset' });
+    for (const p of ['default', 'quick'] as Preset[])
+      this.preset.append(el('option', { value: p }, p === 'default' ? 'Default' : 'Quick (less precise)'));
+    const presetLabel = el('label', { for: 'compare-preset' }, 'Preset ');
+    this.presetNote = el('span', { class: 'compare-note', 'data-testid': 'compare-preset-note' });
+    this.preset.addEventListener('change', () => this.showPresetNote());
+    this.runBtn = el('button', { type: 'button', 'data-testid': 'compare-run' }, 'Measure');
+    this.runBtn.addEventListener('click', () => void this.run());
+    this.cancelBtn = el('button', { type: 'button', 'data-testid': 'compare-cancel' }, 'Cancel');
+    this.cancelBtn.disabled = true;
+    this.cancelBtn.addEventListener('click', () => void this.cancel());
+    this.exportJsonBtn = el('button', { type: 'button', 'data-testid': 'compare-export-json' }, 'Export JSON');
+    this.exportCsvBtn = el('button', { type: 'button', 'data-testid': 'compare-export-csv' }, 'Export CSV');
+    this.exportJsonBtn.addEventListener('click', () =>
+      download(`${baseName(this.sceneId)}.json`, exportJson(this.sceneId, this.summary, this.rows), 'application/json'),
+    );
+    this.exportCsvBtn.addEventListener('click', () =>
+      download(`${baseName(this.sceneId)}.csv`, exportCsv(this.rows), 'text/csv'),
+    );
+    controls.append(presetLabel, this.preset, this.runBtn, this.cancelBtn, this.exportJsonBtn, this.exportCsvBtn);
+    this.progress = el('progress', {
+      max: '1',
+      'data-testid': 'compare-progress',
+      'aria-label': 'Comparison progress',
+    });
+    this.progress.value = 0;
+    this.eta = el('span', { class: 'compare-eta', 'data-testid': 'compare-eta' });
+    this.status = el('p', { class: 'compare-status', role: 'status', 'data-testid': 'compare-status' });
+    const progressLine = el('div', { class: 'compare-progress' });
+    progressLine.append(this.progress, this.eta);
+    this.claim = el('p', { class: 'compare-claim', 'data-testid': 'compare-claim' });
+
+    this.charts = el('div', { class: 'compare-charts' });
+    const axes = el('div', { class: 'compare-axes' });
+    this.xAxis = el('select', { id: 'compare-x', 'data-testid': 'compare-x' });
+    this.xAxis.append(
+      el('option', { value: 'buildMsCold' }, 'cold build'),
+      el('option', { value: 'buildMsWarm' }, 'warm build'),
+    );
+    this.yAxis = el('select', { id: 'compare-y', 'data-testid': 'compare-y' });
+    this.yAxis.append(
+      el('option', { value: 'usPerRay' }, 'trace time per ray'),
+      el('option', { value: 'sahCost' }, 'SAH cost'),
+    );
+    for (const s of [this.xAxis, this.yAxis]) s.addEventListener('change', () => this.scheduleCharts(0));
+    axes.append(
+      el('label', { for: 'compare-x' }, 'Build time: '),
+      this.xAxis,
+      el('label', { for: 'compare-y' }, ' against '),
+      this.yAxis,
+    );
+    const pareto = el('figure', { class: 'compare-figure', 'data-testid': 'compare-pareto' });
+    this.paretoBox = el('div', { class: 'compare-plot' });
+    this.paretoData = el('div');
+    const pd = el('details');
+    pd.append(el('summary', {}, 'Table behind the Pareto chart'), this.paretoData);
+    pareto.append(
+      el(
+        'figcaption',
+        {},
+        'Build time against trace cost: the frontier joins the configurations nothing beats on both.',
+      ),
+      this.paretoBox,
+      pd,
+    );
+    const totalFig = el('figure', { class: 'compare-figure', 'data-testid': 'compare-total' });
+    this.totalBox = el('div', { class: 'compare-plot' });
+    this.totalData = el('div');
+    const td = el('details');
+    td.append(el('summary', {}, 'Table behind the total-time chart'), this.totalData);
+    totalFig.append(
+      el(
+        'figcaption',
+        {},
+        'Total time for N rays (build + N × per-ray cost): which strategy wins for which ray budget.',
+      ),
+      this.totalBox,
+      td,
+    );
+    this.hoverLine = el('p', { class: 'compare-hover', 'data-testid': 'compare-hover', 'aria-live': 'polite' });
+    this.charts.append(axes, pareto, totalFig);
+
+    const t = rowsTable(this.actions);
+    this.tableBody = t.body;
+    const tableWrap = el('div', { class: 'compare-table-wrap' });
+    tableWrap.append(t.root);
+    this.root.append(
+      intro,
+      controls,
+      this.presetNote,
+      progressLine,
+      this.status,
+      this.claim,
+      this.charts,
+      this.hoverLine,
+      tableWrap,
+    );
+    this.showPresetNote();
+    this.updateButtons();
+  }
+
+  /** The mode opened: load Plot (once) and draw what is measured. */
+  opened(): void {
+    this.loadPlot();
+    this.scheduleCharts(0);
+  }
+
+  /** A new scene is on screen: earlier results belong to the old mesh; big meshes get the quick preset proposed. */
+  sceneChanged(): void {
+    if (this.running) void this.cancel();
+    this.reset();
+    const tris = this.host.scene().triangles;
+    this.preset.value = tris >= QUICK_FROM_TRIANGLES ? 'quick' : 'default';
+    this.showPresetNote();
+  }
+
+  private reset(): void {
+    this.rows = [];
+    this.summary = null;
+    this.tableBody.replaceChildren();
+    this.progress.value = 0;
+    this.eta.textContent = '';
+    this.claim.textContent = '';
+    this.status.textContent = '';
+    this.hoverLine.textContent = '';
+    delete this.root.dataset.state;
+    delete this.root.dataset.stopped;
+    this.scheduleCharts(0);
+    this.updateButtons();
+  }
+
+  get isRunning(): boolean {
+    return this.running;
+  }
+
+  /** Rows measured so far (tests read them through the page's hooks). */
+  get measured(): readonly MeasureRow[] {
+    return this.rows;
+  }
+
+  private showPresetNote(): void {
+    this.presetNote.textContent = PRESET_NOTE[this.preset.value as Preset];
+  }
+
+  private loadPlot(): Promise<Charts> {
+    if (!this.plot) this.plot = import('./charts');
+    return this.plot;
+  }
+
+  private updateButtons(): void {
+    this.runBtn.disabled = this.running;
+    this.cancelBtn.disabled = !this.running;
+    this.preset.disabled = this.running;
+    this.exportJsonBtn.disabled = this.exportCsvBtn.disabled = this.running || this.rows.length === 0;
+  }
+
+  async run(): Promise<void> {
+    if (this.running) return;
+    const scene = this.host.scene();
+    this.reset();
+    const preset = this.preset.value as Preset;
+    this.sceneId = scene.id;
+    this.running = true;
+    const id = ++this.runId;
+    this.updateButtons();
+    this.root.dataset.state = 'running';
+    this.status.textContent = `Measuring ${scene.triangles.toLocaleString('en-US')} triangles (${preset} preset)…`;
+    const listener: CompareListener = {
+      onProgress: (p) => id === this.runId && this.showProgress(p),
+      onRow: (row) => {
+        if (id !== this.runId) return;
+        this.rows.push(row);
+        this.tableBody.append(rowLine(row, this.actions));
+        this.showClaim();
+        this.scheduleCharts(250);
+      },
+    };
+    try {
+      const done = await this.host.compare(
+        {
+          preset,
+          camera: this.host.camera(PRESETS[preset].cameraWidth, PRESETS[preset].cameraHeight),
+          engine: this.host.engine(),
+        },
+        listener,
+      );
+      if (id !== this.runId) return;
+      this.summary = done.summary;
+      const s = done.summary;
+      this.progress.value = 1;
+      this.eta.textContent = '';
+      this.status.textContent =
+        `Measured ${this.rows.length} configurations in ${(s.elapsedMs / 1000).toFixed(1)} s on the ${s.engine.toUpperCase()} engine` +
+        `${s.otherEngine ? ` (and ${s.otherEngine.toUpperCase()} for the engine knob)` : ''}: ${s.rayCounts.camera.toLocaleString('en-US')} camera and ` +
+        `${s.rayCounts.incoherent.toLocaleString('en-US')} incoherent rays, ${s.rayCounts.leak.toLocaleString('en-US')} edge/vertex and ` +
+        `${s.rayCounts.miss.toLocaleString('en-US')} across-edge rays, ${s.repeats} repeats.`;
+      this.root.dataset.state = 'done';
+    } catch (err) {
+      if (id !== this.runId) return;
+      const m = err instanceof Error ? err.message : String(err);
+      this.root.dataset.state = 'stopped';
+      this.status.textContent =
+        m === 'cancelled' || m === 'superseded'
+          ? `Stopped after ${this.rows.length} configurations.`
+          : `The comparison failed: ${m}`;
+    } finally {
+      if (id === this.runId) {
+        this.running = false;
+        this.updateButtons();
+        this.scheduleCharts(0);
+      }
+    }
+  }
+
+  async cancel(): Promise<CompareStop> {
+    if (!this.running) return 'idle';
+    this.status.textContent = 'Stopping…';
+    const how = await this.host.cancelCompare();
+    this.root.dataset.stopped = how;
+    return how;
+  }
+
+  private showProgress(p: MeasureProgress): void {
+    this.progress.value = p.fraction;
+    this.progress.dataset.fraction = p.fraction.toFixed(4);
+    this.eta.textContent =
+      p.etaMs === null ? p.label : `${p.label}: about ${Math.max(1, Math.round(p.etaMs / 1000))} s left`;
+  }
+
+  private showClaim(): void {
+    const c = sahOverMedian(this.rows);
+    if (!c) return;
+    const verdict = c.incoherent >= 1.5 && c.incoherent <= 2 ? 'within' : c.incoherent > 2 ? 'above' : 'below';
+    this.claim.textContent =
+      `The article says SAH trees trace 1.5–2× faster than median ones. Measured here: ${c.sah.label} traces ` +
+      `${c.incoherent.toFixed(2)}× the incoherent rays per second of ${c.median.label} and ${c.camera.toFixed(2)}× ` +
+      `the camera rays (${c.boxTests.toFixed(2)}× fewer box tests per ray): ${verdict} the claimed range on this mesh.`;
+    this.claim.dataset.ratio = c.incoherent.toFixed(4);
+  }
+
+  private hover(id: string | null): void {
+    for (const tr of this.tableBody.rows) tr.classList.toggle('hovered', tr.dataset.id === id);
+    const r = id ? this.rows.find((x) => x.id === id) : null;
+    this.hoverLine.textContent = r
+      ? `${r.label}: build ${r.buildMsCold.toFixed(2)} ms cold, ${r.buildMsWarm.toFixed(2)} ms warm; SAH ${r.sahCost.toFixed(2)}; ` +
+        `${r.boxTestsPerRay.toFixed(1)} box and ${r.triangleTestsPerRay.toFixed(1)} triangle tests per ray; ` +
+        `${r.mraysCamera.toFixed(2)} / ${r.mraysIncoherent.toFixed(2)} Mrays/s (camera / incoherent). Click to open it.`
+      : '';
+  }
+
+  private pick(id: string): void {
+    const r = this.rows.find((x) => x.id === id);
+    if (r && r.kind === 'build') this.host.openTree(r, 'ray');
+  }
+
+  private scheduleCharts(delayMs: number): void {
+    if (this.chartTimer) return;
+    this.chartTimer = window.setTimeout(() => {
+      this.chartTimer = 0;
+      void this.drawCharts();
+    }, delayMs);
+  }
+
+  private async drawCharts(): Promise<void> {
+    if (this.root.hidden || this.root.closest('[hidden]')) return;
+    const charts = await this.loadPlot();
+    const xKey = this.xAxis.value as BuildAxis;
+    const yKey = this.yAxis.value as TraceAxis;
+    const width = Math.max(280, Math.min(520, (this.charts.clientWidth || 600) / 2 - 12));
+    const events = { onHover: (id: string | null) => this.hover(id), onPick: (id: string) => this.pick(id) };
+    const rows = this.rows;
+    const points = charts.paretoPoints(rows, xKey, yKey);
+    const lines = charts.costLines(rows, xKey);
+    const env = lowerEnvelope(lines);
+    this.paretoBox.replaceChildren(
+      rows.length ? charts.paretoChart(points, xKey, yKey, width, events) : el('p', {}, 'No measurements yet.'),
+    );
+    this.totalBox.replaceChildren(
+      lines.length ? charts.totalTimeChart(lines, width, events) : el('p', {}, 'No measurements yet.'),
+    );
+    this.paretoData.replaceChildren(paretoTable(points, xKey, yKey));
+    this.totalData.replaceChildren(totalTimeTable(lines, env.pieces, env.crossovers));
+    this.root.dataset.charted = String(rows.length);
+  }
+}
