@@ -11,5 +11,6 @@
 export * from './types';
 export * from './plan';
 export * from './rays';
-export { runComparison, sahOverMedian, timingOf, type MeasureResult } from './run';
+export { runComparison, timingOf, type MeasureResult } from './run';
+export { sahOverMedian } from './claim';
 export { toCsv, EXPORT_FIELDS } from './export';

@@ -7,13 +7,14 @@
  * tree in the ray or heatmap mode. The host (the app) provides the worker, the camera and the way to open a tree.
  */
 import type { HeatmapRequest } from '../../core/heatmap';
-import { PRESET_NOTE, PRESETS, sahOverMedian } from '../../core/measure/index';
+import { sahOverMedian } from '../../core/measure/claim';
+import { PRESET_NOTE, PRESETS } from '../../core/measure/plan';
 import type { MeasureProgress, MeasureRow, Preset } from '../../core/measure/types';
 import type { CompareListener, CompareStop } from '../../worker/client';
 import type { CompareRequest, CompareSummary, EngineChoice } from '../../worker/protocol';
 import { el } from '../dom';
 import { lowerEnvelope } from './analysis';
-import type { BuildAxis, TraceAxis } from './charts';
+import type { BuildAxis, TraceAxis } from './points';
 import { baseName, download, exportCsv, exportJson } from './export';
 import { paretoTable, rowLine, rowsTable, totalTimeTable, type RowActions } from './table';
 

@@ -5,7 +5,7 @@
 import type { MeasureRow } from '../../core/measure/types';
 import { el } from '../dom';
 import type { CostLine, Crossover, EnvelopePiece } from './analysis';
-import { AXIS_LABELS, fmtRays, type BuildAxis, type ParetoPoint, type TraceAxis } from './charts';
+import { AXIS_LABELS, fmtRays, type BuildAxis, type ParetoPoint, type TraceAxis } from './points';
 
 export interface RowActions {
   open(row: MeasureRow, mode: 'ray' | 'heatmap'): void;
