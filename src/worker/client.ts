@@ -37,8 +37,11 @@ export interface CompareListener {
   onRow(row: MeasureRow): void;
 }
 
-/** How a comparison was stopped: the worker acknowledged it, or it did not within the limit and was restarted. */
-export type CompareStop = 'acknowledged' | 'restarted' | 'idle';
+/**
+ * How a comparison was stopped: the worker acknowledged it; it did not within the limit and was restarted; it had
+ * finished before the cancel reached the worker; or none was running.
+ */
+export type CompareStop = 'acknowledged' | 'restarted' | 'finished' | 'idle';
 
 /** How long cancelCompare waits for the worker's acknowledgement before it restarts the worker. */
 export const COMPARE_CANCEL_LIMIT_MS = 1000;
@@ -101,7 +104,7 @@ export class BVHWorkerClient {
   /** Number of times the worker was restarted (crash or hard cancel). */
   restarts = 0;
   /** Waiters for the worker's compare-cancelled acknowledgement, by generation. */
-  private readonly compareAcks = new Map<number, () => void>();
+  private readonly compareAcks = new Map<number, (how: CompareStop) => void>();
 
   constructor(
     private readonly events: WorkerClientEvents,
@@ -174,7 +177,7 @@ export class BVHWorkerClient {
       return;
     }
     if (msg.type === 'compare-cancelled') {
-      this.compareAcks.get(msg.gen)?.();
+      this.compareAcks.get(msg.gen)?.('acknowledged');
       this.compareAcks.delete(msg.gen);
       const c = this.pending.get(msg.gen);
       if (c) {
@@ -198,6 +201,13 @@ export class BVHWorkerClient {
         return;
       case 'compare-row':
         p.compare?.onRow(msg.row);
+        return;
+      case 'compare-done':
+        // Finished before a cancel got there: nothing to stop.
+        this.compareAcks.get(msg.gen)?.('finished');
+        this.compareAcks.delete(msg.gen);
+        this.pending.delete(msg.gen);
+        p.resolve(msg);
         return;
       case 'notice':
         if (!internal) this.events.onNotice?.(msg.message);
@@ -321,9 +331,9 @@ export class BVHWorkerClient {
         this.restart(null, CANCELLED);
         resolve('restarted');
       }, limitMs);
-      this.compareAcks.set(gen, () => {
+      this.compareAcks.set(gen, (how) => {
         clearTimeout(timer);
-        resolve('acknowledged');
+        resolve(how);
       });
       this.post({ type: 'compare-cancel', gen });
     });

@@ -20,16 +20,41 @@ export { costLines, paretoPoints } from './points';
 
 const STYLE = { background: 'transparent', color: '#d7dae0', fontSize: '11px', overflow: 'visible' };
 
-function wire(
+/**
+ * Hover: Plot's pointer interaction sets the figure's value (the nearest datum) and dispatches 'input'. Click: the
+ * pointer's value is updated after the click event (and its tip may lie over the marks), so a click picks the mark
+ * element (`selector`) under or nearest the click, within 12 px, by its bound datum: an index into the data (or,
+ * for a line, the indices of its series).
+ */
+function wire<T extends { id: string }>(
   fig: (SVGSVGElement | HTMLElement) & Plot.Plot,
   events: ChartEvents,
-  idOf: (v: unknown) => string | null,
+  selector: string,
+  data: readonly T[],
 ) {
-  fig.addEventListener('input', () => events.onHover(idOf(fig.value)));
-  fig.addEventListener('click', () => {
-    const id = idOf(fig.value);
-    if (id) events.onPick(id);
+  fig.addEventListener('input', () => events.onHover(fig.value ? (fig.value as T).id : null));
+  const datumOf = (node: Element): T | undefined => {
+    const bound = (node as Element & { __data__?: number | number[] }).__data__;
+    const index = Array.isArray(bound) ? bound[0] : bound;
+    return typeof index === 'number' ? data[index] : undefined;
+  };
+  fig.addEventListener('click', (ev) => {
+    const e = ev as MouseEvent;
+    const nodes = [...fig.querySelectorAll(selector)];
+    const hit = (e.target as Element).closest?.(selector);
+    let picked: Element | undefined = hit && nodes.includes(hit) ? hit : undefined;
+    if (!picked) {
+      let best = 12;
+      for (const node of nodes) {
+        const r = node.getBoundingClientRect();
+        const d = Math.hypot(e.clientX - (r.x + r.width / 2), e.clientY - (r.y + r.height / 2));
+        if (r.width < 40 && d <= best) [best, picked] = [d, node];
+      }
+    }
+    const datum = picked ? datumOf(picked) : undefined;
+    if (datum) events.onPick(datum.id);
   });
+  for (const node of fig.querySelectorAll(selector)) (node as SVGElement).style.cursor = 'pointer';
   fig.setAttribute('aria-hidden', 'true');
   return fig;
 }
@@ -59,7 +84,6 @@ export function paretoChart(
         r: 5,
         stroke: (p: ParetoPoint) => (p.frontier ? '#f2c14e' : '#0f1115'),
         strokeWidth: 1.5,
-        ariaLabel: 'configurations',
       }),
       Plot.tip(
         points,
@@ -72,7 +96,7 @@ export function paretoChart(
       ),
     ],
   });
-  return wire(fig, events, (v) => (v ? (v as ParetoPoint).id : null));
+  return wire(fig, events, 'g[aria-label="dot"] circle', points);
 }
 
 export interface TotalPoint {
@@ -97,7 +121,7 @@ export function totalTimeChart(lines: CostLine[], width: number, events: ChartEv
     color: { legend: true },
     marks: [
       Plot.line(data, { x: 'rays', y: 'ms', z: 'id', stroke: 'label', strokeWidth: 1.5 }),
-      Plot.dot(crossovers, { x: 'rays', y: 'totalMs', r: 4, fill: '#f2c14e', ariaLabel: 'crossovers' }),
+      Plot.dot(crossovers, { x: 'rays', y: 'totalMs', r: 4, fill: '#f2c14e' }),
       Plot.text(crossovers, {
         x: 'rays',
         y: 'totalMs',
@@ -115,5 +139,5 @@ export function totalTimeChart(lines: CostLine[], width: number, events: ChartEv
       ),
     ],
   });
-  return wire(fig, events, (v) => (v ? (v as TotalPoint).id : null));
+  return wire(fig, events, 'g[aria-label="line"] path', data);
 }
