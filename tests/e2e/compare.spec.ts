@@ -97,9 +97,20 @@ test('the bunny comparison runs to the end; charts, tables and exports show ever
   });
   const expected = json.rows.filter((r) => r.kind === 'build')[pick];
   await circles.nth(pick).click();
-  await expect(page.locator('body')).toHaveAttribute('data-opened-tree', expected.id, { timeout: 60_000 });
+  await expect
+    .poll(() =>
+      page.evaluate(() => {
+        const s = window.__bvhlab!.state()!;
+        return { mode: s.mode, strategy: s.strategy, leafSize: s.leafSize, triangle: s.triangle };
+      }),
+    )
+    .toEqual({ mode: 'ray', strategy: expected.strategy, leafSize: expected.leafSize, triangle: expected.triangle });
+  if (expected.bins !== null) expect(await page.evaluate(() => window.__bvhlab!.state()!.bins)).toBe(expected.bins);
   await expect.poll(() => page.evaluate(() => window.__bvhlab?.app()?.mode)).toBe('ray');
-  await expect(page.locator('[data-testid="scene-title"]')).toBeVisible();
+  // The tree on screen is that configuration's: its node count is the measured one.
+  await expect(page.locator('[data-testid="stat-nodes"]')).toHaveText(expected.nodes.toLocaleString('en-US'), {
+    timeout: 60_000,
+  });
 });
 
 test('while the comparison runs the page answers input; cancel is acknowledged by the worker', async ({ page }) => {

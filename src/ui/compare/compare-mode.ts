@@ -6,6 +6,7 @@
  * first opens), the tables behind both charts, and JSON / CSV exports. Clicking a point or a row's button opens that
  * tree in the ray or heatmap mode. The host (the app) provides the worker, the camera and the way to open a tree.
  */
+import './compare.css';
 import type { HeatmapRequest } from '../../core/heatmap';
 import { sahOverMedian } from '../../core/measure/claim';
 import { PRESET_NOTE, PRESETS } from '../../core/measure/plan';

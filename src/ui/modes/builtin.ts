@@ -5,3 +5,4 @@
 import './ray-mode';
 import './build-mode';
 import './heatmap-mode';
+import '../compare/register';
