@@ -7,10 +7,10 @@ import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { lowerEnvelope, paretoFrontier, rayBudgets, totalMs, type CostLine } from '../../src/ui/compare/analysis';
 
-const pts = fc.array(
-  fc.record({ x: fc.integer({ min: 1, max: 20 }), y: fc.integer({ min: 1, max: 20 }) }),
-  { minLength: 1, maxLength: 25 },
-);
+const pts = fc.array(fc.record({ x: fc.integer({ min: 1, max: 20 }), y: fc.integer({ min: 1, max: 20 }) }), {
+  minLength: 1,
+  maxLength: 25,
+});
 
 describe('compare chart analysis', () => {
   it('the Pareto frontier holds exactly the points nothing dominates (one per duplicate)', () => {
@@ -29,7 +29,10 @@ describe('compare chart analysis', () => {
   });
 
   it('the lower envelope is the brute-force winner at every ray budget, crossovers where lines meet', () => {
-    const line = fc.record({ b: fc.double({ min: 0.01, max: 1000, noNaN: true }), s: fc.double({ min: 1e-7, max: 1e-2, noNaN: true }) });
+    const line = fc.record({
+      b: fc.double({ min: 0.01, max: 1000, noNaN: true }),
+      s: fc.double({ min: 1e-7, max: 1e-2, noNaN: true }),
+    });
     fc.assert(
       fc.property(fc.array(line, { minLength: 1, maxLength: 10 }), (raw) => {
         const lines: CostLine[] = raw.map((l, i) => ({ id: String(i), label: String(i), buildMs: l.b, msPerRay: l.s }));
