@@ -31,10 +31,28 @@ export function proximityCounter(i: i32): f64 {
 }
 
 /** Applies the 3x4 transform at xf to triangles (f32, 9 per primitive) and boxes (node format) of B. */
-export function transformB(xf: usize, identity: i32, tri: usize, triCount: u32, nodes: usize, nodeCount: u32, triOut: usize, boxOut: usize): i32 {
-  const t0 = load<f64>(xf), t1 = load<f64>(xf, 8), t2 = load<f64>(xf, 16), t3 = load<f64>(xf, 24);
-  const t4 = load<f64>(xf, 32), t5 = load<f64>(xf, 40), t6 = load<f64>(xf, 48), t7 = load<f64>(xf, 56);
-  const t8 = load<f64>(xf, 64), t9 = load<f64>(xf, 72), t10 = load<f64>(xf, 80), t11 = load<f64>(xf, 88);
+export function transformB(
+  xf: usize,
+  identity: i32,
+  tri: usize,
+  triCount: u32,
+  nodes: usize,
+  nodeCount: u32,
+  triOut: usize,
+  boxOut: usize,
+): i32 {
+  const t0 = load<f64>(xf),
+    t1 = load<f64>(xf, 8),
+    t2 = load<f64>(xf, 16),
+    t3 = load<f64>(xf, 24);
+  const t4 = load<f64>(xf, 32),
+    t5 = load<f64>(xf, 40),
+    t6 = load<f64>(xf, 48),
+    t7 = load<f64>(xf, 56);
+  const t8 = load<f64>(xf, 64),
+    t9 = load<f64>(xf, 72),
+    t10 = load<f64>(xf, 80),
+    t11 = load<f64>(xf, 88);
   if (identity != 0) {
     const nf = triCount * 9;
     for (let k: u32 = 0; k < nf; k++) store<f64>(triOut + <usize>k * 8, <f64>load<f32>(tri + <usize>k * 4));
@@ -42,7 +60,9 @@ export function transformB(xf: usize, identity: i32, tri: usize, triCount: u32, 
     const nv = triCount * 3;
     for (let v: u32 = 0; v < nv; v++) {
       const s = tri + <usize>v * 12;
-      const x = <f64>load<f32>(s), y = <f64>load<f32>(s, 4), z = <f64>load<f32>(s, 8);
+      const x = <f64>load<f32>(s),
+        y = <f64>load<f32>(s, 4),
+        z = <f64>load<f32>(s, 8);
       const d = triOut + <usize>v * 24;
       const ox = t0 * x + t1 * y + t2 * z + t3;
       const oy = t4 * x + t5 * y + t6 * z + t7;
@@ -89,16 +109,24 @@ export function transformB(xf: usize, identity: i32, tri: usize, triCount: u32, 
 // The six vertices of the pair under test (T1 = 0..2, T2 = 3..5), x y z f64 each.
 const P: usize = memory.data(18 * 8);
 
-@inline function px(i: i32, ax: i32): f64 {
+function px(i: i32, ax: i32): f64 {
   return load<f64>(P + <usize>(8 * (3 * i + ax)));
 }
 
 /** orient3d of exact.ts, filter only: 1 or -1 when certain, UNSURE otherwise. */
 function o3(i: i32, j: i32, k: i32, l: i32): i32 {
-  const dx = px(l, 0), dy = px(l, 1), dz = px(l, 2);
-  const adx = px(i, 0) - dx, ady = px(i, 1) - dy, adz = px(i, 2) - dz;
-  const bdx = px(j, 0) - dx, bdy = px(j, 1) - dy, bdz = px(j, 2) - dz;
-  const cdx = px(k, 0) - dx, cdy = px(k, 1) - dy, cdz = px(k, 2) - dz;
+  const dx = px(l, 0),
+    dy = px(l, 1),
+    dz = px(l, 2);
+  const adx = px(i, 0) - dx,
+    ady = px(i, 1) - dy,
+    adz = px(i, 2) - dz;
+  const bdx = px(j, 0) - dx,
+    bdy = px(j, 1) - dy,
+    bdz = px(j, 2) - dz;
+  const cdx = px(k, 0) - dx,
+    cdy = px(k, 1) - dy,
+    cdz = px(k, 2) - dz;
   const bc = bdy * cdz - bdz * cdy;
   const ca = cdy * adz - cdz * ady;
   const ab = ady * bdz - adz * bdy;
@@ -117,8 +145,12 @@ function o3(i: i32, j: i32, k: i32, l: i32): i32 {
 
 function boxesDisjoint(): bool {
   for (let ax = 0; ax < 3; ax++) {
-    const a0 = px(0, ax), a1 = px(1, ax), a2 = px(2, ax);
-    const b0 = px(3, ax), b1 = px(4, ax), b2 = px(5, ax);
+    const a0 = px(0, ax),
+      a1 = px(1, ax),
+      a2 = px(2, ax);
+    const b0 = px(3, ax),
+      b1 = px(4, ax),
+      b2 = px(5, ax);
     const aMin = a0 < a1 ? (a0 < a2 ? a0 : a2) : a1 < a2 ? a1 : a2;
     const aMax = a0 > a1 ? (a0 > a2 ? a0 : a2) : a1 > a2 ? a1 : a2;
     const bMin = b0 < b1 ? (b0 < b2 ? b0 : b2) : b1 < b2 ? b1 : b2;
@@ -145,9 +177,13 @@ function triTri(ta: usize, tb: usize): i32 {
     store<f64>(P + <usize>(72 + 8 * k), load<f64>(tb + <usize>(8 * k)));
   }
   if (boxesDisjoint()) return 0;
-  const a0 = o3(3, 4, 5, 0), a1 = o3(3, 4, 5, 1), a2 = o3(3, 4, 5, 2);
+  const a0 = o3(3, 4, 5, 0),
+    a1 = o3(3, 4, 5, 1),
+    a2 = o3(3, 4, 5, 2);
   if (a0 != UNSURE && a1 != UNSURE && a2 != UNSURE && a0 * a1 > 0 && a1 * a2 > 0) return 0;
-  const b0 = o3(0, 1, 2, 3), b1 = o3(0, 1, 2, 4), b2 = o3(0, 1, 2, 5);
+  const b0 = o3(0, 1, 2, 3),
+    b1 = o3(0, 1, 2, 4),
+    b2 = o3(0, 1, 2, 5);
   if (b0 != UNSURE && b1 != UNSURE && b2 != UNSURE && b0 * b1 > 0 && b1 * b2 > 0) return 0;
   // Certain signs are never 0, so both triangles span planes and no segment lies in the other's plane.
   if (a0 == UNSURE || a1 == UNSURE || a2 == UNSURE || b0 == UNSURE || b1 == UNSURE || b2 == UNSURE) return UNSURE;
@@ -173,14 +209,14 @@ function triTri(ta: usize, tb: usize): i32 {
   return unsure ? UNSURE : 0;
 }
 
-@inline function halfArea(n: usize): f64 {
+function halfArea(n: usize): f64 {
   const dx = <f64>load<f32>(n, 12) - <f64>load<f32>(n);
   const dy = <f64>load<f32>(n, 16) - <f64>load<f32>(n, 4);
   const dz = <f64>load<f32>(n, 20) - <f64>load<f32>(n, 8);
   return dx * dy + dy * dz + dz * dx;
 }
 
-@inline function overlap(na: usize, qb: usize): bool {
+function overlap(na: usize, qb: usize): bool {
   return !(
     <f64>load<f32>(na, 12) < load<f64>(qb) ||
     load<f64>(qb, 24) < <f64>load<f32>(na) ||
@@ -249,10 +285,20 @@ function ensureTri(j: u32): void {
   }
   const xf = curXf;
   for (let v: usize = 0; v < 3; v++) {
-    const x = <f64>load<f32>(src + 12 * v), y = <f64>load<f32>(src + 12 * v, 4), z = <f64>load<f32>(src + 12 * v, 8);
+    const x = <f64>load<f32>(src + 12 * v),
+      y = <f64>load<f32>(src + 12 * v, 4),
+      z = <f64>load<f32>(src + 12 * v, 8);
     store<f64>(dst + 24 * v, load<f64>(xf) * x + load<f64>(xf, 8) * y + load<f64>(xf, 16) * z + load<f64>(xf, 24));
-    store<f64>(dst + 24 * v, load<f64>(xf, 32) * x + load<f64>(xf, 40) * y + load<f64>(xf, 48) * z + load<f64>(xf, 56), 8);
-    store<f64>(dst + 24 * v, load<f64>(xf, 64) * x + load<f64>(xf, 72) * y + load<f64>(xf, 80) * z + load<f64>(xf, 88), 16);
+    store<f64>(
+      dst + 24 * v,
+      load<f64>(xf, 32) * x + load<f64>(xf, 40) * y + load<f64>(xf, 48) * z + load<f64>(xf, 56),
+      8,
+    );
+    store<f64>(
+      dst + 24 * v,
+      load<f64>(xf, 64) * x + load<f64>(xf, 72) * y + load<f64>(xf, 80) * z + load<f64>(xf, 88),
+      16,
+    );
   }
 }
 
@@ -401,18 +447,30 @@ function closestOnSegment(ax: f64, ay: f64, az: f64, bx: f64, by: f64, bz: f64, 
 
 /** closestPointOnTriangle of nearest.ts (same branches, same expressions); the point goes to cpX/Y/Z. */
 function closestOnTriangle(v: usize, qx: f64, qy: f64, qz: f64): f64 {
-  const ax = <f64>load<f32>(v), ay = <f64>load<f32>(v, 4), az = <f64>load<f32>(v, 8);
-  const bx = <f64>load<f32>(v, 12), by = <f64>load<f32>(v, 16), bz = <f64>load<f32>(v, 20);
-  const cx = <f64>load<f32>(v, 24), cy = <f64>load<f32>(v, 28), cz = <f64>load<f32>(v, 32);
-  const abx = bx - ax, aby = by - ay, abz = bz - az;
-  const acx = cx - ax, acy = cy - ay, acz = cz - az;
+  const ax = <f64>load<f32>(v),
+    ay = <f64>load<f32>(v, 4),
+    az = <f64>load<f32>(v, 8);
+  const bx = <f64>load<f32>(v, 12),
+    by = <f64>load<f32>(v, 16),
+    bz = <f64>load<f32>(v, 20);
+  const cx = <f64>load<f32>(v, 24),
+    cy = <f64>load<f32>(v, 28),
+    cz = <f64>load<f32>(v, 32);
+  const abx = bx - ax,
+    aby = by - ay,
+    abz = bz - az;
+  const acx = cx - ax,
+    acy = cy - ay,
+    acz = cz - az;
   let x: f64, y: f64, z: f64;
   const nx = aby * acz - abz * acy;
   const ny = abz * acx - abx * acz;
   const nz = abx * acy - aby * acx;
   if (nx == 0 && ny == 0 && nz == 0) {
     let best = closestOnSegment(ax, ay, az, bx, by, bz, qx, qy, qz);
-    let bX = cpX, bY = cpY, bZ = cpZ;
+    let bX = cpX,
+      bY = cpY,
+      bZ = cpZ;
     let d = closestOnSegment(bx, by, bz, cx, cy, cz, qx, qy, qz);
     if (d < best) {
       best = d;
@@ -432,13 +490,19 @@ function closestOnTriangle(v: usize, qx: f64, qy: f64, qz: f64): f64 {
     cpZ = bZ;
     return best;
   }
-  const apx = qx - ax, apy = qy - ay, apz = qz - az;
+  const apx = qx - ax,
+    apy = qy - ay,
+    apz = qz - az;
   const d1 = abx * apx + aby * apy + abz * apz;
   const d2 = acx * apx + acy * apy + acz * apz;
-  const bpx = qx - bx, bpy = qy - by, bpz = qz - bz;
+  const bpx = qx - bx,
+    bpy = qy - by,
+    bpz = qz - bz;
   const d3 = abx * bpx + aby * bpy + abz * bpz;
   const d4 = acx * bpx + acy * bpy + acz * bpz;
-  const cpx = qx - cx, cpy = qy - cy, cpz = qz - cz;
+  const cpx = qx - cx,
+    cpy = qy - cy,
+    cpz = qz - cz;
   const d5 = abx * cpx + aby * cpy + abz * cpz;
   const d6 = acx * cpx + acy * cpy + acz * cpz;
   const vc = d1 * d4 - d3 * d2;
@@ -495,7 +559,7 @@ function closestOnTriangle(v: usize, qx: f64, qy: f64, qz: f64): f64 {
   return (qx - x) * (qx - x) + (qy - y) * (qy - y) + (qz - z) * (qz - z);
 }
 
-@inline function boxDistance2(n: usize, qx: f64, qy: f64, qz: f64): f64 {
+function boxDistance2(n: usize, qx: f64, qy: f64, qz: f64): f64 {
   let d: f64 = 0;
   let t = <f64>load<f32>(n) - qx;
   if (t > 0) d += t * t;
@@ -518,7 +582,7 @@ function closestOnTriangle(v: usize, qx: f64, qy: f64, qz: f64): f64 {
   return d;
 }
 
-@inline function pruneBound(r2: f64, slack: f64): f64 {
+function pruneBound(r2: f64, slack: f64): f64 {
   if (r2 == Infinity) return Infinity;
   const l = Math.sqrt(r2) + slack;
   return l * l * SLACK_SQ;
@@ -548,7 +612,9 @@ export function nearestPoints(
     const qz = load<f64>(points + <usize>q * 24, 16);
     let best2 = r2;
     let bestPrim: i32 = -1;
-    let bx: f64 = 0, by: f64 = 0, bz: f64 = 0;
+    let bx: f64 = 0,
+      by: f64 = 0,
+      bz: f64 = 0;
     if (nodeCount > 0 && r2 >= 0) {
       let m = scale;
       const a = Math.max(Math.max(Math.abs(qx), Math.abs(qy)), Math.abs(qz));
