@@ -51,6 +51,8 @@ export class EmbedBridge {
     void this.parts.first
       .catch(() => undefined)
       .then(() => this.settled())
+      // A first load that failed is said in an error event; the frame still answers (a setScene may recover it).
+      .catch((err: unknown) => this.error(err instanceof Error ? err.message : String(err)))
       .then(() => {
         this.ready = true;
         this.post(frameMessage('ready', { version: API_VERSION, state: this.state() }));
