@@ -68,6 +68,11 @@ export interface WasmRays {
   warmUp(bvh: BVH): void;
   /** Bytes of the traversal entries laid out in linear memory for the tree (0 before its first query). */
   traversalBytes(bvh: BVH): number;
+  /**
+   * The tree was changed in place by other code (a TS refit): drop its resident copy, so the next query uploads
+   * it again (otherwise it would trace the old boxes and triangles).
+   */
+  treeChanged(bvh: BVH): void;
 }
 
 /** Any ray: warmUp only needs a query to run, not its answer. */
@@ -137,6 +142,7 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
     heatmap: (bvh, req) => core.heatmap(bvh, null, req),
     warmUp: (bvh) => void core.anyHit(bvh, null, WARM_UP_RAY),
     traversalBytes: (bvh) => core.traversalBytes(bvh),
+    treeChanged: (bvh) => core.release(bvh),
   };
   const warmUp = (expectedTriangles = 0): WarmUpReport => {
     const t0 = performance.now();

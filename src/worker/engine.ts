@@ -9,7 +9,7 @@
  * whichever core built the tree (the queries read any tree in the shared node format).
  */
 import { anyHit, buildBVH, closestHit, type Hit, type QueryOptions, type Ray } from '../core';
-import { traversalEntryBytes } from '../core/query/traverse';
+import { invalidateTraversalCache, traversalEntryBytes } from '../core/query/traverse';
 import { computeHeatmap, type HeatmapRequest, type HeatmapResult } from '../core/heatmap';
 import type { BVH, BuildOptions, Mesh } from '../core/types';
 import type { EngineChoice, EngineName } from './protocol';
@@ -29,6 +29,11 @@ export interface RayEngine {
   warmUp(bvh: BVH): void;
   /** Bytes of the traversal entries this engine laid out for the tree (0 before its first query). */
   traversalBytes(bvh: BVH): number;
+  /**
+   * Code that changes a scene tree in place (a refit moves its boxes and its leaf triangle copy) must call this,
+   * or a WASM engine would keep answering from its resident copy of the old tree.
+   */
+  treeChanged(bvh: BVH): void;
 }
 
 export interface Engine {
@@ -63,6 +68,7 @@ export const tsRays: RayEngine = {
   // The first query of a tree lays out its traversal entries (src/core/query/child-pairs.ts): do it now.
   warmUp: (bvh) => void anyHit(requireLeafTriangles(bvh), EMPTY_MESH, WARM_UP_RAY),
   traversalBytes: (bvh) => traversalEntryBytes(bvh),
+  treeChanged: (bvh) => invalidateTraversalCache(bvh),
 };
 
 export const tsEngine: Engine = {
@@ -138,6 +144,7 @@ export class EngineSelector {
             heatmap: (bvh, req) => rays.heatmap(bvh, req),
             warmUp: (bvh) => rays.warmUp(bvh),
             traversalBytes: (bvh) => rays.traversalBytes(bvh),
+            treeChanged: (bvh) => rays.treeChanged(bvh),
           },
         };
         return { engine, threshold: mod.WASM_TRIANGLE_THRESHOLD, warmUp: (n: number) => void made.warmUp(n) };

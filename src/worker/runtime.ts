@@ -8,6 +8,10 @@
  * by the engine that built the tree: WASM when WASM built it (same answers and counters as the TS core, checked by
  * tests/unit/wasm-rays.test.ts); the recorded traversal itself is always the instrumented TS core. A recorded rebuild runs on a triangle soup rebuilt from that copy
  * in input order, which yields the very same tree (the builders read vertex values only).
+ *
+ * Every tree that becomes the scene's goes through withLeafTriangles (the queries read only that copy); code that
+ * changes the scene tree in place (a refit: src/core/refit.ts keeps the copy up to date) must then call
+ * sc.rays.treeChanged(bvh), or a WASM engine keeps answering from its resident copy of the old tree.
  */
 import { computeMetrics, buildBVH } from '../core';
 import { gatherLeafTriangles } from '../core/build/common';

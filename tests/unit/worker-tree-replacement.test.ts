@@ -210,3 +210,41 @@ describe('engine fallback is said, not silent', () => {
     s.dispose();
   });
 });
+
+describe('a refitted tree (its vertices moved) answers the worker queries as brute force on the moved mesh', () => {
+  it('TS rays and WASM rays read the refreshed leaf triangle copy', async () => {
+    const { refit, buildBVH } = await import('../../src/core');
+    const { tsRays } = await import('../../src/worker/engine');
+    const { createWasmEngine } = await import('../../src/wasm/engine');
+    const { withLeafTriangles } = await import('../../src/worker/runtime');
+    const wasm = (await createWasmEngine()).rays;
+    for (const strategy of STRATEGIES) {
+      const mesh = meshOf('rand-300');
+      const bvh = withLeafTriangles(buildBVH(mesh, { strategy }), mesh);
+      tsRays.warmUp(bvh);
+      wasm.warmUp(bvh);
+      // Move every vertex (a shear and a lift): the old boxes and the old copy would answer wrongly.
+      for (let i = 0; i < mesh.positions.length; i += 3) {
+        mesh.positions[i] += 0.3 * mesh.positions[i + 1];
+        mesh.positions[i + 2] += 0.5;
+      }
+      refit(bvh, mesh);
+      // What a worker path that refits must do (RayEngine.treeChanged): without it the WASM engine answered from
+      // its resident copy of the old tree (prim 243 where brute force finds 215).
+      tsRays.treeChanged(bvh);
+      wasm.treeChanged(bvh);
+      let hits = 0;
+      for (const ray of someRays()) {
+        const want = brute(mesh, ray);
+        for (const rays of [tsRays, wasm]) {
+          const h = { t: Infinity, prim: -1, u: 0, v: 0 };
+          rays.closestHit(bvh, ray, h, { counters: { boxTests: 0, triangleTests: 0, nodesVisited: 0 } });
+          expect(h.prim, `${strategy} ${rays.name}`).toBe(want.prim);
+          if (want.prim >= 0) expect(h.t).toBe(want.t);
+        }
+        if (want.prim >= 0) hits++;
+      }
+      expect(hits).toBeGreaterThan(4);
+    }
+  });
+});
