@@ -107,7 +107,7 @@ async function main(): Promise<void> {
     presetDefaults: PRESETS[args.preset],
     rays:
       'incoherent rays: random origins on a sphere of one scene diagonal, 80% aimed at random triangle points; camera ' +
-      'rays: the default view of src/core/measure/rays.ts; leak rays: aimed exactly (f64, traced as f32) at interior ' +
+      'rays: the default view of src/core/measure/rays.ts; leak rays: aimed exactly (f64) at interior ' +
       "edges/vertices from 5% of the diagonal away, crossing the surface there; across-edge rays: aimed in a triangle's plane 1e-4 of " +
       'an edge length beyond one of its edges (must not report that triangle)',
     meshes: results,
