@@ -37,11 +37,7 @@ export const bruteForce: Lesson = {
     {
       title: 'The same ray, with a tree',
       narration: [
-        'Now the ray goes through a bounding volume hierarchy: boxes inside boxes, each wrapping part of the mesh.',
-        {
-          text: 'It tested {boxTests} boxes and {triangleTests} triangles, not {triangles}.',
-          when: (f) => f.hit === 1,
-        },
+        'Now the ray goes through a bounding volume hierarchy: boxes inside boxes, each wrapping part of the mesh. Before a triangle is tested, the ray has to get into every box around it.',
       ],
       question: {
         prompt: 'How many boxes will this ray test on its way to the bunny?',

@@ -247,6 +247,7 @@ export class LessonMode {
 
   private close(): void {
     this.lesson = null;
+    document.body.classList.remove('lesson-predicting');
     this.root.hidden = true;
     document.body.classList.remove('lesson-open');
     delete document.body.dataset.lesson;
@@ -409,10 +410,13 @@ export class LessonMode {
     const q = step.question;
     this.question.hidden = !q;
     if (!q) {
+      document.body.classList.remove('lesson-predicting');
       this.question.replaceChildren();
       return;
     }
     const right = correctChoices(step, f);
+    // While the learner predicts, the app's own readouts of the run (counts, stats) would give the answer away.
+    document.body.classList.toggle('lesson-predicting', this.answer === null);
     const group = h('div', { role: 'group', 'aria-label': 'Your prediction' });
     q.choices.forEach((c, i) => {
       const b = h(

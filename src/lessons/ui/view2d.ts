@@ -559,7 +559,7 @@ export class View2D {
       s.append(
         svgEl(
           'text',
-          { x: Math.min(W - 90, X(f.sahBestPosition) + 8), y: Y(f.sahBestCost) + 14, 'font-size': 10 },
+          { x: Math.min(W - 90, X(f.sahBestPosition) + 8), y: Y(f.sahBestCost) - 10, 'font-size': 10 },
           `minimum ${f.sahBestCost.toFixed(2)}`,
         ),
       );
