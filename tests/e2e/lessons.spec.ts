@@ -135,6 +135,27 @@ test('a prediction answered wrong, then right, judged against the stats panel', 
   await expect(page.getByTestId('lesson-next')).toBeEnabled();
 });
 
+test('a prediction answered by clicking a box in the 2D view', async ({ page }) => {
+  await page.goto('./?lesson=traversal&step=0');
+  await stepShown(page, 'traversal', 0, 'flat-2d');
+  // The right child of the root is the box drawn at depth 1 that is not node 1.
+  const boxes = page.locator('.lesson-2d .node-box');
+  await expect(boxes).toHaveCount(3);
+  const ids = await boxes.evaluateAll((els) => els.map((e) => Number(e.getAttribute('data-node'))));
+  const right = ids.filter((n) => n !== 0 && n !== 1)[0];
+  await page.locator(`.lesson-2d .node-box[data-node="${right}"]`).click();
+  await expect(page.getByTestId('lesson-reveal')).toHaveAttribute('data-verdict', /right|wrong/);
+  await expect(page.getByTestId('lesson-choice-1')).toHaveAttribute('aria-pressed', 'true');
+});
+
+test('a lesson step link works in the embed page too', async ({ page }) => {
+  const errors = watchErrors(page);
+  await page.goto('./?lesson=slab-test&step=3&embed=1');
+  await stepShown(page, 'slab-test', 3, 'flat-2d');
+  await expect(page.getByTestId('lesson-narration')).toContainText('swaps');
+  expect(errors).toEqual([]);
+});
+
 test('a task done by hand and by "show me"', async ({ page }) => {
   const lesson = LESSONS.find((l) => l.id === 'slab-test')!;
   const n = lesson.steps.findIndex((s) => s.task);
