@@ -114,7 +114,7 @@ function boot(): void {
 
   // Lesson mode: a lesson link (?lesson=<id>&step=<n>) writes its step's state into the store before the first
   // scene load, so the page loads the lesson's scene directly.
-  mountLessons(store, app, header);
+  mountLessons(store, app, panel.root);
 
   visualizer.showNotices(problems);
   // A URL that had to be adjusted (unknown scene, clamped count, bad parameter) is replaced by the one shown.

@@ -18,7 +18,8 @@ export interface LessonMount {
   entry: HTMLElement;
 }
 
-export function mountLessons(store: StateStore, container: HTMLElement, header: HTMLElement | null): LessonMount {
+/** `entrySlot`: where the first screen's entry links go (prepended: the top of the side panel). */
+export function mountLessons(store: StateStore, container: HTMLElement, entrySlot: HTMLElement | null): LessonMount {
   const q = parseLessonQuery(location.search);
   const lesson = findLesson(q.lesson);
   if (lesson && q.step === null && !lesson.tour) {
@@ -28,6 +29,6 @@ export function mountLessons(store: StateStore, container: HTMLElement, header: 
   const rate = Number(new URLSearchParams(location.search).get('tourRate'));
   const mode = new LessonMode({ store, container, tourRate: Number.isFinite(rate) && rate > 0 ? rate : 1 });
   const entry = lessonEntry(store);
-  header?.append(entry);
+  entrySlot?.prepend(entry);
   return { mode, entry };
 }
