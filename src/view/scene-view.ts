@@ -259,6 +259,21 @@ export class SceneView {
     this.requestRender();
   }
 
+  /**
+   * Moves the mesh's vertices (a frame of a moving scene: same vertex count), keeping the camera; the normals follow.
+   * Returns false (and changes nothing) when the count differs.
+   */
+  setPositions(positions: Float32Array): boolean {
+    const g = this.mesh?.geometry;
+    const attr = g?.getAttribute('position') as THREE.BufferAttribute | undefined;
+    if (!g || !attr || attr.array.length !== positions.length) return false;
+    (attr.array as Float32Array).set(positions);
+    attr.needsUpdate = true;
+    g.computeVertexNormals();
+    this.requestRender();
+    return true;
+  }
+
   /** Replaces the tree's boxes (a rebuilt tree over the same mesh), keeping the mesh, camera and filter. */
   setBoxes(boxes: BoxSet): void {
     const filter = this.boxes?.getFilter();

@@ -6,3 +6,4 @@ import './ray-mode';
 import './build-mode';
 import './heatmap-mode';
 import '../compare/register';
+import './motion-mode';

@@ -1,0 +1,194 @@
+/**
+ * Runs one effect of the scene on screen (see types.ts): imports its page module, starts its simulation in the
+ * effect worker (spawned on first use, one per page), and drives frames through the FrameLoop: one step request in
+ * flight, each answered frame drawn once. Adds the framework's part of the panel: a Play / Pause button (also the
+ * WCAG 2.2.2 pause control), the frame readout and a status line for errors. Loaded by dynamic import only for scenes
+ * that declare a loadable effect.
+ */
+import type { SceneEffect } from '../scenes/registry';
+import type { SceneView } from '../view/scene-view';
+import type { BoxSet, TreeStats } from '../worker/protocol';
+import { EFFECT_MODULES } from './registry';
+import { FrameLoop } from './frame-loop';
+import type { FromEffectWorker, ToEffectWorker } from './worker/protocol';
+import type { EffectFrameData, EffectParams, EffectView } from './types';
+
+let worker: Worker | null = null;
+let nextRun = 1;
+const listeners = new Set<(msg: FromEffectWorker) => void>();
+
+function effectWorker(): Worker {
+  if (worker === null) {
+    worker = new Worker(new URL('./worker/effect.worker.ts', import.meta.url), {
+      type: 'module',
+      name: 'effect-worker',
+    });
+    worker.onmessage = (e: MessageEvent<FromEffectWorker>) => {
+      for (const l of listeners) l(e.data);
+    };
+  }
+  return worker;
+}
+
+export interface RunnerHost {
+  sceneId: string;
+  view: SceneView;
+  /** The view's element (the frame loop runs only while it is on screen). */
+  viewElement: HTMLElement;
+  /** Where the effect's panel goes. */
+  slot: HTMLElement;
+  positions: Float32Array;
+  indices: Uint32Array;
+  /** A frame was drawn or the status changed (the shell redraws narration). */
+  changed(): void;
+  replaceTree(boxes: BoxSet, stats: TreeStats): void;
+}
+
+export class EffectRunner {
+  private readonly run = nextRun++;
+  private readonly loop: FrameLoop;
+  private readonly button: HTMLButtonElement;
+  private readonly readout: HTMLElement;
+  private readonly status: HTMLElement;
+  private readonly root: HTMLElement;
+  private effectView: EffectView | null = null;
+  private started = false;
+  private inFlight = false;
+  private frame = 0;
+  private drawn = 0;
+  private error: string | null = null;
+  private readonly listener = (msg: FromEffectWorker) => this.receive(msg);
+
+  private constructor(
+    readonly effect: SceneEffect,
+    private readonly host: RunnerHost,
+  ) {
+    this.root = document.createElement('div');
+    this.root.className = 'effect-runner';
+    this.button = document.createElement('button');
+    this.button.type = 'button';
+    this.button.dataset.testid = 'effect-play';
+    this.button.addEventListener('click', () => this.setPlaying(!this.loop.isPlaying));
+    this.readout = document.createElement('span');
+    this.readout.className = 'effect-frame';
+    this.readout.dataset.testid = 'effect-frame';
+    this.status = document.createElement('p');
+    this.status.className = 'effect-status';
+    this.status.setAttribute('role', 'status');
+    this.status.dataset.testid = 'effect-status';
+    const bar = document.createElement('div');
+    bar.className = 'effect-bar';
+    bar.append(this.button, this.readout);
+    this.root.append(bar, this.status);
+    host.slot.replaceChildren(this.root);
+    this.loop = new FrameLoop(host.viewElement, () => this.tick());
+    listeners.add(this.listener);
+    this.showPlaying();
+  }
+
+  /** Loads the effect's module and starts its simulation; plays unless the reader prefers reduced motion. */
+  static async start(effect: SceneEffect, host: RunnerHost): Promise<EffectRunner> {
+    const load = EFFECT_MODULES[effect];
+    if (!load) throw new Error(`no module for effect "${effect}"`);
+    const mod = await load();
+    const r = new EffectRunner(effect, host);
+    const view = mod.createView({
+      view: host.view,
+      positions: host.positions,
+      indices: host.indices,
+      setParams: (params: EffectParams) => r.post({ type: 'params', run: r.run, params }),
+      replaceTree: (boxes, stats) => host.replaceTree(boxes, stats),
+    });
+    r.effectView = view;
+    r.root.append(view.section);
+    r.post({
+      type: 'start',
+      run: r.run,
+      simulation: mod.simulation,
+      scene: {
+        sceneId: host.sceneId,
+        positions: host.positions.slice(),
+        indices: host.indices.slice(),
+        params: view.params(),
+      },
+    });
+    const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
+    r.setPlaying(!reduced);
+    return r;
+  }
+
+  private post(msg: ToEffectWorker): void {
+    effectWorker().postMessage(msg);
+  }
+
+  setPlaying(playing: boolean): void {
+    if (playing && this.error !== null) return;
+    this.loop.setPlaying(playing);
+    this.showPlaying();
+    this.host.changed();
+  }
+
+  private showPlaying(): void {
+    const p = this.loop.isPlaying;
+    this.button.textContent = p ? 'Pause' : 'Play';
+    this.button.setAttribute('aria-pressed', String(p));
+    this.readout.textContent = `frame ${this.frame}`;
+  }
+
+  private tick(): void {
+    if (!this.started || this.inFlight) return;
+    this.inFlight = true;
+    this.post({ type: 'step', run: this.run, frame: this.frame + 1 });
+  }
+
+  private receive(msg: FromEffectWorker): void {
+    if (msg.run !== this.run) return;
+    if (msg.type === 'started') {
+      this.started = true;
+      return;
+    }
+    this.inFlight = false;
+    if (msg.type === 'error') {
+      // The last good frame stays on screen; the loop stops until the scene is loaded again.
+      this.error = msg.message;
+      this.status.textContent = msg.frame >= 0 ? `Frame ${msg.frame} refused: ${msg.message}` : msg.message;
+      this.loop.setPlaying(false);
+      this.showPlaying();
+      this.host.changed();
+      return;
+    }
+    // A frame asked for just before a pause is still drawn (at most one: one request is in flight at a time).
+    this.frame = msg.frame;
+    this.drawn++;
+    this.effectView?.frame(msg.data as EffectFrameData, msg.frame);
+    this.readout.textContent = `frame ${this.frame}`;
+    this.host.view.requestRender();
+    this.host.changed();
+  }
+
+  narration(): string {
+    if (this.error !== null) return this.status.textContent ?? '';
+    return this.effectView?.narration?.() ?? '';
+  }
+
+  snapshot(): Record<string, unknown> {
+    return {
+      effect: this.effect,
+      playing: this.loop.isPlaying,
+      running: this.loop.running,
+      started: this.started,
+      frame: this.frame,
+      framesDrawn: this.drawn,
+      error: this.error,
+      ...this.effectView?.snapshot?.(),
+    };
+  }
+
+  dispose(): void {
+    this.loop.dispose();
+    listeners.delete(this.listener);
+    this.post({ type: 'stop', run: this.run });
+    this.effectView?.dispose();
+    this.root.remove();
+  }
+}

@@ -1,0 +1,9 @@
+/**
+ * The worker-side list of effect simulations: name -> a dynamic import of its factory (see ../types.ts). The effect
+ * worker imports a simulation's code only when the page starts that effect.
+ */
+import type { EffectSimulationFactory } from '../types';
+
+export const SIMULATIONS: Record<string, () => Promise<EffectSimulationFactory>> = {
+  motion: async () => (await import('../motion/motion-sim')).createMotionSimulation,
+};

@@ -1,0 +1,73 @@
+/**
+ * The "Motion" mode: offered only by scenes that declare a moving effect (src/scenes/registry.ts). This controller is
+ * the page's light hook into the effects framework (src/effects/types.ts): when such a scene is on screen it imports
+ * the runner (src/effects/runner.ts, and through it the effect's own module) and hands it the panel section and the
+ * view; for any other scene it imports nothing and runs nothing.
+ */
+import type { SceneEffect } from '../../scenes/registry';
+import type { EffectRunner } from '../../effects/runner';
+import { el } from '../dom';
+import { registerMode, type DrawFrame, type ModeContext, type ModeController, type ShownTree } from './registry';
+
+/** Effects with a page module (kept in step with src/effects/registry.ts, which is not imported here: it is light, but
+ * this list lets a still scene decide without loading anything). */
+const MOVING: readonly SceneEffect[] = ['motion'];
+
+class MotionMode implements ModeController {
+  readonly section = el('section', { class: 'motion-section', 'data-testid': 'motion-section' });
+  private runner: EffectRunner | null = null;
+  private positions: Float32Array | null = null;
+  private loading = 0;
+
+  constructor(private readonly ctx: ModeContext) {
+    this.section.append(el('h2', {}, 'Motion'));
+  }
+
+  sceneReady(tree: ShownTree): void {
+    // A rebuilt tree over the same moving mesh (replaceTree) is not a new scene.
+    if (this.positions === tree.positions) return;
+    this.stop();
+    this.positions = tree.positions;
+    const effect = MOVING.find((e) => tree.effects.has(e));
+    if (!effect) return;
+    const token = ++this.loading;
+    const slot = el('div', { class: 'effect-slot' });
+    this.section.append(slot);
+    const start = import('../../effects/runner').then(({ EffectRunner }) =>
+      EffectRunner.start(effect, {
+        sceneId: this.ctx.store.get().scene,
+        view: this.ctx.view,
+        viewElement: this.ctx.view.renderer.domElement,
+        slot,
+        positions: tree.positions,
+        indices: tree.indices,
+        changed: () => this.ctx.active() && this.ctx.redraw(),
+        replaceTree: (boxes, stats) => this.ctx.replaceTree(boxes, stats),
+      }),
+    );
+    this.ctx.work.track(
+      start.then((r) => {
+        if (token !== this.loading) r.dispose();
+        else this.runner = r;
+      }),
+    );
+  }
+
+  private stop(): void {
+    this.loading++;
+    this.runner?.dispose();
+    this.runner = null;
+    this.section.querySelectorAll('.effect-slot').forEach((e) => e.remove());
+  }
+
+  draw(frame: DrawFrame): number {
+    frame.narration = this.runner?.narration() ?? '';
+    return -1;
+  }
+
+  snapshot(): Record<string, unknown> {
+    return { effect: this.runner?.snapshot() ?? null };
+  }
+}
+
+registerMode({ id: 'motion', label: 'Motion', order: 5, needs: 'motion', create: (ctx) => new MotionMode(ctx) });

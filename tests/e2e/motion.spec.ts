@@ -1,0 +1,146 @@
+/**
+ * The effects framework in the page (src/effects): a still scene fetches no effect code and spawns no effect worker;
+ * a moving scene (the breathing bunny) loads its effect, draws frames while playing, none while paused and none
+ * while the page is hidden; the refit / rebuild policy decides when rebuilds happen (frames are fixed time steps, so
+ * the counts are deterministic: always refit never rebuilds, always rebuild rebuilds every frame, and a low threshold
+ * rebuilds more often than a high one).
+ */
+import { expect, test, type Page } from '@playwright/test';
+
+const EFFECT_CODE = /(runner|effect\.worker|motion-effect|motion-sim)-[\w-]+\.js/;
+
+interface EffectSnap {
+  playing: boolean;
+  started: boolean;
+  frame: number;
+  framesDrawn: number;
+  rebuilds: number;
+  policy: string;
+  error: string | null;
+  chartFrames: number;
+  threshold: number;
+}
+
+const effect = (page: Page) =>
+  page.evaluate(() => (window.__bvhlab!.app() as unknown as { effect: EffectSnap | null }).effect);
+
+/** Waits until nothing is drawn for half a second (a frame asked for before a pause may still land), returns the count. */
+async function settledRenders(page: Page): Promise<number> {
+  let last = -1;
+  await expect
+    .poll(
+      async () => {
+        const before = await page.evaluate(() => window.__bvhlab!.renderCount());
+        await page.waitForTimeout(500);
+        last = await page.evaluate(() => window.__bvhlab!.renderCount());
+        return last - before;
+      },
+      { timeout: 20_000 },
+    )
+    .toBe(0);
+  return last;
+}
+
+async function waitForFrames(page: Page, atLeast: number): Promise<EffectSnap> {
+  await expect.poll(async () => (await effect(page))?.frame ?? 0, { timeout: 30_000 }).toBeGreaterThanOrEqual(atLeast);
+  return (await effect(page))!;
+}
+
+test('the bunny page fetches no effect module and runs no frame loop', async ({ page }) => {
+  const urls: string[] = [];
+  page.on('request', (r) => urls.push(r.url()));
+  await page.goto('./?scene=bunny');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.getByTestId('mode-motion')).toBeHidden();
+  await page.waitForTimeout(500);
+  expect(urls.filter((u) => EFFECT_CODE.test(u))).toEqual([]);
+  expect(
+    page
+      .workers()
+      .map((w) => w.url())
+      .filter((u) => /effect/.test(u)),
+  ).toEqual([]);
+  const before = await page.evaluate(() => window.__bvhlab!.renderCount());
+  await page.waitForTimeout(1000);
+  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(before);
+});
+
+test('a moving scene draws frames while playing, none paused, none hidden', async ({ page }) => {
+  const urls: string[] = [];
+  page.on('request', (r) => urls.push(r.url()));
+  await page.goto('./?scene=bunny-breathing');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.getByTestId('mode-motion')).toBeChecked();
+  const first = await waitForFrames(page, 5);
+  expect(first.error).toBeNull();
+  expect(urls.some((u) => /motion-effect-/.test(u))).toBe(true);
+  // Playing: frames keep coming and each is drawn.
+  const r0 = await page.evaluate(() => window.__bvhlab!.renderCount());
+  await waitForFrames(page, first.frame + 5);
+  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBeGreaterThan(r0);
+
+  // Paused: no frames and no rendering.
+  await page.getByTestId('effect-play').click();
+  await expect(page.getByTestId('effect-play')).toHaveText('Play');
+  const pausedRenders = await settledRenders(page);
+  const paused = await effect(page);
+  await page.waitForTimeout(1200);
+  expect((await effect(page))!.frame).toBe(paused!.frame);
+  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(pausedRenders);
+
+  // Playing again, then the page hidden: the loop stops until it is visible again.
+  await page.getByTestId('effect-play').click();
+  await waitForFrames(page, paused!.frame + 3);
+  await page.evaluate(() => {
+    Object.defineProperty(document, 'visibilityState', { configurable: true, get: () => 'hidden' });
+    document.dispatchEvent(new Event('visibilitychange'));
+  });
+  const hiddenRenders = await settledRenders(page);
+  const hidden = await effect(page);
+  await page.waitForTimeout(1200);
+  expect((await effect(page))!.frame).toBe(hidden!.frame);
+  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(hiddenRenders);
+  expect((await effect(page))!.playing).toBe(true);
+  await page.evaluate(() => {
+    Object.defineProperty(document, 'visibilityState', { configurable: true, get: () => 'visible' });
+    document.dispatchEvent(new Event('visibilitychange'));
+  });
+  await waitForFrames(page, hidden!.frame + 3);
+});
+
+test('the policy decides when the tree is rebuilt', async ({ page }) => {
+  test.setTimeout(240_000);
+  await page.goto('./?scene=bunny-breathing');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await waitForFrames(page, 1);
+  const play = page.getByTestId('effect-play');
+  const runFor = async (policy: string, threshold: string | null, frames: number): Promise<number> => {
+    if ((await play.textContent()) === 'Pause') await play.click();
+    await settledRenders(page);
+    await page.getByTestId('motion-policy').selectOption(policy);
+    if (threshold !== null) {
+      // The slider as a keyboard or pointer would leave it: value set, 'input' fired.
+      await page.getByTestId('motion-threshold').evaluate((el, v) => {
+        (el as HTMLInputElement).value = v;
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+      }, threshold);
+      expect((await effect(page))!.threshold).toBe(Number(threshold));
+    }
+    const start = (await effect(page))!;
+    await play.click();
+    const end = await waitForFrames(page, start.frame + frames);
+    await play.click();
+    await settledRenders(page);
+    const after = (await effect(page))!;
+    // Rebuilds per frame over the frames this policy ran for.
+    return (after.rebuilds - start.rebuilds) / Math.max(1, after.frame - start.frame) + 0 * end.frame;
+  };
+  // The slider: at 3 the refitted tree never drifts that far (no rebuild); at 1.01 it soon does.
+  expect(await runFor('threshold', '3', 6)).toBe(0);
+  expect(await runFor('threshold', '1.01', 8)).toBeGreaterThan(0);
+  expect(await runFor('rebuild', null, 3)).toBe(1);
+  expect(await runFor('refit', null, 4)).toBe(0);
+  const snap = (await effect(page))!;
+  expect(snap.chartFrames).toBeGreaterThan(20);
+  await expect(page.getByTestId('motion-chart').locator('svg')).toHaveCount(3);
+});
