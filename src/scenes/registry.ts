@@ -179,6 +179,8 @@ export const SCENES: readonly SceneDescription[] = [
     category: 'motion',
     triangles: 3_674,
     source: { kind: 'bunny-package' },
+    // Only the motion: its tree is built and refitted per frame in the effect's simulation, so a recorded build or
+    // ray of the rest pose would not match what is on screen.
     effects: ['motion'],
     build: { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 },
     camera: FRONT,

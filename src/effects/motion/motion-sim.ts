@@ -49,8 +49,15 @@ function probeRays(positions: Float32Array, seed: number): Float64Array {
   return rays;
 }
 
+/** The panel's stats of a tree this simulation built (TS core; traversal entries not counted: none made here). */
 function statsOf(bvh: BVH, buildMs: number): TreeStats {
   const m = computeMetrics(bvh);
+  const bytesByPart = {
+    nodes: bvh.buffer.byteLength,
+    index: bvh.primIndices.byteLength,
+    leafTriangles: bvh.leafTriangles ? bvh.leafTriangles.byteLength : 0,
+    traversal: 0,
+  };
   return {
     triangles: m.triangles,
     nodes: m.nodes,
@@ -58,12 +65,14 @@ function statsOf(bvh: BVH, buildMs: number): TreeStats {
     maxDepth: m.maxDepth,
     meanLeafDepth: m.meanLeafDepth,
     sahCost: m.sahCost,
-    bytes: m.bytes,
-    nodeBytes: bvh.nodeCount * 32,
+    bytes: bytesByPart.nodes + bytesByPart.index + bytesByPart.leafTriangles,
+    bytesByPart,
+    maxLeafSize: bvh.maxLeafSize,
     buildMs,
     strategy: bvh.strategy,
     engine: 'ts',
     rays: 'ts',
+    engineNotice: null,
   };
 }
 

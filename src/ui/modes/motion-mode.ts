@@ -60,6 +60,11 @@ class MotionMode implements ModeController {
     this.section.querySelectorAll('.effect-slot').forEach((e) => e.remove());
   }
 
+  /** Another mode takes the view: the motion stops (Play resumes it). */
+  leave(): void {
+    this.runner?.setPlaying(false);
+  }
+
   draw(frame: DrawFrame): number {
     frame.narration = this.runner?.narration() ?? '';
     return -1;
