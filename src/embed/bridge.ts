@@ -25,6 +25,9 @@ export function hostOriginOf(named: string | null, referrer: string): string | n
   }
 }
 
+/** What the e2e tests read of the bridge inside the frame. */
+export type EmbedTestWindow = Window & { __bvhlabEmbed?: { statePostedAt(): number[] } };
+
 /** A command refused while running (a step beyond the timeline, a mode the scene does not offer). */
 class Refused extends Error {}
 
@@ -36,6 +39,8 @@ export class EmbedBridge {
   private lastStateAt = 0;
   private ready = false;
   private lastHeight = -1;
+  /** When each of the last state events was posted (performance.now() in this frame), read by the e2e rate check. */
+  private readonly statePostedAt: number[] = [];
   /** Commands wait for the first scene: a command's effect is on screen only once there is a screen. */
   private markReady: () => void = () => {};
   private readonly readyNow = new Promise<void>((r) => (this.markReady = r));
@@ -61,6 +66,8 @@ export class EmbedBridge {
       });
     this.parts.store.subscribe(() => this.scheduleState());
     new ResizeObserver(() => this.reportHeight()).observe(document.body);
+    // The host sees when a message arrives, not when it was sent (a busy host bunches them): tests read the frame's own times.
+    (window as EmbedTestWindow).__bvhlabEmbed = { statePostedAt: () => [...this.statePostedAt] };
   }
 
   private state(): AppState {
@@ -90,6 +97,7 @@ export class EmbedBridge {
       this.stateTimer = 0;
       this.lastStateAt = performance.now();
       this.post(frameMessage('state', { state: this.state() }));
+      if (this.statePostedAt.push(this.lastStateAt) > 256) this.statePostedAt.shift();
     }, wait);
   }
 

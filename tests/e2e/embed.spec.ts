@@ -8,6 +8,7 @@
 import { readFileSync } from 'node:fs';
 import { createServer, type Server } from 'node:http';
 import { expect, test, type Frame, type Page } from '@playwright/test';
+import type { EmbedTestWindow } from '../../src/embed/bridge';
 
 const PORT = Number(process.env.BVHLAB_E2E_PORT ?? 4173);
 const APP = `http://127.0.0.1:${PORT}`;
@@ -264,7 +265,11 @@ test('state events follow each change, at most 10 a second, and resize reports a
     .toBeGreaterThan(5);
   await send(page, 'pause');
   const states = (await events(page)).filter((e) => e.event === 'state');
-  for (let i = 1; i < states.length; i++) expect(states[i].at - states[i - 1].at).toBeGreaterThan(90);
+  // At most 10 a second, judged by the frame's clock when it posted them (arrival times bunch on a busy host).
+  const posted = await f.evaluate(() => (window as EmbedTestWindow).__bvhlabEmbed!.statePostedAt());
+  expect(posted.length).toBeGreaterThanOrEqual(states.length);
+  // 100 ms apart, less the coarsening of performance.now() in a page that is not cross-origin isolated (100 us).
+  for (let i = 1; i < posted.length; i++) expect(posted[i] - posted[i - 1]).toBeGreaterThan(99.8);
   // The last state event is the frame's state once it settles.
   await expect
     .poll(async () => {
