@@ -95,9 +95,12 @@ export class EmbedBridge {
     const wait = Math.max(0, this.lastStateAt + gap - performance.now());
     this.stateTimer = window.setTimeout(() => {
       this.stateTimer = 0;
-      this.lastStateAt = performance.now();
+      // Timers may fire a fraction of a millisecond early by this clock: wait out the rest, so the rule holds exactly.
+      const now = performance.now();
+      if (now - this.lastStateAt < gap) return this.scheduleState();
+      this.lastStateAt = now;
       this.post(frameMessage('state', { state: this.state() }));
-      if (this.statePostedAt.push(this.lastStateAt) > 256) this.statePostedAt.shift();
+      if (this.statePostedAt.push(now) > 256) this.statePostedAt.shift();
     }, wait);
   }
 

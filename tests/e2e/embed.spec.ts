@@ -268,8 +268,7 @@ test('state events follow each change, at most 10 a second, and resize reports a
   // At most 10 a second, judged by the frame's clock when it posted them (arrival times bunch on a busy host).
   const posted = await f.evaluate(() => (window as EmbedTestWindow).__bvhlabEmbed!.statePostedAt());
   expect(posted.length).toBeGreaterThanOrEqual(states.length);
-  // 100 ms apart, less the coarsening of performance.now() in a page that is not cross-origin isolated (100 us).
-  for (let i = 1; i < posted.length; i++) expect(posted[i] - posted[i - 1]).toBeGreaterThan(99.8);
+  for (let i = 1; i < posted.length; i++) expect(posted[i] - posted[i - 1]).toBeGreaterThanOrEqual(100);
   // The last state event is the frame's state once it settles.
   await expect
     .poll(async () => {
