@@ -186,6 +186,8 @@ test('progress resumes after a reload', async ({ page }) => {
   await stepShown(page, 'pruning', 1, 'bunny');
   await page.getByTestId('lesson-next').click();
   await stepShown(page, 'pruning', 2, 'bunny');
+  // The URL follows the state within a quarter second (src/app/url-sync.ts); a reload reads the URL it has then.
+  await expect(page).toHaveURL(/[?&]lesson=pruning&step=2(&|$)/);
   await page.reload();
   await stepShown(page, 'pruning', 2, 'bunny');
   // A link without a step resumes too, and the first screen offers to resume.
