@@ -57,7 +57,25 @@ export interface AppState {
   /** The open lesson (src/lessons) and its step, or null. */
   lesson: string | null;
   lessonStep: number;
+  /**
+   * Moving scenes (src/effects, docs/motion.md): the refit / rebuild policy and its threshold (the quality ratio,
+   * SAH cost / cost at the last rebuild, above which the tree is rebuilt), whether the scene plays, and the frame
+   * shown (frame k = k / 30 s of scene time; while playing it is the frame play started from, written back on pause).
+   */
+  motionPolicy: MotionPolicy;
+  motionThreshold: number;
+  motionPlaying: boolean;
+  motionFrame: number;
 }
+
+/** 'threshold': refit, rebuild once the quality ratio passes motionThreshold; 'refit': never rebuild; 'rebuild': every frame. */
+export type MotionPolicy = 'threshold' | 'refit' | 'rebuild';
+export const MOTION_POLICIES: readonly MotionPolicy[] = ['threshold', 'refit', 'rebuild'];
+/** The threshold slider's range and default. */
+export const MOTION_THRESHOLD_RANGE: readonly [number, number] = [1.01, 3];
+export const DEFAULT_MOTION_THRESHOLD = 1.3;
+/** Highest frame a link or lesson may ask for (about 9 minutes of scene time). */
+export const MAX_MOTION_FRAME = 16_384;
 
 export type StatePatch = Partial<AppState>;
 
@@ -141,6 +159,10 @@ export function defaultState(scene: string = DEFAULT_SCENE_ID): AppState {
     selected: -1,
     lesson: null,
     lessonStep: 0,
+    motionPolicy: 'threshold',
+    motionThreshold: DEFAULT_MOTION_THRESHOLD,
+    motionPlaying: true,
+    motionFrame: 0,
   };
 }
 
@@ -251,6 +273,13 @@ function checkDepth(v: unknown): Checked<[number, number]> {
   return ok([a, b]);
 }
 
+function checkThreshold(v: unknown): Checked<number> {
+  const [lo, hi] = MOTION_THRESHOLD_RANGE;
+  if (typeof v !== 'number' || !Number.isFinite(v)) return bad(`expected a number, got ${describe(v)}`);
+  if (v < lo || v > hi) return bad(`${v} is out of range ${lo}..${hi}`);
+  return ok(v);
+}
+
 function checkLesson(v: unknown): Checked<string | null> {
   if (v === null) return ok(null);
   return typeof v === 'string' && /^[a-z0-9][a-z0-9-]{0,63}$/.test(v)
@@ -320,6 +349,10 @@ const FIELDS = [
     write: (l) => l ?? '',
   }),
   field({ key: 'lessonStep', param: 'lstep', check: integer(0, 9999), read: readInt, write: String }),
+  field({ key: 'motionPolicy', param: 'policy', check: oneOf(MOTION_POLICIES), read: same, write: same }),
+  field({ key: 'motionThreshold', param: 'threshold', check: checkThreshold, read: readInt, write: String }),
+  field({ key: 'motionPlaying', param: 'play', check: boolean, read: readBool, write: writeBool }),
+  field({ key: 'motionFrame', param: 'frame', check: integer(0, MAX_MOTION_FRAME), read: readInt, write: String }),
 ] as const;
 
 type AnyCodec = FieldCodec<keyof AppState>;
@@ -386,6 +419,11 @@ export function applyPatch(state: AppState, patch: StatePatch): AppState {
     next.camera = null;
     next.selected = -1;
     next.depth = d.depth;
+    // A moving scene starts at its first frame, playing, with the default policy.
+    next.motionPolicy = d.motionPolicy;
+    next.motionThreshold = d.motionThreshold;
+    next.motionPlaying = d.motionPlaying;
+    next.motionFrame = d.motionFrame;
     // A mode the new scene does not offer gives way to the scene's own.
     if (!has('mode') && !sceneOffersMode(patch.scene!, state.mode)) next.mode = d.mode;
   }

@@ -5,6 +5,7 @@
  * WCAG 2.2.2 pause control), the frame readout and a status line for errors. Loaded by dynamic import only for scenes
  * that declare a loadable effect.
  */
+import type { AppState, StateStore } from '../app/state';
 import type { SceneEffect } from '../scenes/registry';
 import type { SceneView } from '../view/scene-view';
 import type { BoxSet, TreeStats } from '../worker/protocol';
@@ -32,6 +33,8 @@ function effectWorker(): Worker {
 
 export interface RunnerHost {
   sceneId: string;
+  /** The app state: motionPlaying and motionFrame drive the loop, the effect reads its settings from it. */
+  store: StateStore;
   view: SceneView;
   /** The view's element (the frame loop runs only while it is on screen). */
   viewElement: HTMLElement;
@@ -57,6 +60,9 @@ export class EffectRunner {
   private frame = 0;
   private drawn = 0;
   private error: string | null = null;
+  /** A frame asked for out of sequence (a link, a lesson or the embed API set motionFrame), sent when none is in flight. */
+  private seekTo = -1;
+  private sentParams = '';
   private readonly listener = (msg: FromEffectWorker) => this.receive(msg);
 
   private constructor(
@@ -69,6 +75,7 @@ export class EffectRunner {
     this.button.type = 'button';
     this.button.dataset.testid = 'effect-play';
     this.button.addEventListener('click', () => this.setPlaying(!this.loop.isPlaying));
+    this.button.setAttribute('aria-label', 'Play or pause the motion');
     this.readout = document.createElement('span');
     this.readout.className = 'effect-frame';
     this.readout.dataset.testid = 'effect-frame';
@@ -86,7 +93,10 @@ export class EffectRunner {
     this.showPlaying();
   }
 
-  /** Loads the effect's module and starts its simulation; plays unless the reader prefers reduced motion. */
+  /**
+   * Loads the effect's module and starts its simulation at the state's frame; plays when the state says so, unless
+   * the reader prefers reduced motion (then the state is set to paused).
+   */
   static async start(effect: SceneEffect, host: RunnerHost): Promise<EffectRunner> {
     const load = EFFECT_MODULES[effect];
     if (!load) throw new Error(`no module for effect "${effect}"`);
@@ -94,6 +104,7 @@ export class EffectRunner {
     const r = new EffectRunner(effect, host);
     const view = mod.createView({
       view: host.view,
+      store: host.store,
       positions: host.positions,
       indices: host.indices,
       setParams: (params: EffectParams) => r.post({ type: 'params', run: r.run, params }),
@@ -101,6 +112,9 @@ export class EffectRunner {
     });
     r.effectView = view;
     r.root.append(view.section);
+    const state = host.store.get();
+    const params = view.params(state);
+    r.sentParams = JSON.stringify(params);
     r.post({
       type: 'start',
       run: r.run,
@@ -109,23 +123,59 @@ export class EffectRunner {
         sceneId: host.sceneId,
         positions: host.positions.slice(),
         indices: host.indices.slice(),
-        params: view.params(),
+        params,
       },
     });
+    view.stateChanged?.(state);
     const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
-    r.setPlaying(!reduced);
+    // A link to a paused frame shows that frame; frame 0 is the mesh as loaded, already on screen.
+    r.frame = 0;
+    if (state.motionFrame > 0) r.seekTo = state.motionFrame;
+    if (reduced && state.motionPlaying) host.store.set({ motionPlaying: false });
+    else r.applyPlaying(state.motionPlaying);
     return r;
+  }
+
+  /** The state changed: play or pause, seek, or send the effect's new params. */
+  stateChanged(s: Readonly<AppState>, prev: Readonly<AppState>): void {
+    this.effectView?.stateChanged?.(s);
+    const params = this.effectView?.params(s);
+    const key = JSON.stringify(params);
+    if (params && key !== this.sentParams) {
+      this.sentParams = key;
+      this.post({ type: 'params', run: this.run, params });
+    }
+    if (s.motionFrame !== prev.motionFrame && s.motionFrame !== this.frame) {
+      this.seekTo = s.motionFrame;
+      this.pump();
+    }
+    if (s.motionPlaying !== this.loop.isPlaying) this.applyPlaying(s.motionPlaying);
   }
 
   private post(msg: ToEffectWorker): void {
     effectWorker().postMessage(msg);
   }
 
+  /** Play or Pause (the button, a key): written to the state; pausing also writes the frame on screen. */
   setPlaying(playing: boolean): void {
     if (playing && this.error !== null) return;
-    this.loop.setPlaying(playing);
+    this.host.store.set(playing ? { motionPlaying: true } : { motionPlaying: false, motionFrame: this.frame });
+  }
+
+  private applyPlaying(playing: boolean): void {
+    this.loop.setPlaying(playing && this.error === null);
     this.showPlaying();
+    this.pump();
     this.host.changed();
+  }
+
+  /** Sends a pending seek when nothing is in flight. */
+  private pump(): void {
+    if (!this.started || this.inFlight || this.seekTo < 0) return;
+    const k = this.seekTo;
+    this.seekTo = -1;
+    this.inFlight = true;
+    this.post({ type: 'step', run: this.run, frame: k });
   }
 
   private showPlaying(): void {
@@ -137,6 +187,7 @@ export class EffectRunner {
 
   private tick(): void {
     if (!this.started || this.inFlight) return;
+    if (this.seekTo >= 0) return this.pump();
     this.inFlight = true;
     this.post({ type: 'step', run: this.run, frame: this.frame + 1 });
   }
@@ -145,6 +196,7 @@ export class EffectRunner {
     if (msg.run !== this.run) return;
     if (msg.type === 'started') {
       this.started = true;
+      this.pump();
       return;
     }
     this.inFlight = false;
@@ -155,6 +207,7 @@ export class EffectRunner {
       this.loop.setPlaying(false);
       this.showPlaying();
       this.host.changed();
+      if (this.host.store.get().motionPlaying) this.host.store.set({ motionPlaying: false });
       return;
     }
     // A frame asked for just before a pause is still drawn (at most one: one request is in flight at a time).
@@ -163,6 +216,11 @@ export class EffectRunner {
     this.effectView?.frame(msg.data as EffectFrameData, msg.frame);
     this.readout.textContent = `frame ${this.frame}`;
     this.host.view.requestRender();
+    // Paused (or seeking): the state names the frame on screen, so a link reproduces it.
+    if (!this.loop.isPlaying && this.host.store.get().motionFrame !== this.frame) {
+      this.host.store.set({ motionFrame: this.frame });
+    }
+    this.pump();
     this.host.changed();
   }
 
@@ -177,6 +235,8 @@ export class EffectRunner {
       playing: this.loop.isPlaying,
       running: this.loop.running,
       started: this.started,
+      /** A step request is out (its frame is still to be drawn, even when paused). */
+      inFlight: this.inFlight || this.seekTo >= 0,
       frame: this.frame,
       framesDrawn: this.drawn,
       error: this.error,

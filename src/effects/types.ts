@@ -23,6 +23,7 @@
  * the machine's speed (and tests are deterministic). A step that throws (a NaN vertex, a singular transform) is
  * reported in the panel naming the vertex or instance; the last good frame stays on screen and the loop pauses.
  */
+import type { AppState, StateStore } from '../app/state';
 import type { SceneEffect } from '../scenes/registry';
 import type { SceneView } from '../view/scene-view';
 import type { BoxSet, TreeStats } from '../worker/protocol';
@@ -62,6 +63,11 @@ export type EffectSimulationFactory = () => EffectSimulation;
 /** What the page gives an effect's view. */
 export interface EffectContext {
   readonly view: SceneView;
+  /**
+   * The app's one state: an effect's settings live there (motionPolicy, motionThreshold, ...: docs/motion.md), so
+   * links, lessons and the embed API set them too. Controls call store.set; stateChanged() redraws them.
+   */
+  readonly store: StateStore;
   /** The scene's mesh as first drawn (rest pose). */
   readonly positions: Float32Array;
   readonly indices: Uint32Array;
@@ -75,8 +81,10 @@ export interface EffectContext {
 export interface EffectView {
   /** Its controls and readouts, shown in the panel below the framework's play control. */
   readonly section: HTMLElement;
-  /** The params the simulation starts with. */
-  params(): EffectParams;
+  /** The params the simulation runs with, from the state (sent at the start and whenever they change). */
+  params(state: Readonly<AppState>): EffectParams;
+  /** The state changed: controls show it (the runner sends params() when they differ). */
+  stateChanged?(state: Readonly<AppState>): void;
   /** Draws frame `frame` from the simulation's data (view updates, readouts, charts). */
   frame(data: EffectFrameData, frame: number): void;
   /** One line for the narration under the view. */

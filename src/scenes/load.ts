@@ -175,6 +175,10 @@ export async function loadSourceMesh(
       const { tessellatedMesh } = await import('./tessellated-mesh');
       return timed(timings, () => tessellatedMesh(source.shape, source.triangles));
     }
+    case 'moving': {
+      const { movingMesh } = await import('./moving');
+      return movingMesh(source.generator, timings);
+    }
     default: {
       const never: never = source;
       throw new Error(`${label}: unknown geometry source ${JSON.stringify(never)}`);

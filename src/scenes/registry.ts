@@ -39,7 +39,12 @@ export type SceneSource =
   /** A seeded procedural teaching scene (src/scenes/teaching.ts). */
   | { kind: 'teaching'; generator: TeachingKind; seed: number }
   /** A three.js geometry tessellated to about `triangles` triangles (src/scenes/tessellated.ts). */
-  | { kind: 'tessellated'; shape: TessellatedShape; triangles: number };
+  | { kind: 'tessellated'; shape: TessellatedShape; triangles: number }
+  /** A moving scene's first frame (src/scenes/moving.ts); its effect moves it. */
+  | { kind: 'moving'; generator: MovingGenerator };
+
+/** The moving scenes' geometry: the bunny as a soup of parts that drift apart. */
+export type MovingGenerator = 'drift-apart';
 
 export interface SceneDescription {
   id: string;
@@ -181,6 +186,18 @@ export const SCENES: readonly SceneDescription[] = [
     source: { kind: 'bunny-package' },
     // Only the motion: its tree is built and refitted per frame in the effect's simulation, so a recorded build or
     // ray of the rest pose would not match what is on screen.
+    effects: ['motion'],
+    build: { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 },
+    camera: FRONT,
+  }),
+  scene({
+    id: 'drift-apart',
+    title: 'Drifting parts: refitting forever',
+    purpose:
+      'The bunny cut into 24 parts that drift apart and back: refitting alone lets the boxes swell and overlap until the rays test nearly everything; a rebuild recovers.',
+    category: 'motion',
+    triangles: 3_674,
+    source: { kind: 'moving', generator: 'drift-apart' },
     effects: ['motion'],
     build: { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 },
     camera: FRONT,

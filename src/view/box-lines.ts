@@ -187,6 +187,20 @@ export class BoxLines {
     this.apply();
   }
 
+  /**
+   * New bounds for the same boxes (a refit keeps the tree's shape), 6 floats per box in this list's order: copied
+   * into the list the chunk buffers view, and each uploaded chunk is marked for re-upload (one bufferSubData each).
+   * Returns false when the count differs.
+   */
+  setBounds(bounds: Float32Array): boolean {
+    if (bounds.length !== this.boxes.bounds.length) return false;
+    this.boxes.bounds.set(bounds);
+    for (const c of this.chunks) if (c.uploaded) c.buffer.needsUpdate = true;
+    // The compact subset holds copies: refilled from the new bounds.
+    if (this.filter.only !== null) this.apply();
+    return true;
+  }
+
   /** The deepest level present. */
   get maxDepth(): number {
     return this.boxes.depthStart.length - 2;

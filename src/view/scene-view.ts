@@ -292,6 +292,16 @@ export class SceneView {
     this.requestRender();
   }
 
+  /**
+   * New bounds for the boxes on screen (a refitted tree: same nodes, same order), copied into the box buffers in
+   * place and re-uploaded: no new geometry. Returns false (and changes nothing) when the box count differs.
+   */
+  updateBoxBounds(bounds: Float32Array): boolean {
+    if (!this.boxes || !this.boxes.setBounds(bounds)) return false;
+    this.requestRender();
+    return true;
+  }
+
   get center(): Vec3 {
     return [this.sphere.center.x, this.sphere.center.y, this.sphere.center.z];
   }

@@ -11,6 +11,7 @@ const EFFECT_CODE = /(runner|effect\.worker|motion-effect|motion-sim)-[\w-]+\.js
 
 interface EffectSnap {
   playing: boolean;
+  inFlight: boolean;
   started: boolean;
   frame: number;
   framesDrawn: number;
@@ -19,13 +20,18 @@ interface EffectSnap {
   error: string | null;
   chartFrames: number;
   threshold: number;
+  quality: number;
 }
 
 const effect = (page: Page) =>
   page.evaluate(() => (window.__bvhlab!.app() as unknown as { effect: EffectSnap | null }).effect);
 
-/** Waits until nothing is drawn for half a second (a frame asked for before a pause may still land), returns the count. */
+/**
+ * Waits until the frame asked for before a pause has landed (on a loaded machine the worker may answer late), then
+ * until nothing is drawn for half a second; returns the render count.
+ */
 async function settledRenders(page: Page): Promise<number> {
+  await expect.poll(async () => (await effect(page))?.inFlight ?? false, { timeout: 30_000 }).toBe(false);
   let last = -1;
   await expect
     .poll(
@@ -143,4 +149,26 @@ test('the policy decides when the tree is rebuilt', async ({ page }) => {
   const snap = (await effect(page))!;
   expect(snap.chartFrames).toBeGreaterThan(20);
   await expect(page.getByTestId('motion-chart').locator('svg')).toHaveCount(3);
+});
+
+test('drift-apart: a link sets the policy and the frame; refitting forever degrades, the threshold rebuilds', async ({
+  page,
+}) => {
+  // A paused link to frame 150 (5 s in): the simulation replays frames 1..150 under the link's policy.
+  await page.goto('./?scene=drift-apart&policy=refit&frame=150&play=0');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect.poll(async () => (await effect(page))?.frame ?? 0, { timeout: 30_000 }).toBe(150);
+  const refit = (await effect(page))!;
+  expect(refit.playing).toBe(false);
+  expect(refit.rebuilds).toBe(0);
+  expect(refit.quality).toBeGreaterThan(1.3);
+  await expect(page.getByTestId('motion-policy')).toHaveValue('refit');
+  // The threshold policy from here: the next frame's refit passes 1.3, so it rebuilds at once; the URL follows.
+  await page.getByTestId('motion-policy').selectOption('threshold');
+  await expect(page).not.toHaveURL(/policy=/);
+  await page.getByTestId('effect-play').click();
+  await expect.poll(async () => (await effect(page))!.rebuilds, { timeout: 30_000 }).toBeGreaterThan(0);
+  const after = (await effect(page))!;
+  expect(after.policy).toBe('threshold');
+  expect(after.frame).toBeGreaterThan(150);
 });

@@ -14,6 +14,8 @@ import {
   HEAT_METRICS,
   knownModes,
   MAX_DEPTH,
+  MAX_MOTION_FRAME,
+  MOTION_POLICIES,
   paramOf,
   sceneBuildDefaults,
   StateStore,
@@ -57,6 +59,11 @@ const stateArb: fc.Arbitrary<AppState> = fc.record({
   // A lesson link carries only the lesson and its step (the step's data is the rest): tested on its own below.
   lesson: fc.constant(null),
   lessonStep: fc.constant(0),
+  motionPolicy: fc.constantFrom(...MOTION_POLICIES),
+  // Any double in range survives the URL round trip (String() writes the shortest exact form).
+  motionThreshold: fc.double({ min: 1.01, max: 3, noNaN: true }),
+  motionPlaying: fc.boolean(),
+  motionFrame: fc.integer({ min: 0, max: MAX_MOTION_FRAME }),
 });
 
 describe('URL <-> state round trip', () => {

@@ -8,6 +8,7 @@ import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
 import { buildBVH, isLeaf, rightChild, NODE_WORDS, type BVH, type Strategy } from '../../src/core';
 import { icosphere } from '../../src/core/testing';
+import { refit } from '../../src/core/refit';
 import { BoxLines } from '../../src/view/box-lines';
 import { boxSetOf } from '../../src/worker/boxes';
 
@@ -185,5 +186,38 @@ describe('BoxLines', () => {
       seen = now;
     }
     expect(sorted(lines.drawnNodeIds())).toEqual(expected(bvh, 0, 99, false));
+  });
+
+  it("takes a refitted tree's bounds in place: every drawn chunk shows them and is marked for re-upload", () => {
+    const mesh = icosphere(2);
+    const tree = buildBVH(mesh, { strategy: 'sah-binned', maxLeafSize: 2 });
+    const set = boxSetOf(tree);
+    const lines = new BoxLines(set, 5);
+    lines.setDepthRange(0, 99);
+    lines.pump(Infinity);
+    // The refit's oracle: a box set made from scratch over the moved mesh with the same topology.
+    const moved = { positions: mesh.positions.map((x, i) => x * (1 + (i % 3) * 0.5) + 2), indices: mesh.indices };
+    const after = structuredClone(tree);
+    refit(after, moved);
+    const want = boxSetOf(after);
+    expect(want.nodeIds).toEqual(set.nodeIds);
+    const versions = lines.object.children.map(
+      (o) =>
+        ((o as THREE.LineSegments).geometry.getAttribute('boxMin') as THREE.InterleavedBufferAttribute | undefined)
+          ?.data.version ?? -1,
+    );
+    expect(lines.setBounds(want.bounds.slice())).toBe(true);
+    let checked = 0;
+    lines.object.children.forEach((o, i) => {
+      if (!o.visible) return;
+      const min = (o as THREE.LineSegments).geometry.getAttribute('boxMin') as THREE.InterleavedBufferAttribute;
+      const view = min.data.array as Float32Array;
+      const first = view.byteOffset / 4;
+      expect(Array.from(view)).toEqual(Array.from(want.bounds.subarray(first, first + view.length)));
+      expect(min.data.version).toBeGreaterThan(versions[i]);
+      checked++;
+    });
+    expect(checked).toBeGreaterThan(3);
+    expect(lines.setBounds(new Float32Array(6))).toBe(false);
   });
 });

@@ -6,6 +6,7 @@
  * Observable Plot draws the chart (loaded with this module only, so only moving scenes fetch it).
  */
 import * as Plot from '@observablehq/plot';
+import { DEFAULT_MOTION_THRESHOLD, MOTION_THRESHOLD_RANGE, type AppState, type MotionPolicy } from '../../app/state';
 import type { BoxSet, TreeStats } from '../../worker/protocol';
 import type { EffectContext, EffectFrameData, EffectModule, EffectParams, EffectView } from '../types';
 
@@ -39,10 +40,10 @@ class MotionView implements EffectView {
   private readonly policy = html('select', { 'data-testid': 'motion-policy', id: 'motion-policy' });
   private readonly threshold = html('input', {
     type: 'range',
-    min: '1.01',
-    max: '3',
+    min: String(MOTION_THRESHOLD_RANGE[0]),
+    max: String(MOTION_THRESHOLD_RANGE[1]),
     step: '0.01',
-    value: '1.3',
+    value: String(DEFAULT_MOTION_THRESHOLD),
     id: 'motion-threshold',
     'data-testid': 'motion-threshold',
   });
@@ -68,14 +69,10 @@ class MotionView implements EffectView {
     const thrLabel = html('label', { for: 'motion-threshold' }, 'Threshold (SAH cost / cost at the last rebuild)');
     this.threshold.setAttribute('aria-describedby', 'motion-threshold-out');
     this.thresholdOut.id = 'motion-threshold-out';
-    const send = () => {
-      this.thresholdOut.textContent = Number(this.threshold.value).toFixed(2);
-      this.threshold.disabled = this.policy.value !== 'threshold';
-      ctx.setParams(this.params());
-    };
-    this.policy.addEventListener('change', send);
-    this.threshold.addEventListener('input', send);
-    this.thresholdOut.textContent = Number(this.threshold.value).toFixed(2);
+    // The controls only change the app state; stateChanged() shows it and the runner sends the params.
+    this.policy.addEventListener('change', () => ctx.store.set({ motionPolicy: this.policy.value as MotionPolicy }));
+    this.threshold.addEventListener('input', () => ctx.store.set({ motionThreshold: Number(this.threshold.value) }));
+    this.stateChanged(ctx.store.get());
     this.section.append(
       html('h3', {}, 'Refit vs rebuild'),
       policyLabel,
@@ -88,14 +85,22 @@ class MotionView implements EffectView {
     );
   }
 
-  params(): EffectParams {
-    return { policy: this.policy.value, threshold: Number(this.threshold.value) };
+  params(s: Readonly<AppState>): EffectParams {
+    return { policy: s.motionPolicy, threshold: s.motionThreshold };
+  }
+
+  stateChanged(s: Readonly<AppState>): void {
+    if (this.policy.value !== s.motionPolicy) this.policy.value = s.motionPolicy;
+    if (Number(this.threshold.value) !== s.motionThreshold) this.threshold.value = String(s.motionThreshold);
+    this.thresholdOut.textContent = s.motionThreshold.toFixed(2);
+    this.threshold.disabled = s.motionPolicy !== 'threshold';
   }
 
   frame(data: EffectFrameData, frame: number): void {
     const d = data as {
       positions: Float32Array;
-      boxes: BoxSet;
+      boxes: BoxSet | null;
+      bounds: Float32Array | null;
       rebuilt: boolean;
       rebuilds: number;
       quality: number;
@@ -107,8 +112,9 @@ class MotionView implements EffectView {
       stats: TreeStats | null;
     };
     this.ctx.view.setPositions(d.positions);
-    if (d.rebuilt && d.stats) this.ctx.replaceTree(d.boxes, d.stats);
-    else this.ctx.view.setBoxes(d.boxes);
+    // A rebuild (or the first frame) brings a whole tree; a refit only new bounds for the boxes on screen.
+    if (d.boxes && d.stats) this.ctx.replaceTree(d.boxes, d.stats);
+    else if (d.bounds) this.ctx.view.updateBoxBounds(d.bounds);
     this.rebuilds = d.rebuilds;
     this.lastRebuildMs = d.lastRebuildMs;
     this.framesSeen++;

@@ -4,6 +4,7 @@
  * the runner (src/effects/runner.ts, and through it the effect's own module) and hands it the panel section and the
  * view; for any other scene it imports nothing and runs nothing.
  */
+import type { AppState } from '../../app/state';
 import type { SceneEffect } from '../../scenes/registry';
 import type { EffectRunner } from '../../effects/runner';
 import { el } from '../dom';
@@ -36,6 +37,7 @@ class MotionMode implements ModeController {
     const start = import('../../effects/runner').then(({ EffectRunner }) =>
       EffectRunner.start(effect, {
         sceneId: this.ctx.store.get().scene,
+        store: this.ctx.store,
         view: this.ctx.view,
         viewElement: this.ctx.view.renderer.domElement,
         slot,
@@ -58,6 +60,10 @@ class MotionMode implements ModeController {
     this.runner?.dispose();
     this.runner = null;
     this.section.querySelectorAll('.effect-slot').forEach((e) => e.remove());
+  }
+
+  stateChanged(s: Readonly<AppState>, prev: Readonly<AppState>): void {
+    this.runner?.stateChanged(s, prev);
   }
 
   /** Another mode takes the view: the motion stops (Play resumes it). */
