@@ -24,6 +24,13 @@ export interface BuildOptions {
   onProgress?: (fraction: number) => void;
   /** Optional step recorder (see BuildRecorder); absent in the fast path. */
   recorder?: BuildRecorder | null;
+  /**
+   * Teaching variant (the article's pitfall "degenerate centroid-coincident splits"), median strategy only, TS core
+   * only. Default true: a node whose centroids all coincide is split by triangle index (rule 6 of median.ts).
+   * false: such a node becomes one leaf of all its triangles, what a builder that partitions by centroid value
+   * ends with (every triangle falls on one side, so there is no split): the tree degenerates toward O(n).
+   */
+  coincidentFallback?: boolean;
 }
 
 /** A built tree in the flat format documented in format.ts. */

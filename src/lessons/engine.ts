@@ -22,6 +22,9 @@ export const STEP_DEFAULTS: Omit<ResolvedState, 'scene'> = {
   selected: -1,
 };
 
+/** Scenes in the plane y = 0, which the 2D 'boxes' panel draws from above. */
+export const FLAT_SCENES: readonly string[] = ['flat-2d', 'overlap-bars'];
+
 /** Clamps a step index into the lesson (NaN or junk -> 0). */
 export function clampStep(lesson: Lesson, n: number): number {
   if (!Number.isFinite(n)) return 0;
@@ -150,8 +153,8 @@ export function validateLesson(lesson: Lesson): string[] {
     for (const b of step.bars ?? []) if (!FACT_NAMES.includes(b)) out.push(`${where}: unknown bar fact "${b}"`);
     if (step.panel === 'bars' && !(step.bars && step.bars.length > 0)) out.push(`${where}: panel "bars" without bars`);
     if ((step.panel === 'slab' || step.toggles?.length) && !s.ray) out.push(`${where}: panel needs a ray`);
-    if (step.panel === 'boxes' && s.scene !== 'flat-2d')
-      out.push(`${where}: the boxes panel draws the flat-2d scene only`);
+    if (step.panel === 'boxes' && !FLAT_SCENES.includes(s.scene))
+      out.push(`${where}: the boxes panel draws the flat scenes only (${FLAT_SCENES.join(', ')})`);
     if (step.question && step.question.choices.length < 2) out.push(`${where}: a question needs two or more choices`);
     if (step.task && !(step.task.hintAfter > 0)) out.push(`${where}: task hintAfter must be > 0 seconds`);
     if (lesson.tour && !(step.seconds && step.seconds > 0)) out.push(`${where}: a tour step needs seconds`);

@@ -16,7 +16,22 @@ export type MeasureKind =
   /** Root split search timed three ways (naive O(n^2), sorted sweep, bins), and full builds timed with their SAH cost. */
   | 'builds'
   /** SAH vs median trace speed: the same rays through both trees, timed side by side. */
-  | 'speed';
+  | 'speed'
+  // Second half (measure-pitfalls.ts): the pitfalls failing then fixed, wide BVHs, the FAQ's extras.
+  /** Rays aimed exactly at shared edges: unpadded vs padded boxes, Moller-Trumbore vs watertight. */
+  | 'edges'
+  /** The median build without and with the fallback for coincident centroids. */
+  | 'fan'
+  /** Sibling overlap of the tree and the rays that descend both children. */
+  | 'overlap'
+  /** Stack depth rays need against the depth bound. */
+  | 'stack'
+  /** The mesh drifting apart under always-refit, against a rebuild and a threshold policy. */
+  | 'drift'
+  /** The tree collapsed to 4 and 8 children. */
+  | 'wide'
+  /** Leaf references per triangle, ns per box vs triangle test, a nearest-point query's tests. */
+  | 'faq';
 
 /** Every fact by name, with what it means (docs/lessons.md lists them from here). */
 export const FACT_DOCS = {
@@ -137,6 +152,79 @@ export const FACT_DOCS = {
   sahTestsPerRay: 'SAH tree: box + triangle tests per ray',
   medianTestsPerRay: 'median tree: box + triangle tests per ray',
   testsRatio: 'medianTestsPerRay / sahTestsPerRay',
+  // second half (measure-pitfalls.ts)
+  edgeRays: 'rays aimed exactly (f64) at points of shared edges (each must hit at t = 1)',
+  unpaddedLeaks: "of those, rays the article's unpadded slab test lets through (a miss or a hit behind the edge)",
+  paddedLeaks: 'rays the padded box test lets through',
+  unpaddedLeakPct: 'unpaddedLeaks as a percentage of edgeRays',
+  mollerLeaks: 'rays Moller-Trumbore lets through',
+  watertightLeaks: 'rays the watertight test lets through',
+  mollerLeakPct: 'mollerLeaks as a percentage of edgeRays',
+  rayUnpaddedHit: "1 when the step's ray hits with unpadded boxes",
+  rayMollerHit: "1 when the step's ray hits with Moller-Trumbore",
+  fanRays: 'seeded rays the fan figures average over',
+  noFallbackDepth: 'depth of the median tree without the coincident-centroid fallback',
+  fallbackDepth: 'depth with the fallback',
+  noFallbackNodes: 'nodes without the fallback',
+  fallbackNodes: 'nodes with the fallback',
+  noFallbackLargestLeaf: 'largest leaf without the fallback (triangles)',
+  fallbackLargestLeaf: 'largest leaf with the fallback',
+  noFallbackBoxTests: 'box tests per ray without the fallback',
+  fallbackBoxTests: 'box tests per ray with the fallback',
+  noFallbackTriTests: 'triangle tests per ray without the fallback',
+  fallbackTriTests: 'triangle tests per ray with the fallback',
+  noFallbackTests: 'box + triangle tests per ray without the fallback',
+  fallbackTests: 'box + triangle tests per ray with the fallback',
+  rootOverlapPct: "overlap of the root's two children, % of the root box (volume; area for a flat scene)",
+  overlappingNodes: 'inner nodes whose children overlap',
+  meanOverlapPct: 'mean sibling overlap over inner nodes, % of their parent box',
+  overlapRays: 'seeded rays the overlap figures average over',
+  bothPerRay: 'inner nodes per ray where the ray descended into both children',
+  rootBothPct: '% of rays that descended into both children of the root',
+  overlapBoxTests: 'box tests per ray over those rays',
+  stackRays: 'seeded rays traced for the stack figures',
+  stackMaxNeeded: 'the deepest the explicit stack got over those rays',
+  stackMeanNeeded: 'mean over rays of the deepest stack each needed',
+  recursionMaxCalls: 'the deepest a recursive traversal would nest (calls), over those rays',
+  stackBound: "the fixed stack size that always suffices: the tree's depth",
+  driftFrames: 'frames of the drift measured (60 a second)',
+  driftSeconds: 'seconds of drift measured',
+  driftQuality: 'SAH cost / SAH cost at the last build after always-refit',
+  driftBoxStart: 'box tests per ray before the drift',
+  driftBoxEnd: 'box tests per ray after the drift, refit only',
+  driftBoxRebuilt: 'box tests per ray after the drift, rebuilt',
+  driftRefitMs: 'median refit time per frame (ms)',
+  driftRebuildMs: 'one rebuild of the drifted mesh (ms)',
+  driftThreshold: 'quality ratio at which the threshold policy rebuilds',
+  driftRebuilds: 'rebuilds the threshold policy made over the drift',
+  driftFirstRebuildSecond: "second of the threshold policy's first rebuild",
+  wideRays: 'seeded rays the wide figures average over',
+  binaryLevels: 'depth of the binary tree (deepest leaf)',
+  binaryInner: 'inner nodes of the binary tree',
+  binaryBytes: "bytes of the binary tree's nodes",
+  binaryBoxTests: 'box tests per ray, binary',
+  binaryFetches: 'nodes fetched per ray, binary (inner nodes entered)',
+  wide4Levels: 'depth of the 4-wide tree',
+  wide4Nodes: 'nodes of the 4-wide tree',
+  wide4Bytes: 'bytes of the 4-wide tree (32 B per child slot)',
+  wide4Fill: '% of the 4-wide child slots in use',
+  wide4BoxTests: 'box tests per ray, 4-wide',
+  wide4Fetches: 'nodes fetched per ray, 4-wide',
+  wide8Levels: 'depth of the 8-wide tree',
+  wide8Nodes: 'nodes of the 8-wide tree',
+  wide8Bytes: 'bytes of the 8-wide tree',
+  wide8Fill: '% of the 8-wide child slots in use',
+  wide8BoxTests: 'box tests per ray, 8-wide',
+  wide8Fetches: 'nodes fetched per ray, 8-wide',
+  minLeafRefs: 'fewest leaves any triangle is referenced by',
+  maxLeafRefs: 'most leaves any triangle is referenced by',
+  nsPerBoxTest: 'measured ns per box (slab) test',
+  nsPerTriangleTest: 'measured ns per watertight triangle test',
+  triOverBoxCost: 'nsPerTriangleTest / nsPerBoxTest',
+  costSink: '1 when the timed tests found hits (keeps the timing loop honest)',
+  nearestPoints: 'seeded points queried for the nearest triangle',
+  nearestTriTests: 'triangles tested per nearest-point query',
+  nearestBoxTests: 'boxes tested per nearest-point query',
 } as const;
 
 export type FactName = keyof typeof FACT_DOCS;

@@ -1,15 +1,31 @@
 /** The lessons in order, and the tour. Add a lesson here after writing it in ./content (docs/lessons.md). */
 import { bruteForce } from './content/brute-force';
+import { checkYourself } from './content/check-yourself';
 import { medianSplit } from './content/median-split';
 import { numbers } from './content/numbers';
+import { pitfalls } from './content/pitfalls';
 import { pruning } from './content/pruning';
 import { sahLesson } from './content/sah';
 import { slabTest } from './content/slab-test';
 import { tour } from './content/tour';
 import { traversal } from './content/traversal';
+import { wideBvh } from './content/wide-bvh';
 import type { Lesson } from './types';
 
-export const LESSONS: readonly Lesson[] = [bruteForce, slabTest, pruning, medianSplit, sahLesson, traversal, numbers];
+export const LESSONS: readonly Lesson[] = [
+  // First half (#17).
+  bruteForce,
+  slabTest,
+  pruning,
+  medianSplit,
+  sahLesson,
+  traversal,
+  numbers,
+  // Second half (#23): pitfalls, wide BVHs, check yourself (lessons2a).
+  pitfalls,
+  wideBvh,
+  checkYourself,
+];
 export const TOUR: Lesson = tour;
 
 export function findLesson(id: string | null): Lesson | undefined {

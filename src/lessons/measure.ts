@@ -15,6 +15,18 @@ import type { Ray } from '../core/query/traverse';
 import type { Facts, MeasureKind } from './facts';
 import { slabIntervals, slabTrace } from './slab';
 import { bestSweepAxis, sahCurveBinned, sahCurveNaive, sahCurveSweep } from './sah';
+import {
+  costFacts,
+  driftFacts,
+  edgeFacts,
+  fanFacts,
+  nearestFacts,
+  overlapFacts,
+  referenceFacts,
+  SAMPLE_RAYS,
+  stackFacts,
+  wideFacts,
+} from './measure-pitfalls';
 import type { LessonRay } from './types';
 
 export interface FactsRequest {
@@ -461,5 +473,19 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
   if (m.has('sah')) sahFacts(cache, bvh, f);
   if (m.has('builds')) buildFacts(cache, f);
   if (m.has('speed')) speedFacts(cache, f);
+  // Second half (measure-pitfalls.ts).
+  const needSample = ['fan', 'overlap', 'stack', 'drift', 'wide', 'faq'].some((k) => m.has(k as MeasureKind));
+  const sample = needSample && bvh.nodeCount > 0 ? sampleRays(bvh, SAMPLE_RAYS, 5) : [];
+  if (m.has('edges')) edgeFacts(bvh, cache.mesh, ray, f);
+  if (m.has('fan')) fanFacts(cache.mesh, req.leafSize, sample, f);
+  if (m.has('overlap') && sample.length) overlapFacts(bvh, cache.mesh, sample, f);
+  if (m.has('stack') && sample.length) stackFacts(bvh, cache.mesh, sample, f);
+  if (m.has('drift') && sample.length) driftFacts(cache.mesh, req.leafSize, sample, f);
+  if (m.has('wide') && sample.length) wideFacts(bvh, cache.mesh, sample, f);
+  if (m.has('faq') && sample.length) {
+    referenceFacts(bvh, f);
+    costFacts(bvh, cache.mesh, sample, f);
+    nearestFacts(bvh, cache.mesh, sample, f);
+  }
   return f;
 }

@@ -264,6 +264,22 @@ export const SCENES: readonly SceneDescription[] = [
     '32 long thin triangles across the scene: their boxes are mostly empty and overlap, so rays must test many.',
     { strategy: 'sah-binned', bins: 16, maxLeafSize: 2 },
   ),
+  teaching(
+    'shared-edges',
+    'shared-edges',
+    'Shared edges on box edges',
+    '64 triangles of a corrugated sheet: every ridge is an edge shared by two triangles and lies exactly on both leaf boxes, where rounding decides whether a ray gets through.',
+    { strategy: 'sah-binned', bins: 16, maxLeafSize: 1 },
+    { direction: [0.3, 0.8, 1], up: [0, 1, 0] },
+  ),
+  teaching(
+    'overlap-bars',
+    'staggered-bars',
+    'Staggered bars (2D)',
+    '16 long bars staggered in one plane: a median split cuts across them and its two children overlap almost everywhere; the SAH splits between them.',
+    { strategy: 'median', maxLeafSize: 1 },
+    { direction: [0, 1, 0], up: [0, 0, -1] },
+  ),
   ...TESSELLATED_SHAPES.flatMap((shape) => TESSELLATED_PRESETS.map((n) => tessellatedScene(shape, n))),
 ];
 

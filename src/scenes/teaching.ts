@@ -1,14 +1,16 @@
 /**
  * Procedural teaching scenes: a few dozen primitives each, small enough that every box of the tree can be
  * read on screen, and each shaped to show one idea (the slab test in 2D, scattered objects, a cluster with an
- * outlier that drags a median split, triangles sharing one centroid, long slivers). All are seeded and
+ * outlier that drags a median split, triangles sharing one centroid, long slivers, edges shared exactly on box
+ * edges, staggered bars that make a median split's children overlap). All are seeded and
  * deterministic, and each fits inside its documented box TEACHING_BOUNDS (y = 0 exactly for the flat scene).
  * Pure TypeScript: no three.js, no DOM.
  */
 import type { Mesh } from '../core/types';
 import { between, seededRandom, type Random } from './random';
 
-export type TeachingKind = 'flat' | 'scattered' | 'cluster-outlier' | 'centroid-fan' | 'slivers';
+export type TeachingKind =
+  'flat' | 'scattered' | 'cluster-outlier' | 'centroid-fan' | 'slivers' | 'shared-edges' | 'staggered-bars';
 
 /** Every teaching scene lies inside this box: [minX, minY, minZ, maxX, maxY, maxZ]. */
 export const TEACHING_BOUNDS: readonly number[] = [-1, -1, -1, 1, 1, 1];
@@ -20,6 +22,8 @@ export const TEACHING_TRIANGLES: Readonly<Record<TeachingKind, number>> = {
   'cluster-outlier': 128,
   'centroid-fan': 32,
   slivers: 32,
+  'shared-edges': 64,
+  'staggered-bars': 16,
 };
 
 /** Accumulates vertices and triangles into growable plain arrays, then packs them into a Mesh. */
@@ -175,12 +179,74 @@ function slivers(rand: Random): Mesh {
   return w.toMesh();
 }
 
+/**
+ * A corrugated sheet: 8 x 4 quads, two triangles each (64), over a seeded irregular grid in x and z; the vertex
+ * columns alternate between y = 0 (valleys) and a seeded ridge height. Every ridge and valley is a straight edge
+ * along z shared by two triangles of neighbouring columns, and it lies exactly on an edge of each of their boxes
+ * (their max x or min x, and their max or min y): with leaves of one triangle, a ray aimed at a ridge meets each box
+ * exactly at its edge, where the slab test's rounding decides. The quads' diagonals are shared edges too (inside
+ * the box), where a triangle test that is not watertight can let a ray through.
+ */
+function sharedEdges(rand: Random): Mesh {
+  const w = new MeshWriter();
+  const cols = 8;
+  const rows = 4;
+  const xs: number[] = [];
+  for (let i = 0; i <= cols; i++)
+    xs.push(Math.fround(-0.9 + (1.8 * i) / cols + (i > 0 && i < cols ? between(rand, -0.05, 0.05) : 0)));
+  const zs: number[] = [];
+  for (let j = 0; j <= rows; j++)
+    zs.push(Math.fround(-0.6 + (1.2 * j) / rows + (j > 0 && j < rows ? between(rand, -0.05, 0.05) : 0)));
+  const ys = xs.map((_, i) => (i % 2 === 1 ? Math.fround(between(rand, 0.25, 0.35)) : 0));
+  const id: number[][] = [];
+  for (let i = 0; i <= cols; i++) {
+    id.push([]);
+    for (let j = 0; j <= rows; j++) id[i].push(w.vertex(xs[i], ys[i], zs[j]));
+  }
+  for (let i = 0; i < cols; i++)
+    for (let j = 0; j < rows; j++) {
+      // Alternate the diagonal so the shared diagonals run both ways.
+      if ((i + j) % 2 === 0) {
+        w.triangle(id[i][j], id[i][j + 1], id[i + 1][j + 1]);
+        w.triangle(id[i][j], id[i + 1][j + 1], id[i + 1][j]);
+      } else {
+        w.triangle(id[i][j], id[i][j + 1], id[i + 1][j]);
+        w.triangle(id[i + 1][j], id[i][j + 1], id[i + 1][j + 1]);
+      }
+    }
+  return w.toMesh();
+}
+
+/**
+ * 16 long thin bars lying along x in the plane y = 0, stacked in z (rows 0.03 apart) and staggered in x: their
+ * centres spread wider in x (about 0.9) than in z (0.45), so a median split picks x and cuts through the bars,
+ * giving two children that each span almost the whole scene (overlapping siblings); a split in z separates them
+ * cleanly, and the SAH finds it.
+ */
+function staggeredBars(rand: Random): Mesh {
+  const w = new MeshWriter();
+  const rows = 16;
+  for (let j = 0; j < rows; j++) {
+    const z = -0.225 + (0.45 * j) / (rows - 1);
+    const cx = between(rand, -0.45, 0.45);
+    const half = between(rand, 0.4, 0.5);
+    const width = between(rand, 0.012, 0.018);
+    const a = w.vertex(cx - half, 0, z - width / 2);
+    const b = w.vertex(cx + half, 0, z);
+    const c = w.vertex(cx - half, 0, z + width / 2);
+    w.triangle(a, c, b);
+  }
+  return w.toMesh();
+}
+
 const GENERATORS: Record<TeachingKind, (rand: Random) => Mesh> = {
   flat,
   scattered,
   'cluster-outlier': clusterOutlier,
   'centroid-fan': centroidFan,
   slivers,
+  'shared-edges': sharedEdges,
+  'staggered-bars': staggeredBars,
 };
 
 /** Generates a teaching scene; the same kind and seed always give the same mesh. */

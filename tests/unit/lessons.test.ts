@@ -80,7 +80,7 @@ describe('lesson data', () => {
     expect(q).toMatch(/boxTests\|weird/);
     expect(q).toMatch(/stray brace/);
     expect(q).toMatch(/unknown control "nope"/);
-    expect(q).toMatch(/flat-2d scene only/);
+    expect(q).toMatch(/flat scenes only/);
     const tooLong: Lesson = { ...TOUR, id: 'long', steps: TOUR.steps.map((s) => ({ ...s, seconds: 20 })) };
     expect(validateLesson(tooLong).join('\n')).toMatch(/over 60 s/);
   });

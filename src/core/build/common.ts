@@ -27,6 +27,7 @@ export interface ResolvedOptions {
   costTriangle: number;
   onProgress: ((fraction: number) => void) | null;
   recorder: BuildRecorder | null;
+  coincidentFallback: boolean;
 }
 
 /**
@@ -54,6 +55,9 @@ export function resolveOptions(options: BuildOptions | undefined): ResolvedOptio
   const costTriangle = o.costTriangle ?? 1;
   if (!(costTraversal >= 0 && costTraversal < Infinity)) throw new RangeError(`costTraversal must be finite and >= 0`);
   if (!(costTriangle > 0 && costTriangle < Infinity)) throw new RangeError(`costTriangle must be finite and > 0`);
+  const coincidentFallback = o.coincidentFallback ?? true;
+  if (!coincidentFallback && strategy !== 'median')
+    throw new RangeError(`coincidentFallback: false is a variant of the median builder only, not '${strategy}'`);
   return {
     strategy,
     bins,
@@ -62,6 +66,7 @@ export function resolveOptions(options: BuildOptions | undefined): ResolvedOptio
     costTriangle,
     onProgress: o.onProgress ?? null,
     recorder: o.recorder ?? null,
+    coincidentFallback,
   };
 }
 

@@ -106,6 +106,12 @@ export function buildMedian(mesh: Mesh, opts: ResolvedOptions, primData?: PrimDa
       axis = 2;
       best = ez;
     }
+    if (best === 0 && !opts.coincidentFallback) {
+      // The teaching variant without rule 6: no centroid separates these triangles, so they stay in one leaf.
+      st.makeLeaf(node, first, count);
+      if (rec !== null) rec.leafMade(node, first, count, depth);
+      continue;
+    }
     const half = count >> 1;
     const key = axis === 0 ? c0 : axis === 1 ? c1 : c2;
     selectNth(idx, key, c0, c1, c2, first, end - 1, first + half);

@@ -50,8 +50,42 @@ function boxExit(f32: Float32Array, base: number, limit: number): number {
   return tFar > limit ? limit : tFar;
 }
 
+/**
+ * The slab test exactly as the article prints it (hitAABB): (min - o) * invD per axis, swapped for a negative
+ * direction, a miss when tMax <= tMin. No padding of the box and no widening of the far distance: a box that hugs
+ * its triangle exactly can miss a ray that grazes it, where rounding puts the entry a hair after the exit. Entry
+ * distance, or Infinity on a miss. The `unpaddedBoxes` teaching variant; the real test is intersectRayAABB.
+ */
+export function textbookSlabTest(pr: PreparedRay, f32: Float32Array, base: number, tMax: number): number {
+  let tMin = pr.tMin;
+  slabO[0] = pr.ox;
+  slabO[1] = pr.oy;
+  slabO[2] = pr.oz;
+  slabInv[0] = pr.idx;
+  slabInv[1] = pr.idy;
+  slabInv[2] = pr.idz;
+  for (let a = 0; a < 3; a++) {
+    const inv = slabInv[a];
+    let t0 = (f32[base + a] - slabO[a]) * inv;
+    let t1 = (f32[base + 3 + a] - slabO[a]) * inv;
+    if (inv < 0) {
+      const s = t0;
+      t0 = t1;
+      t1 = s;
+    }
+    tMin = t0 > tMin ? t0 : tMin;
+    tMax = t1 < tMax ? t1 : tMax;
+    if (tMax <= tMin) return Infinity;
+  }
+  return tMin;
+}
+
+const slabO = new Float64Array(3);
+const slabInv = new Float64Array(3);
+let textbookBoxes = false;
+
 function testBox(rec: TraversalRecorder, f32: Float32Array, node: number, parent: number, limit: number): number {
-  const t = intersectRayAABB(pr, f32, node << 3, limit);
+  const t = textbookBoxes ? textbookSlabTest(pr, f32, node << 3, limit) : intersectRayAABB(pr, f32, node << 3, limit);
   if (t === Infinity) rec.boxTested(node, parent, false, NaN, NaN);
   else rec.boxTested(node, parent, true, t, boxExit(f32, node << 3, limit));
   return t;
@@ -80,6 +114,12 @@ export interface RecordedQueryOptions extends QueryOptions {
    * closest hit so far, and popped subtrees are always entered. Same answer, every box the ray pierces is tested.
    */
   noClosestHitPruning?: boolean;
+  /**
+   * Teaching variant (the article's pitfall 1, "forgetting to widen boxes for floating-point error"): boxes are
+   * tested with textbookSlabTest (no padding, no widened far distance, miss when tMax <= tMin). Can lose a hit
+   * that grazes a box; never reports a hit the real traversal would not.
+   */
+  unpaddedBoxes?: boolean;
 }
 
 /**
@@ -97,6 +137,7 @@ export function recordTraversal(
   const anyHit = options?.anyHit === true;
   const farFirst = options?.farFirst === true;
   const pruneByHit = options?.noClosestHitPruning !== true;
+  textbookBoxes = options?.unpaddedBoxes === true;
   hit.t = Infinity;
   hit.prim = -1;
   hit.u = 0;
