@@ -432,9 +432,37 @@ export class View2D {
       r.addEventListener('click', () => this.events.onPickNode(i));
       s.append(r);
     }
+    if ((f.rootOverlapPct ?? 0) > 0 && d0 <= 1 && d1 >= 1) this.drawRootOverlap(s, fr, tree);
     if (input.ray) this.drawRay(s, fr, input.ray, input.rayEditable);
     this.side.append(this.treeDiagram(tree, d1, input.highlight, tested));
     if (input.ray && input.rayEditable) this.side.append(this.rayForm(input.ray));
+  }
+
+  /** Shades where the root's two children overlap (seen from above), when the step measured the overlap. */
+  private drawRootOverlap(s: SVGSVGElement, fr: Frame2D, tree: NonNullable<Facts['tree']>): void {
+    const a = tree.left[0];
+    const b = tree.right[0];
+    if (a < 0 || b < 0) return;
+    const bd = tree.bounds;
+    const x0 = Math.max(bd[6 * a], bd[6 * b]);
+    const x1 = Math.min(bd[6 * a + 3], bd[6 * b + 3]);
+    const z0 = Math.max(bd[6 * a + 2], bd[6 * b + 2]);
+    const z1 = Math.min(bd[6 * a + 5], bd[6 * b + 5]);
+    if (!(x1 > x0 && z1 > z0)) return;
+    s.append(
+      svgEl('rect', {
+        x: Math.min(fr.x(x0), fr.x(x1)),
+        y: Math.min(fr.y(z0), fr.y(z1)),
+        width: Math.abs(fr.x(x1) - fr.x(x0)),
+        height: Math.abs(fr.y(z1) - fr.y(z0)),
+        fill: 'rgba(230, 73, 128, 0.22)',
+        stroke: 'rgb(230, 73, 128)',
+        'stroke-dasharray': '2 2',
+        class: 'overlap-box',
+        'data-testid': 'lesson-overlap',
+        'pointer-events': 'none',
+      }),
+    );
   }
 
   /** The tree down to `maxDepth`, nodes placed by in-order position: it grows as the lesson steps deeper. */
