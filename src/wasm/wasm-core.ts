@@ -472,7 +472,9 @@ export class WasmCore {
     const opts = resolveOptions(options);
     if (opts.recorder !== null) throw new Error('the WASM core does not record builds: use the TypeScript core');
     if (!opts.coincidentFallback)
-      throw new Error('the WASM core has no coincidentFallback: false variant (a teaching option): use the TypeScript core');
+      throw new Error(
+        'the WASM core has no coincidentFallback: false variant (a teaching option): use the TypeScript core',
+      );
     if (opts.strategy !== 'median' && opts.strategy !== 'sah-binned' && opts.strategy !== 'lbvh') {
       throw new Error(`the WASM core builds 'median', 'sah-binned' and 'lbvh' trees, not '${opts.strategy}'`);
     }

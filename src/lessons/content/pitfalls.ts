@@ -33,7 +33,7 @@ export const pitfalls: Lesson = {
       measure: ['edges'],
       narration: [
         'Each ridge of this sheet is an edge shared by two triangles, and it lies exactly on an edge of both their leaf boxes: with {leafSize} triangle per leaf, each box hugs its triangle with no room to spare.',
-        'The ray drawn is aimed exactly at a ridge: it must hit at t = 1.',
+        'The ray drawn is aimed exactly at a ridge: it must hit the sheet, at the ridge or before it.',
       ],
       question: {
         prompt:
