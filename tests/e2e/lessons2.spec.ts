@@ -1,0 +1,87 @@
+/**
+ * The second half's lessons end to end (Chromium, production build); every step's deep link is checked with the
+ * others in lessons.spec.ts. Here: the wide-BVH lesson walked by keyboard alone, its predictions answered by
+ * keyboard, the revealed depth checked against the app's own stats panel (the page's BVH worker, not the lessons
+ * worker that measured it); and the overlap of the median split's children shaded in the 2D picture.
+ */
+import { expect, test, type Page } from '@playwright/test';
+import { LESSONS } from '../../src/lessons/index';
+import { resolveStep } from '../../src/lessons/engine';
+
+async function stepShown(page: Page, lesson: string, step: number, scene: string): Promise<void> {
+  await expect(page.locator('body')).toHaveAttribute('data-lesson', lesson);
+  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', String(step));
+  await expect(page.getByTestId('lesson-panel')).toHaveAttribute('data-facts', 'ready', { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-scene', scene, { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+}
+
+/**
+ * From the lesson's "Leave" link (the last focusable element before the question), presses Tab until the focused
+ * element is the right choice of the question (at most `limit` presses).
+ */
+async function tabToRightChoice(page: Page, limit = 12): Promise<void> {
+  await page.getByTestId('lesson-leave').focus();
+  for (let i = 0; i < limit; i++) {
+    await page.keyboard.press('Tab');
+    const right = await page.evaluate(() => {
+      const a = document.activeElement as HTMLElement | null;
+      return !!a && /^lesson-choice-/.test(a.dataset.testid ?? '') && a.dataset.correct === 'true';
+    });
+    if (right) return;
+  }
+  throw new Error('no right choice reached by Tab');
+}
+
+test('the wide-BVH lesson walked by keyboard alone, predictions answered by keyboard', async ({ page }) => {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  const lesson = LESSONS.find((l) => l.id === 'wide-bvh')!;
+  await page.goto(`./?lesson=${lesson.id}&step=0`);
+  await stepShown(page, lesson.id, 0, 'bunny');
+  const narration = page.getByTestId('lesson-narration');
+  for (let n = 0; n < lesson.steps.length; n++) {
+    if (n > 0) {
+      await page.locator('body').click({ position: { x: 2, y: 2 } }); // the page itself, not a control
+      await page.keyboard.press('n');
+      await stepShown(page, lesson.id, n, resolveStep(lesson, n).scene);
+    }
+    await expect(page.getByTestId('lesson-step-title')).toContainText(lesson.steps[n].title);
+    expect(await narration.textContent()).not.toMatch(/[{}]|NaN|undefined/);
+    if (lesson.steps[n].question) {
+      await tabToRightChoice(page);
+      await page.keyboard.press('Enter');
+      const reveal = page.getByTestId('lesson-reveal');
+      await expect(reveal).toHaveAttribute('data-verdict', 'right');
+      if (n === 0) {
+        // The binary depth the lesson measured is the depth the page's own worker reports for its tree.
+        const depth = (await page.getByTestId('stat-maxDepth').textContent())!.trim();
+        expect(depth).toMatch(/^\d+$/);
+        await expect(reveal).toContainText(`against ${depth}.`);
+      }
+    }
+    // The bars picture is drawn (after the answer when it was held back).
+    const drawn = Number(await page.getByTestId('lesson-2d').getAttribute('data-drawn'));
+    expect(drawn, `step ${n}: 2D picture`).toBeGreaterThan(3);
+  }
+  // Back by P.
+  await page.locator('body').click({ position: { x: 2, y: 2 } });
+  await page.keyboard.press('p');
+  await stepShown(page, lesson.id, lesson.steps.length - 2, 'bunny');
+  expect(errors).toEqual([]);
+});
+
+test("the overlap of the median split's children is shaded; the SAH split has none", async ({ page }) => {
+  const lesson = LESSONS.find((l) => l.id === 'pitfalls')!;
+  const failing = lesson.steps.findIndex((s) => s.title === 'Overlapping siblings');
+  await page.goto(`./?lesson=pitfalls&step=${failing}`);
+  await stepShown(page, 'pitfalls', failing, 'overlap-bars');
+  await expect(page.getByTestId('lesson-overlap')).toHaveCount(1);
+  await page.getByTestId('lesson-next').click();
+  await stepShown(page, 'pitfalls', failing + 1, 'overlap-bars');
+  await expect(page.getByTestId('lesson-narration')).toContainText('share 0.0% of it');
+  await expect(page.getByTestId('lesson-overlap')).toHaveCount(0);
+});
