@@ -10,6 +10,7 @@ import {
   PRESETS,
   runComparison,
   sahOverMedian,
+  sameLeafTrees,
   toCsv,
   type EngineName,
   type Knob,
@@ -61,13 +62,13 @@ const f = (x: number | null, d = 1): string => (x === null || !Number.isFinite(x
 /** The result as a markdown table (what docs/ and the terminal show). */
 export function comparisonTable(r: MeasureResult): string {
   const lines = [
-    '| configuration | knobs | build ms cold | build ms warm (min-max) | SAH cost | nodes | bytes | box/ray | tri/ray | Mrays/s camera | Mrays/s incoherent | leaks/M | false hits/M | answers |',
-    '|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|',
+    '| configuration | knobs | build ms cold | build ms warm (min-max, n) | SAH cost | nodes | bytes | largest leaf | box/ray | tri/ray | Mrays/s camera | Mrays/s incoherent | leaks/M | false hits/M | answers |',
+    '|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|',
   ];
   for (const x of r.rows)
     lines.push(
-      `| ${x.label} | ${x.knobs.join(' ')} | ${f(x.buildMsCold, 2)} | ${f(x.buildMsWarm, 2)} (${f(x.buildMs.min, 2)}-${f(x.buildMs.max, 2)}) | ` +
-        `${f(x.sahCost, 2)} | ${x.nodes} | ${x.bytes} | ${f(x.boxTestsPerRay)} | ${f(x.triangleTestsPerRay)} | ` +
+      `| ${x.label} | ${x.knobs.join(' ')} | ${f(x.buildMsCold, 2)} | ${f(x.buildMsWarm, 2)} (${f(x.buildMs.min, 2)}-${f(x.buildMs.max, 2)}, ${x.buildMs.repeats}) | ` +
+        `${f(x.sahCost, 2)} | ${x.nodes} | ${x.bytes} | ${x.largestLeaf ?? '-'} | ${f(x.boxTestsPerRay)} | ${f(x.triangleTestsPerRay)} | ` +
         `${f(x.mraysCamera, 2)} | ${f(x.mraysIncoherent, 2)} | ${f(x.leaksPerMillion, 0)} | ${f(x.falseHitsPerMillion, 0)} | ` +
         `${x.answersMatch === null ? '' : x.answersMatch ? 'identical' : `${x.mismatches} differ`}${x.note ? ` ${x.note}` : ''} |`,
     );
@@ -77,6 +78,13 @@ export function comparisonTable(r: MeasureResult): string {
       '',
       `SAH (${claim.sah.label}) over median: ${claim.incoherent.toFixed(2)}x incoherent Mrays/s, ${claim.camera.toFixed(2)}x camera Mrays/s, ` +
         `${claim.boxTests.toFixed(2)}x fewer box tests per ray (the article says 1.5-2x).`,
+    );
+  for (const g of sameLeafTrees(r.rows))
+    lines.push(
+      '',
+      `Leaf sizes ${g.leafSizes.join(', ')} built the same tree (${g.rows[0].nodes} nodes): the largest leaf holds ` +
+        `${g.largestLeaf ?? '?'} triangles; the builder makes a leaf only where it costs less than the best split, ` +
+        'so a larger limit is never reached.',
     );
   return lines.join('\n');
 }

@@ -30,6 +30,8 @@ export interface EngineMetrics {
   meanLeafDepth: number;
   sahCost: number;
   bytes: number;
+  /** leafSizeHistogram[k] = number of leaves holding k triangles. */
+  leafSizeHistogram: number[];
 }
 
 /** A built tree, opaque to the CLI; an engine may keep the mesh, WASM memory handles, etc. in it. */

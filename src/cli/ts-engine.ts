@@ -42,6 +42,7 @@ export function createTsEngine(): Engine & { refit(tree: EngineTree): RefitResul
         meanLeafDepth: m.meanLeafDepth,
         sahCost: m.sahCost,
         bytes: m.bytes,
+        leafSizeHistogram: m.leafSizeHistogram,
       };
     },
     traceClosest(tree, rays, outT, outPrim, options: TraceOptions): number {

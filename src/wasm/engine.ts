@@ -172,6 +172,7 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
         meanLeafDepth: m.meanLeafDepth,
         sahCost: m.sahCost,
         bytes: m.bytes,
+        leafSizeHistogram: m.leafSizeHistogram,
       };
     },
     traceClosest(tree, rays, outT, outPrim, traceOptions: TraceOptions): number {

@@ -90,6 +90,9 @@ export async function runCompareJob(
         rayCounts: r.rayCounts,
         repeats: options.repeats,
         traceRepeats: options.traceRepeats,
+        minRepeats: Math.min(options.minRepeats ?? options.repeats, options.repeats),
+        minTraceRepeats: Math.min(options.minTraceRepeats ?? options.traceRepeats, options.traceRepeats),
+        budgetMs: Number.isFinite(r.budgetMs) ? r.budgetMs : null,
         deformAmplitude: options.deformAmplitude,
       },
     });

@@ -89,8 +89,13 @@ export interface CompareSummary {
   preset: Preset;
   elapsedMs: number;
   rayCounts: { camera: number; incoherent: number; leak: number; miss: number };
+  /** Warm builds and trace passes per configuration: at least min*, at most the other, within budgetMs. */
   repeats: number;
   traceRepeats: number;
+  minRepeats: number;
+  minTraceRepeats: number;
+  /** The run's time budget in ms (null: none, every configuration made the maximum). */
+  budgetMs: number | null;
   deformAmplitude: number;
 }
 

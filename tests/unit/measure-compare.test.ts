@@ -18,6 +18,7 @@ import {
   PRESETS,
   presetOptions,
   runComparison,
+  sameLeafTrees,
   toCsv,
   weldMesh,
   EXPORT_FIELDS,
@@ -195,6 +196,64 @@ describe('comparison measurement', () => {
     expect(c.filter((x) => x.knobs.includes('triangle')).map((x) => x.triangle)).toEqual(['watertight', 'moller']);
     expect(c.filter((x) => x.knobs.includes('engine')).map((x) => x.engine)).toEqual(['ts']);
     expect(c.filter((x) => x.knobs.includes('refit')).map((x) => x.kind)).toEqual(['refit', 'rebuild']);
+  });
+
+  it('fits the repeats to the time budget: the minimum counts with no time left, the maximum with time to spare', async () => {
+    // A clock that ticks 1 ms per reading, so every build and pass "takes" a few ms whatever the machine does.
+    let clock = 0;
+    const counts = async (budgetMs: number | undefined) => {
+      const o = smallOptions({
+        knobs: ['strategy', 'refit'],
+        binCounts: [8],
+        minRepeats: 2,
+        repeats: 5,
+        minTraceRepeats: 3,
+        traceRepeats: 6,
+        budgetMs,
+        budgetMsPerTriangle: budgetMs === undefined ? undefined : 0,
+      });
+      const r = await runComparison(mesh, o, { ...host('ts'), now: () => clock++ });
+      return {
+        budget: r.budgetMs,
+        builds: [...new Set(r.rows.map((x) => x.buildMs.repeats))],
+        traces: [...new Set(r.rows.map((x) => [x.traceMsCamera.repeats, x.traceMsIncoherent.repeats].join('/')))],
+      };
+    };
+    expect(await counts(0)).toEqual({ budget: 0, builds: [2], traces: ['3/3'] });
+    expect(await counts(undefined)).toEqual({ budget: Infinity, builds: [5], traces: ['6/6'] });
+  });
+
+  it('says which leaf sizes built the same tree, with the largest leaf a tree walk finds', async () => {
+    const { loadMeshArg } = await import('../../src/cli/load');
+    const bunny = await loadMeshArg('bunny');
+    const r = await measureInNode(bunny, {
+      engine: 'wasm',
+      preset: 'quick',
+      overrides: { knobs: ['leaf'], incoherentRays: 128, repeats: 1, traceRepeats: 1, leafSizes: [2, 4, 8, 16] },
+    });
+    // Oracle: the TS core's trees, walked node by node (leaf = a node whose count word is not 0).
+    const walk = (leaf: number) => {
+      const bvh = buildBVH(bunny, { strategy: 'sah-binned', bins: 16, maxLeafSize: leaf });
+      let largest = 0;
+      let leaves = 0;
+      for (let i = 0; i < bvh.nodeCount; i++) {
+        const count = bvh.u32[8 * i + 7] >>> 2;
+        if (count > 0) leaves++;
+        largest = Math.max(largest, count);
+      }
+      return { nodes: bvh.nodeCount, largest, mean: bunny.indices!.length / 3 / leaves };
+    };
+    for (const row of r.rows) {
+      const w = walk(row.leafSize);
+      expect([row.nodes, row.largestLeaf], row.label).toEqual([w.nodes, w.largest]);
+      expect(row.meanLeafSize!, row.label).toBeCloseTo(w.mean, 12);
+    }
+    const same = [4, 8, 16].map(walk);
+    const expected = same.every((w) => w.nodes === same[0].nodes) ? [4, 8, 16] : [];
+    const groups = sameLeafTrees(r.rows);
+    expect(groups.map((g) => g.leafSizes)).toEqual(expected.length ? [expected] : []);
+    if (groups.length) expect(groups[0].largestLeaf).toBe(walk(16).largest);
+    expect(walk(16).largest).toBeLessThan(16);
   });
 
   it('exports CSV with the issue fields first, one line per row', async () => {

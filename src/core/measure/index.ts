@@ -12,5 +12,5 @@ export * from './types';
 export * from './plan';
 export * from './rays';
 export { runComparison, timingOf, type MeasureResult } from './run';
-export { sahOverMedian } from './claim';
+export { sahOverMedian, sameLeafTrees } from './claim';
 export { toCsv, EXPORT_FIELDS } from './export';

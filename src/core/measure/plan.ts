@@ -21,8 +21,12 @@ export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWi
     cameraWidth: 96,
     cameraHeight: 72,
     leakRays: 10000,
-    repeats: 4,
-    traceRepeats: 4,
+    minRepeats: 2,
+    repeats: 6,
+    minTraceRepeats: 3,
+    traceRepeats: 7,
+    budgetMs: 4000,
+    budgetMsPerTriangle: 0.1,
     deformAmplitude: 0.02,
     seed: 7,
     knobs: [...ALL_KNOBS],
@@ -34,8 +38,12 @@ export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWi
     cameraWidth: 64,
     cameraHeight: 48,
     leakRays: 5000,
+    minRepeats: 1,
     repeats: 2,
+    minTraceRepeats: 2,
     traceRepeats: 3,
+    budgetMs: 2000,
+    budgetMsPerTriangle: 0.03,
     deformAmplitude: 0.02,
     seed: 7,
     knobs: [...ALL_KNOBS],
@@ -45,9 +53,19 @@ export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWi
 };
 
 export const PRESET_NOTE: Record<Preset, string> = {
-  default: 'default: 8,192 incoherent and 96 x 72 camera rays, 10,000 edge rays, 4 repeats',
-  quick: 'quick: half the rays, 2 build and 3 trace repeats: less precise (wider spread), for big meshes',
+  default:
+    'default: 8,192 incoherent and 96 x 72 camera rays, 10,000 edge rays; per configuration a cold build, 2 to 6 warm ' +
+    'builds and 3 to 7 trace passes, as many as a time budget of 4 s + 0.1 ms per triangle allows (the counts are shown)',
+  quick:
+    'quick: less precise (wider spread, fewer rays): 4,096 incoherent and 64 x 48 camera rays, 5,000 edge rays, ' +
+    '1 to 2 warm builds and 2 to 3 trace passes per configuration; for big meshes',
 };
+
+/** The time budget of a run of these options on a mesh of `triangles` triangles (Infinity: none). */
+export function budgetOf(options: Pick<MeasureOptions, 'budgetMs' | 'budgetMsPerTriangle'>, triangles: number): number {
+  if (options.budgetMs === undefined && options.budgetMsPerTriangle === undefined) return Infinity;
+  return (options.budgetMs ?? 0) + (options.budgetMsPerTriangle ?? 0) * triangles;
+}
 
 /** Options of a preset with the given camera. */
 export function presetOptions(

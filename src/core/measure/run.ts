@@ -14,7 +14,7 @@ import { surfaceAimedRays } from '../testing/scenes';
 import { randomRays } from '../testing/scenes';
 import type { HeatmapRequest } from '../heatmap';
 import type { BuildOptions, Mesh } from '../types';
-import { planConfigs } from './plan';
+import { budgetOf, planConfigs } from './plan';
 import { edgeMissRays, cameraRays, deformPositions, weldMesh } from './rays';
 import {
   MeasureCancelled,
@@ -44,6 +44,8 @@ export interface MeasureResult {
   otherEngine: EngineName | null;
   options: MeasureOptions;
   elapsedMs: number;
+  /** The time budget the repeats were fitted to (Infinity: none, every configuration made the maxima). */
+  budgetMs: number;
   rayCounts: { camera: number; incoherent: number; leak: number; miss: number };
 }
 
@@ -56,6 +58,13 @@ export function timingOf(values: number[]): Timing {
     max: s[s.length - 1] ?? NaN,
     repeats: s.length,
   };
+}
+
+/** Triangle references held by the leaves of a leaf-size histogram. */
+function leafTriangles(hist: number[]): number {
+  let n = 0;
+  for (let k = 0; k < hist.length; k++) n += k * hist[k];
+  return n;
 }
 
 function buildOptionsOf(c: MeasureConfig): BuildOptions {
@@ -107,6 +116,9 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   if (other) engines.set(otherName, other);
   const configs = planConfigs(host.engine, other ? otherName : null, options);
   const triangles = mesh.indices ? mesh.indices.length / 3 : mesh.positions.length / 9;
+  const budget = budgetOf(options, triangles);
+  const minRepeats = Math.min(options.minRepeats ?? options.repeats, options.repeats);
+  const minTraceRepeats = Math.min(options.minTraceRepeats ?? options.traceRepeats, options.traceRepeats);
 
   // Ray sets, made once for every configuration.
   const camera = cameraRays(options.camera);
@@ -130,6 +142,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   let done = 0;
   let current = '';
   const step = (n = 1): void => {
+    if (n <= 0) return;
     done += n;
     const elapsedMs = now() - t0;
     const fraction = Math.min(1, done / total);
@@ -173,6 +186,10 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
     for (let ci = 0; ci < configs.length; ci++) {
       const c = configs[ci];
       current = c.label;
+      // This configuration's share of what is left of the budget: past the minimum counts it repeats within it.
+      const configStart = now();
+      const share = Math.max(0, budget - (configStart - t0)) / (configs.length - ci);
+      const spent = (): number => now() - configStart;
       const engine = engines.get(c.engine)!;
       const opts = buildOptionsOf(c);
       let tree: MeasureTree;
@@ -199,12 +216,14 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           if (!engine.refit) throw new Error(`the ${engine.name} engine cannot refit`);
           const times: number[] = [];
           for (let r = 0; r <= options.repeats; r++) {
+            if (r > minRepeats && spent() + times[times.length - 1] > share / 2) break;
             await checkpoint();
             const ta = now();
             refitSah = engine.refit(tree).sahCost;
             times.push(now() - ta);
             step();
           }
+          step(options.repeats + 1 - times.length);
           cold = times[0];
           buildMs = timingOf(times.slice(1));
         } else {
@@ -219,6 +238,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           const times: number[] = [];
           tree = first;
           for (let r = 0; r < options.repeats; r++) {
+            if (r >= minRepeats && spent() + (times[times.length - 1] ?? cold) > share / 2) break;
             await checkpoint();
             ta = now();
             const t = engine.build(buildMesh, opts);
@@ -227,6 +247,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
             tree = t;
             step();
           }
+          step(options.repeats - times.length);
           if (options.repeats === 0) {
             tree = engine.build(buildMesh, opts);
             times.push(cold);
@@ -279,11 +300,13 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
       const camTimes: number[] = [];
       const incTimes: number[] = [];
       for (let r = 0; r < options.traceRepeats; r++) {
+        if (r >= minTraceRepeats && spent() + camTimes[r - 1] + incTimes[r - 1] > share) break;
         camTimes.push(await timedTrace(engine, tree, camera, c.triangle));
         step();
         incTimes.push(await timedTrace(engine, tree, incoherent, c.triangle));
         step();
       }
+      step(2 * (options.traceRepeats - camTimes.length));
       let leaksPerMillion: number | null = null;
       let falseHitsPerMillion: number | null = null;
       let leakExample: PlainRay | null = null;
@@ -336,6 +359,8 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
         leaves: m.leaves,
         maxDepth: m.maxDepth,
         bytes: m.bytes,
+        largestLeaf: m.leafSizeHistogram ? m.leafSizeHistogram.length - 1 : null,
+        meanLeafSize: m.leafSizeHistogram && m.leaves > 0 ? leafTriangles(m.leafSizeHistogram) / m.leaves : null,
         boxTestsPerRay: ni > 0 ? ic.boxTests / ni : 0,
         triangleTestsPerRay: ni > 0 ? ic.triangleTests / ni : 0,
         boxTestsPerRayCamera: nc > 0 ? cc.boxTests / nc : 0,
@@ -374,6 +399,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
     otherEngine: other ? otherName : null,
     options,
     elapsedMs: now() - t0,
+    budgetMs: budget,
     rayCounts: {
       camera: camera.length / 6,
       incoherent: incoherent.length / 6,

@@ -28,7 +28,15 @@ export interface MeasureCounters {
 export interface MeasureEngine {
   readonly name: EngineName;
   build(mesh: Mesh, options: BuildOptions): MeasureTree;
-  metrics(tree: MeasureTree): { nodes: number; leaves: number; maxDepth: number; sahCost: number; bytes: number };
+  metrics(tree: MeasureTree): {
+    nodes: number;
+    leaves: number;
+    maxDepth: number;
+    sahCost: number;
+    bytes: number;
+    /** leafSizeHistogram[k] = number of leaves holding k triangles (optional: an engine may not report it). */
+    leafSizeHistogram?: number[];
+  };
   /** 6 f64 per ray (f64 t out), tMin 0, tMax Infinity; counters (when given) are ADDED to. Returns the hit count. */
   traceClosest(
     tree: MeasureTree,
@@ -105,6 +113,9 @@ export interface MeasureRow {
   leaves: number;
   maxDepth: number;
   bytes: number;
+  /** Triangles in the largest leaf, and the mean per leaf (null when the engine does not report leaf sizes). */
+  largestLeaf: number | null;
+  meanLeafSize: number | null;
   /** Incoherent rays. */
   boxTestsPerRay: number;
   triangleTestsPerRay: number;
@@ -149,9 +160,24 @@ export interface MeasureOptions {
   camera: HeatmapRequest;
   /** Rays aimed at shared edges/vertices (should hit), and just across edges (should miss that triangle). */
   leakRays: number;
-  /** Warm build repeats (after the cold one) and timed trace passes. */
+  /** Warm build repeats (after the cold one) and timed trace passes: at most these many ... */
   repeats: number;
   traceRepeats: number;
+  /**
+   * ... and at least these many (default: the maxima, a fixed count). Between the two, a configuration repeats
+   * while its share of the time budget lasts (see budgetMs).
+   */
+  minRepeats?: number;
+  minTraceRepeats?: number;
+  /**
+   * Time budget of the run: budgetMs + budgetMsPerTriangle x triangles (default: none, always the maxima). Each
+   * configuration's share is what is left of it over the configurations left; past the minimum, another warm build
+   * is made while the configuration's time plus one more build stays within half its share, another trace pass while
+   * it stays within the share. The counts made are reported with each timing (Timing.repeats), so a run on a busy
+   * machine shows fewer repeats, not a narrower spread.
+   */
+  budgetMs?: number;
+  budgetMsPerTriangle?: number;
   /** Deformation for refit vs rebuild: amplitude as a fraction of the bounding-box diagonal. */
   deformAmplitude: number;
   seed: number;

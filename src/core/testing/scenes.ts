@@ -460,27 +460,50 @@ export function surfaceAimedRays(
     p = mesh.positions;
   const nv = p.length / 3,
     nt = ix.length / 3;
-  // Edge -> first triangle, second triangle, use count.
-  const edgeTri = new Map<number, number>();
-  const edgeUse = new Map<number, number>();
-  const edgeOther = new Map<number, number>();
+  // Edges (min vertex, max vertex) in first-use order, with their first two triangles and use count: an
+  // open-addressing hash over the vertex pair in typed arrays (Maps of 3 x triangles entries took a second on 200k
+  // triangles, most of a comparison's setup).
+  const ne = ix.length;
+  let size = 1;
+  while (size < 2 * ne) size <<= 1;
+  const slot = new Int32Array(size).fill(-1);
+  const edgeA = new Uint32Array(ne),
+    edgeB = new Uint32Array(ne),
+    edgeTri = new Int32Array(ne),
+    edgeOther = new Int32Array(ne),
+    edgeUse = new Uint32Array(ne);
+  let edges = 0;
   for (let f = 0; f < nt; f++)
     for (let k = 0; k < 3; k++) {
-      const a = ix[3 * f + k],
-        b = ix[3 * f + ((k + 1) % 3)];
-      const key = Math.min(a, b) * nv + Math.max(a, b);
-      const u = edgeUse.get(key) ?? 0;
-      edgeUse.set(key, u + 1);
-      if (u === 0) edgeTri.set(key, f);
-      else if (u === 1) edgeOther.set(key, f);
+      const u = ix[3 * f + k],
+        w = ix[3 * f + ((k + 1) % 3)];
+      const lo = u < w ? u : w,
+        hi = u < w ? w : u;
+      let h = (Math.imul(lo, 0x9e3779b1) ^ Math.imul(hi, 0x85ebca77)) >>> 0;
+      let e: number;
+      for (;;) {
+        e = slot[h & (size - 1)];
+        if (e < 0) {
+          e = edges++;
+          slot[h & (size - 1)] = e;
+          edgeA[e] = lo;
+          edgeB[e] = hi;
+          break;
+        }
+        if (edgeA[e] === lo && edgeB[e] === hi) break;
+        h++;
+      }
+      const used = edgeUse[e]++;
+      if (used === 0) edgeTri[e] = f;
+      else if (used === 1) edgeOther[e] = f;
     }
   const interiorEdges: number[] = [];
   const boundaryVertex = new Uint8Array(nv);
-  for (const [key, u] of edgeUse) {
-    if (u === 2) interiorEdges.push(key);
+  for (let e = 0; e < edges; e++) {
+    if (edgeUse[e] === 2) interiorEdges.push(e);
     else {
-      boundaryVertex[Math.floor(key / nv)] = 1;
-      boundaryVertex[key % nv] = 1;
+      boundaryVertex[edgeA[e]] = 1;
+      boundaryVertex[edgeB[e]] = 1;
     }
   }
   // Vertex star in CSR form.
@@ -515,6 +538,7 @@ export function surfaceAimedRays(
   for (let attempt = 0; rays.length < count && attempt < count * 20; attempt++) {
     const vertexRay = canVertex && (!canEdge || rng() < vertexFraction);
     let tx: number, ty: number, tz: number, a: number, bb: number;
+    let edge = -1;
     if (vertexRay) {
       a = interiorVertices[Math.floor(rng() * interiorVertices.length)];
       bb = -1;
@@ -522,9 +546,9 @@ export function surfaceAimedRays(
       ty = p[3 * a + 1];
       tz = p[3 * a + 2];
     } else {
-      const key = interiorEdges[Math.floor(rng() * interiorEdges.length)];
-      a = Math.floor(key / nv);
-      bb = key % nv;
+      edge = interiorEdges[Math.floor(rng() * interiorEdges.length)];
+      a = edgeA[edge];
+      bb = edgeB[edge];
       const f = rng() < 0.5 ? 0.5 : rng();
       tx = p[3 * a] + f * (p[3 * bb] - p[3 * a]);
       ty = p[3 * a + 1] + f * (p[3 * bb + 1] - p[3 * a + 1]);
@@ -548,9 +572,8 @@ export function surfaceAimedRays(
     };
     if (vertexRay) for (let k = starStart[a]; k < starStart[a + 1] && crossing; k++) check(star[k]);
     else {
-      const key = Math.min(a, bb) * nv + Math.max(a, bb);
-      check(edgeTri.get(key)!);
-      if (crossing) check(edgeOther.get(key)!);
+      check(edgeTri[edge]);
+      if (crossing) check(edgeOther[edge]);
     }
     if (!crossing) continue;
     rays.push({ ox, oy, oz, dx, dy, dz, tMin: 0, tMax: Infinity, kind: vertexRay ? 'vertex' : 'edge', a, b: bb });

@@ -8,7 +8,7 @@
  */
 import './compare.css';
 import type { HeatmapRequest } from '../../core/heatmap';
-import { sahOverMedian } from '../../core/measure/claim';
+import { sahOverMedian, sameLeafTrees } from '../../core/measure/claim';
 import { PRESET_NOTE, PRESETS } from '../../core/measure/plan';
 import type { MeasureProgress, MeasureRow, Preset } from '../../core/measure/types';
 import type { CompareListener, CompareStop } from '../../worker/client';
@@ -31,6 +31,8 @@ export interface CompareHost {
   showLeak(row: MeasureRow): void;
 }
 
+const range = (lo: number, hi: number): string => (lo === hi ? String(hi) : `${lo} to ${hi}`);
+
 /** Meshes from this size get the quick preset proposed first (the default one takes about a minute there). */
 const QUICK_FROM_TRIANGLES = 400_000;
 
@@ -46,6 +48,7 @@ export class CompareMode {
   private readonly eta: HTMLElement;
   private readonly status: HTMLElement;
   private readonly claim: HTMLElement;
+  private readonly leafNote: HTMLElement;
   private readonly hoverLine: HTMLElement;
   private readonly tableBody: HTMLTableSectionElement;
   private readonly charts: HTMLElement;
@@ -115,6 +118,7 @@ export class CompareMode {
     const progressLine = el('div', { class: 'compare-progress' });
     progressLine.append(this.progress, this.eta);
     this.claim = el('p', { class: 'compare-claim', 'data-testid': 'compare-claim' });
+    this.leafNote = el('p', { class: 'compare-note', 'data-testid': 'compare-leaf-note' });
 
     this.charts = el('div', { class: 'compare-charts' });
     const axes = el('div', { class: 'compare-axes' });
@@ -169,7 +173,7 @@ export class CompareMode {
     const t = rowsTable(this.actions);
     this.tableBody = t.body;
     const tableWrap = el('div', { class: 'compare-table-wrap' });
-    tableWrap.append(t.root);
+    tableWrap.append(t.root, this.leafNote);
     this.root.append(
       intro,
       controls,
@@ -207,6 +211,7 @@ export class CompareMode {
     this.progress.value = 0;
     this.eta.textContent = '';
     this.claim.textContent = '';
+    this.leafNote.textContent = '';
     this.status.textContent = '';
     this.hoverLine.textContent = '';
     delete this.root.dataset.state;
@@ -258,6 +263,7 @@ export class CompareMode {
         this.rows.push(row);
         this.tableBody.append(rowLine(row, this.actions));
         this.showClaim();
+        this.showLeafNote();
         this.scheduleCharts(250);
       },
     };
@@ -279,7 +285,9 @@ export class CompareMode {
         `Measured ${this.rows.length} configurations in ${(s.elapsedMs / 1000).toFixed(1)} s on the ${s.engine.toUpperCase()} engine` +
         `${s.otherEngine ? ` (and ${s.otherEngine.toUpperCase()} for the engine knob)` : ''}: ${s.rayCounts.camera.toLocaleString('en-US')} camera and ` +
         `${s.rayCounts.incoherent.toLocaleString('en-US')} incoherent rays, ${s.rayCounts.leak.toLocaleString('en-US')} edge/vertex and ` +
-        `${s.rayCounts.miss.toLocaleString('en-US')} across-edge rays, ${s.repeats} repeats.`;
+        `${s.rayCounts.miss.toLocaleString('en-US')} across-edge rays; per configuration a cold build, ` +
+        `${range(s.minRepeats, s.repeats)} warm builds and ${range(s.minTraceRepeats, s.traceRepeats)} trace passes` +
+        `${s.budgetMs !== null ? ` (as many as a ${(s.budgetMs / 1000).toFixed(1)} s budget allowed: the counts are in the table)` : ''}.`;
       this.root.dataset.state = 'done';
     } catch (err) {
       if (id !== this.runId) return;
@@ -322,6 +330,35 @@ export class CompareMode {
       `${c.incoherent.toFixed(2)}× the incoherent rays per second of ${c.median.label} and ${c.camera.toFixed(2)}× ` +
       `the camera rays (${c.boxTests.toFixed(2)}× fewer box tests per ray): ${verdict} the claimed range on this mesh.`;
     this.claim.dataset.ratio = c.incoherent.toFixed(4);
+  }
+
+  /**
+   * Leaf-size rows that built the same tree: said next to them, with the largest leaf measured, since a limit that
+   * changes nothing looks like a bug otherwise.
+   */
+  private showLeafNote(): void {
+    const groups = sameLeafTrees(this.rows);
+    for (const tr of this.tableBody.rows) delete tr.dataset.sameTree;
+    this.leafNote.textContent = groups
+      .map((g) => {
+        const [first] = g.rows;
+        for (const r of g.rows.slice(1)) {
+          const tr = [...this.tableBody.rows].find((x) => x.dataset.id === r.id);
+          if (tr) tr.dataset.sameTree = first.id;
+        }
+        const sizes = g.leafSizes.join(', ').replace(/, (\d+)$/, ' and $1');
+        const largest = g.largestLeaf === null ? 'a few' : String(g.largestLeaf);
+        return (
+          `Leaf sizes ${sizes} built the same tree (${first.nodes.toLocaleString('en-US')} nodes, SAH ` +
+          `${first.sahCost.toFixed(2)}): its largest leaf holds ${largest} triangles although ` +
+          `${g.leafSizes[g.leafSizes.length - 1]} were allowed. Not a bug: the leaf size is an upper limit, and ` +
+          `${first.strategy === 'sah-binned' || first.strategy === 'sah-sweep' ? 'the SAH builder' : 'the builder'} ` +
+          'makes a leaf only where one costs less than its best split (a leaf of n triangles costs n; a split costs 1 ' +
+          "for the box test plus each child's triangles weighted by its share of the area, with traversal and " +
+          `triangle costs both 1), which on this mesh never happens above ${largest} triangles.`
+        );
+      })
+      .join(' ');
   }
 
   private hover(id: string | null): void {

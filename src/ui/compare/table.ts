@@ -22,10 +22,11 @@ const COLUMNS: [string, string][] = [
   ['Configuration', ''],
   ['Knobs', ''],
   ['Build ms cold', 'First build in a fresh engine'],
-  ['Build ms warm', 'Median of the repeats (min – max)'],
+  ['Build ms warm', 'Median of the warm builds (min – max, how many)'],
   ['SAH cost', ''],
   ['Nodes', ''],
   ['Bytes', 'Nodes + triangle indices'],
+  ['Largest leaf (mean)', 'Triangles in the largest leaf, and the mean per leaf'],
   ['Box tests / ray', 'Incoherent rays'],
   ['Triangle tests / ray', 'Incoherent rays'],
   ['Mrays/s camera', 'Camera rays from the current view (median)'],
@@ -39,7 +40,11 @@ const COLUMNS: [string, string][] = [
 export function rowsTable(actions: RowActions): { root: HTMLTableElement; body: HTMLTableSectionElement } {
   const table = el('table', { class: 'compare-table', 'data-testid': 'compare-table' });
   table.append(
-    el('caption', {}, 'Every configuration measured on this mesh (times: median of repeats, range in brackets)'),
+    el(
+      'caption',
+      {},
+      'Every configuration measured on this mesh (times: median of repeats, range and count in brackets)',
+    ),
   );
   const head = el('tr');
   for (const [name, title] of COLUMNS) {
@@ -61,10 +66,11 @@ export function rowLine(r: MeasureRow, actions: RowActions): HTMLTableRowElement
     r.label + (r.note ? ` (${r.note})` : ''),
     r.knobs.join(', '),
     num(r.buildMsCold, 2),
-    `${num(r.buildMsWarm, 2)} (${num(r.buildMs.min, 2)} – ${num(r.buildMs.max, 2)})`,
+    `${num(r.buildMsWarm, 2)} (${num(r.buildMs.min, 2)} – ${num(r.buildMs.max, 2)}, n = ${r.buildMs.repeats})`,
     num(r.sahCost, 2),
     r.nodes.toLocaleString('en-US'),
     r.bytes.toLocaleString('en-US'),
+    r.largestLeaf === null ? '–' : `${r.largestLeaf} (${num(r.meanLeafSize, 2)})`,
     num(r.boxTestsPerRay),
     num(r.triangleTestsPerRay),
     num(r.mraysCamera, 2),
