@@ -67,6 +67,8 @@ export class Visualizer {
   private readonly panel: Panel;
   private readonly store: StateStore;
   private readonly narration: HTMLElement;
+  /** Why a mode is not offered on this scene (the modes it hides say so here). */
+  private readonly modesNote: HTMLElement;
   private readonly selectionInfo: HTMLElement;
   private readonly modes = new Map<
     string,
@@ -110,6 +112,8 @@ export class Visualizer {
     const modes = el('fieldset', { class: 'modes' });
     modes.append(el('legend', {}, 'Show'));
     parts.panel.modeSlot.append(modes);
+    this.modesNote = el('p', { class: 'modes-note', 'data-testid': 'modes-unavailable' });
+    this.modesNote.hidden = true;
     const ctx = {
       store,
       view: parts.view,
@@ -136,6 +140,7 @@ export class Visualizer {
       if (controller.section) parts.panel.modeSlot.append(controller.section);
       this.modes.set(m, { controller, input, needs: reg.needs ?? null });
     }
+    modes.append(this.modesNote);
 
     this.view.setIntents({
       onHoverBox: (box) => {
@@ -299,11 +304,18 @@ export class Visualizer {
     const { boxes, stats, positions, indices } = ready;
     const aim = ready.attributes?.aim;
     this.setTree({ boxes, stats, positions, indices, aim, topo: topologyOf(boxes), effects: new Set(effects) });
-    for (const [m, { input }] of this.modes) {
+    this.modesNote.replaceChildren();
+    for (const [m, { input, controller }] of this.modes) {
       const allowed = this.modeAllowed(m);
       input.disabled = !allowed;
       (input.parentElement as HTMLElement).hidden = !allowed;
+      const why = allowed ? null : controller.unavailable?.(this.shown!.effects);
+      if (why) {
+        this.modesNote.append(why.text);
+        if (why.href) this.modesNote.append(' ', el('a', { href: why.href }, 'Open it'), ' ');
+      }
     }
+    this.modesNote.hidden = this.modesNote.childNodes.length === 0;
     const s = this.store.get();
     this.applyDepth();
     this.cameraAtRest = this.view.getCamera();

@@ -8,8 +8,12 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
+import bunny from 'bunny';
+import { bruteForceClosestHit } from '../../src/core/query/brute';
 import { EXPORT_FIELDS } from '../../src/core/measure/export';
 import type { MeasureRow } from '../../src/core/measure/types';
+import type { Hit } from '../../src/core/query/traverse';
+import type { Mesh, TriangleTest } from '../../src/core/types';
 
 test.use({ reducedMotion: 'reduce' });
 
@@ -111,7 +115,123 @@ test('the bunny comparison runs to the end; charts, tables and exports show ever
   await expect(page.locator('[data-testid="stat-nodes"]')).toHaveText(expected.nodes.toLocaleString('en-US'), {
     timeout: 60_000,
   });
+
+  // "Show me a leak": back in the comparison (same mesh: the rows stayed), the Moller row's button casts its leak
+  // ray in the ray mode with the Moller test, and the page shows the miss. Oracle: the TS core in Node, brute force
+  // over every bunny triangle (no tree): Moller misses the ray, watertight hits it where it was aimed (t = 1).
+  const moller = json.rows.find((r) => r.triangle === 'moller' && r.leakExample)!;
+  expect(moller.leaksPerMillion).toBeGreaterThan(0);
+  const leak = moller.leakExample!;
+  const mesh = bunnyMesh();
+  const oracle = (triangle: TriangleTest) => {
+    const hit: Hit = { t: 0, prim: -1, u: 0, v: 0 };
+    const [ox, oy, oz] = leak.origin;
+    const [dx, dy, dz] = leak.direction;
+    bruteForceClosestHit(mesh, { ox, oy, oz, dx, dy, dz, tMin: 0, tMax: Infinity }, hit, triangle);
+    return hit;
+  };
+  expect(oracle('moller').prim).toBe(-1);
+  const sure = oracle('watertight');
+  expect(sure.prim).toBeGreaterThanOrEqual(0);
+  expect(Math.abs(sure.t - 1)).toBeLessThan(1e-4);
+  await page.click('[data-testid="mode-compare"]');
+  await expect(page.locator('[data-testid="compare-row"]')).toHaveCount(CONFIGS);
+  await page.locator(`[data-testid="compare-row"][data-id="${moller.id}"] [data-testid="compare-show-leak"]`).click();
+  await expect
+    .poll(() =>
+      page.evaluate(() => {
+        const s = window.__bvhlab!.state()!;
+        return { mode: s.mode, triangle: s.triangle, ray: s.ray };
+      }),
+    )
+    .toEqual({ mode: 'ray', triangle: 'moller', ray: leak });
+  await expect(page.locator('[data-testid="ray-agreement"]')).toContainText('the ray hits nothing', {
+    timeout: 60_000,
+  });
 });
+
+/** The bunny as the page loads it (the `bunny` package's vertices and faces, as f32). */
+function bunnyMesh(): Mesh {
+  const b = bunny as { positions: number[][]; cells: number[][] };
+  return { positions: new Float32Array(b.positions.flat()), indices: new Uint32Array(b.cells.flat()) };
+}
+
+test('a dropped file gets the whole comparison; a moving scene says why the mode is not offered', async ({ page }) => {
+  // A closed, subdivided octahedron as OBJ: 128 triangles with shared edges (leak rays have something to aim at).
+  const obj = octahedronObj(2);
+  await page.goto('/?scene=flat-2d');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 60_000 });
+  await page
+    .getByTestId('file-input')
+    .setInputFiles({ name: 'gem.obj', mimeType: 'text/plain', buffer: Buffer.from(obj.text) });
+  await expect(page.locator('body')).toHaveAttribute('data-scene', 'file:gem.obj', { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await page.click('[data-testid="mode-compare"]');
+  await page.selectOption('[data-testid="compare-preset"]', 'quick');
+  await page.click('[data-testid="compare-run"]');
+  await expect(page.locator('[data-testid="compare"]')).toHaveAttribute('data-state', 'done', { timeout: 120_000 });
+  await expect(page.locator('[data-testid="compare-row"]')).toHaveCount(CONFIGS);
+  await expect(page.locator('[data-testid="compare-status"]')).toContainText(`Measured ${CONFIGS} configurations`);
+  const dl = page.waitForEvent('download');
+  await page.click('[data-testid="compare-export-json"]');
+  const json = JSON.parse(readFileSync((await (await dl).path())!, 'utf8')) as {
+    mesh: string;
+    summary: { triangles: number };
+    rows: MeasureRow[];
+  };
+  expect(json.mesh).toBe('file:gem.obj');
+  expect(json.summary.triangles).toBe(obj.triangles);
+  const watertight = json.rows.find((r) => r.knobs.includes('triangle') && r.triangle === 'watertight')!;
+  expect(watertight.leakRays).toBeGreaterThan(0);
+  expect(watertight.leaksPerMillion).toBe(0);
+
+  // The breathing bunny moves: the mode is not offered, the page says why and links the bunny at rest.
+  await page.goto('/?scene=bunny-breathing&mode=compare');
+  const why = page.getByTestId('modes-unavailable');
+  await expect(why).toContainText('Compare knobs is not offered here: this scene moves', { timeout: 60_000 });
+  await expect(why.locator('a')).toHaveAttribute('href', '?scene=bunny&mode=compare');
+  await expect(page.getByTestId('mode-compare')).toBeHidden();
+});
+
+/** An octahedron with every face split `levels` times into four: 8 * 4^levels triangles, closed, shared vertices. */
+function octahedronObj(levels: number): { text: string; triangles: number } {
+  const verts: number[][] = [];
+  const index = new Map<string, number>();
+  const vid = (p: number[]) => {
+    const k = p.join(',');
+    if (!index.has(k)) {
+      index.set(k, verts.length);
+      verts.push(p);
+    }
+    return index.get(k)! + 1;
+  };
+  const mid = (a: number[], b: number[]) => a.map((x, i) => (x + b[i]) / 2);
+  let faces: number[][][] = [];
+  for (const sx of [1, -1])
+    for (const sy of [1, -1])
+      for (const sz of [1, -1]) {
+        const f = [
+          [sx, 0, 0],
+          [0, sy, 0],
+          [0, 0, sz],
+        ];
+        faces.push(sx * sy * sz > 0 ? f : [f[0], f[2], f[1]]);
+      }
+  for (let l = 0; l < levels; l++)
+    faces = faces.flatMap(([a, b, c]) => {
+      const ab = mid(a, b),
+        bc = mid(b, c),
+        ca = mid(c, a);
+      return [
+        [a, ab, ca],
+        [ab, b, bc],
+        [ca, bc, c],
+        [ab, bc, ca],
+      ];
+    });
+  const lines = faces.map((f) => `f ${f.map(vid).join(' ')}`);
+  return { text: [...verts.map((v) => `v ${v.join(' ')}`), ...lines].join('\n') + '\n', triangles: faces.length };
+}
 
 test('while the comparison runs the page answers input; cancel is acknowledged by the worker', async ({ page }) => {
   await openBunny(page, 'ray');

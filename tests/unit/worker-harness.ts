@@ -59,11 +59,15 @@ export class FakeWorker implements WorkerLike {
   }
 }
 
-/** Scenes: 'rand-N' (N random triangles), 'slow-N' (same after 40 ms), 'bad' (fails to load). */
-export function makeHarness(): Harness {
+/**
+ * Scenes: 'rand-N' (N random triangles), 'slow-N' (same after 40 ms), 'bad' (fails to load); any other id goes to
+ * `otherScenes` when given (e.g. the real gallery loader).
+ */
+export function makeHarness(otherScenes?: (id: string) => Promise<Mesh>): Harness {
   const h: Harness = { posted: [], meshes: [], workers: [], spawn: () => null as never };
   const load = async (id: string): Promise<Mesh> => {
     const m = /^(rand|slow)-(\d+)$/.exec(id);
+    if (!m && otherScenes) return otherScenes(id);
     if (!m) throw new Error(`unknown scene "${id}"`);
     if (m[1] === 'slow') await delay(40);
     const mesh = randomMesh(Number(m[2]), Number(m[2]), false, true);

@@ -61,6 +61,14 @@ export const PRESET_NOTE: Record<Preset, string> = {
     '1 to 2 warm builds and 2 to 3 trace passes per configuration; for big meshes',
 };
 
+/** Meshes from this size get the quick preset proposed first (the default one takes a minute or more there). */
+export const QUICK_FROM_TRIANGLES = 400_000;
+
+/** The preset the page proposes first for a mesh of `triangles` triangles. */
+export function proposedPreset(triangles: number): Preset {
+  return triangles >= QUICK_FROM_TRIANGLES ? 'quick' : 'default';
+}
+
 /** The time budget of a run of these options on a mesh of `triangles` triangles (Infinity: none). */
 export function budgetOf(options: Pick<MeasureOptions, 'budgetMs' | 'budgetMsPerTriangle'>, triangles: number): number {
   if (options.budgetMs === undefined && options.budgetMsPerTriangle === undefined) return Infinity;

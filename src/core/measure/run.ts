@@ -261,6 +261,8 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
       if (tree.strategy !== c.strategy) note = `built as ${tree.strategy} (the engine fell back)`;
       else if (builder !== c.engine) note = `the ${c.engine} engine has no ${c.strategy} builder: built by ${builder}`;
 
+      if (c.leaks && leak.length === 0 && note === null)
+        note = 'no edge or vertex shared inside the mesh to aim leak rays at: leaks not measured';
       engine.prepare(tree);
       // Counted passes (untimed: counters cost time); they also warm the traversal for this tree.
       const cc = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
@@ -318,11 +320,17 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           counters: null,
         });
         let leaks = 0;
+        let firstMiss = -1;
+        let firstThrough = -1;
         for (let i = 0; i < n; i++)
           if (outPrim[i] < 0 || outT[i] > 1 + BEYOND) {
-            if (leaks === 0) leakExample = rayAt(leak, i);
+            if (outPrim[i] < 0 && firstMiss < 0) firstMiss = i;
+            if (outPrim[i] >= 0 && firstThrough < 0) firstThrough = i;
             leaks++;
           }
+        // The example is a ray that misses the mesh outright when there is one (the clearest leak to look at),
+        // else one that passed through to a farther triangle.
+        if (leaks > 0) leakExample = rayAt(leak, firstMiss >= 0 ? firstMiss : firstThrough);
         leaksPerMillion = (leaks / n) * 1e6;
       }
       if (c.leaks) step();

@@ -9,7 +9,7 @@
 import './compare.css';
 import type { HeatmapRequest } from '../../core/heatmap';
 import { sahOverMedian, sameLeafTrees } from '../../core/measure/claim';
-import { PRESET_NOTE, PRESETS } from '../../core/measure/plan';
+import { PRESET_NOTE, PRESETS, proposedPreset } from '../../core/measure/plan';
 import type { MeasureProgress, MeasureRow, Preset } from '../../core/measure/types';
 import type { CompareListener, CompareStop } from '../../worker/client';
 import type { CompareRequest, CompareSummary, EngineChoice } from '../../worker/protocol';
@@ -32,9 +32,6 @@ export interface CompareHost {
 }
 
 const range = (lo: number, hi: number): string => (lo === hi ? String(hi) : `${lo} to ${hi}`);
-
-/** Meshes from this size get the quick preset proposed first (the default one takes about a minute there). */
-const QUICK_FROM_TRIANGLES = 400_000;
 
 type Charts = typeof import('./charts');
 
@@ -200,7 +197,7 @@ export class CompareMode {
     if (this.running) void this.cancel();
     this.reset();
     const tris = this.host.scene().triangles;
-    this.preset.value = tris >= QUICK_FROM_TRIANGLES ? 'quick' : 'default';
+    this.preset.value = proposedPreset(tris);
     this.showPresetNote();
   }
 

@@ -9,6 +9,8 @@ import type { AppState } from '../../app/state';
 import { el } from '../dom';
 import type { DrawFrame, ModeContext, ModeController, ShownTree } from '../modes/registry';
 import { registerMode } from '../modes/registry';
+import { findScene, type SceneEffect } from '../../scenes/registry';
+import { compareAvailability } from './availability';
 import { CompareMode } from './compare-mode';
 
 class CompareController implements ModeController {
@@ -53,8 +55,15 @@ class CompareController implements ModeController {
     return patch;
   }
 
-  allowed(effects: ReadonlySet<string>): boolean {
-    return effects.has('rays');
+  allowed(effects: ReadonlySet<SceneEffect>): boolean {
+    return compareAvailability(undefined, effects).offered;
+  }
+
+  unavailable(effects: ReadonlySet<SceneEffect>): { text: string; href: string | null } | null {
+    const id = this.ctx.store.get().scene;
+    const a = compareAvailability(id.startsWith('file:') ? undefined : findScene(id), effects);
+    if (a.offered) return null;
+    return { text: a.reason, href: a.stillScene ? `?scene=${encodeURIComponent(a.stillScene.id)}&mode=compare` : null };
   }
 
   enter(): void {

@@ -82,6 +82,11 @@ export interface ModeController {
   readonly section: HTMLElement | null;
   /** Whether a scene with these effects offers the mode (default: always). */
   allowed?(effects: ReadonlySet<SceneEffect>): boolean;
+  /**
+   * Why the scene on screen does not offer the mode (said under the mode switch while the mode is hidden), with a
+   * link to where it is offered; null: nothing to say.
+   */
+  unavailable?(effects: ReadonlySet<SceneEffect>): { text: string; href: string | null } | null;
   /** The timeline the player plays in this mode (null: none yet). */
   timeline?(): PlayerTimeline | null;
   /**
