@@ -20,6 +20,7 @@ export const STEP_DEFAULTS: Omit<ResolvedState, 'scene'> = {
   depth: [0, 5],
   camera: null,
   selected: -1,
+  motion: null,
 };
 
 /** Scenes in the plane y = 0, which the 2D 'boxes' panel draws from above. */
@@ -113,6 +114,16 @@ export function stateProblems(s: ResolvedState): string[] {
   const effects = new Set(scene.effects);
   if (s.mode === 'ray' && !effects.has('rays')) p.push(`scene ${s.scene} has no rays, so mode "ray" is not offered`);
   if (s.mode === 'build' && !effects.has('build')) p.push(`scene ${s.scene} has no build mode`);
+  if (s.mode === 'motion' && !effects.has('motion')) p.push(`scene ${s.scene} does not move (no motion mode)`);
+  if (s.mode === 'motion' && !s.motion) p.push('mode "motion" needs motion: { policy, frame }');
+  if (s.motion) {
+    if (!['threshold', 'refit', 'rebuild'].includes(s.motion.policy))
+      p.push(`unknown motion policy ${s.motion.policy}`);
+    if (!Number.isInteger(s.motion.frame) || s.motion.frame < 0 || s.motion.frame > 16_384)
+      p.push(`motion frame ${s.motion.frame} outside 0..16384`);
+    const t = s.motion.threshold;
+    if (t !== undefined && !(t >= 1.01 && t <= 3)) p.push(`motion threshold ${t} outside 1.01..3`);
+  }
   if (!['median', 'sah-sweep', 'sah-binned', 'lbvh'].includes(s.strategy)) p.push(`unknown strategy ${s.strategy}`);
   if (!Number.isInteger(s.bins) || s.bins < 2 || s.bins > 256) p.push(`bins ${s.bins} outside 2..256`);
   if (!Number.isInteger(s.leafSize) || s.leafSize < 1 || s.leafSize > 64)

@@ -155,6 +155,8 @@ export const FACT_SOURCE: Readonly<Record<FactName, 'tree' | 'ray' | MeasureKind
   driftBoxRebuilt: 'drift',
   driftRefitMs: 'drift',
   driftRebuildMs: 'drift',
+  driftPolicyQuality: 'drift',
+  driftPolicyBoxTests: 'drift',
   driftThreshold: 'drift',
   driftRebuilds: 'drift',
   driftFirstRebuildSecond: 'drift',

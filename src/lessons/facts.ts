@@ -195,6 +195,8 @@ export const FACT_DOCS = {
   driftBoxRebuilt: 'box tests per ray after the drift, rebuilt',
   driftRefitMs: 'median refit time per frame (ms)',
   driftRebuildMs: 'one rebuild of the drifted mesh (ms)',
+  driftPolicyQuality: "quality ratio of the threshold policy's tree at that frame",
+  driftPolicyBoxTests: "box tests per ray of the threshold policy's tree at that frame",
   driftThreshold: 'quality ratio at which the threshold policy rebuilds',
   driftRebuilds: 'rebuilds the threshold policy made over the drift',
   driftFirstRebuildSecond: "second of the threshold policy's first rebuild",

@@ -32,8 +32,12 @@ import { surfaceAimedRays } from '../core/testing/scenes';
 import type { Ray } from '../core/query/traverse';
 import type { BVH, Mesh } from '../core/types';
 import { collapseWide, wideClosestHit } from '../core/wide';
+import { DEFAULT_MOTION_THRESHOLD } from '../app/state';
 import { driftApartAt, makeDriftApart } from '../effects/motion/deform';
+import { DRIFT_PARTS, DRIFT_SEED } from '../effects/motion/motion-sim';
+import { FRAME_RATE } from '../effects/types';
 import type { Facts } from './facts';
+import type { MotionStepState } from './types';
 
 /** A hit farther than this beyond the aimed point (t = 1) went through the surface: a leak (as src/core/measure). */
 const BEYOND = 1e-4;
@@ -236,16 +240,24 @@ export function stackFacts(bvh: BVH, mesh: Mesh, rays: Ray[], f: Facts): void {
   f.stackBound = computeMetrics(bvh).maxDepth;
 }
 
-/** Frames of the drift measured (at the effects' 60 frames a second: 3 seconds of drifting apart). */
-export const DRIFT_FRAMES = 180;
-export const DRIFT_FPS = 60;
-/** The threshold of the threshold policy in this measurement (the motion scene's default). */
-export const DRIFT_THRESHOLD = 1.3;
+/** The frame measured when the step names none: 5 s of drifting apart (docs/motion.md's example). */
+export const DRIFT_FRAMES = 150;
+/** The threshold of the threshold policy when the step names none (the motion scenes' default). */
+export const DRIFT_THRESHOLD = DEFAULT_MOTION_THRESHOLD;
 
-export function driftFacts(mesh: Mesh, leafSize: number, rays: Ray[], f: Facts): void {
-  const motion = makeDriftApart(mesh, 2121);
+/**
+ * The drift-apart motion (the drift-apart scene's: same seed, parts and frame rate) on the step's mesh, from the
+ * rest pose to frame `motion.frame` (default DRIFT_FRAMES): refit only (the quality ratio and box tests per ray of
+ * that tree are those of the scene's "always refit" frame), a rebuild of the last frame, and the threshold policy
+ * replayed frame by frame (its rebuilds, and its tree at the last frame).
+ */
+export function driftFacts(mesh: Mesh, rays: Ray[], f: Facts, step: MotionStepState | null = null): void {
+  const frames = step?.frame ?? DRIFT_FRAMES;
+  const threshold = step?.threshold ?? DRIFT_THRESHOLD;
+  const motion = makeDriftApart(mesh, DRIFT_SEED, DRIFT_PARTS);
   const moving: Mesh = { positions: motion.rest.slice(), indices: null };
-  const opts = { strategy: 'sah-binned' as const, maxLeafSize: leafSize };
+  // The motion simulation's tree (src/effects/motion/motion-sim.ts), whatever the step's build settings.
+  const opts = { strategy: 'sah-binned' as const, maxLeafSize: 4 };
   const refitted = buildBVH(moving, opts);
   // The threshold policy runs beside it on its own tree: refit, rebuild when the quality ratio passes the threshold.
   let policy = buildBVH(moving, opts);
@@ -254,34 +266,40 @@ export function driftFacts(mesh: Mesh, leafSize: number, rays: Ray[], f: Facts):
   let firstRebuild = -1;
   const refitMs: number[] = [];
   let quality = 1;
-  for (let frame = 1; frame <= DRIFT_FRAMES; frame++) {
-    driftApartAt(motion, frame / DRIFT_FPS, moving.positions);
+  let policyQuality = 1;
+  for (let frame = 1; frame <= frames; frame++) {
+    driftApartAt(motion, frame / FRAME_RATE, moving.positions);
     const t0 = performance.now();
     quality = refit(refitted, moving).qualityRatio;
     refitMs.push(performance.now() - t0);
-    if (refit(policy, moving).qualityRatio > DRIFT_THRESHOLD) {
+    policyQuality = refit(policy, moving).qualityRatio;
+    if (policyQuality > threshold) {
       policy = buildBVH(moving, opts);
+      policyQuality = 1;
       rebuilds++;
       if (firstRebuild < 0) firstRebuild = frame;
     }
   }
   const end = testsPerRay(refitted, moving, rays);
+  const kept = testsPerRay(policy, moving, rays);
   const t0 = performance.now();
   const rebuilt = buildBVH(moving, opts);
   const rebuildMs = performance.now() - t0;
   const fresh = testsPerRay(rebuilt, moving, rays);
   refitMs.sort((a, b) => a - b);
-  f.driftFrames = DRIFT_FRAMES;
-  f.driftSeconds = DRIFT_FRAMES / DRIFT_FPS;
+  f.driftFrames = frames;
+  f.driftSeconds = frames / FRAME_RATE;
+  f.driftPolicyQuality = policyQuality;
+  f.driftPolicyBoxTests = kept.box;
   f.driftQuality = quality;
   f.driftBoxStart = start.box;
   f.driftBoxEnd = end.box;
   f.driftBoxRebuilt = fresh.box;
   f.driftRefitMs = refitMs[refitMs.length >> 1];
   f.driftRebuildMs = rebuildMs;
-  f.driftThreshold = DRIFT_THRESHOLD;
+  f.driftThreshold = threshold;
   f.driftRebuilds = rebuilds;
-  if (firstRebuild > 0) f.driftFirstRebuildSecond = firstRebuild / DRIFT_FPS;
+  if (firstRebuild > 0) f.driftFirstRebuildSecond = firstRebuild / FRAME_RATE;
 }
 
 export function wideFacts(bvh: BVH, mesh: Mesh, rays: Ray[], f: Facts): void {

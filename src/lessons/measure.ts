@@ -27,7 +27,7 @@ import {
   stackFacts,
   wideFacts,
 } from './measure-pitfalls';
-import type { LessonRay } from './types';
+import type { LessonRay, MotionStepState } from './types';
 
 export interface FactsRequest {
   strategy: Strategy;
@@ -35,6 +35,8 @@ export interface FactsRequest {
   leafSize: number;
   ray: LessonRay | null;
   measure: MeasureKind[];
+  /** A moving scene's frame and policy (mode 'motion'): the drift facts are measured at that frame. */
+  motion?: MotionStepState | null;
 }
 
 const PIXELS_1080 = 1920 * 1080;
@@ -480,7 +482,7 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
   if (m.has('fan')) fanFacts(cache.mesh, req.leafSize, sample, f);
   if (m.has('overlap') && sample.length) overlapFacts(bvh, cache.mesh, sample, f);
   if (m.has('stack') && sample.length) stackFacts(bvh, cache.mesh, sample, f);
-  if (m.has('drift') && sample.length) driftFacts(cache.mesh, req.leafSize, sample, f);
+  if (m.has('drift') && sample.length) driftFacts(cache.mesh, sample, f, req.motion ?? null);
   if (m.has('wide') && sample.length) wideFacts(bvh, cache.mesh, sample, f);
   if (m.has('faq') && sample.length) {
     referenceFacts(bvh, f);

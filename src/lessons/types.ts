@@ -15,10 +15,21 @@ import type { Vec3 } from '../app/state';
 /** A ray as the app state holds it. */
 export type LessonRay = NonNullable<AppState['ray']>;
 
+/**
+ * A moving scene's frame (docs/motion.md): the refit/rebuild policy, the frame shown (paused: a lesson step is a
+ * still picture of frame `frame`), and the threshold of the threshold policy.
+ */
+export interface MotionStepState {
+  policy: 'threshold' | 'refit' | 'rebuild';
+  frame: number;
+  threshold?: number;
+}
+
 /** The part of the app state (src/app/state.ts) a lesson step sets. Omitted fields take the lesson's base. */
 export interface StepState {
   scene?: string;
-  mode?: 'ray' | 'build';
+  /** 'motion' for a moving scene (effects: ['motion']), with `motion` saying which frame under which policy. */
+  mode?: 'ray' | 'build' | 'motion';
   strategy?: Strategy;
   bins?: number;
   leafSize?: number;
@@ -30,6 +41,8 @@ export interface StepState {
   camera?: { position: Vec3; target: Vec3 } | null;
   /** Highlighted node in the 3D view and the tree view (-1 = none). */
   selected?: number;
+  /** Mode 'motion' only: the frame and policy (the scene is paused on that frame). */
+  motion?: MotionStepState | null;
 }
 
 /** Which 2D picture the step shows next to (or instead of) the 3D view. */
@@ -121,7 +134,7 @@ export interface Lesson {
 /** A step's full state: base and step merged, with defaults (what a deep link reproduces). */
 export interface ResolvedState {
   scene: string;
-  mode: 'ray' | 'build';
+  mode: 'ray' | 'build' | 'motion';
   strategy: Strategy;
   bins: number;
   leafSize: number;
@@ -130,4 +143,5 @@ export interface ResolvedState {
   depth: [number, number];
   camera: { position: Vec3; target: Vec3 } | null;
   selected: number;
+  motion: MotionStepState | null;
 }

@@ -85,3 +85,22 @@ test("the overlap of the median split's children is shaded; the SAH split has no
   await expect(page.getByTestId('lesson-narration')).toContainText('share 0.0% of it');
   await expect(page.getByTestId('lesson-overlap')).toHaveCount(0);
 });
+
+test('refitting forever: the quality the lesson measured is the one the moving scene shows', async ({ page }) => {
+  const lesson = LESSONS.find((l) => l.id === 'pitfalls')!;
+  const n = lesson.steps.findIndex((s) => s.title === 'Refitting forever');
+  await page.goto(`./?lesson=pitfalls&step=${n}`);
+  await stepShown(page, 'pitfalls', n, 'drift-apart');
+  // The page's effect worker replayed the frames under "always refit" and drew frame 150, paused.
+  const effect = () => page.evaluate(() => (window.__bvhlab!.app() as { effect?: Record<string, unknown> }).effect);
+  await expect.poll(async () => (await effect())?.frame, { timeout: 60_000 }).toBe(150);
+  const snap = (await effect())!;
+  expect(snap.policy).toBe('refit');
+  expect(snap.playing).toBe(false);
+  // Answer, then read the revealed quality ratio: the same to two decimals as the effect's own.
+  const right = page.locator('[data-testid^="lesson-choice-"][data-correct="true"]');
+  await right.click();
+  await expect(page.getByTestId('lesson-reveal')).toContainText(
+    `quality ratio (SAH cost against the last build) is ${(snap.quality as number).toFixed(2)}`,
+  );
+});

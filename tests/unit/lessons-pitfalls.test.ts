@@ -27,7 +27,9 @@ import { driftApartAt, makeDriftApart } from '../../src/effects/motion/deform';
 import { resolveStep, measuresOf } from '../../src/lessons/engine';
 import { findLesson } from '../../src/lessons/index';
 import { measureFacts, sampleRays, TreeCache } from '../../src/lessons/measure';
-import { DRIFT_FPS, DRIFT_FRAMES, edgeAimedRays, SAMPLE_RAYS } from '../../src/lessons/measure-pitfalls';
+import { edgeAimedRays, SAMPLE_RAYS } from '../../src/lessons/measure-pitfalls';
+import { DRIFT_PARTS, DRIFT_SEED } from '../../src/effects/motion/motion-sim';
+import { FRAME_RATE } from '../../src/effects/types';
 import type { Facts } from '../../src/lessons/facts';
 import { loadSceneMesh } from '../../src/scenes/load';
 import { treeDepth } from './core-helpers';
@@ -37,7 +39,8 @@ const meshes = new Map<string, Mesh>();
 const stepIndex = (title: string) => lesson.steps.findIndex((s) => s.title === title);
 
 beforeAll(async () => {
-  for (const id of ['shared-edges', 'centroid-fan', 'overlap-bars', 'bunny']) meshes.set(id, await loadSceneMesh(id));
+  for (const id of ['shared-edges', 'centroid-fan', 'overlap-bars', 'bunny', 'drift-apart'])
+    meshes.set(id, await loadSceneMesh(id));
 });
 
 /** What the lessons worker measures for step `title` of the pitfalls lesson, and the tree it measured on. */
@@ -53,6 +56,7 @@ function stepFacts(title: string): { f: Facts; mesh: Mesh; bvh: BVH } {
     leafSize: s.leafSize,
     ray: s.ray,
     measure: measuresOf(lesson.steps[n]),
+    motion: s.motion,
   });
   return { f, mesh, bvh: cache.get(s.strategy, s.bins, s.leafSize).bvh };
 }
@@ -299,17 +303,41 @@ function sahFromScratch(bvh: BVH, positions: Float32Array): number {
 describe('pitfalls: refitting forever', () => {
   it('the quality ratio after the drift, from boxes recomputed from scratch over the built topology', () => {
     const { f, mesh } = stepFacts('Refitting forever');
-    const motion = makeDriftApart(mesh, 2121);
+    const frame = resolveStep(lesson, stepIndex('Refitting forever')).motion!.frame;
+    const motion = makeDriftApart(mesh, DRIFT_SEED, DRIFT_PARTS);
     const soup: Mesh = { positions: motion.rest.slice(), indices: null };
     const built = buildBVH(soup, { strategy: 'sah-binned', maxLeafSize: 4 });
     const before = sahFromScratch(built, soup.positions);
-    driftApartAt(motion, DRIFT_FRAMES / DRIFT_FPS, soup.positions);
+    driftApartAt(motion, frame / FRAME_RATE, soup.positions);
     const after = sahFromScratch(built, soup.positions);
+    expect(f.driftFrames).toBe(frame);
     expect(f.driftQuality).toBeCloseTo(after / before, 4);
-    expect(f.driftQuality).toBeGreaterThan(1.2);
+    expect(f.driftQuality).toBeGreaterThan(1.3);
     expect(f.driftBoxEnd).toBeGreaterThan(f.driftBoxStart!);
     expect(f.driftBoxRebuilt).toBeLessThan(f.driftBoxEnd!);
-    expect(f.driftRebuilds).toBeGreaterThan(0);
+  });
+
+  it('the threshold policy: its rebuilds, replayed here frame by frame with boxes from scratch', () => {
+    const n = stepIndex('Fixed: rebuild past a threshold');
+    const s = resolveStep(lesson, n);
+    const { f, mesh } = stepFacts('Fixed: rebuild past a threshold');
+    const motion = makeDriftApart(mesh, DRIFT_SEED, DRIFT_PARTS);
+    const soup: Mesh = { positions: motion.rest.slice(), indices: null };
+    let tree = buildBVH(soup, { strategy: 'sah-binned', maxLeafSize: 4 });
+    let base = sahFromScratch(tree, soup.positions);
+    let rebuilds = 0;
+    for (let k = 1; k <= s.motion!.frame; k++) {
+      driftApartAt(motion, k / FRAME_RATE, soup.positions);
+      if (sahFromScratch(tree, soup.positions) / base > s.motion!.threshold!) {
+        tree = buildBVH(soup, { strategy: 'sah-binned', maxLeafSize: 4 });
+        base = sahFromScratch(tree, soup.positions);
+        rebuilds++;
+      }
+    }
+    expect(f.driftRebuilds).toBe(rebuilds);
+    expect(rebuilds).toBeGreaterThan(0);
+    expect(f.driftPolicyQuality).toBeCloseTo(sahFromScratch(tree, soup.positions) / base, 4);
+    expect(f.driftPolicyBoxTests).toBeLessThan(f.driftBoxEnd!);
   });
 });
 

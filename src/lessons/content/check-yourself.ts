@@ -98,7 +98,7 @@ export const checkYourself: Lesson = {
     },
     {
       title: 'How is a BVH updated when things move?',
-      state: { mode: 'build', ray: null },
+      state: { scene: 'drift-apart', mode: 'motion', ray: null, motion: { policy: 'refit', frame: 150 } },
       measure: ['drift'],
       narration: [
         "The bunny's parts drift apart for {driftSeconds|f1} s, 60 frames a second; each frame the tree is refitted.",

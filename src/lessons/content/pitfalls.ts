@@ -21,6 +21,8 @@ const SEAM = ray(
 );
 const SCATTERED = ray([0.1, 0.05, 3], [0, 0, -1]);
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
+/** The frame of the drift-apart scene the last steps show: 5 s in (30 frames a second). */
+const DRIFT_FRAME = 150;
 
 export const pitfalls: Lesson = {
   id: 'pitfalls',
@@ -223,16 +225,24 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Refitting forever',
-      state: { scene: 'bunny', mode: 'build', strategy: 'sah-binned', leafSize: 4, ray: null, depth: [0, 5] },
+      state: {
+        scene: 'drift-apart',
+        mode: 'motion',
+        strategy: 'sah-binned',
+        leafSize: 4,
+        ray: null,
+        depth: [0, 5],
+        motion: { policy: 'refit', frame: DRIFT_FRAME },
+      },
       measure: ['drift'],
       panel: 'bars',
       bars: ['driftBoxStart', 'driftBoxEnd', 'driftBoxRebuilt'],
       narration: [
-        "Now the bunny's parts drift apart (the drift scene's motion, measured here on the bunny for {driftSeconds|f1} s at 60 frames a second), and the tree is only ever refitted: same topology, boxes grown to fit.",
+        'The bunny in 24 parts drifting apart, under "always refit": {driftSeconds|f1} s in (frame {driftFrames}), the tree still has the topology it was built with; each refit only grew its boxes to fit.',
       ],
       question: {
         prompt:
-          'After {driftSeconds|f1} s of refitting only, how many box tests does a ray need, compared with before?',
+          'After {driftSeconds|f1} s of refitting only, how many box tests does a ray need, compared with the start?',
         hidesPanel: true,
         choices: [
           { label: 'about the same', correct: (f) => (f.driftBoxEnd ?? 0) < 1.25 * (f.driftBoxStart ?? 0) },
@@ -245,15 +255,38 @@ export const pitfalls: Lesson = {
           { label: 'more than double', correct: (f) => (f.driftBoxEnd ?? 0) >= 2 * (f.driftBoxStart ?? 0) },
         ],
         reveal: [
-          '{driftBoxStart|f1} box tests per ray before, {driftBoxEnd|f1} after refitting only; the quality ratio (SAH cost against the last build) climbed to {driftQuality|f2}.',
-          'A rebuild of the drifted mesh brings it back to {driftBoxRebuilt|f1} box tests per ray, for {driftRebuildMs|f1} ms against {driftRefitMs|f2} ms per refit.',
-          {
-            text: 'The fix is a threshold: refit every frame, rebuild when the quality ratio passes {driftThreshold|f1}. Here that rebuilt {driftRebuilds} times, first after {driftFirstRebuildSecond|f2} s.',
-            when: (f) => (f.driftRebuilds ?? 0) > 0,
-          },
+          '{driftBoxStart|f1} box tests per ray at the start, {driftBoxEnd|f1} now; the quality ratio (SAH cost against the last build) is {driftQuality|f2}: the swollen, overlapping boxes on screen.',
+          'A rebuild of this frame would need {driftBoxRebuilt|f1} box tests per ray; it costs {driftRebuildMs|f1} ms against {driftRefitMs|f2} ms per refit.',
         ],
-        why: 'Refit keeps which triangles share a box; when they fly apart, each box stretches over the empty space between them, and siblings overlap more and more.',
+        why: 'Refit keeps which triangles share a box; when the parts fly apart, each box stretches over the empty space between them, and siblings overlap more and more.',
       },
+    },
+    {
+      title: 'Fixed: rebuild past a threshold',
+      state: {
+        scene: 'drift-apart',
+        mode: 'motion',
+        strategy: 'sah-binned',
+        leafSize: 4,
+        ray: null,
+        depth: [0, 5],
+        motion: { policy: 'threshold', frame: DRIFT_FRAME, threshold: 1.3 },
+      },
+      measure: ['drift'],
+      panel: 'bars',
+      bars: ['driftBoxEnd', 'driftPolicyBoxTests'],
+      narration: [
+        'The fix: refit every frame, and rebuild when the quality ratio passes {driftThreshold|f2}. The same {driftFrames} frames replayed under that policy:',
+        {
+          text: 'it rebuilt {driftRebuilds} times, first after {driftFirstRebuildSecond|f2} s; now the quality ratio is {driftPolicyQuality|f2} and a ray needs {driftPolicyBoxTests|f1} box tests, against {driftBoxEnd|f1} refitting forever.',
+          when: (f) => (f.driftRebuilds ?? 0) > 0,
+        },
+        {
+          text: 'the quality never passed the threshold, so it never rebuilt: {driftPolicyBoxTests|f1} box tests per ray.',
+          when: (f) => f.driftRebuilds === 0,
+        },
+        'Play the scene, or pick another policy, in the Motion panel.',
+      ],
     },
   ],
 };

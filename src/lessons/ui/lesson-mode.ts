@@ -36,6 +36,13 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
   if (s.depth !== undefined) p.depth = s.depth;
   if (s.camera !== undefined) p.camera = s.camera;
   if (s.selected !== undefined) p.selected = s.selected;
+  if (s.motion) {
+    // A lesson step is a still picture of one frame (docs/motion.md): paused there, under the step's policy.
+    p.motionPolicy = s.motion.policy;
+    p.motionFrame = s.motion.frame;
+    p.motionPlaying = false;
+    if (s.motion.threshold !== undefined) p.motionThreshold = s.motion.threshold;
+  }
   return p;
 }
 
@@ -43,7 +50,7 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
 function resolvedOf(a: Readonly<AppState>): ResolvedState {
   return {
     scene: a.scene,
-    mode: a.mode === 'build' ? 'build' : 'ray',
+    mode: a.mode === 'build' ? 'build' : a.mode === 'motion' ? 'motion' : 'ray',
     strategy: a.strategy,
     bins: a.bins,
     leafSize: a.leafSize,
@@ -52,6 +59,7 @@ function resolvedOf(a: Readonly<AppState>): ResolvedState {
     depth: a.depth,
     camera: a.camera,
     selected: a.selected,
+    motion: a.mode === 'motion' ? { policy: a.motionPolicy, frame: a.motionFrame, threshold: a.motionThreshold } : null,
   };
 }
 
@@ -283,7 +291,14 @@ export class LessonMode {
     const step = this.currentStep();
     if (!step) return;
     const a = this.store.get();
-    const req = { strategy: a.strategy, bins: a.bins, leafSize: a.leafSize, ray: a.ray, measure: measuresOf(step) };
+    const req = {
+      strategy: a.strategy,
+      bins: a.bins,
+      leafSize: a.leafSize,
+      ray: a.ray,
+      measure: measuresOf(step),
+      motion: resolvedOf(a).motion,
+    };
     const key = JSON.stringify([a.scene, req]);
     if (key === this.measuredKey && this.measured) {
       this.renderBody();
