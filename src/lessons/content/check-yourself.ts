@@ -101,7 +101,7 @@ export const checkYourself: Lesson = {
       state: { scene: 'drift-apart', mode: 'motion', ray: null, motion: { policy: 'refit', frame: 150 } },
       measure: ['drift'],
       narration: [
-        "The bunny's parts drift apart for {driftSeconds|f1} s, 60 frames a second; each frame the tree is refitted.",
+        "The bunny's parts drift apart for {driftSeconds|f1} s ({driftFrames} frames); each frame the tree is refitted.",
       ],
       question: {
         prompt: 'Per frame, which is cheaper: refitting the tree or rebuilding it?',
