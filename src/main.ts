@@ -40,7 +40,6 @@ function boot(): void {
   const viewEl = document.createElement('main');
   viewEl.className = 'view';
   viewEl.setAttribute('data-testid', 'view');
-  const view = new SceneView(viewEl);
 
   const panel = new Panel({
     onDepthRange: (min, max) => store.set({ depth: [min, max] }),
@@ -55,7 +54,6 @@ function boot(): void {
   };
   syncPanel();
   store.subscribe(syncPanel);
-  app.append(header, viewEl, panel.root);
 
   let loader: SceneLoader | null = null;
   const client = new BVHWorkerClient({
@@ -76,6 +74,14 @@ function boot(): void {
       panel.setStats(stats);
     },
   });
+  // The scene's mesh starts downloading in the worker now, before the page's own slow start-up below (the WebGL
+  // context and the shader compiles: hundreds of ms on the main thread in software WebGL). A lesson link may name
+  // another scene once its lesson mounts, so it is not prefetched.
+  if (!initial.scene.startsWith('file:') && !new URLSearchParams(location.search).has('lesson')) {
+    client.prefetchScene(initial.scene, initial.engine);
+  }
+  const view = new SceneView(viewEl);
+  app.append(header, viewEl, panel.root);
   const session = Session.fromClient(client);
   // The visualizer lays out the page (view, player, tree view, panel) and draws the state through the modes.
   const visualizer = new Visualizer({ root: app, header, viewEl, view, panel, session, store, work });

@@ -4,6 +4,8 @@ import { STATS_USAGE } from './usage';
 import { BUILD_FLAGS, CORE_FLAG, type Output, buildOptionsFrom, engineFrom, timeMs } from './common';
 import { UsageError } from './errors';
 import type { FlagValues } from './args';
+import { closeSync, openSync, readSync, statSync } from 'node:fs';
+import { BUILTIN_MESHES, isBuiltinMeshId } from '../mesh/node';
 import { loadMeshArg, triangleCount } from './load';
 import type { MeshBVH } from 'three-mesh-bvh';
 import type { ThreeStrategy } from './three-bvh';
@@ -28,6 +30,29 @@ async function threeStats(arg: string, strategy: ThreeStrategy, flags: FlagValue
   io.out(flags.json ? JSON.stringify(result) : `three-mesh-bvh ${strategy}: buildMs ${buildMs.toFixed(1)}`);
 }
 
+/**
+ * The triangle count of MESH when it is known before the file is read: a builtin id, or a binary STL (its size
+ * says it); else 0. The WASM warm-up grows its memory for that many triangles while the mesh is read.
+ */
+export function expectedTriangles(arg: string): number {
+  if (isBuiltinMeshId(arg)) return BUILTIN_MESHES[arg].triangles;
+  if (!/\.stl$/i.test(arg)) return 0;
+  try {
+    const size = statSync(arg).size;
+    const head = Buffer.alloc(84);
+    const fd = openSync(arg, 'r');
+    try {
+      readSync(fd, head, 0, 84, 0);
+    } finally {
+      closeSync(fd);
+    }
+    const n = head.readUInt32LE(80);
+    return size === 84 + 50 * n ? n : 0; // an ASCII STL (or a damaged one): unknown
+  } catch {
+    return 0;
+  }
+}
+
 export async function statsCommand(argv: string[], io: Output): Promise<void> {
   const { positionals, flags } = parseArgs(argv, {
     ...CORE_FLAG,
@@ -41,13 +66,18 @@ export async function statsCommand(argv: string[], io: Output): Promise<void> {
     return instanceStats(positionals[0], buildOptionsFrom(flags), core, flags.json === true, io);
   }
   if (flags.three !== undefined) return threeStats(positionals[0], flags.three as ThreeStrategy, flags, io);
-  // The engine loads (and the WASM one warms up: tier-up builds on a small mesh) while the mesh file is read.
+  // The engine loads (and the WASM one warms up: tier-up builds on a small mesh, and its memory grown to what a
+  // build of this mesh needs when the count is known up front) while the mesh file is read.
   let warmUpMs = 0;
+  let memoryMs = 0;
   let warmed = false;
+  const expected = expectedTriangles(positionals[0]);
   const loading = engineFrom(flags).then((e) => {
-    const w = (e as { warmUp?: () => { buildsMs: number } }).warmUp;
+    const w = (e as { warmUp?: (n: number) => { buildsMs: number; memoryMs: number } }).warmUp;
     if (typeof w === 'function') {
-      warmUpMs = w.call(e).buildsMs;
+      const r = w.call(e, expected);
+      warmUpMs = r.buildsMs;
+      memoryMs = r.memoryMs;
       warmed = true;
     }
     return e;
@@ -69,8 +99,9 @@ export async function statsCommand(argv: string[], io: Output): Promise<void> {
     sahCost: m.sahCost,
     buildMs,
     bytes: m.bytes,
-    // The WASM engine's warm-up before this first build, overlapped with reading the mesh (absent for TS).
-    ...(warmed ? { warmUpMs } : {}),
+    // The WASM engine's warm-up before this first build, overlapped with reading the mesh (absent for TS): its
+    // tier-up builds, and growing its memory (0 when the triangle count is not known before the mesh is read).
+    ...(warmed ? { warmUpMs, memoryMs } : {}),
   };
   engine.dispose(built);
   if (flags.json) {

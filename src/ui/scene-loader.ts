@@ -89,7 +89,8 @@ export class SceneLoader {
     this.loadingLabel = `Loading ${scene.title}`;
     panel.setStatus(`${this.loadingLabel}…`, 0);
     this.inflight = key;
-    this.requestedAt = performance.now();
+    // A prefetched mesh (main.ts) began downloading before this request: the load report counts from there.
+    this.requestedAt = client.takePrefetchTime(scene.id) ?? performance.now();
     const job = client.loadScene(scene.id, buildOf(s, scene.build), s.engine).then((ready) => {
       if (this.inflight === key) this.inflight = null;
       this.show(ready, scene, key, s);

@@ -61,6 +61,9 @@ function meshMaterial(): THREE.MeshStandardMaterial {
   });
 }
 
+/** The first uses of the compiled shader programs start this long after their compiles (warmShaders). */
+const SETTLE_DELAY_MS = 1500;
+
 const CLICK_SLOP_PX = 5;
 /** Meshes with more bytes than this (positions, normals, indices) upload a slice per frame (mesh-upload.ts). */
 const SPLIT_UPLOAD_BYTES = 4 * 1024 * 1024;
@@ -89,6 +92,8 @@ export class SceneView {
   private frameRequested = false;
   private suspended = false;
   private frameWanted = false;
+  private warmed = false;
+  private settling: Promise<void> | null = null;
   private readonly resizeObserver: ResizeObserver;
   private intents: ViewIntents = {};
   private readonly cameraListeners = new Set<(moving: boolean) => void>();
@@ -154,18 +159,31 @@ export class SceneView {
       for (const fn of this.gestureListeners) fn();
     });
 
-    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver = new ResizeObserver(() => {
+      this.resize();
+      // After the first real resize, not before: the drawing buffer's reallocation waits for the GPU process, which
+      // would otherwise be busy with the compiles (1.4 s of setSize in a profile at load 12).
+      if (!this.warmed) {
+        this.warmed = true;
+        this.warmShaders();
+      }
+    });
     this.resizeObserver.observe(container);
     this.watchPixelRatio();
     this.resize();
-    this.warmShaders();
   }
 
   /**
-   * Compiles the shader programs the first scene needs (the lit mesh, the box lines, the overlay and the ray layer)
-   * now, while the worker is still fetching and building: compiled on first use, they held up the first frame of
-   * the 871k dragon by about 0.6 s in software WebGL. Stand-ins with the same materials are compiled and taken out
-   * of the scene; three.js keeps the programs, keyed by the material settings, for the real objects.
+   * Starts compiling every shader program the view can use (the lit mesh, the box lines, the overlay, the ray layer,
+   * the heatmap quad) at start-up, while the worker is still fetching and building. The GPU process compiles them
+   * in the background; what blocks the main thread is a program's first use (three.js reads its link status and
+   * uniform locations), which waits for that compile to finish: in software WebGL without
+   * KHR_parallel_shader_compile (SwiftShader has none) 100-300 ms per program right after the compile, 20-90 ms two
+   * seconds later (measured at load 17 on 2 cores). So the first uses are put off until SETTLE_DELAY_MS after the
+   * compiles and made one program per task (settlePrograms), before a big scene arrives; frames do not wait for
+   * them (a scene that arrives sooner pays for the rest in its first frame, as before).
+   * Stand-ins with the same materials are compiled for the mesh and the box lines; three.js keeps the programs,
+   * keyed by the material settings, for the real objects.
    */
   private warmShaders(): void {
     const tri = new THREE.BufferGeometry();
@@ -184,10 +202,24 @@ export class SceneView {
       isLeaf: new Uint8Array([1]),
     });
     this.scene.add(mesh, lines.object);
+    // compile() prepares every object's material, shown or not: the ray layer and the overlay are in the scene.
+    this.renderer.compile(this.scene, this.camera);
+    this.renderer.compile(this.heatScene, this.heatCamera);
     // Taken out of the scene but not disposed: three.js frees a program when the last material using it is
     // disposed, and these keep the programs alive for the scenes to come.
-    const done = () => this.scene.remove(mesh, lines.object);
-    this.renderer.compileAsync(this.scene, this.camera).then(done, done);
+    this.scene.remove(mesh, lines.object);
+    setTimeout(() => void this.settlePrograms(), SETTLE_DELAY_MS);
+  }
+
+  /** The first use of each compiled program, one per task (see warmShaders). */
+  private settlePrograms(): Promise<void> {
+    this.settling ??= (async () => {
+      for (const program of [...(this.renderer.info.programs ?? [])]) {
+        (program as unknown as { getUniforms(): unknown }).getUniforms();
+        await new Promise((r) => setTimeout(r, 0));
+      }
+    })();
+    return this.settling;
   }
 
   setIntents(intents: ViewIntents): void {

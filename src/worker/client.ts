@@ -165,6 +165,26 @@ export class BVHWorkerClient {
     }
   }
 
+  /** performance.now() of each scene prefetched and not yet loaded (prefetchScene). */
+  private readonly prefetchedAt = new Map<string, number>();
+
+  /**
+   * Starts the download of a gallery scene's mesh (and the engine's load) in the worker now, for a loadScene of the
+   * same scene that follows: the page posts it before its own slow start-up (the WebGL context, shader compiles).
+   */
+  prefetchScene(sceneId: string, engine?: EngineChoice): void {
+    this.prefetchedAt.clear();
+    this.prefetchedAt.set(sceneId, performance.now());
+    this.post({ type: 'prefetch-scene', sceneId, engine });
+  }
+
+  /** When `sceneId` was prefetched (once: the next call gives null), so a load report can count from there. */
+  takePrefetchTime(sceneId: string): number | null {
+    const t = this.prefetchedAt.get(sceneId) ?? null;
+    this.prefetchedAt.clear();
+    return t;
+  }
+
   private post(msg: ToWorker): void {
     this.worker.postMessage(msg, requestTransferables(msg));
   }

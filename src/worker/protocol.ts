@@ -37,6 +37,8 @@ export interface WireRay {
 
 export type ToWorker =
   | { type: 'load-scene'; gen: number; sceneId: string; build: WireBuildOptions; engine?: EngineChoice }
+  /** Start fetching a gallery scene's mesh (and loading the engine) now, for a load-scene that follows; no reply. */
+  | { type: 'prefetch-scene'; sceneId: string; engine?: EngineChoice }
   | {
       type: 'load-file';
       gen: number;
@@ -99,7 +101,7 @@ export interface CompareSummary {
   deformAmplitude: number;
 }
 
-export type RequestType = Exclude<ToWorker['type'], 'cancel' | 'compare-cancel'>;
+export type RequestType = Exclude<ToWorker['type'], 'cancel' | 'compare-cancel' | 'prefetch-scene'>;
 export type Lane = 'scene' | 'record' | 'heatmap' | 'compare';
 
 export function laneOf(type: RequestType): Lane {

@@ -52,7 +52,16 @@ export interface RuntimeDeps {
 }
 
 type Post = (msg: FromWorker, transfer: Transferable[]) => void;
-type Request = Exclude<ToWorker, { type: 'cancel' } | { type: 'compare-cancel' }>;
+type Request = Exclude<ToWorker, { type: 'cancel' } | { type: 'compare-cancel' } | { type: 'prefetch-scene' }>;
+
+/** A gallery mesh being fetched ahead of its load-scene request (prefetch-scene). */
+interface Prefetch {
+  sceneId: string;
+  mesh: Promise<Mesh>;
+  timings: StageTimings;
+  /** The load that took it over reports the download's progress here. */
+  progress: Progress | null;
+}
 
 interface CurrentScene {
   sceneId: string;
@@ -148,11 +157,29 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
   let running = false;
   let scene: CurrentScene | null = null;
   let idleWaiters: (() => void)[] = [];
+  let prefetch: Prefetch | null = null;
+
+  /** The prefetch of `sceneId`, taken (a prefetch serves one load); any other prefetch is dropped. */
+  function takePrefetch(sceneId: string | null): Prefetch | null {
+    const p = prefetch;
+    prefetch = null;
+    return p && p.sceneId === sceneId ? p : null;
+  }
 
   const send = (msg: FromWorker) => post(msg, transferablesOf(msg));
   const stale = (r: Request) => r.type !== 'debug-crash' && r.gen < latest[laneOf(r.type)];
 
   function handle(msg: ToWorker): void {
+    if (msg.type === 'prefetch-scene') {
+      // Not queued: the download runs while the page is still starting (and while earlier jobs run).
+      engines.preload(msg.engine ?? 'auto', findScene(msg.sceneId)?.triangles ?? 0);
+      const timings = emptyStageTimings();
+      const p: Prefetch = { sceneId: msg.sceneId, timings, progress: null, mesh: Promise.resolve(EMPTY_MESH) };
+      p.mesh = deps.loadSceneMesh(msg.sceneId, (f) => p.progress?.(f), timings);
+      p.mesh.catch(() => undefined); // a failure is reported by the load that takes the prefetch over
+      prefetch = p;
+      return;
+    }
     if (msg.type === 'cancel') {
       for (const l of LANES) latest[l] = Math.max(latest[l], msg.gen + 1);
       return;
@@ -197,17 +224,17 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       case 'load-scene': {
         send({ type: 'progress', gen: job.gen, phase: 'load', fraction: 0 });
         engines.preload(job.engine ?? 'auto', findScene(job.sceneId)?.triangles ?? 0);
-        const timings = emptyStageTimings();
-        const mesh = await deps.loadSceneMesh(
-          job.sceneId,
-          (f) => {
-            if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
-          },
-          timings,
-        );
+        const onProgress = (f: number) => {
+          if (!stale(job)) send({ type: 'progress', gen: job.gen, phase: 'load', fraction: f });
+        };
+        const pre = takePrefetch(job.sceneId);
+        if (pre) pre.progress = onProgress;
+        const timings = pre ? pre.timings : emptyStageTimings();
+        const mesh = await (pre ? pre.mesh : deps.loadSceneMesh(job.sceneId, onProgress, timings));
         return buildScene(job, job.sceneId, mesh, job.build, job.engine ?? 'auto', timings);
       }
       case 'load-file': {
+        takePrefetch(null);
         send({ type: 'progress', gen: job.gen, phase: 'load', fraction: 0 });
         // A dropped file is almost always a real mesh, big enough for WASM; its size is unknown until parsed.
         engines.preload(job.engine ?? 'auto', Infinity);

@@ -1,6 +1,7 @@
 /**
  * In-process tests of the CLI's building blocks: the flag parser, RAYS.json checking, the benchmark
- * ray sets, the hit comparison, and the three-mesh-bvh node buffer conversion used for its SAH cost.
+ * ray sets, the hit comparison, the three-mesh-bvh node buffer conversion used for its SAH cost, and the triangle
+ * count known before a mesh is read.
  */
 import { describe, expect, it } from 'vitest';
 import { NODE_WORDS, isLeaf, primCount, firstPrim, rightChild } from '../../src/core/index';
@@ -10,6 +11,11 @@ import { CliError, UsageError } from '../../src/cli/errors';
 import { cameraRays, incoherentRays, meshBounds, packRaysJson } from '../../src/cli/rays';
 import { buildThreeBvh, meshGeometry, threeSahCost, toOurFormat } from '../../src/cli/three-bvh';
 import { loadBuiltinMesh } from '../../src/mesh/node';
+import { expectedTriangles } from '../../src/cli/stats';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { stlAscii, stlBinary, type Vec3 } from './mesh-fixtures';
 
 describe('parseArgs', () => {
   const specs = {
@@ -208,5 +214,35 @@ describe('three-mesh-bvh conversion', () => {
       indices: new Uint32Array([0, 1, 2]),
     };
     expect(meshBounds(m)).toEqual({ min: [0, 0, 0], max: [4, 5, 6] });
+  });
+});
+
+describe('expectedTriangles (the count the WASM warm-up grows memory for before the mesh is read)', () => {
+  it('knows builtin ids and binary STL files (from their size); 0 for anything else', () => {
+    const dir = mkdtempSync(join(tmpdir(), 'bvhlab-expect-'));
+    try {
+      const verts: Vec3[] = [
+        [0, 0, 0],
+        [1, 0, 0],
+        [0, 1, 0],
+        [0, 0, 1],
+      ];
+      const tris = [
+        [0, 1, 2],
+        [0, 1, 3],
+        [0, 2, 3],
+      ];
+      writeFileSync(join(dir, 'b.stl'), stlBinary(verts, tris));
+      writeFileSync(join(dir, 'a.stl'), stlAscii(verts, tris));
+      writeFileSync(join(dir, 'm.obj'), 'v 0 0 0\n');
+      expect(expectedTriangles('dragon-871k')).toBe(871_414);
+      expect(expectedTriangles('bunny')).toBe(3674);
+      expect(expectedTriangles(join(dir, 'b.stl'))).toBe(3);
+      expect(expectedTriangles(join(dir, 'a.stl'))).toBe(0);
+      expect(expectedTriangles(join(dir, 'm.obj'))).toBe(0);
+      expect(expectedTriangles(join(dir, 'missing.stl'))).toBe(0);
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
   });
 });

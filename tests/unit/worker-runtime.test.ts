@@ -47,6 +47,32 @@ describe('worker runtime + client', () => {
     session.dispose();
   });
 
+  it('a prefetched scene is fetched once and serves the load of the same scene; another scene loads its own', async () => {
+    const { h, session } = newSession();
+    session.client.prefetchScene('slow-200');
+    await delay(10); // the prefetch is under way before the page asks for the scene
+    expect(h.meshes.length).toBe(0);
+    const ready = await session.loadScene('slow-200', BUILD);
+    expect(ready.stats.triangles).toBe(200);
+    expect(h.meshes.length).toBe(1); // one fetch, shared by prefetch and load
+    session.client.prefetchScene('rand-50');
+    expect(session.client.takePrefetchTime('rand-50')).toBeGreaterThan(0);
+    expect(session.client.takePrefetchTime('rand-50')).toBeNull(); // once
+    const other = await session.loadScene('rand-80', BUILD);
+    expect(other.stats.triangles).toBe(80);
+    // rand-80 was fetched by its own load; the prefetched rand-50 was dropped, never sent (the sent are detached).
+    expect(h.meshes.map((m) => m.indices!.length / 3)).toEqual([0, 50, 0]);
+    session.dispose();
+  });
+
+  it('a prefetch that fails is reported by the load that takes it over, naming the scene', async () => {
+    const { session, errors } = newSession();
+    session.client.prefetchScene('bad');
+    await expect(session.loadScene('bad', BUILD)).rejects.toThrow(/unknown scene "bad"/);
+    expect(errors.join(' ')).toMatch(/unknown scene "bad"/);
+    session.dispose();
+  });
+
   it('a newer load supersedes an older one; the older is rejected and never built', async () => {
     const { h, session } = newSession();
     const first = session.loadScene('slow-200', BUILD);
