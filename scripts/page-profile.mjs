@@ -115,7 +115,9 @@ function report(ix, offset, tasks, title) {
         .slice(0, TOP)
         .map(([l, ms]) => `      ${ms.toFixed(0).padStart(6)} ms  ${l}`)
         .join('\n');
-    console.log(`  task at ${start.toFixed(0)} ms, ${dur.toFixed(0)} ms\n    self:\n${fmt(self)}\n    total:\n${fmt(total)}`);
+    console.log(
+      `  task at ${start.toFixed(0)} ms, ${dur.toFixed(0)} ms\n    self:\n${fmt(self)}\n    total:\n${fmt(total)}`,
+    );
   }
 }
 
