@@ -181,7 +181,7 @@ export class SceneView {
    * KHR_parallel_shader_compile (SwiftShader has none) 100-300 ms per program right after the compile, 20-90 ms two
    * seconds later (measured at load 17 on 2 cores). So the first uses are put off until SETTLE_DELAY_MS after the
    * compiles and made one program per task (settlePrograms), before a big scene arrives; frames do not wait for
-   * them (a scene that arrives sooner pays for the rest in its first frame, as before).
+   * them (a scene that arrives sooner pays in its first frames, as before).
    * Stand-ins with the same materials are compiled for the mesh and the box lines; three.js keeps the programs,
    * keyed by the material settings, for the real objects.
    */
@@ -211,10 +211,15 @@ export class SceneView {
     setTimeout(() => void this.settlePrograms(), SETTLE_DELAY_MS);
   }
 
-  /** The first use of each compiled program, one per task (see warmShaders). */
+  /**
+   * The first use of each compiled program, one per task (see warmShaders), while no scene is on screen yet; once
+   * one is, its frames have used the programs they need, and the rest are left to their first frame (tasks that
+   * block now would only delay the user's first interactions).
+   */
   private settlePrograms(): Promise<void> {
     this.settling ??= (async () => {
       for (const program of [...(this.renderer.info.programs ?? [])]) {
+        if (this.mesh) return;
         (program as unknown as { getUniforms(): unknown }).getUniforms();
         await new Promise((r) => setTimeout(r, 0));
       }
