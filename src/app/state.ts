@@ -66,6 +66,12 @@ export interface AppState {
   motionThreshold: number;
   motionPlaying: boolean;
   motionFrame: number;
+  /**
+   * Query scenes (collision, culling, nearest point; docs/proximity.md): the point the learner placed (the
+   * nearest-point probe, the centre of the moving mesh B, the second camera's eye), which replaces the point of the
+   * scene's path at motionFrame; null: the path's. A query scene starts paused on its recorded query.
+   */
+  probe: Vec3 | null;
 }
 
 /** 'threshold': refit, rebuild once the quality ratio passes motionThreshold; 'refit': never rebuild; 'rebuild': every frame. */
@@ -161,9 +167,16 @@ export function defaultState(scene: string = DEFAULT_SCENE_ID): AppState {
     lessonStep: 0,
     motionPolicy: 'threshold',
     motionThreshold: DEFAULT_MOTION_THRESHOLD,
-    motionPlaying: true,
+    motionPlaying: !isQueryScene(scene),
     motionFrame: 0,
+    probe: null,
   };
+}
+
+/** A scene of the proximity queries: it opens still, on its recorded query. */
+function isQueryScene(scene: string): boolean {
+  const effects = findScene(scene)?.effects ?? [];
+  return effects.some((e) => e === 'collision' || e === 'culling' || e === 'nearest');
 }
 
 // ---- checking values ----
@@ -353,6 +366,13 @@ const FIELDS = [
   field({ key: 'motionThreshold', param: 'threshold', check: checkThreshold, read: readInt, write: String }),
   field({ key: 'motionPlaying', param: 'play', check: boolean, read: readBool, write: writeBool }),
   field({ key: 'motionFrame', param: 'frame', check: integer(0, MAX_MOTION_FRAME), read: readInt, write: String }),
+  field({
+    key: 'probe',
+    param: 'probe',
+    check: (v) => (v === null ? ok(null) : vec3(v, 'probe')),
+    read: (text) => (text === 'path' ? null : readNumbers(text)),
+    write: (p) => (p ? p.map(String).join(',') : 'path'),
+  }),
 ] as const;
 
 type AnyCodec = FieldCodec<keyof AppState>;
@@ -424,13 +444,18 @@ export function applyPatch(state: AppState, patch: StatePatch): AppState {
     next.motionThreshold = d.motionThreshold;
     next.motionPlaying = d.motionPlaying;
     next.motionFrame = d.motionFrame;
+    next.probe = null;
     // A mode the new scene does not offer gives way to the scene's own.
     if (!has('mode') && !sceneOffersMode(patch.scene!, state.mode)) next.mode = d.mode;
   }
   for (const [k, v] of Object.entries(patch)) if (v !== undefined) (next as unknown as Record<string, unknown>)[k] = v;
   const changed = (k: keyof AppState) => !equalValue(next[k], state[k]);
   const newTree = ['scene', 'strategy', 'bins', 'leafSize', 'engine'].some((k) => changed(k as keyof AppState));
-  if (!has('step') && (newTree || changed('mode') || changed('ray') || changed('triangle'))) next.step = -1;
+  if (
+    !has('step') &&
+    (newTree || ['mode', 'ray', 'triangle', 'motionFrame', 'probe'].some((k) => changed(k as keyof AppState)))
+  )
+    next.step = -1;
   if (!has('selected') && newTree) next.selected = -1;
   return next;
 }

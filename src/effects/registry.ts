@@ -8,6 +8,9 @@ import type { EffectModule } from './types';
 
 export const EFFECT_MODULES: Partial<Record<SceneEffect, () => Promise<EffectModule>>> = {
   motion: async () => (await import('./motion/motion-effect')).motionEffect,
+  collision: async () => (await import('./collision/collision-effect')).collisionEffect,
+  culling: async () => (await import('./culling/culling-effect')).cullingEffect,
+  nearest: async () => (await import('./nearest/nearest-effect')).nearestEffect,
 };
 
 /** The declared effects that have a module to load (in declaration order). */

@@ -63,6 +63,8 @@ export class EffectRunner {
   /** A frame asked for out of sequence (a link, a lesson or the embed API set motionFrame), sent when none is in flight. */
   private seekTo = -1;
   private sentParams = '';
+  /** Query effects: paused frames are recorded (EffectModule.records). */
+  private records = false;
   private readonly listener = (msg: FromEffectWorker) => this.receive(msg);
 
   private constructor(
@@ -102,6 +104,7 @@ export class EffectRunner {
     if (!load) throw new Error(`no module for effect "${effect}"`);
     const mod = await load();
     const r = new EffectRunner(effect, host);
+    r.records = mod.records === true;
     const view = mod.createView({
       view: host.view,
       store: host.store,
@@ -130,7 +133,8 @@ export class EffectRunner {
     const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
     // A link to a paused frame shows that frame; frame 0 is the mesh as loaded, already on screen.
     r.frame = 0;
-    if (state.motionFrame > 0) r.seekTo = state.motionFrame;
+    // A query effect records its first frame too (the mesh as loaded is not its query).
+    if (state.motionFrame > 0 || r.records) r.seekTo = state.motionFrame;
     if (reduced && state.motionPlaying) host.store.set({ motionPlaying: false });
     else r.applyPlaying(state.motionPlaying);
     return r;
@@ -144,6 +148,11 @@ export class EffectRunner {
     if (params && key !== this.sentParams) {
       this.sentParams = key;
       this.post({ type: 'params', run: this.run, params });
+      // A query effect's paused frame is recorded again with the new params (a new probe, say).
+      if (this.records && !s.motionPlaying && this.seekTo < 0) {
+        this.seekTo = s.motionFrame;
+        this.pump();
+      }
     }
     if (s.motionFrame !== prev.motionFrame && s.motionFrame !== this.frame) {
       this.seekTo = s.motionFrame;
@@ -163,6 +172,8 @@ export class EffectRunner {
   }
 
   private applyPlaying(playing: boolean): void {
+    // A query effect paused: record the frame reached.
+    if (this.records && !playing && this.loop.isPlaying && this.seekTo < 0) this.seekTo = this.frame;
     this.loop.setPlaying(playing && this.error === null);
     this.showPlaying();
     this.pump();
@@ -175,7 +186,49 @@ export class EffectRunner {
     const k = this.seekTo;
     this.seekTo = -1;
     this.inFlight = true;
-    this.post({ type: 'step', run: this.run, frame: k });
+    this.post({ type: this.records && !this.loop.isPlaying ? 'record' : 'step', run: this.run, frame: k });
+  }
+
+  /** Whether the loop plays. */
+  get playing(): boolean {
+    return this.loop.isPlaying;
+  }
+
+  /** A frame is asked for and not drawn yet. */
+  get busy(): boolean {
+    return this.inFlight || this.seekTo >= 0;
+  }
+
+  /** The effect's page part (a query mode reads its timeline and drawing from it). */
+  get view(): EffectView | null {
+    return this.effectView;
+  }
+
+  /**
+   * Shows the frame on screen as in `state` instead of the app's (live, not recorded), while the learner drags its
+   * point; the app state's params apply again at its next change or refresh().
+   */
+  preview(state: Readonly<AppState>): void {
+    const params = this.effectView?.params(state);
+    if (!params) return;
+    this.post({ type: 'params', run: this.run, params });
+    this.sentParams = JSON.stringify(params);
+    if (this.inFlight) return;
+    this.inFlight = true;
+    this.post({ type: 'step', run: this.run, frame: this.frame });
+  }
+
+  /** Sends the state's params again and (query effects, paused) records the frame on screen again. */
+  refresh(): void {
+    const s = this.host.store.get();
+    const params = this.effectView?.params(s);
+    if (!params) return;
+    this.sentParams = JSON.stringify(params);
+    this.post({ type: 'params', run: this.run, params });
+    if (this.records && !s.motionPlaying && this.seekTo < 0) {
+      this.seekTo = this.frame;
+      this.pump();
+    }
   }
 
   private showPlaying(): void {

@@ -57,6 +57,11 @@ export interface EffectSimulation {
    * Error naming the vertex or instance when the motion is bad; the page keeps the previous frame.
    */
   step(frame: number): { data: EffectFrameData; transfer: ArrayBufferLike[] };
+  /**
+   * Query effects (collision, culling, nearest point): frame `frame` as step() computes it, plus the step events of
+   * its query recorded by the instrumented core (`data.events`: WireBatch[], their buffers transferred too).
+   */
+  record?(frame: number): { data: EffectFrameData; transfer: ArrayBufferLike[] };
 }
 export type EffectSimulationFactory = () => EffectSimulation;
 
@@ -99,5 +104,10 @@ export interface EffectModule {
   id: SceneEffect;
   /** Key of its simulation in src/effects/worker/simulations.ts. */
   simulation: string;
+  /**
+   * Query effects: a frame drawn while paused is recorded (EffectSimulation.record), with its query's step events
+   * for the player, and recorded again when the params change; frames while playing are live (step()).
+   */
+  records?: boolean;
   createView(ctx: EffectContext): EffectView;
 }

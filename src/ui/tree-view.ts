@@ -21,8 +21,27 @@ export const MARK_ABSENT = 5;
 export const MARK_SKIPPED = 6;
 /** Tested and missed, but not (yet) marked pruned. */
 export const MARK_TESTED_MISS = 7;
+/** Culling: accepted with its subtree (wholly inside the frustum), rejected (wholly outside a plane), opened. */
+export const MARK_ACCEPTED = 8;
+export const MARK_REJECTED = 9;
+export const MARK_STRADDLING = 10;
+/** Collision: tested only in pairs whose boxes are apart. */
+export const MARK_APART = 11;
 
-const MARK_CLASS = ['', 'visited', 'pruned-missed', 'pruned-beyond', 'stack', 'absent', 'skipped', 'tested-miss'];
+const MARK_CLASS = [
+  '',
+  'visited',
+  'pruned-missed',
+  'pruned-beyond',
+  'stack',
+  'absent',
+  'skipped',
+  'tested-miss',
+  'accepted',
+  'rejected',
+  'straddling',
+  'apart',
+];
 const MARK_TEXT = [
   '',
   ', visited',
@@ -32,6 +51,10 @@ const MARK_TEXT = [
   ', not built yet',
   ', skipped',
   ', missed',
+  ', accepted: wholly inside the frustum',
+  ', rejected: wholly outside a plane',
+  ', straddling: its children are tested',
+  ', pruned: its boxes were apart',
 ];
 
 const SVG = 'http://www.w3.org/2000/svg';

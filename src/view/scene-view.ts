@@ -41,6 +41,12 @@ export interface ViewIntents {
   onSelectBox?(box: number): void;
 }
 
+/** A point an effect lets the learner drag: its object's position is the point; onDrag gets the new one. */
+export interface EffectHandle {
+  object: THREE.Object3D;
+  onDrag(point: Vec3, final: boolean): void;
+}
+
 export interface HeatmapImage {
   width: number;
   height: number;
@@ -101,6 +107,10 @@ export class SceneView {
   private framing: SceneData['camera'] | null = null;
   private down: { x: number; y: number; id: number } | null = null;
   private dragging = false;
+  /** A draggable point an effect put in the scene (the nearest-point probe, the moving mesh, the second camera). */
+  private effectHandle: EffectHandle | null = null;
+  /** Which handle the current drag holds. */
+  private dragged: 'ray' | 'effect' = 'ray';
   private hoverPending = false;
   private hoverXY: [number, number] | null = null;
   private hovered = -1;
@@ -533,9 +543,37 @@ export class SceneView {
     return best;
   }
 
+  /**
+   * Adds an effect's own objects to the scene (a second mesh, a probe, a frustum); removeObject takes them out. The
+   * effect owns and disposes them.
+   */
+  addObject(...objects: THREE.Object3D[]): void {
+    this.scene.add(...objects);
+    this.requestRender();
+  }
+
+  removeObject(...objects: THREE.Object3D[]): void {
+    this.scene.remove(...objects);
+    this.requestRender();
+  }
+
+  /** The effect's draggable point (null: none). Grabbed like the ray's origin handle, and dragged in the view plane. */
+  setEffectHandle(handle: EffectHandle | null): void {
+    this.effectHandle = handle;
+  }
+
   private handleGrabbed(clientX: number, clientY: number): boolean {
+    const h = this.effectHandle;
+    if (h && h.object.visible && this.nearPoint(clientX, clientY, h.object.position)) {
+      this.dragged = 'effect';
+      return true;
+    }
     if (!this.ray.rayVisible) return false;
-    const p = this.ray.handle.position;
+    this.dragged = 'ray';
+    return this.nearPoint(clientX, clientY, this.ray.handle.position);
+  }
+
+  private nearPoint(clientX: number, clientY: number, p: THREE.Vector3): boolean {
     const s = this.project([p.x, p.y, p.z]);
     if (!s) return false;
     const r = this.renderer.domElement.getBoundingClientRect();
@@ -556,15 +594,22 @@ export class SceneView {
   private dragPoint(e: PointerEvent): Vec3 {
     const ray = this.pointerRay(e.clientX, e.clientY);
     const normal = new THREE.Vector3(...this.viewDirection());
-    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, this.ray.handle.position);
+    const from =
+      this.dragged === 'effect' && this.effectHandle ? this.effectHandle.object.position : this.ray.handle.position;
+    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, from);
     const p = new THREE.Vector3();
-    if (!ray.intersectPlane(plane, p)) p.copy(this.ray.handle.position);
+    if (!ray.intersectPlane(plane, p)) p.copy(from);
     return [p.x, p.y, p.z];
+  }
+
+  private drag(point: Vec3, final: boolean): void {
+    if (this.dragged === 'effect') this.effectHandle?.onDrag(point, final);
+    else this.intents.onOriginDrag?.(point, final);
   }
 
   private pointerMove(e: PointerEvent): void {
     if (this.dragging) {
-      this.intents.onOriginDrag?.(this.dragPoint(e), false);
+      this.drag(this.dragPoint(e), false);
       return;
     }
     if (e.buttons !== 0) return;
@@ -590,7 +635,7 @@ export class SceneView {
     if (this.dragging) {
       this.dragging = false;
       this.controls.enabled = true;
-      this.intents.onOriginDrag?.(this.dragPoint(e), true);
+      this.drag(this.dragPoint(e), true);
       return;
     }
     if (!down || down.id !== e.pointerId) return;

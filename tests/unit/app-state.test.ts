@@ -64,6 +64,7 @@ const stateArb: fc.Arbitrary<AppState> = fc.record({
   motionThreshold: fc.double({ min: 1.01, max: 3, noNaN: true }),
   motionPlaying: fc.boolean(),
   motionFrame: fc.integer({ min: 0, max: MAX_MOTION_FRAME }),
+  probe: fc.option(vec3, { nil: null }),
 });
 
 describe('URL <-> state round trip', () => {

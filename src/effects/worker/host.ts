@@ -38,6 +38,15 @@ export function createEffectHost(post: Post): { handle(msg: ToEffectWorker): Pro
     else if (msg.type === 'stop') {
       sim = null;
       run = -1;
+    } else if (msg.type === 'record') {
+      const t0 = performance.now();
+      try {
+        if (!sim.record) throw new Error('this effect records no query');
+        const { data, transfer } = sim.record(msg.frame);
+        post({ type: 'recorded', run, frame: msg.frame, data, ms: performance.now() - t0 }, transfer);
+      } catch (e) {
+        fail(run, msg.frame, e);
+      }
     } else {
       const t0 = performance.now();
       try {

@@ -6,4 +6,7 @@ import type { EffectSimulationFactory } from '../types';
 
 export const SIMULATIONS: Record<string, () => Promise<EffectSimulationFactory>> = {
   motion: async () => (await import('../motion/motion-sim')).createMotionSimulation,
+  collision: async () => (await import('../collision/collision-sim')).createCollisionSimulation,
+  culling: async () => (await import('../culling/culling-sim')).createCullingSimulation,
+  nearest: async () => (await import('../nearest/nearest-sim')).createNearestSimulation,
 };

@@ -7,3 +7,4 @@ import './build-mode';
 import './heatmap-mode';
 import '../compare/register';
 import './motion-mode';
+import './query-mode';
