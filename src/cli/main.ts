@@ -11,6 +11,7 @@ import {
   COLLIDE_USAGE,
   COMPARE_USAGE,
   CULL_USAGE,
+  RANGE_USAGE,
   NEAREST_USAGE,
   STATS_USAGE,
   TRACE_USAGE,
@@ -26,6 +27,7 @@ usage:
   ${COLLIDE_USAGE}
   ${NEAREST_USAGE}
   ${CULL_USAGE}
+  ${RANGE_USAGE}
 
 MESH is a .ply, .obj, .stl, .glb or .gltf file (optionally gzipped) or a builtin mesh:
   ${BUILTIN_IDS.join(', ')}
@@ -40,6 +42,7 @@ every intersecting triangle pair [i, j] (i in A, j in B), sorted; touching count
 P.json is [[x,y,z], ...]: nearest prints each point's distance, triangle and closest point.
 F.json is six planes [[a,b,c,d], ...], inside where a*x+b*y+c*z+d >= 0: cull prints the triangles whose boxes
 are not wholly outside any plane (conservative: never omits a triangle that meets the frustum).
+range prints, for each point of P.json, every triangle within distance R of it (closed: at R counts), sorted.
 --json prints only JSON on stdout (progress goes to stderr).`;
 
 type Command = (argv: string[], io: Output) => Promise<void>;
@@ -53,6 +56,7 @@ const COMMANDS: Record<string, () => Promise<Command>> = {
   collide: async () => (await import('./proximity')).collideCommand,
   nearest: async () => (await import('./proximity')).nearestCommand,
   cull: async () => (await import('./proximity')).cullCommand,
+  range: async () => (await import('./proximity')).rangeCommand,
 };
 
 /** Runs the CLI; returns the exit code. */
@@ -65,7 +69,7 @@ export async function main(argv: string[], io: Output = processOutput): Promise<
   const load = Object.prototype.hasOwnProperty.call(COMMANDS, command) ? COMMANDS[command] : undefined;
   if (!load) {
     io.err(
-      `bvhlab: unknown command "${command}" (expected stats, trace, bench, compare, collide, nearest or cull; see bvhlab --help)`,
+      `bvhlab: unknown command "${command}" (expected stats, trace, bench, compare, collide, nearest, cull or range; see bvhlab --help)`,
     );
     return 2;
   }

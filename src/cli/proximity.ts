@@ -1,12 +1,13 @@
 /**
- * `bvhlab collide A B`, `bvhlab nearest MESH --points P.json`, `bvhlab cull MESH --frustum F.json`: the proximity
+ * `bvhlab collide A B`, `bvhlab nearest MESH --points P.json`, `bvhlab cull MESH --frustum F.json`,
+ * `bvhlab range MESH --points P.json --radius R`: the proximity
  * queries of the core (src/core/query/collide.ts, nearest.ts, cull.ts) from the command line, with --json output
  * for checking against other tools. Answers are in input triangle order (file order).
  */
 import { buildBVH } from '../core/build/index';
 import { collide } from '../core/query/collide';
 import { frustumCull } from '../core/query/cull';
-import { nearestPoint, type NearestHit } from '../core/query/nearest';
+import { nearestPoint, trianglesWithin, type NearestHit } from '../core/query/nearest';
 import type { Mesh } from '../core/types';
 import { parseArgs, type FlagSpecs } from './args';
 import { BUILD_FLAGS, CORE_FLAG, type Output, buildOptionsFrom, timeMs } from './common';
@@ -146,5 +147,52 @@ export async function cullCommand(argv: string[], io: Output): Promise<void> {
   }
   io.out(
     `${visible.length} of ${stats.triangles} triangles may be visible, ${ms.toFixed(2)} ms, ${counters.nodesClassified} node boxes classified, ${counters.trianglesTested} triangle boxes tested, ${counters.trianglesAccepted} accepted with their subtree`,
+  );
+}
+
+/** A --radius value: a finite number >= 0 (the flag parser knows integers only). */
+function parseRadius(text: string | undefined): number {
+  if (text === undefined) throw new UsageError('range needs --radius R, a distance >= 0 (see bvhlab --help)');
+  const r = Number(text);
+  if (text.trim() === '' || !Number.isFinite(r) || r < 0) {
+    throw new UsageError(`--radius "${text}" is not a finite number >= 0`);
+  }
+  return r;
+}
+
+export async function rangeCommand(argv: string[], io: Output): Promise<void> {
+  const { positionals, flags } = await treeFor(argv, { points: { type: 'string' }, radius: { type: 'string' } });
+  if (flags.points === undefined) throw new UsageError('range needs --points P.json (see bvhlab --help)');
+  const radius = parseRadius(flags.radius as string | undefined);
+  const path = flags.points as string;
+  const points = parsePoints(path, await readJsonFile(path));
+  const mesh: Mesh = await loadMeshArg(positionals[0]);
+  const bvh = buildBVH(mesh, buildOptionsFrom(flags));
+  const n = points.length / 3;
+  const counters = { boxTests: 0, triangleTests: 0 };
+  const results: { triangles: number[] }[] = [];
+  const ms = timeMs(() => {
+    for (let i = 0; i < n; i++) {
+      const found = trianglesWithin(bvh, mesh, points[3 * i], points[3 * i + 1], points[3 * i + 2], radius, {
+        counters,
+      });
+      results.push({ triangles: Array.from(found) });
+    }
+  });
+  const stats = { points: n, radius, triangles: triangleCount(mesh), ...counters, ms };
+  if (flags.json) {
+    io.out(JSON.stringify({ results, stats }));
+    return;
+  }
+  results.slice(0, MAX_TEXT_LINES).forEach((r, i) => {
+    const shown = r.triangles.slice(0, 20).join(', ');
+    const more = r.triangles.length > 20 ? `, ... (${r.triangles.length - 20} more)` : '';
+    io.out(
+      `point ${i}: ${r.triangles.length} triangles within ${radius}${r.triangles.length ? `: ${shown}${more}` : ''}`,
+    );
+  });
+  if (n > MAX_TEXT_LINES) io.out(`... ${n - MAX_TEXT_LINES} more points (use --json for all)`);
+  io.out(
+    `${n} points, ${ms.toFixed(2)} ms, ${counters.boxTests} box tests, ${counters.triangleTests} triangle tests (brute force: ${n * stats.triangles})`,
   );
 }

@@ -1,5 +1,5 @@
 /**
- * The proximity commands of the `bvhlab` CLI (collide, nearest, cull), run as subprocesses on small PLY meshes:
+ * The proximity commands of the `bvhlab` CLI (collide, nearest, cull, range), run as subprocesses on small PLY meshes:
  * --json output shapes, answers equal to the core's brute-force references computed here on the same f32 vertices
  * (in file order), and one-line errors that name the file and the bad entry.
  */
@@ -8,7 +8,14 @@ import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { bruteForceCollide, bruteForceCull, bruteForceNearest, type Mesh, type NearestHit } from '../../src/core/index';
+import {
+  bruteForceCollide,
+  bruteForceCull,
+  bruteForceNearest,
+  bruteForceWithin,
+  type Mesh,
+  type NearestHit,
+} from '../../src/core/index';
 import { mulberry32 } from '../../src/core/random';
 import { type Vec3, plyAscii } from './mesh-fixtures';
 
@@ -129,6 +136,23 @@ describe('bvhlab collide / nearest / cull', { timeout: 240_000 }, () => {
     expect(got.visible).toEqual(want);
     expect(want.length).toBeGreaterThan(0);
     expect(want.length).toBeLessThan(60);
+  });
+
+  it('range --json: every triangle within the radius of each point, equal to the per-triangle reference', () => {
+    // Radius 0 keeps only triangles through the point; the sets are closed (a triangle at exactly r is in).
+    for (const r of ['0', '1', '2.5']) {
+      const run = bvhlab('range', path('a.ply'), '--points', path('p.json'), '--radius', r, '--json');
+      expect(run.code).toBe(0);
+      const got = JSON.parse(run.stdout);
+      const want = POINTS.map(([x, y, z]) => ({ triangles: Array.from(bruteForceWithin(A.mesh, x, y, z, Number(r))) }));
+      expect(got.results).toEqual(want);
+      if (r === '2.5') expect(want.some((w) => w.triangles.length > 0)).toBe(true);
+      expect(got.stats.triangleTests).toBeLessThan(POINTS.length * 60);
+    }
+    expect(bvhlab('range', path('a.ply'), '--points', path('p.json')).code).toBe(2);
+    const bad = bvhlab('range', path('a.ply'), '--points', path('p.json'), '--radius', 'far');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toMatch(/--radius "far" is not a finite number >= 0/);
   });
 
   it('--core wasm gives the same pairs and nearest answers as the TS core', () => {
