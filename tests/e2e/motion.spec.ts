@@ -7,7 +7,9 @@
  */
 import { expect, test, type Page } from '@playwright/test';
 
-const EFFECT_CODE = /(runner|effect\.worker|motion-effect|motion-sim)-[\w-]+\.js/;
+/** Effect chunks: the framework's, the motion effect's and the query effects' (collision, culling, nearest). */
+const EFFECT_CODE =
+  /(runner|effect\.worker|motion-effect|motion-sim|(collision|culling|nearest)-(effect|sim)|query-view|sim-common)-[\w-]+\.js/;
 
 interface EffectSnap {
   playing: boolean;

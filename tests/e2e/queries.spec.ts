@@ -88,7 +88,12 @@ async function stepThrough(page: Page) {
 test('collide-bunnies: the box-pair traversal steps forwards and back; counts equal the core in Node', async ({
   page,
 }) => {
+  const urls: string[] = [];
+  page.on('request', (r) => urls.push(r.url()));
   await open(page, './?scene=collide-bunnies', 'collide');
+  // Only the collision effect's code is fetched: the scene declares no other.
+  expect(urls.some((u) => /collision-effect-[\w-]+\.js/.test(u))).toBe(true);
+  expect(urls.filter((u) => /(culling|nearest)-(effect|sim)-[\w-]+\.js/.test(u))).toEqual([]);
   const mesh = bunny();
   const bvh = tree(mesh);
   const { center, radius } = frameOf(mesh.positions);
