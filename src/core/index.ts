@@ -21,6 +21,14 @@
  *   [tMin, tMax]; zero-area triangles never hit.
  *   bruteForceClosestHit / bruteForceAnyHit: the reference the tests compare against.
  *
+ * Teaching variants (the lessons' pitfalls; TS core only)
+ *   buildBVH(mesh, { strategy: 'median', coincidentFallback: false })   a node of coincident centroids stays one leaf
+ *   recordTraversal(..., { unpaddedBoxes | farFirst | noClosestHitPruning })   (record/traverse.ts)
+ *
+ * Wide BVHs (wide.ts)
+ *   collapseWide(bvh, width 2..8): WideBVH          children per node up to `width`, 32 B per child slot
+ *   wideClosestHit(wide, bvh, mesh, ray, hit, counters?)   same answer as closestHit; box tests and node fetches
+ *
  * Maintenance and metrics
  *   refit(bvh, mesh): { sahCost, buildSahCost, qualityRatio }   O(n) bottom-up after vertices move
  *   sahCost(bvh): number                           normalized by the root area (see metrics.ts)
@@ -64,6 +72,8 @@ export {
   isZeroAreaTriangle,
 } from './query/primitives';
 export { refit } from './refit';
+export { collapseWide, wideClosestHit, WIDE_SLOT_BYTES } from './wide';
+export type { WideBVH, WideCounters } from './wide';
 export {
   createInstanceScene,
   setInstanceTransforms,
