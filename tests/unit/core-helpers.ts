@@ -1,7 +1,8 @@
 /** Shared arbitraries and invariant checks for the core's property-based tests (tests/unit/core-*.test.ts). */
 import { mulberry32 } from '../../src/core/random';
 import fc from 'fast-check';
-import { NODE_WORDS, type BVH, type Mesh, type Ray, type Strategy } from '../../src/core/index';
+import { expect } from 'vitest';
+import { NODE_WORDS, type BVH, type Hit, type Mesh, type Ray, type Strategy } from '../../src/core/index';
 
 export const STRATEGIES: Strategy[] = ['median', 'sah-sweep', 'sah-binned', 'lbvh'];
 
@@ -136,3 +137,18 @@ export function treeDepth(bvh: BVH): number {
 
 /** Deterministic PRNG (mulberry32) for non-fast-check randomness in tests. */
 export const rng = mulberry32;
+
+export const newHit = (): Hit => ({ t: 0, prim: 0, u: 0, v: 0 });
+
+/**
+ * The BVH and brute force run the very same f64 triangle test on the same f32 vertices and the same ray, so the
+ * hit they keep must be the same to the bit (t, u, v), not merely close.
+ */
+export function expectSameClosest(a: Hit, b: Hit): void {
+  expect(a.prim).toBe(b.prim);
+  if (b.prim >= 0) {
+    expect(a.t).toBe(b.t);
+    expect(a.u).toBe(b.u);
+    expect(a.v).toBe(b.v);
+  } else expect(a.t).toBe(Infinity);
+}

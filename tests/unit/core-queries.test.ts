@@ -12,29 +12,13 @@ import {
   buildBVH,
   closestHit,
   traceClosestBatch,
-  type Hit,
   type Mesh,
   type Ray,
 } from '../../src/core/index';
 import bunny from 'bunny';
-import { meshArb, rayArb, rng, STRATEGIES } from './core-helpers';
+import { expectSameClosest, meshArb, newHit, rayArb, rng, STRATEGIES } from './core-helpers';
 
 const SEED = 20261213;
-const newHit = (): Hit => ({ t: 0, prim: 0, u: 0, v: 0 });
-
-/**
- * The BVH and brute force run the very same f64 triangle test on the same f32 vertices and the same ray, so the
- * hit they keep must be the same to the bit (t, u, v), not merely close.
- */
-function expectSameClosest(a: Hit, b: Hit): void {
-  expect(a.prim).toBe(b.prim);
-  if (b.prim >= 0) {
-    expect(a.t).toBe(b.t);
-    expect(a.u).toBe(b.u);
-    expect(a.v).toBe(b.v);
-  } else expect(a.t).toBe(Infinity);
-}
-
 const caseArb = meshArb.chain((mesh) =>
   fc.record({
     mesh: fc.constant(mesh),

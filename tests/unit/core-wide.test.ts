@@ -10,25 +10,14 @@
  */
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { buildBVH, bruteForceClosestHit, computeMetrics, type Hit, type Mesh } from '../../src/core/index';
+import { buildBVH, bruteForceClosestHit, computeMetrics, type Mesh } from '../../src/core/index';
 import { CountingRecorder } from '../../src/core/record/counting';
 import { recordTraversal, textbookSlabTest } from '../../src/core/record/traverse';
 import { PreparedRay, prepareRay } from '../../src/core/query/ray';
 import { collapseWide, wideClosestHit, WIDE_SLOT_BYTES } from '../../src/core/wide';
 import { teachingMesh } from '../../src/scenes/teaching';
 import { edgeAimedRays } from '../../src/lessons/measure-pitfalls';
-import { meshArb, rayArb, STRATEGIES } from './core-helpers';
-
-const newHit = (): Hit => ({ t: 0, prim: 0, u: 0, v: 0 });
-
-function expectSameClosest(a: Hit, b: Hit): void {
-  expect(a.prim).toBe(b.prim);
-  if (b.prim >= 0) {
-    expect(a.t).toBe(b.t);
-    expect(a.u).toBe(b.u);
-    expect(a.v).toBe(b.v);
-  } else expect(a.t).toBe(Infinity);
-}
+import { expectSameClosest, meshArb, newHit, rayArb, STRATEGIES } from './core-helpers';
 
 const caseArb = meshArb.chain((mesh) =>
   fc.record({

@@ -5,10 +5,9 @@
  */
 import type { Facts } from '../facts';
 import type { Lesson } from '../types';
-import { aboutChoices, ray } from './helpers';
+import { aboutChoices, ratio, ray } from './helpers';
 
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
-const ratio = (a: number | undefined, b: number | undefined) => (a ?? NaN) / (b ?? NaN);
 
 export const checkYourself: Lesson = {
   id: 'check-yourself',

@@ -42,3 +42,8 @@ export function sameRay(a: LessonRay | null, b: LessonRay | null): boolean {
 
 /** A task helper: the state's ray is not the given one. */
 export const rayChanged = (from: LessonRay) => (_f: Facts, s: ResolvedState) => s.ray !== null && !sameRay(s.ray, from);
+
+/** a / b for two facts (NaN when either is absent, so a choice judged on it is not right). */
+export function ratio(a: number | undefined, b: number | undefined): number {
+  return (a ?? NaN) / (b ?? NaN);
+}

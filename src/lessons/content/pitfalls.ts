@@ -4,7 +4,7 @@
  * boxes and Moller-Trumbore at shared edges, pruning and order (lesson 6), coincident centroids, overlapping
  * siblings, recursion vs a fixed stack, and refitting forever (last).
  */
-import type { Lesson } from '../types';
+import type { Lesson, MotionStepState, StepState } from '../types';
 import { ray } from './helpers';
 
 /**
@@ -23,6 +23,16 @@ const SCATTERED = ray([0.1, 0.05, 3], [0, 0, -1]);
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
 /** The frame of the drift-apart scene the last steps show: 5 s in (30 frames a second). */
 const DRIFT_FRAME = 150;
+/** The drift-apart scene paused on a frame under a policy (its tree: binned SAH, 4 triangles a leaf). */
+const drifted = (motion: MotionStepState): StepState => ({
+  scene: 'drift-apart',
+  mode: 'motion',
+  strategy: 'sah-binned',
+  leafSize: 4,
+  ray: null,
+  depth: [0, 5],
+  motion,
+});
 
 export const pitfalls: Lesson = {
   id: 'pitfalls',
@@ -225,15 +235,7 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Refitting forever',
-      state: {
-        scene: 'drift-apart',
-        mode: 'motion',
-        strategy: 'sah-binned',
-        leafSize: 4,
-        ray: null,
-        depth: [0, 5],
-        motion: { policy: 'refit', frame: DRIFT_FRAME },
-      },
+      state: drifted({ policy: 'refit', frame: DRIFT_FRAME }),
       measure: ['drift'],
       panel: 'bars',
       bars: ['driftBoxStart', 'driftBoxEnd', 'driftBoxRebuilt'],
@@ -263,15 +265,7 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Fixed: rebuild past a threshold',
-      state: {
-        scene: 'drift-apart',
-        mode: 'motion',
-        strategy: 'sah-binned',
-        leafSize: 4,
-        ray: null,
-        depth: [0, 5],
-        motion: { policy: 'threshold', frame: DRIFT_FRAME, threshold: 1.3 },
-      },
+      state: drifted({ policy: 'threshold', frame: DRIFT_FRAME, threshold: 1.3 }),
       measure: ['drift'],
       panel: 'bars',
       bars: ['driftBoxEnd', 'driftPolicyBoxTests'],

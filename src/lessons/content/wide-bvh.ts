@@ -5,8 +5,7 @@
  */
 import type { Facts } from '../facts';
 import type { Lesson } from '../types';
-
-const ratio = (a: number | undefined, b: number | undefined) => (a ?? NaN) / (b ?? NaN);
+import { ratio } from './helpers';
 
 export const wideBvh: Lesson = {
   id: 'wide-bvh',
