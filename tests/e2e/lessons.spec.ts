@@ -10,33 +10,18 @@
  *  - progress resumes after a reload;
  *  - the tour plays to its end in at most 60 s of lesson time (its clock sped up 10x).
  */
-import { expect, test, type Page } from '@playwright/test';
+import { expect, test } from '@playwright/test';
+import { stepShown, watchErrors } from './lesson-helpers';
 import { LESSONS, TOUR } from '../../src/lessons/index';
 import { resolveStep } from '../../src/lessons/engine';
 
-function watchErrors(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
-  });
-  page.on('pageerror', (e) => errors.push(e.message));
-  return errors;
-}
-
-async function stepShown(page: Page, lesson: string, step: number, scene: string): Promise<void> {
-  await expect(page.locator('body')).toHaveAttribute('data-lesson', lesson);
-  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', String(step));
-  await expect(page.getByTestId('lesson-panel')).toHaveAttribute('data-facts', 'ready', { timeout: 60_000 });
-  await expect(page.locator('body')).toHaveAttribute('data-scene', scene, { timeout: 60_000 });
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
-}
-
-test('every step of every lesson opens by its deep link, narrated and drawn, without console errors', async ({
-  page,
-}) => {
-  test.setTimeout(600_000);
-  const errors = watchErrors(page);
-  for (const lesson of [...LESSONS, TOUR]) {
+// One test per lesson (the list doubled with the second half): each has its own time budget and its own report.
+for (const lesson of [...LESSONS, TOUR]) {
+  test(`${lesson.id}: every step opens by its deep link, narrated and drawn, without console errors`, async ({
+    page,
+  }) => {
+    test.setTimeout(600_000);
+    const errors = watchErrors(page);
     for (let n = 0; n < lesson.steps.length; n++) {
       const where = `${lesson.id} step ${n}`;
       const s = resolveStep(lesson, n);
@@ -55,9 +40,9 @@ test('every step of every lesson opens by its deep link, narrated and drawn, wit
       }
       expect(page.url(), where).toContain(`lesson=${lesson.id}&step=${n}`);
     }
-  }
-  expect(errors).toEqual([]);
-});
+    expect(errors).toEqual([]);
+  });
+}
 
 test('the first screen offers the lessons and the tour; the lesson list links are deep links', async ({ page }) => {
   const errors = watchErrors(page);

@@ -5,16 +5,9 @@
  * worker that measured it); and the overlap of the median split's children shaded in the 2D picture.
  */
 import { expect, test, type Page } from '@playwright/test';
+import { stepShown, watchErrors } from './lesson-helpers';
 import { LESSONS } from '../../src/lessons/index';
 import { resolveStep } from '../../src/lessons/engine';
-
-async function stepShown(page: Page, lesson: string, step: number, scene: string): Promise<void> {
-  await expect(page.locator('body')).toHaveAttribute('data-lesson', lesson);
-  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', String(step));
-  await expect(page.getByTestId('lesson-panel')).toHaveAttribute('data-facts', 'ready', { timeout: 60_000 });
-  await expect(page.locator('body')).toHaveAttribute('data-scene', scene, { timeout: 60_000 });
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
-}
 
 /**
  * From the lesson's "Leave" link (the last focusable element before the question), presses Tab until the focused
@@ -34,11 +27,7 @@ async function tabToRightChoice(page: Page, limit = 12): Promise<void> {
 }
 
 test('the wide-BVH lesson walked by keyboard alone, predictions answered by keyboard', async ({ page }) => {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
-  });
+  const errors = watchErrors(page);
   const lesson = LESSONS.find((l) => l.id === 'wide-bvh')!;
   await page.goto(`./?lesson=${lesson.id}&step=0`);
   await stepShown(page, lesson.id, 0, 'bunny');
