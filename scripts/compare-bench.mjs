@@ -65,6 +65,13 @@ try {
     const browser = await chromium.launch(LAUNCH);
     const page = await browser.newPage({ viewport: { width: 1280, height: 900 }, reducedMotion: 'reduce' });
     page.setDefaultTimeout(600_000);
+    // Main-thread tasks over 50 ms (start, duration), to see what the page does while the worker measures.
+    await page.addInitScript(() => {
+      window.__longTasks = [];
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) window.__longTasks.push([e.startTime, e.duration]);
+      }).observe({ type: 'longtask', buffered: true });
+    });
     await page.goto(`${BASE}/?scene=${scene}&mode=compare`);
     await page.waitForSelector(`body[data-scene="${scene}"][data-ready="true"]`, { state: 'attached' });
     await page.selectOption('[data-testid="compare-preset"]', PRESET);
@@ -92,6 +99,10 @@ try {
       click: window.__clickAt,
       rows: window.__rowTimes,
       frames: window.__bvhlab.renderCount() - window.__framesAt,
+      longTasks: window.__longTasks.filter(([t]) => t >= window.__clickAt).map(([, d]) => d),
+      longTaskStarts: window.__longTasks
+        .filter(([t]) => t >= window.__clickAt)
+        .map(([t, d]) => `${((t - window.__clickAt) / 1000).toFixed(1)}s:${d.toFixed(0)}`),
     }));
     const status = await page.getByTestId('compare-status').textContent();
     const last = r.rows.at(-1)[1];
@@ -99,6 +110,15 @@ try {
       `\n${scene} (${PRESET} preset): ${((last - r.click) / 1000).toFixed(1)} s from the click to the last row`,
     );
     console.log(`  load average before: ${loadBefore}; after: ${load()}; 3D frames drawn meanwhile: ${r.frames}`);
+    const lt = r.longTasks;
+    console.log(
+      `  main-thread tasks over 50 ms meanwhile: ${lt.length}` +
+        (lt.length
+          ? ` (longest ${Math.max(...lt).toFixed(0)} ms, ${lt.reduce((a, b) => a + b, 0).toFixed(0)} ms in all)`
+          : ''),
+    );
+    if (argv.includes('--tasks'))
+      console.log(`  long tasks (start after the click: ms): ${r.longTaskStarts.join(' ')}`);
     console.log(`  ${status}`);
     let prev = r.click;
     for (const [id, t] of r.rows) {

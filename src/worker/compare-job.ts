@@ -69,13 +69,20 @@ export async function runCompareJob(
     ...(req.knobs ? { knobs: req.knobs } : {}),
     ...(req.deformAmplitude !== undefined ? { deformAmplitude: req.deformAmplitude } : {}),
   };
+  let lastProgress = -Infinity;
   try {
     const r = await runComparison(mesh, options, {
       engine,
       makeEngine,
       cancelled: deps.stale,
       yieldToHost: deps.yieldToEvents,
-      onProgress: (progress) => deps.send({ type: 'compare-progress', gen: job.gen, progress }),
+      // At most ten progress messages a second (each is a task on the page's main thread), and always the last.
+      onProgress: (progress) => {
+        const t = performance.now();
+        if (t - lastProgress < 100 && progress.fraction < 1) return;
+        lastProgress = t;
+        deps.send({ type: 'compare-progress', gen: job.gen, progress });
+      },
       onRow: (row) => deps.send({ type: 'compare-row', gen: job.gen, row }),
     });
     deps.send({

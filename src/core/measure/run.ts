@@ -60,6 +60,43 @@ export function timingOf(values: number[]): Timing {
   };
 }
 
+/** Triangles of the warm-up mesh and rays of each warm-up pass. */
+const WARM_UP_TRIANGLES = 4096;
+const WARM_UP_RAYS = 2048;
+const WARM_UP_ROUNDS = 3;
+
+async function warmUp(
+  engines: MeasureEngine[],
+  mesh: Mesh,
+  camera: Float64Array,
+  incoherent: Float64Array,
+  outT: Float64Array,
+  outPrim: Int32Array,
+  checkpoint: () => Promise<void>,
+): Promise<void> {
+  const n = mesh.indices ? mesh.indices.length / 3 : mesh.positions.length / 9;
+  const k = Math.min(n, WARM_UP_TRIANGLES);
+  if (k === 0) return;
+  const part: Mesh = mesh.indices
+    ? { positions: mesh.positions, indices: mesh.indices.subarray(0, 3 * k) }
+    : { positions: mesh.positions.subarray(0, 9 * k), indices: null };
+  const rays = [camera, incoherent].map((r) => r.subarray(0, 6 * Math.min(r.length / 6, WARM_UP_RAYS)));
+  const counters = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+  for (const engine of engines) {
+    const tree = engine.build(part, { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 });
+    engine.prepare(tree);
+    for (let round = 0; round < WARM_UP_ROUNDS; round++)
+      for (const r of rays)
+        for (const triangle of ['watertight', 'moller'] as const)
+          for (const c of [null, counters]) {
+            await checkpoint();
+            const m = r.length / 6;
+            engine.traceClosest(tree, r, outT.subarray(0, m), outPrim.subarray(0, m), { triangle, counters: c });
+          }
+    engine.dispose(tree);
+  }
+}
+
 /** Triangle references held by the leaves of a leaf-size histogram. */
 function leafTriangles(hist: number[]): number {
   let n = 0;
@@ -157,6 +194,11 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   const maxRays = Math.max(camera.length, incoherent.length, leak.length, miss.flat.length) / 6;
   const outT = new Float64Array(maxRays);
   const outPrim = new Int32Array(maxRays);
+  // Warm-up, untimed: every engine builds a tree over the first triangles of the mesh and traces part of the ray
+  // sets through it with both triangle tests, counted and not, so the first configuration's timed passes do not
+  // run on code the engine has not optimized yet (WASM starts on its baseline tier; the TS core's JIT likewise).
+  await warmUp([...engines.values()], mesh, camera, incoherent, outT, outPrim, checkpoint);
+
   /** Answers of configurations another one compares with: [camera t, camera prim, incoherent t, incoherent prim]. */
   const answers = new Map<string, [Float64Array, Int32Array, Float64Array, Int32Array]>();
   const compared = new Set(configs.map((c) => c.compareWith).filter((x): x is string => x !== null));

@@ -261,7 +261,8 @@ export class CompareMode {
         this.tableBody.append(rowLine(row, this.actions));
         this.showClaim();
         this.showLeafNote();
-        this.scheduleCharts(250);
+        // The charts are drawn when the run ends, not as rows stream in: drawing them takes the main thread (and a
+        // core) from the worker that is timing; the table shows each row as it arrives.
       },
     };
     try {
