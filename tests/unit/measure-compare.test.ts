@@ -219,7 +219,8 @@ describe('comparison measurement', () => {
         traces: [...new Set(r.rows.map((x) => [x.traceMsCamera.repeats, x.traceMsIncoherent.repeats].join('/')))],
       };
     };
-    expect(await counts(0)).toEqual({ budget: 0, builds: [2], traces: ['3/3'] });
+    // No time at all: one warm build (always made) and the minimum of trace passes.
+    expect(await counts(0)).toEqual({ budget: 0, builds: [1], traces: ['3/3'] });
     expect(await counts(undefined)).toEqual({ budget: Infinity, builds: [5], traces: ['6/6'] });
   });
 

@@ -55,7 +55,8 @@ export const PRESETS: Record<Preset, Omit<MeasureOptions, 'camera'> & { cameraWi
 export const PRESET_NOTE: Record<Preset, string> = {
   default:
     'default: 8,192 incoherent and 96 x 72 camera rays, 10,000 edge rays; per configuration a cold build, 2 to 6 warm ' +
-    'builds and 3 to 7 trace passes, as many as a time budget of 4 s + 0.1 ms per triangle allows (the counts are shown)',
+    'builds and 3 to 7 trace passes, as many as a time budget of 4 s + 0.1 ms per triangle allows (one warm build ' +
+    'when a build outlasts its share; the counts are shown)',
   quick:
     'quick: less precise (wider spread, fewer rays): 4,096 incoherent and 64 x 48 camera rays, 5,000 edge rays, ' +
     '1 to 2 warm builds and 2 to 3 trace passes per configuration; for big meshes',

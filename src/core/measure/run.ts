@@ -232,6 +232,11 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
       const configStart = now();
       const share = Math.max(0, budget - (configStart - t0)) / (configs.length - ci);
       const spent = (): number => now() - configStart;
+      // Whether to make warm build number `made + 1`: up to the minimum while the whole share lasts (one warm build
+      // always: a build longer than the share on a slow or busy machine gets one, and n = 1 says so), past it
+      // while half the share lasts (the rest is for the trace passes).
+      const another = (made: number, after: number): boolean =>
+        made < minRepeats ? after <= share : after <= share / 2;
       const engine = engines.get(c.engine)!;
       const opts = buildOptionsOf(c);
       let tree: MeasureTree;
@@ -258,7 +263,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           if (!engine.refit) throw new Error(`the ${engine.name} engine cannot refit`);
           const times: number[] = [];
           for (let r = 0; r <= options.repeats; r++) {
-            if (r > minRepeats && spent() + times[times.length - 1] > share / 2) break;
+            if (r > 1 && !another(r - 1, spent() + times[times.length - 1])) break;
             await checkpoint();
             const ta = now();
             refitSah = engine.refit(tree).sahCost;
@@ -280,7 +285,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           const times: number[] = [];
           tree = first;
           for (let r = 0; r < options.repeats; r++) {
-            if (r >= minRepeats && spent() + (times[times.length - 1] ?? cold) > share / 2) break;
+            if (r > 0 && !another(r, spent() + (times[times.length - 1] ?? cold))) break;
             await checkpoint();
             ta = now();
             const t = engine.build(buildMesh, opts);

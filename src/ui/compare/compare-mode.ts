@@ -285,7 +285,7 @@ export class CompareMode {
         `${s.rayCounts.incoherent.toLocaleString('en-US')} incoherent rays, ${s.rayCounts.leak.toLocaleString('en-US')} edge/vertex and ` +
         `${s.rayCounts.miss.toLocaleString('en-US')} across-edge rays; per configuration a cold build, ` +
         `${range(s.minRepeats, s.repeats)} warm builds and ${range(s.minTraceRepeats, s.traceRepeats)} trace passes` +
-        `${s.budgetMs !== null ? ` (as many as a ${(s.budgetMs / 1000).toFixed(1)} s budget allowed: the counts are in the table)` : ''}.`;
+        `${s.budgetMs !== null ? ` (as many as a ${(s.budgetMs / 1000).toFixed(1)} s budget allowed, down to one warm build where a build outlasted its share: the counts are in the table)` : ''}.`;
       this.root.dataset.state = 'done';
     } catch (err) {
       if (id !== this.runId) return;
