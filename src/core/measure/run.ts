@@ -61,9 +61,9 @@ export function timingOf(values: number[]): Timing {
 }
 
 /** Triangles of the warm-up mesh and rays of each warm-up pass. */
-const WARM_UP_TRIANGLES = 4096;
-const WARM_UP_RAYS = 2048;
-const WARM_UP_ROUNDS = 3;
+const WARM_UP_TRIANGLES = 2048;
+const WARM_UP_RAYS = 1024;
+const WARM_UP_ROUNDS = 2;
 
 async function warmUp(
   engines: MeasureEngine[],
@@ -154,6 +154,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
   const configs = planConfigs(host.engine, other ? otherName : null, options);
   const triangles = mesh.indices ? mesh.indices.length / 3 : mesh.positions.length / 9;
   const budget = budgetOf(options, triangles);
+  const evenShare = budget / Math.max(1, configs.length);
   const minRepeats = Math.min(options.minRepeats ?? options.repeats, options.repeats);
   const minTraceRepeats = Math.min(options.minTraceRepeats ?? options.traceRepeats, options.traceRepeats);
 
@@ -232,11 +233,12 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
       const configStart = now();
       const share = Math.max(0, budget - (configStart - t0)) / (configs.length - ci);
       const spent = (): number => now() - configStart;
-      // Whether to make warm build number `made + 1`: up to the minimum while the whole share lasts (one warm build
-      // always: a build longer than the share on a slow or busy machine gets one, and n = 1 says so), past it
-      // while half the share lasts (the rest is for the trace passes).
-      const another = (made: number, after: number): boolean =>
-        made < minRepeats ? after <= share : after <= share / 2;
+      // Whether to make warm build number `made + 1` after one that took `last` ms: up to the minimum unless one build
+      // takes more than half a configuration's even share of the whole budget (one warm build is always made: a
+      // build that long, on a big mesh or a busy machine, gets one, and n = 1 says so); past the minimum while this
+      // configuration's time stays within half its share of what is left (the rest is for the trace passes).
+      const another = (made: number, last: number): boolean =>
+        made < minRepeats ? last <= evenShare / 2 : spent() + last <= share / 2;
       const engine = engines.get(c.engine)!;
       const opts = buildOptionsOf(c);
       let tree: MeasureTree;
@@ -263,7 +265,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           if (!engine.refit) throw new Error(`the ${engine.name} engine cannot refit`);
           const times: number[] = [];
           for (let r = 0; r <= options.repeats; r++) {
-            if (r > 1 && !another(r - 1, spent() + times[times.length - 1])) break;
+            if (r > 1 && !another(r - 1, times[times.length - 1])) break;
             await checkpoint();
             const ta = now();
             refitSah = engine.refit(tree).sahCost;
@@ -285,7 +287,7 @@ export async function runComparison(mesh: Mesh, options: MeasureOptions, host: M
           const times: number[] = [];
           tree = first;
           for (let r = 0; r < options.repeats; r++) {
-            if (r > 0 && !another(r, spent() + (times[times.length - 1] ?? cold))) break;
+            if (r > 0 && !another(r, times[times.length - 1] ?? cold)) break;
             await checkpoint();
             ta = now();
             const t = engine.build(buildMesh, opts);

@@ -164,17 +164,17 @@ export interface MeasureOptions {
   repeats: number;
   traceRepeats: number;
   /**
-   * ... and at least these many (default: the maxima, a fixed count) while the configuration's share of the time
-   * budget lasts; between the two, while half of it lasts (see budgetMs). One warm build and minTraceRepeats trace
-   * passes are always made.
+   * ... and at least these many (default: the maxima, a fixed count), unless one build takes more than half a
+   * configuration's even share of the time budget; between the two, while the budget lasts (see budgetMs). One warm
+   * build and minTraceRepeats trace passes are always made.
    */
   minRepeats?: number;
   minTraceRepeats?: number;
   /**
    * Time budget of the run: budgetMs + budgetMsPerTriangle x triangles (default: none, always the maxima). Each
-   * configuration's share is what is left of it over the configurations left. Another warm build is made while the
-   * configuration's time plus one more build stays within its share (up to minRepeats) or half of it (past them),
-   * another trace pass past minTraceRepeats while it stays within the share. The counts made are reported with each
+   * configuration's share is what is left of it over the configurations left. Past minRepeats another warm build
+   * is made while the configuration's time plus one more build stays within half its share, another trace pass past
+   * minTraceRepeats while it stays within the share. The counts made are reported with each
    * timing (Timing.repeats), so a run on a slow or busy machine shows fewer repeats, not a narrower spread.
    */
   budgetMs?: number;
