@@ -31,7 +31,14 @@ export type MeasureKind =
   /** The tree collapsed to 4 and 8 children. */
   | 'wide'
   /** Leaf references per triangle, ns per box vs triangle test, a nearest-point query's tests. */
-  | 'faq';
+  | 'faq'
+  // Second half (measure-lbvh.ts, measure-structures.ts): LBVH, BVH vs space partitions.
+  /** Morton codes of the centroids seen from above, their sorted order and the LBVH splits (flat scenes). */
+  | 'morton'
+  /** LBVH vs binned SAH: builds timed side by side, SAH cost and tests per ray of both trees. */
+  | 'lbvh'
+  /** kd-tree, grid and quadtree of the scene seen from above against the BVH: references, straddlers, overlap. */
+  | 'structures';
 
 /** Every fact by name, with what it means (docs/lessons.md lists them from here). */
 export const FACT_DOCS = {
@@ -227,6 +234,61 @@ export const FACT_DOCS = {
   nearestPoints: 'seeded points queried for the nearest triangle',
   nearestTriTests: 'triangles tested per nearest-point query',
   nearestBoxTests: 'boxes tested per nearest-point query',
+  // LBVH: Morton codes seen from above (morton2d.ts)
+  mortonPoints: 'centroids given a Morton code',
+  mortonCells: 'cells per axis of the quantization grid',
+  mortonRootBit: 'the highest bit where the first and last sorted codes differ (the root split; bit 19 = top x bit)',
+  mortonRootAxis: 'axis of that bit (0 x, 2 z)',
+  mortonRootLeft: 'triangles before the root split in Morton order',
+  mortonRootRight: 'triangles after it',
+  mortonRootCut: 'coordinate of the root cut on its axis',
+  mortonRootBalance: '|left - right| at the root split',
+  mortonSplits: 'splits in the LBVH tree',
+  mortonEqualSplits: 'splits where every code of the range was equal (split in the middle)',
+  mortonDepth: 'levels of splits in the LBVH tree',
+  // LBVH vs binned SAH, timed
+  lbvhBuildMs: 'LBVH build (ms, median of rounds)',
+  binnedBuildMs: 'binned SAH build, 16 bins (ms, median of rounds)',
+  lbvhBuildLo: 'fastest LBVH round (ms)',
+  lbvhBuildHi: 'slowest LBVH round (ms)',
+  binnedBuildLo: 'fastest binned SAH round (ms)',
+  binnedBuildHi: 'slowest binned SAH round (ms)',
+  lbvhRounds: 'timed rounds of each build',
+  lbvhBuildSpeedup: 'binnedBuildMs / lbvhBuildMs',
+  lbvhSah: 'SAH cost of the LBVH tree',
+  binnedSah: 'SAH cost of the binned SAH tree',
+  lbvhSahLoss: 'lbvhSah / binnedSah - 1, in percent',
+  lbvhTestRays: 'seeded rays traced through both trees',
+  lbvhTestsPerRay: 'LBVH tree: box + triangle tests per ray',
+  binnedTestsPerRay: 'binned SAH tree: box + triangle tests per ray',
+  lbvhTestsRatio: 'lbvhTestsPerRay / binnedTestsPerRay',
+  // BVH vs space partitions, seen from above (structures2d.ts)
+  kdRefs: 'kd-tree: triangle references summed over its leaves',
+  kdCells: 'kd-tree leaves',
+  kdEmpty: 'kd-tree leaves with no triangle',
+  kdStraddlers: 'kd-tree: triangles in more than one leaf',
+  kdMaxCells: 'kd-tree: the most leaves one triangle is in',
+  kdRefsPerTri: 'kd-tree references per triangle',
+  kdOverlapPairs: 'kd-tree: pairs of cells that overlap (counted; space partitions have none)',
+  gridRefs: 'grid: triangle references summed over its cells',
+  gridCells: 'grid cells',
+  gridEmpty: 'grid cells with no triangle',
+  gridStraddlers: 'grid: triangles in more than one cell',
+  gridMaxCells: 'grid: the most cells one triangle is in',
+  gridRefsPerTri: 'grid references per triangle',
+  gridOverlapPairs: 'grid: pairs of cells that overlap (counted; space partitions have none)',
+  quadRefs: 'quadtree: triangle references summed over its leaves',
+  quadCells: 'quadtree leaves',
+  quadEmpty: 'quadtree leaves with no triangle',
+  quadStraddlers: 'quadtree: triangles in more than one leaf',
+  quadMaxCells: 'quadtree: the most leaves one triangle is in',
+  quadRefsPerTri: 'quadtree references per triangle',
+  quadOverlapPairs: 'quadtree: pairs of cells that overlap (counted; space partitions have none)',
+  bvhRefs: 'BVH: triangle references summed over its leaves',
+  bvhStraddlers: 'BVH: triangles in more than one leaf',
+  bvhSiblingPairs: 'BVH: sibling pairs (inner nodes)',
+  bvhOverlapPairs: 'BVH: sibling pairs whose boxes overlap (seen from above)',
+  bvhOverlapPct: 'BVH: summed sibling overlap area / root box area, in percent',
 } as const;
 
 export type FactName = keyof typeof FACT_DOCS;
@@ -242,7 +304,37 @@ export type Facts = Partial<Record<FactName, number>> & {
     bins16: { positions: number[]; costs: number[] };
   };
   /** Boxes of the tree for the 2D view: 6 floats per node (min xyz, max xyz), depth and children per node. */
-  tree?: { bounds: Float32Array; depth: Int32Array; left: Int32Array; right: Int32Array };
+  tree?: { bounds: Float32Array; depth: Int32Array; left: Int32Array; right: Int32Array; count: Int32Array };
   /** Nodes whose box the ray tested, and whether it hit (2D view marks). */
   tested?: { node: number; hit: boolean }[];
+  /** The Morton picture (measure 'morton'): centroids (x, z pairs), codes, sorted order, the splits. */
+  morton?: {
+    centroids: number[];
+    codes: number[];
+    order: number[];
+    splits: {
+      depth: number;
+      first: number;
+      count: number;
+      nLeft: number;
+      bit: number;
+      axis: 0 | 2;
+      cut: number;
+      region: [number, number, number, number];
+    }[];
+  };
+  /** The space partitions (measure 'structures'): cells with their triangle counts, cut lines, per-triangle counts. */
+  structures?: {
+    kd: StructurePicture;
+    grid: StructurePicture;
+    quad: StructurePicture;
+    perTri: { kd: number[]; grid: number[]; quad: number[] };
+    /** Where BVH siblings overlap: rectangles [minX, minZ, maxX, maxZ] and the parent's depth. */
+    overlaps: { rect: [number, number, number, number]; depth: number }[];
+  };
 };
+
+export interface StructurePicture {
+  cells: { rect: [number, number, number, number]; count: number }[];
+  lines: [number, number, number, number][];
+}

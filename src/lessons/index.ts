@@ -1,4 +1,6 @@
 /** The lessons in order, and the tour. Add a lesson here after writing it in ./content (docs/lessons.md). */
+import { lbvhLesson } from './content/lbvh';
+import { structuresLesson } from './content/structures';
 import { bruteForce } from './content/brute-force';
 import { checkYourself } from './content/check-yourself';
 import { medianSplit } from './content/median-split';
@@ -21,9 +23,12 @@ export const LESSONS: readonly Lesson[] = [
   sahLesson,
   traversal,
   numbers,
-  // Second half (#23): pitfalls, wide BVHs, check yourself (lessons2a).
+  // Second half (#23), in the article's order: pitfalls, wide BVHs, check yourself (lessons2a); LBVH, refit +
+  // rebuild, BVH vs other structures (lessons2b).
   pitfalls,
+  lbvhLesson,
   wideBvh,
+  structuresLesson,
   checkYourself,
 ];
 export const TOUR: Lesson = tour;

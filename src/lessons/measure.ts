@@ -28,6 +28,8 @@ import {
   wideFacts,
 } from './measure-pitfalls';
 import type { LessonRay, MotionStepState } from './types';
+import { lbvhBuildFacts, mortonFacts } from './measure-lbvh';
+import { structureFacts } from './measure-structures';
 
 export interface FactsRequest {
   strategy: Strategy;
@@ -172,8 +174,10 @@ function treeFacts(bvh: BVH, f: Facts): void {
     const depth = new Int32Array(n);
     const left = new Int32Array(n).fill(-1);
     const right = new Int32Array(n).fill(-1);
+    const count = new Int32Array(n);
     for (let i = 0; i < n; i++) {
       bounds.set(bvh.f32.subarray(8 * i, 8 * i + 6), 6 * i);
+      if (bvh.u32[8 * i + 7] >= 4) count[i] = bvh.u32[8 * i + 7] >>> 2;
       if (bvh.u32[8 * i + 7] < 4) {
         left[i] = i + 1;
         right[i] = bvh.u32[8 * i + 6];
@@ -181,7 +185,7 @@ function treeFacts(bvh: BVH, f: Facts): void {
         depth[bvh.u32[8 * i + 6]] = depth[i] + 1;
       }
     }
-    f.tree = { bounds, depth, left, right };
+    f.tree = { bounds, depth, left, right, count };
   }
 }
 
@@ -489,5 +493,8 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
     costFacts(bvh, cache.mesh, sample, f);
     nearestFacts(bvh, cache.mesh, sample, f);
   }
+  if (m.has('morton')) mortonFacts(cache.mesh, req.leafSize, f);
+  if (m.has('lbvh')) lbvhBuildFacts(cache.mesh, f);
+  if (m.has('structures')) structureFacts(cache.mesh, bvh, f);
   return f;
 }

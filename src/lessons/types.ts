@@ -54,7 +54,14 @@ export type Panel2D =
   /** The SAH cost of every candidate plane at the root, with the chosen minimum and the leaf cost. */
   | 'sah'
   /** Bars of measured figures (the facts named in `bars`). */
-  | 'bars';
+  | 'bars'
+  /** The flat scene's centroids, their Morton codes, the Z curve through them in sorted order, the LBVH splits. */
+  | 'morton'
+  /** The flat scene split by a BVH, a kd-tree, a grid or a quadtree (`structure`), with their reference counts. */
+  | 'structures';
+
+/** Which structure the 'structures' panel opens on (the learner can switch). */
+export type StructureKind = 'bvh' | 'kd' | 'grid' | 'quad';
 
 /**
  * A narration sentence: a template with {fact} or {fact|format} placeholders (formats in narrate.ts), shown only
@@ -109,6 +116,8 @@ export interface LessonStep {
   panel?: Panel2D;
   /** For panel 'bars': the facts to draw, in order. */
   bars?: FactName[];
+  /** For panel 'structures': the structure shown first (default 'kd'). */
+  structure?: StructureKind;
   /** For panel 'slab': which axes the code walk shows (default x, y, z). */
   question?: Question;
   task?: Task;

@@ -173,6 +173,9 @@ export class BuildPanel {
         ? `chosen: ${AXES[splitHere.axis]} = ${formatT(splitHere.position)}, cost ${splitHere.cost.toFixed(2)} (leaf: ${splitHere.leafCost.toFixed(2)})`
         : 'choosing…';
       this.caption.textContent = `SAH cost of ${cands.reduce((n, c) => n + c.positions.length, 0)} candidate planes at node ${node}; ${best}.`;
+    } else if (splitHere && !Number.isFinite(splitHere.position)) {
+      // An LBVH split is chosen by a bit of the Morton codes, not at a plane position: nothing to mark on the axis.
+      this.caption.textContent = `Node ${node} is split along ${AXES[splitHere.axis]} where its sorted Morton codes first differ (${splitHere.split}).`;
     } else if (splitHere) {
       const x = xOf(splitHere.axis, splitHere.position);
       this.chart.append(

@@ -413,6 +413,7 @@ export class LessonMode {
             depth: a.depth,
             highlight,
             bars: step.bars,
+            structure: step.structure,
             rayEditable: (step.controls ?? []).includes('ray2d'),
           }
         : null,

@@ -9,8 +9,9 @@
 import { FACT_DOCS, type FactName, type Facts } from '../facts';
 import { formatFact } from '../narrate';
 import { SLAB_CODE, slabIntervals, slabTrace, type SlabStep } from '../slab';
-import type { LessonRay, Panel2D } from '../types';
+import type { LessonRay, Panel2D, StructureKind } from '../types';
 import { Frame2D, svgEl } from './svg';
+import { drawMorton, drawStructures } from './view2d-structures';
 
 export interface View2DInput {
   panel: Panel2D;
@@ -21,6 +22,8 @@ export interface View2DInput {
   /** Nodes to draw highlighted (the chosen answer, the first child). */
   highlight: number[];
   bars?: FactName[];
+  /** Panel 'structures': the structure the step opens on. */
+  structure?: StructureKind;
   rayEditable: boolean;
 }
 
@@ -53,6 +56,9 @@ export class View2D {
   /** Slab code cursor: index into the trace of the current ray. */
   private line = 0;
   private traceKey = '';
+  /** Panel 'structures': the structure shown (the step's, until the learner picks another). */
+  private structure: StructureKind = 'kd';
+  private structureFrom: StructureKind | undefined = undefined;
 
   constructor(private readonly events: View2DEvents) {
     this.root = document.createElement('section');
@@ -76,8 +82,33 @@ export class View2D {
     if (input.panel === 'slab') this.drawSlab(input);
     else if (input.panel === 'boxes') this.drawBoxes(input);
     else if (input.panel === 'sah') this.drawSah(input);
+    else if (input.panel === 'morton' || input.panel === 'structures') this.drawVariant(input);
     else this.drawBars(input);
     this.root.dataset.drawn = String(this.picture.querySelectorAll('*').length);
+  }
+
+  private drawVariant(input: View2DInput): void {
+    const parts = {
+      root: this.root,
+      picture: this.picture,
+      side: this.side,
+      facts: input.facts,
+      tris: input.tris,
+      depth: input.depth,
+    };
+    if (input.panel === 'morton') {
+      drawMorton(parts);
+      return;
+    }
+    if (input.structure !== this.structureFrom) {
+      this.structureFrom = input.structure;
+      this.structure = input.structure ?? 'kd';
+    }
+    drawStructures(parts, this.structure, (k) => {
+      this.structure = k;
+      if (this.input) this.render(this.input);
+      (this.side.querySelector(`[data-testid="structure-${k}"]`) as HTMLButtonElement | null)?.focus();
+    });
   }
 
   private svg(label: string): SVGSVGElement {
