@@ -1,5 +1,6 @@
 /** The lessons in order, and the tour. Add a lesson here after writing it in ./content (docs/lessons.md). */
 import { lbvhLesson } from './content/lbvh';
+import { refitRebuild } from './content/refit-rebuild';
 import { structuresLesson } from './content/structures';
 import { bruteForce } from './content/brute-force';
 import { checkYourself } from './content/check-yourself';
@@ -28,6 +29,7 @@ export const LESSONS: readonly Lesson[] = [
   pitfalls,
   lbvhLesson,
   wideBvh,
+  refitRebuild,
   structuresLesson,
   checkYourself,
 ];

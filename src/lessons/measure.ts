@@ -30,6 +30,7 @@ import {
 import type { LessonRay, MotionStepState } from './types';
 import { lbvhBuildFacts, mortonFacts } from './measure-lbvh';
 import { structureFacts } from './measure-structures';
+import { motionFacts } from './measure-motion';
 
 export interface FactsRequest {
   strategy: Strategy;
@@ -496,5 +497,6 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
   if (m.has('morton')) mortonFacts(cache.mesh, req.leafSize, f);
   if (m.has('lbvh')) lbvhBuildFacts(cache.mesh, f);
   if (m.has('structures')) structureFacts(cache.mesh, bvh, f);
+  if (m.has('motion')) motionFacts(cache.mesh, f);
   return f;
 }

@@ -26,6 +26,7 @@ export interface MotionStepState {
 }
 
 /** The part of the app state (src/app/state.ts) a lesson step sets. Omitted fields take the lesson's base. */
+
 export interface StepState {
   scene?: string;
   /** 'motion' for a moving scene (effects: ['motion']), with `motion` saying which frame under which policy. */
