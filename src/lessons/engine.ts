@@ -166,7 +166,10 @@ export function validateLesson(lesson: Lesson): string[] {
     for (const b of step.bars ?? []) if (!FACT_NAMES.includes(b)) out.push(`${where}: unknown bar fact "${b}"`);
     if (step.panel === 'bars' && !(step.bars && step.bars.length > 0)) out.push(`${where}: panel "bars" without bars`);
     if ((step.panel === 'slab' || step.toggles?.length) && !s.ray) out.push(`${where}: panel needs a ray`);
-    if ((step.panel === 'boxes' || step.panel === 'morton' || step.panel === 'structures') && !FLAT_SCENES.includes(s.scene))
+    if (
+      (step.panel === 'boxes' || step.panel === 'morton' || step.panel === 'structures') &&
+      !FLAT_SCENES.includes(s.scene)
+    )
       out.push(`${where}: the ${step.panel} panel draws the flat scenes only (${FLAT_SCENES.join(', ')})`);
     if (step.question && step.question.choices.length < 2) out.push(`${where}: a question needs two or more choices`);
     if (step.task && !(step.task.hintAfter > 0)) out.push(`${where}: task hintAfter must be > 0 seconds`);

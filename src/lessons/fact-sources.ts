@@ -253,11 +253,4 @@ export const FACT_SOURCE: Readonly<Record<FactName, 'tree' | 'ray' | MeasureKind
   policyMsPerFrame: 'motion',
   breatheTestsRefit: 'motion',
   breatheTestsRebuilt: 'motion',
-  driftRatio1s: 'motion',
-  driftRatio2s: 'motion',
-  driftRatio4s: 'motion',
-  driftRatio6s: 'motion',
-  driftTestsRefit: 'motion',
-  driftTestsRebuilt: 'motion',
-  driftTestsRatio: 'motion',
 };

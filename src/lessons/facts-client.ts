@@ -46,7 +46,16 @@ export class FactsClient {
 
   /** The facts of a state; resolves null when a newer question was asked meanwhile or measuring failed. */
   measure(scene: string, req: FactsRequest): Promise<MeasuredFacts | null> {
-    const key = JSON.stringify([scene, req.strategy, req.bins, req.leafSize, req.ray, [...req.measure].sort()]);
+    // The motion frame and policy are part of the state measured (drift and policy facts depend on them).
+    const key = JSON.stringify([
+      scene,
+      req.strategy,
+      req.bins,
+      req.leafSize,
+      req.ray,
+      [...req.measure].sort(),
+      req.motion,
+    ]);
     const id = this.nextId++;
     this.latest = id;
     const hit = this.cache.get(key);

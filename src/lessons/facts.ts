@@ -39,7 +39,7 @@ export type MeasureKind =
   | 'lbvh'
   /** kd-tree, grid and quadtree of the scene seen from above against the BVH: references, straddlers, overlap. */
   | 'structures'
-  /** Refit vs rebuild on the step's mesh under the motion effect's motions (breathing twist; parts drifting apart). */
+  /** Refit vs rebuild on the step's mesh under the breathing twist of the motion effect, with the state's threshold. */
   | 'motion';
 
 /** Every fact by name, with what it means (docs/lessons.md lists them from here). */
@@ -300,19 +300,12 @@ export const FACT_DOCS = {
   refitWorstRatio: 'always refit: the highest quality ratio (SAH cost / cost when built) over the frames',
   refitWorstSecond: 'the second at which it was highest',
   refitFinalRatio: 'always refit: the quality ratio at the last frame',
-  policyThreshold: 'the rebuild threshold measured (quality ratio)',
+  policyThreshold: "the rebuild threshold measured (the state's motionThreshold: the motion panel's slider)",
   policyRebuilds: 'rebuilds the threshold policy made over the frames',
   policyMaxRatio: 'threshold policy: the highest quality ratio it let stand',
   policyMsPerFrame: 'threshold policy: refit and rebuild ms per frame, on average',
   breatheTestsRefit: 'box + triangle tests per ray, refitted tree, at the worst frame',
   breatheTestsRebuilt: 'the same rays through a fresh build of that frame',
-  driftRatio1s: 'parts drifting apart, always refit: quality ratio after 1 s',
-  driftRatio2s: 'after 2 s',
-  driftRatio4s: 'after 4 s',
-  driftRatio6s: 'after 6 s',
-  driftTestsRefit: 'drifted 6 s: box + triangle tests per ray of the refitted tree',
-  driftTestsRebuilt: 'the same rays through a fresh build',
-  driftTestsRatio: 'driftTestsRefit / driftTestsRebuilt',
 } as const;
 
 export type FactName = keyof typeof FACT_DOCS;

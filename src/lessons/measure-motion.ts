@@ -3,22 +3,21 @@
  * motions of the motion effect (src/effects/motion/deform.ts, same seeds and strengths as the breathing bunny's
  * simulation): the breathing twist for three seconds of frames, refitted every frame (the quality ratio, SAH cost
  * over the cost at the last build, as it climbs), rebuilt when the ratio passes a threshold (how many rebuilds),
- * refit and rebuild each timed (medians); and the same mesh torn into parts that drift apart, refitted only, where
- * the boxes balloon: the ratio and the box + triangle tests per ray of the refitted tree against a fresh build.
+ * with the state's threshold (the motion panel's slider), refit and rebuild each timed (medians), and the tests per
+ * ray of the refitted tree against a fresh build at the worst frame. (Parts drifting apart: measure-pitfalls.ts.)
  */
 import { buildBVH, closestHit, refit } from '../core';
 import type { BVH, Mesh } from '../core/types';
-import { driftApartAt, makeDriftApart, makeTwistBreathe, twistBreatheAt } from '../effects/motion/deform';
+import { makeTwistBreathe, twistBreatheAt } from '../effects/motion/deform';
 import { FRAME_RATE } from '../effects/types';
 import type { Facts } from './facts';
 import { sampleRays } from './measure';
 
 const FRAMES = 90;
-/** The threshold the lesson's policy step measures (the motion panel's default). */
-export const LESSON_THRESHOLD = 1.3;
+/** The threshold measured when the state names none (the motion panel's default). */
+export const DEFAULT_THRESHOLD = 1.3;
 const REBUILD_ROUNDS = 5;
 const RAYS = 500;
-const DRIFT_TIMES = [1, 2, 4, 6];
 
 function median(xs: number[]): number {
   const s = [...xs].sort((a, b) => a - b);
@@ -35,7 +34,8 @@ function testsPerRay(bvh: BVH, mesh: Mesh, rays: ReturnType<typeof sampleRays>):
   return (c.boxTests + c.triangleTests) / rays.length;
 }
 
-export function motionFacts(source: Mesh, f: Facts): void {
+export function motionFacts(source: Mesh, threshold: number | undefined, f: Facts): void {
+  const limit = threshold ?? DEFAULT_THRESHOLD;
   const n = source.indices ? source.indices.length / 3 : source.positions.length / 9;
   if (n === 0) return;
   // The breathing twist, as the motion effect runs it.
@@ -59,7 +59,7 @@ export function motionFacts(source: Mesh, f: Facts): void {
       worstFrame = k;
     }
     const q = refit(policy, mesh).qualityRatio;
-    if (q > LESSON_THRESHOLD) {
+    if (q > limit) {
       policy = build(mesh);
       rebuilds++;
     } else policyMax = Math.max(policyMax, q);
@@ -78,7 +78,7 @@ export function motionFacts(source: Mesh, f: Facts): void {
   f.refitWorstRatio = worst;
   f.refitWorstSecond = worstFrame / FRAME_RATE;
   f.refitFinalRatio = ratio;
-  f.policyThreshold = LESSON_THRESHOLD;
+  f.policyThreshold = limit;
   f.policyRebuilds = rebuilds;
   f.policyMaxRatio = policyMax;
   f.policyMsPerFrame = ((FRAMES - rebuilds) * f.refitMs + rebuilds * (f.refitMs + f.rebuildMs)) / FRAMES;
@@ -89,23 +89,4 @@ export function motionFacts(source: Mesh, f: Facts): void {
   const rays = sampleRays(fresh, RAYS, 17);
   f.breatheTestsRefit = testsPerRay(refitted, mesh, rays);
   f.breatheTestsRebuilt = testsPerRay(fresh, mesh, rays);
-  driftFacts(source, f);
-}
-
-/** Parts drifting apart, refitted only: the ratio over time and the cost per ray at the end against a rebuild. */
-function driftFacts(source: Mesh, f: Facts): void {
-  const drift = makeDriftApart(source, 99);
-  const mesh: Mesh = { positions: drift.rest.slice(), indices: null };
-  const tree = build(mesh);
-  const ratios: number[] = [];
-  for (const t of DRIFT_TIMES) {
-    driftApartAt(drift, t, mesh.positions);
-    ratios.push(refit(tree, mesh).qualityRatio);
-  }
-  [f.driftRatio1s, f.driftRatio2s, f.driftRatio4s, f.driftRatio6s] = ratios;
-  const fresh = build(mesh);
-  const rays = sampleRays(fresh, RAYS, 19);
-  f.driftTestsRefit = testsPerRay(tree, mesh, rays);
-  f.driftTestsRebuilt = testsPerRay(fresh, mesh, rays);
-  f.driftTestsRatio = f.driftTestsRefit / f.driftTestsRebuilt;
 }

@@ -497,6 +497,6 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
   if (m.has('morton')) mortonFacts(cache.mesh, req.leafSize, f);
   if (m.has('lbvh')) lbvhBuildFacts(cache.mesh, f);
   if (m.has('structures')) structureFacts(cache.mesh, bvh, f);
-  if (m.has('motion')) motionFacts(cache.mesh, f);
+  if (m.has('motion')) motionFacts(cache.mesh, req.motion?.threshold, f);
   return f;
 }

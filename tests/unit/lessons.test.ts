@@ -42,6 +42,7 @@ function factsFor(s: ResolvedState, measure: ReturnType<typeof measuresOf>): Fac
     leafSize: s.leafSize,
     ray: s.ray,
     measure,
+    motion: s.motion,
   });
   if (f.boxTests !== undefined) f.toggledBoxTests = f.boxTests;
   return f;
