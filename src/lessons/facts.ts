@@ -39,6 +39,10 @@ export type MeasureKind =
   | 'lbvh'
   /** kd-tree, grid and quadtree of the scene seen from above against the BVH: references, straddlers, overlap. */
   | 'structures'
+  /** Two levels: the step's mesh as one BLAS placed by tumbling instances, TLAS rebuilt per frame vs one flat BVH. */
+  | 'instances'
+  /** Broad-phase collision, frustum culling and nearest point with the core's queries, each against brute force. */
+  | 'beyond'
   /** Refit vs rebuild on the step's mesh under the breathing twist of the motion effect, with the state's threshold. */
   | 'motion';
 
@@ -291,6 +295,43 @@ export const FACT_DOCS = {
   bvhSiblingPairs: 'BVH: sibling pairs (inner nodes)',
   bvhOverlapPairs: 'BVH: sibling pairs whose boxes overlap (seen from above)',
   bvhOverlapPct: 'BVH: summed sibling overlap area / root box area, in percent',
+  // beyond rays (measure-beyond.ts)
+  collidePairs: 'intersecting triangle pairs between the mesh and its turned, pushed copy',
+  collideBoxPairs: 'box pairs the two-tree descent tested',
+  collideTriPairs: 'triangle pairs it tested',
+  collideBrutePairs: 'triangle pairs brute force tests (n x m)',
+  collideSaving: 'collideBrutePairs / (box pairs + triangle pairs tested)',
+  cullVisible: 'triangles kept by frustum culling (possibly visible)',
+  cullNodes: 'node boxes classified against the frustum',
+  cullTriTests: 'triangle boxes classified (in straddling leaves)',
+  cullAccepted: 'triangles accepted whole under an inside node',
+  cullTests: 'cullNodes + cullTriTests',
+  cullAgree: '1 when the culled set equals brute force',
+  nearestQueries: 'nearest-point queries',
+  nearestBoxesPerQuery: 'boxes tested per nearest-point query',
+  nearestTrisPerQuery: 'triangles tested per query',
+  nearestAgree: 'queries whose distance equals brute force',
+  // two-level BVH (measure-instances.ts)
+  instanceCount: 'instances of the mesh placed in the world',
+  blasTriangles: 'triangles of the one BLAS (the mesh, object space)',
+  instancedTriangles: 'world triangles over all instances (what one flat BVH holds)',
+  blasBuildMs: 'the BLAS build, once (ms)',
+  tlasBuildMs: 'TLAS rebuild per frame as the instances move (ms, median over frames)',
+  tlasFrames: 'frames the TLAS was rebuilt for',
+  flatBuildMs: 'one flat BVH over every world triangle (ms, built once)',
+  flatOverTlas: 'flatBuildMs / tlasBuildMs',
+  tlasNodes: 'nodes of the TLAS',
+  blasNodes: 'nodes of the BLAS',
+  flatNodes: 'nodes of the flat BVH',
+  twoLevelKB: 'node bytes of TLAS + BLAS, in KB',
+  flatKB: 'node bytes of the flat BVH, in KB',
+  instanceRays: 'seeded world rays traced through both',
+  instanceRayHits: 'of them, rays that hit a triangle',
+  instanceSameHits: 'rays where both found the same hit (or both missed)',
+  twoLevelTestsPerRay: 'two levels: box + triangle tests per ray (TLAS and BLASes)',
+  flatTestsPerRay: 'flat BVH: box + triangle tests per ray',
+  instancesEnteredPerRay: 'BLASes entered per ray',
+  tlasSah: 'SAH cost of the TLAS',
   // refit + rebuild (measure-motion.ts)
   motionFrames: 'frames of the breathing motion simulated (30 per second)',
   motionSeconds: 'seconds of motion simulated',

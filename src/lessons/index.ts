@@ -1,5 +1,7 @@
 /** The lessons in order, and the tour. Add a lesson here after writing it in ./content (docs/lessons.md). */
+import { beyondRays } from './content/beyond-rays';
 import { lbvhLesson } from './content/lbvh';
+import { twoLevel } from './content/two-level';
 import { refitRebuild } from './content/refit-rebuild';
 import { structuresLesson } from './content/structures';
 import { bruteForce } from './content/brute-force';
@@ -24,13 +26,15 @@ export const LESSONS: readonly Lesson[] = [
   sahLesson,
   traversal,
   numbers,
-  // Second half (#23), in the article's order: pitfalls, wide BVHs, check yourself (lessons2a); LBVH, refit +
-  // rebuild, BVH vs other structures (lessons2b).
+  // Second half (#23), in the article's order: pitfalls, wide BVHs, check yourself (lessons2a); LBVH, two levels,
+  // refit + rebuild, BVH vs other structures, beyond rays (lessons2b).
   pitfalls,
   lbvhLesson,
   wideBvh,
+  twoLevel,
   refitRebuild,
   structuresLesson,
+  beyondRays,
   checkYourself,
 ];
 export const TOUR: Lesson = tour;

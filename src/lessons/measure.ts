@@ -31,6 +31,8 @@ import type { LessonRay, MotionStepState } from './types';
 import { lbvhBuildFacts, mortonFacts } from './measure-lbvh';
 import { structureFacts } from './measure-structures';
 import { motionFacts } from './measure-motion';
+import { instanceFacts } from './measure-instances';
+import { beyondFacts } from './measure-beyond';
 
 export interface FactsRequest {
   strategy: Strategy;
@@ -498,5 +500,7 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
   if (m.has('lbvh')) lbvhBuildFacts(cache.mesh, f);
   if (m.has('structures')) structureFacts(cache.mesh, bvh, f);
   if (m.has('motion')) motionFacts(cache.mesh, req.motion?.threshold, f);
+  if (m.has('instances')) instanceFacts(cache.mesh, f);
+  if (m.has('beyond')) beyondFacts(bvh, cache.mesh, f);
   return f;
 }
