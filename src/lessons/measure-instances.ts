@@ -12,7 +12,7 @@ import { makeTumble, tumbleAt } from '../effects/instances/tumble';
 import type { Facts } from './facts';
 import { sampleRays } from './measure';
 
-export const INSTANCES = 16;
+export const INSTANCES = 8;
 const FRAMES = 15;
 const RAYS = 400;
 

@@ -13,7 +13,7 @@ import { FRAME_RATE } from '../effects/types';
 import type { Facts } from './facts';
 import { sampleRays } from './measure';
 
-const FRAMES = 90;
+const FRAMES = 60;
 /** The threshold measured when the state names none (the motion panel's default). */
 export const DEFAULT_THRESHOLD = 1.3;
 const REBUILD_ROUNDS = 5;
