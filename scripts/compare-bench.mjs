@@ -7,12 +7,11 @@
 // reports, the time each configuration took (from the rows' arrival), and the load average before and after
 // (the machine may be shared). --shots saves both charts (compare-<scene>-pareto.png, compare-<scene>-total.png),
 // --json the JSON export (compare-<scene>.json).
-import { spawn, spawnSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, mkdtempSync } from 'node:fs';
-import { loadavg, tmpdir } from 'node:os';
+import { copyFileSync, mkdirSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from '@playwright/test';
-import { resolveChromium } from '../tests/e2e/browser-path.mjs';
+import { buildAndServe, LAUNCH, LONGTASK_SCRIPT } from './page-server.mjs';
 
 const argv = process.argv.slice(2);
 const opt = (name, def) => {
@@ -24,35 +23,11 @@ const PRESET = opt('preset', 'default');
 const PORT = Number(opt('port', '4280'));
 const SHOTS = opt('shots', null);
 const JSON_DIR = opt('json', null);
-const BASE = `http://127.0.0.1:${PORT}`;
-
-let dist = 'dist';
-if (!argv.includes('--no-build')) {
-  dist = mkdtempSync(join(tmpdir(), 'bvhlab-comparebench-'));
-  const built = spawnSync(
-    'node_modules/.bin/vite',
-    ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'warn'],
-    { stdio: 'inherit' },
-  );
-  if (built.status !== 0) process.exit(built.status ?? 1);
-}
-const server = spawn(
-  'node_modules/.bin/vite',
-  ['preview', '--host', '127.0.0.1', '--port', String(PORT), '--strictPort', '--outDir', dist, '--bypass-lock'],
-  { stdio: 'ignore' },
-);
-
-const LAUNCH = {
-  executablePath: resolveChromium(),
-  args: [
-    '--no-sandbox',
-    '--disable-quic',
-    '--no-first-run',
-    '--disable-background-networking',
-    '--use-angle=swiftshader',
-    '--enable-unsafe-swiftshader',
-  ],
-};
+const { base: BASE, server } = buildAndServe({
+  port: PORT,
+  prefix: 'bvhlab-comparebench-',
+  build: !argv.includes('--no-build'),
+});
 
 const load = () =>
   loadavg()
@@ -66,12 +41,7 @@ try {
     const page = await browser.newPage({ viewport: { width: 1280, height: 900 }, reducedMotion: 'reduce' });
     page.setDefaultTimeout(600_000);
     // Main-thread tasks over 50 ms (start, duration), to see what the page does while the worker measures.
-    await page.addInitScript(() => {
-      window.__longTasks = [];
-      new PerformanceObserver((list) => {
-        for (const e of list.getEntries()) window.__longTasks.push([e.startTime, e.duration]);
-      }).observe({ type: 'longtask', buffered: true });
-    });
+    await page.addInitScript(LONGTASK_SCRIPT);
     await page.goto(`${BASE}/?scene=${scene}&mode=compare`);
     await page.waitForSelector(`body[data-scene="${scene}"][data-ready="true"]`, { state: 'attached' });
     await page.selectOption('[data-testid="compare-preset"]', PRESET);

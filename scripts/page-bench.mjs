@@ -9,12 +9,8 @@
 //   drop: the 871k dragon file (dragon_vrip.ply.gz) dropped on the page: input to boxes on screen.
 //   ui:   on the 871k dragon: a depth slider change and a mode switch, input to the next frame drawn.
 // Medians over the runs with [min..max]. Builds into a temporary folder, serves it with `vite preview`.
-import { spawn, spawnSync } from 'node:child_process';
-import { mkdtempSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
 import { chromium } from '@playwright/test';
-import { resolveChromium } from '../tests/e2e/browser-path.mjs';
+import { buildAndServe, LAUNCH, LONGTASK_SCRIPT } from './page-server.mjs';
 
 const argv = process.argv.slice(2);
 const opt = (name, def) => {
@@ -24,42 +20,7 @@ const opt = (name, def) => {
 const RUNS = Number(opt('runs', '3'));
 const ONLY = new Set(opt('only', 'nav,drop,ui').split(','));
 const PORT = Number(opt('port', '4198'));
-const BASE = `http://127.0.0.1:${PORT}`;
-
-const dist = mkdtempSync(join(tmpdir(), 'bvhlab-pagebench-'));
-const built = spawnSync(
-  'node_modules/.bin/vite',
-  ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'warn'],
-  { stdio: 'inherit' },
-);
-if (built.status !== 0) process.exit(built.status ?? 1);
-const server = spawn(
-  'node_modules/.bin/vite',
-  ['preview', '--host', '127.0.0.1', '--port', String(PORT), '--strictPort', '--outDir', dist, '--bypass-lock'],
-  { stdio: 'ignore' },
-);
-
-const LAUNCH = {
-  executablePath: resolveChromium(),
-  args: [
-    '--no-sandbox',
-    '--disable-quic',
-    '--no-first-run',
-    '--disable-background-networking',
-    '--use-angle=swiftshader',
-    '--enable-unsafe-swiftshader',
-  ],
-};
-
-/** Records every long task (start and duration, ms after navigation start) into window.__longTasks. */
-const LONGTASK_SCRIPT = `
-  window.__longTasks = [];
-  try {
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push([e.startTime, e.duration]);
-    }).observe({ type: 'longtask', buffered: true });
-  } catch {}
-`;
+const { base: BASE, server } = buildAndServe({ port: PORT, prefix: 'bvhlab-pagebench-' });
 
 const results = new Map();
 function put(name, value) {
