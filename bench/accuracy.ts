@@ -87,10 +87,12 @@ async function main(): Promise<void> {
       skipped.push({ name, reason: loaded.skipped });
       continue;
     }
-    const r = await measureInNode(loaded.mesh, { engine: args.engine, preset: args.preset, overrides: args.overrides });
+    // A benchmark takes its time: no time budget, every configuration makes the preset's maximum of repeats.
+    const overrides = { ...args.overrides, budgetMs: undefined, budgetMsPerTriangle: undefined };
+    const r = await measureInNode(loaded.mesh, { engine: args.engine, preset: args.preset, overrides });
     console.log(
       `\n## ${name}: ${r.triangles} triangles, ${r.rayCounts.incoherent} incoherent + ${r.rayCounts.camera} camera rays, ` +
-        `${r.rayCounts.leak} edge/vertex + ${r.rayCounts.miss} across-edge rays, ${r.options.repeats} repeats, ` +
+        `${r.rayCounts.leak} edge/vertex + ${r.rayCounts.miss} across-edge rays, ${r.options.repeats} warm builds and ${r.options.traceRepeats} trace passes (no time budget), ` +
         `engine ${r.engine} (${(r.elapsedMs / 1000).toFixed(1)} s)\n`,
     );
     console.log(comparisonTable(r));
