@@ -11,6 +11,7 @@ export const EFFECT_MODULES: Partial<Record<SceneEffect, () => Promise<EffectMod
   collision: async () => (await import('./collision/collision-effect')).collisionEffect,
   culling: async () => (await import('./culling/culling-effect')).cullingEffect,
   nearest: async () => (await import('./nearest/nearest-effect')).nearestEffect,
+  instancing: async () => (await import('./instances/instances-effect')).instancesEffect,
 };
 
 /** The declared effects that have a module to load (in declaration order). */

@@ -45,6 +45,8 @@ export interface RunnerHost {
   /** A frame was drawn or the status changed (the shell redraws narration). */
   changed(): void;
   replaceTree(boxes: BoxSet, stats: TreeStats): void;
+  /** The effect's step timeline changed (a recorded query arrived): the player takes it. */
+  timelineChanged?(opts?: { autoplay?: boolean }): void;
 }
 
 export class EffectRunner {
@@ -110,8 +112,9 @@ export class EffectRunner {
       store: host.store,
       positions: host.positions,
       indices: host.indices,
-      setParams: (params: EffectParams) => r.post({ type: 'params', run: r.run, params }),
+      setParams: (params: EffectParams) => r.sendParams(params),
       replaceTree: (boxes, stats) => host.replaceTree(boxes, stats),
+      timelineChanged: (opts) => host.timelineChanged?.(opts),
     });
     r.effectView = view;
     r.root.append(view.section);
@@ -216,6 +219,16 @@ export class EffectRunner {
     if (this.inFlight) return;
     this.inFlight = true;
     this.post({ type: 'step', run: this.run, frame: this.frame });
+  }
+
+  /** Params from the effect's own controls (not the state): sent, and (query effects, paused) recorded again. */
+  private sendParams(params: EffectParams): void {
+    this.sentParams = JSON.stringify(params);
+    this.post({ type: 'params', run: this.run, params });
+    if (this.records && !this.loop.isPlaying && this.seekTo < 0) {
+      this.seekTo = this.frame;
+      this.pump();
+    }
   }
 
   /** Sends the state's params again and (query effects, paused) records the frame on screen again. */

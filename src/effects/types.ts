@@ -25,6 +25,7 @@
  */
 import type { AppState, StateStore } from '../app/state';
 import type { SceneEffect } from '../scenes/registry';
+import type { DrawFrame } from '../ui/modes/registry';
 import type { SceneView } from '../view/scene-view';
 import type { BoxSet, TreeStats } from '../worker/protocol';
 
@@ -78,8 +79,10 @@ export interface EffectContext {
   readonly indices: Uint32Array;
   /** Sends new params to the simulation (applied from the next frame). */
   setParams(params: EffectParams): void;
-  /** A frame brought a new tree (a rebuild): the view, tree view and stats take it (boxes of a refit: view.setBoxes). */
+  /** A frame brought a new tree (a rebuild): the view, tree view and stats take it (a refit: view.updateBoxBounds). */
   replaceTree(boxes: BoxSet, stats: TreeStats): void;
+  /** The effect's step timeline (EffectView.timeline) changed: the player takes it, playing it with autoplay. */
+  timelineChanged(opts?: { autoplay?: boolean }): void;
 }
 
 /** PAGE side: what one effect adds to the view and the panel. */
@@ -94,9 +97,22 @@ export interface EffectView {
   frame(data: EffectFrameData, frame: number): void;
   /** One line for the narration under the view. */
   narration?(): string;
+  /** Effects with recorded steps (a ray through the instances): the timeline the player plays (null: none now). */
+  timeline?(): EffectTimeline | null;
+  /** A few words for step k (the scrubber's aria-valuetext). */
+  describeStep?(k: number): string;
+  /** Draws the current step into the page's frame (overlays, labels); returns the current TLAS node (-1: none). */
+  drawStep?(frame: DrawFrame): number;
   /** Fields the end-to-end tests read (window.__bvhlab.app().effect). */
   snapshot?(): Record<string, unknown>;
   dispose(): void;
+}
+
+/** What the player needs from an effect's timeline (the app's Timeline satisfies it too). */
+export interface EffectTimeline {
+  readonly length: number;
+  readonly cursor: number;
+  seek(k: number): unknown;
 }
 
 /** An effect's page module. */

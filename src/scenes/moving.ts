@@ -5,6 +5,9 @@
  * drift-apart: the bunny as a triangle soup (each triangle its own three vertices, in the bunny's triangle order),
  * because its parts drift apart and must not share vertices; the motion (src/effects/motion/deform.ts) groups the
  * triangles into parts.
+ * instances-tumble: the instance scene's first frame (src/effects/instances/tumble-scene.ts) flattened into one
+ * world-space mesh (every instance's triangles transformed): what the page shows, and builds one flat BVH over, before
+ * the effect takes over with the two-level tree.
  */
 import type { Mesh } from '../core/types';
 import type { StageTimings } from '../mesh/parse';
@@ -30,6 +33,16 @@ export function triangleSoup(mesh: Mesh): Mesh {
 }
 
 export async function movingMesh(generator: MovingGenerator, timings?: StageTimings): Promise<Mesh> {
+  if (generator === 'instances-tumble') {
+    const t0 = performance.now();
+    const { flattenInstances } = await import('../core/instances');
+    const { tumbleBlases, tumbleMeshes, tumbleSceneAt } = await import('../effects/instances/tumble-scene');
+    const meshes = await tumbleMeshes();
+    const { scene } = tumbleSceneAt(tumbleBlases(meshes), 0);
+    const flat = flattenInstances(scene);
+    if (timings) timings.parse += performance.now() - t0;
+    return flat;
+  }
   if (generator !== 'drift-apart') throw new Error(`unknown moving scene "${String(generator)}"`);
   const t0 = performance.now();
   const bunny = (await import('bunny')) as unknown as { positions: number[][]; cells: number[][] };

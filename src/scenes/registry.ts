@@ -44,8 +44,8 @@ export type SceneSource =
   /** A moving scene's first frame (src/scenes/moving.ts); its effect moves it. */
   | { kind: 'moving'; generator: MovingGenerator };
 
-/** The moving scenes' geometry: the bunny as a soup of parts that drift apart. */
-export type MovingGenerator = 'drift-apart';
+/** The moving scenes' geometry: the bunny as a soup of parts that drift apart; rigid instances tumbling. */
+export type MovingGenerator = 'drift-apart' | 'instances-tumble';
 
 export interface SceneDescription {
   id: string;
@@ -94,6 +94,9 @@ function scene(d: Declared): SceneDescription {
     load: async (onProgress) => (await import('./load')).loadSourceMesh(d.source, d.id, onProgress),
   };
 }
+
+/** Triangles of the instance scene in all: 770 rocks x 80 + 200 teapots x 552 + 30 bunnies x 3,674 (tests check it). */
+const INSTANCES_TUMBLE_TRIANGLES = 770 * 80 + 200 * 552 + 30 * 3_674;
 
 const STILL: readonly SceneEffect[] = ['build', 'rays'];
 /** A scene about the build alone: no ray, no heatmap is offered or computed. */
@@ -240,6 +243,18 @@ export const SCENES: readonly SceneDescription[] = [
     effects: ['nearest'],
     build: { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 },
     camera: FRONT,
+  }),
+  scene({
+    id: 'instances-tumble',
+    title: 'Tumbling instances: a two-level BVH',
+    purpose:
+      '1,000 rocks, teapots and bunnies tumbling: each mesh has one bottom-level tree (BLAS); per frame only the top-level tree over the instances (TLAS) is rebuilt.',
+    category: 'motion',
+    triangles: INSTANCES_TUMBLE_TRIANGLES,
+    source: { kind: 'moving', generator: 'instances-tumble' },
+    effects: ['instancing'],
+    build: { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 },
+    camera: { direction: [0.5, 0.45, 1], up: [0, 1, 0] },
   }),
   dragon(
     'dragon-11k',

@@ -381,6 +381,12 @@ export class SceneView {
     this.requestRender();
   }
 
+  /** Shows or hides the scene's mesh (an effect that draws the scene its own way, e.g. as instanced meshes). */
+  setMeshVisible(visible: boolean): void {
+    if (this.mesh) this.mesh.visible = visible;
+    this.requestRender();
+  }
+
   setMeshOpacity(opacity: number): void {
     if (!this.mesh) return;
     const m = this.mesh.material as THREE.MeshStandardMaterial;

@@ -50,9 +50,11 @@ describe('scene registry', () => {
       expect(s.purpose).not.toContain('\n');
       // Every scene builds a tree: a still one in the build mode, a moving one per frame in its simulation, a
       // query scene's in its query's simulation.
-      expect(['build', 'motion', 'collision', 'culling', 'nearest'].some((e) => s.effects.includes(e as never))).toBe(
-        true,
-      );
+      expect(
+        ['build', 'motion', 'collision', 'culling', 'nearest', 'instancing'].some((e) =>
+          s.effects.includes(e as never),
+        ),
+      ).toBe(true);
       expect(s.triangles).toBeGreaterThan(0);
       expect(Math.hypot(...s.camera.direction)).toBeGreaterThan(0);
     }

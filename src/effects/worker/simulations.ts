@@ -9,4 +9,5 @@ export const SIMULATIONS: Record<string, () => Promise<EffectSimulationFactory>>
   collision: async () => (await import('../collision/collision-sim')).createCollisionSimulation,
   culling: async () => (await import('../culling/culling-sim')).createCullingSimulation,
   nearest: async () => (await import('../nearest/nearest-sim')).createNearestSimulation,
+  instancing: async () => (await import('../instances/instances-sim')).createInstancingSimulation,
 };

@@ -8,3 +8,4 @@ import './heatmap-mode';
 import '../compare/register';
 import './motion-mode';
 import './query-mode';
+import './instances-mode';

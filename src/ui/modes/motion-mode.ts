@@ -10,18 +10,22 @@ import type { EffectRunner } from '../../effects/runner';
 import { el } from '../dom';
 import { registerMode, type DrawFrame, type ModeContext, type ModeController, type ShownTree } from './registry';
 
-/** Effects with a page module (kept in step with src/effects/registry.ts, which is not imported here: it is light, but
- * this list lets a still scene decide without loading anything). */
-const MOVING: readonly SceneEffect[] = ['motion'];
-
-class MotionMode implements ModeController {
+/**
+ * The page's modes for effects with a page module (kept in step with src/effects/registry.ts, which is not imported
+ * here: it is light, but this lets a still scene decide without loading anything): one mode per effect.
+ */
+export class MotionMode implements ModeController {
   readonly section = el('section', { class: 'motion-section', 'data-testid': 'motion-section' });
-  private runner: EffectRunner | null = null;
+  protected runner: EffectRunner | null = null;
   private positions: Float32Array | null = null;
   private loading = 0;
 
-  constructor(private readonly ctx: ModeContext) {
-    this.section.append(el('h2', {}, 'Motion'));
+  constructor(
+    protected readonly ctx: ModeContext,
+    private readonly effect: SceneEffect = 'motion',
+    title = 'Motion',
+  ) {
+    this.section.append(el('h2', {}, title));
   }
 
   sceneReady(tree: ShownTree): void {
@@ -29,8 +33,8 @@ class MotionMode implements ModeController {
     if (this.positions === tree.positions) return;
     this.stop();
     this.positions = tree.positions;
-    const effect = MOVING.find((e) => tree.effects.has(e));
-    if (!effect) return;
+    const effect = this.effect;
+    if (!tree.effects.has(effect)) return;
     const token = ++this.loading;
     const slot = el('div', { class: 'effect-slot' });
     this.section.append(slot);
@@ -45,6 +49,7 @@ class MotionMode implements ModeController {
         indices: tree.indices,
         changed: () => this.ctx.active() && this.ctx.redraw(),
         replaceTree: (boxes, stats) => this.ctx.replaceTree(boxes, stats),
+        timelineChanged: (opts) => this.ctx.timelineChanged(opts),
       }),
     );
     this.ctx.work.track(
@@ -77,7 +82,8 @@ class MotionMode implements ModeController {
   }
 
   snapshot(): Record<string, unknown> {
-    return { effect: this.runner?.snapshot() ?? null };
+    // Only the mode whose effect is on screen reports (each effect has its own mode).
+    return this.runner ? { effect: this.runner.snapshot() } : {};
   }
 }
 

@@ -1,0 +1,86 @@
+/**
+ * The instance scene (instances-tumble): 1,000 tumbling instances drawn as instanced meshes, only the TLAS rebuilt per
+ * frame in the effect worker, with the one-off flat BVH figure beside it; a ray cast through the moving scene pauses
+ * it and its recorded steps play in the player, stepping from the TLAS into an instance's BLAS (the step names the
+ * instance and its transform); the heatmap of the moving scene; a paused scene draws nothing.
+ */
+import { expect, test, type Page } from '@playwright/test';
+
+interface InstSnap {
+  playing: boolean;
+  inFlight: boolean;
+  frame: number;
+  error: string | null;
+  instances: number;
+  tlasMs: number;
+  flatMs: number;
+  meshesDrawn: number;
+  raySteps: number;
+  firstEnterStep: number;
+  rayHit: { instance: number; prim: number; t: number } | null;
+  heatmap: { width: number; height: number; max: number } | null;
+}
+
+const effect = (page: Page) =>
+  page.evaluate(() => (window.__bvhlab!.app() as unknown as { effect?: InstSnap }).effect ?? null);
+const app = (page: Page) =>
+  page.evaluate(() => window.__bvhlab!.app() as unknown as { mode: string; cursor: number; length: number });
+
+test('instances: the TLAS is rebuilt per frame; a cast ray steps into a BLAS; the heatmap follows the scene', async ({
+  page,
+}) => {
+  test.setTimeout(180_000);
+  const urls: string[] = [];
+  page.on('request', (r) => urls.push(r.url()));
+  await page.goto('./?scene=instances-tumble');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.getByTestId('mode-instances')).toBeChecked();
+  await expect.poll(async () => (await effect(page))?.frame ?? 0, { timeout: 60_000 }).toBeGreaterThanOrEqual(3);
+  const s = (await effect(page))!;
+  expect(s.error).toBeNull();
+  expect(s.instances).toBe(1000);
+  expect(s.meshesDrawn).toBe(3);
+  expect(s.tlasMs).toBeGreaterThan(0);
+  expect(s.flatMs).toBeGreaterThan(0);
+  expect(urls.some((u) => /instances-effect-/.test(u))).toBe(true);
+  expect(urls.some((u) => /motion-effect-/.test(u))).toBe(false);
+
+  // Cast: the scene pauses on the frame on screen and the ray's steps come to the player.
+  await page.getByTestId('instances-cast').click();
+  await expect.poll(async () => (await effect(page))?.raySteps ?? 0, { timeout: 30_000 }).toBeGreaterThan(0);
+  const cast = (await effect(page))!;
+  expect(cast.playing).toBe(false);
+  expect(cast.rayHit!.instance).toBeGreaterThanOrEqual(0);
+  await expect.poll(async () => (await app(page)).length, { timeout: 30_000 }).toBe(cast.raySteps);
+  // The step where the walk enters its first instance: the narration names the instance and its transform.
+  const enter = cast.firstEnterStep;
+  expect(enter).toBeGreaterThan(0);
+  const scrub = async (k: number) =>
+    page.getByTestId('player-scrubber').evaluate((el, v) => {
+      (el as HTMLInputElement).value = String(v);
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+    }, k);
+  // The cast plays its steps: pause the player first (a scrub while playing restarts from the player's cursor).
+  await page.getByTestId('player-first').click();
+  await scrub(enter - 1);
+  const narration = page.getByTestId('narration');
+  await expect(narration).toHaveText(/^TLAS /);
+  await page.getByTestId('player-forward').click();
+  await expect(narration).toHaveText(/^enters instance \d+ .*transform \[/);
+  // The next step is inside that instance's BLAS.
+  await page.getByTestId('player-forward').click();
+  await expect(narration).toHaveText(/^BLAS /);
+  await expect(page.getByTestId('player-scrubber')).toHaveAttribute('aria-valuetext', /^step \d+ of \d+: BLAS /);
+  expect((await app(page)).cursor).toBe(enter + 1);
+  // Paused: the frame number stays.
+  const paused = (await effect(page))!.frame;
+  await page.waitForTimeout(1000);
+  expect((await effect(page))!.frame).toBe(paused);
+
+  // The heatmap of the frame on screen (paused: drawn once for the camera), then it follows the motion.
+  await page.getByTestId('instances-heatmap').check();
+  await expect.poll(async () => (await effect(page))?.heatmap?.max ?? 0, { timeout: 30_000 }).toBeGreaterThan(1);
+  await page.getByTestId('effect-play').click();
+  await expect.poll(async () => (await effect(page))!.frame, { timeout: 30_000 }).toBeGreaterThan(paused + 2);
+  expect((await effect(page))!.heatmap).not.toBeNull();
+});
