@@ -8,6 +8,8 @@ import type { Visualizer, VisualizerSnapshot } from './app';
 
 export interface BVHLabTestHooks {
   renderCount(): number;
+  /** A frame is asked for and not drawn yet. */
+  renderPending(): boolean;
   visibleBoxCount(): number;
   /** Node ids of the boxes drawn now and the instance ranges (per depth) that draw them. */
   drawnBoxes(): ReturnType<SceneView['drawnBoxes']>;
@@ -36,6 +38,7 @@ export function installTestHooks(
 ): void {
   window.__bvhlab = {
     renderCount: () => view.renderCount,
+    renderPending: () => view.renderPending,
     visibleBoxCount: () => view.visibleBoxCount(),
     drawnBoxes: () => view.drawnBoxes(),
     readPixels() {

@@ -779,6 +779,11 @@ export class SceneView {
   }
 
   /** Asks for one frame; several requests before the next animation frame draw once. */
+  /** A frame is asked for and not drawn yet (tests wait for it before counting frames). */
+  get renderPending(): boolean {
+    return this.frameRequested || this.frameWanted;
+  }
+
   requestRender(): void {
     if (this.suspended) {
       this.frameWanted = true;

@@ -60,8 +60,9 @@ test('instances: the TLAS is rebuilt per frame; a cast ray steps into a BLAS; th
       (el as HTMLInputElement).value = String(v);
       el.dispatchEvent(new Event('input', { bubbles: true }));
     }, k);
-  // The cast plays its steps: pause the player first (a scrub while playing restarts from the player's cursor).
-  await page.getByTestId('player-first').click();
+  // The cast plays its steps: the first scrub pauses the player (which puts the scrubber back at its cursor), the
+  // second seeks.
+  await scrub(enter - 1);
   await scrub(enter - 1);
   const narration = page.getByTestId('narration');
   await expect(narration).toHaveText(/^TLAS /);

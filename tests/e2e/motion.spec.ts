@@ -34,12 +34,15 @@ const effect = (page: Page) =>
  */
 async function settledRenders(page: Page): Promise<number> {
   await expect.poll(async () => (await effect(page))?.inFlight ?? false, { timeout: 30_000 }).toBe(false);
+  // Software WebGL on a loaded machine can take seconds per frame: wait until the frame asked for is drawn.
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending()), { timeout: 30_000 }).toBe(false);
   let last = -1;
   await expect
     .poll(
       async () => {
         const before = await page.evaluate(() => window.__bvhlab!.renderCount());
         await page.waitForTimeout(500);
+        if (await page.evaluate(() => window.__bvhlab!.renderPending())) return -1;
         last = await page.evaluate(() => window.__bvhlab!.renderCount());
         return last - before;
       },
@@ -68,6 +71,8 @@ test('the bunny page fetches no effect module and runs no frame loop', async ({ 
       .map((w) => w.url())
       .filter((u) => /effect/.test(u)),
   ).toEqual([]);
+  // The last frame the load asked for may still be waiting for a slow software GPU: count from when it is drawn.
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending()), { timeout: 30_000 }).toBe(false);
   const before = await page.evaluate(() => window.__bvhlab!.renderCount());
   await page.waitForTimeout(1000);
   expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(before);
