@@ -25,12 +25,15 @@ export interface MotionStepState {
   threshold?: number;
 }
 
+/** The app modes a step can open: the built-in ones and those of the effects a scene declares (docs/proximity.md). */
+export type LessonMode = 'ray' | 'build' | 'motion' | 'collide' | 'cull' | 'nearest';
+
 /** The part of the app state (src/app/state.ts) a lesson step sets. Omitted fields take the lesson's base. */
 
 export interface StepState {
   scene?: string;
   /** 'motion' for a moving scene (effects: ['motion']), with `motion` saying which frame under which policy. */
-  mode?: 'ray' | 'build' | 'motion';
+  mode?: LessonMode;
   strategy?: Strategy;
   bins?: number;
   leafSize?: number;
@@ -144,7 +147,7 @@ export interface Lesson {
 /** A step's full state: base and step merged, with defaults (what a deep link reproduces). */
 export interface ResolvedState {
   scene: string;
-  mode: 'ray' | 'build' | 'motion';
+  mode: LessonMode;
   strategy: Strategy;
   bins: number;
   leafSize: number;

@@ -24,15 +24,34 @@ import { renderNarration, renderSentence, templateRefs } from '../../src/lessons
 import type { Facts } from '../../src/lessons/facts';
 import type { Lesson, ResolvedState } from '../../src/lessons/types';
 import { loadSceneMesh } from '../../src/scenes/load';
+import { readFile } from 'node:fs/promises';
+import { join } from 'node:path';
 
 const ALL: Lesson[] = [...LESSONS, TOUR];
 const caches = new Map<string, TreeCache>();
 
+/** In Node the packed gallery meshes (generated/meshes/, made by `npm ci`'s prepare) are read from disk, not fetched. */
+async function withDiskFetch<T>(run: () => Promise<T>): Promise<T> {
+  const real = globalThis.fetch;
+  globalThis.fetch = (async (input: RequestInfo | URL) => {
+    const url = String(input);
+    const m = /generated\/meshes\/[\w.-]+$/.exec(url);
+    if (!m) return real(input);
+    const bytes = await readFile(join(process.cwd(), m[0]));
+    return new Response(bytes, { headers: { 'content-length': String(bytes.byteLength) } });
+  }) as typeof fetch;
+  try {
+    return await run();
+  } finally {
+    globalThis.fetch = real;
+  }
+}
+
 beforeAll(async () => {
   const scenes = new Set<string>();
   for (const l of ALL) l.steps.forEach((_s, i) => scenes.add(resolveStep(l, i).scene));
-  for (const id of scenes) caches.set(id, new TreeCache(await loadSceneMesh(id)));
-});
+  for (const id of scenes) caches.set(id, new TreeCache(await withDiskFetch(() => loadSceneMesh(id))));
+}, 120_000);
 
 /** Facts for a state, with the expensive timed measurements left out where only their presence matters. */
 function factsFor(s: ResolvedState, measure: ReturnType<typeof measuresOf>): Facts {

@@ -50,7 +50,7 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
 function resolvedOf(a: Readonly<AppState>): ResolvedState {
   return {
     scene: a.scene,
-    mode: a.mode === 'build' ? 'build' : a.mode === 'motion' ? 'motion' : 'ray',
+    mode: (['build', 'motion', 'collide', 'cull', 'nearest'] as const).find((m) => m === a.mode) ?? 'ray',
     strategy: a.strategy,
     bins: a.bins,
     leafSize: a.leafSize,
