@@ -15,8 +15,10 @@
  *   const rec = session.recordBuild(build, { commit? })
  *       rec.timeline: BuildTimeline, filled live while the worker builds (subscribe() to follow it)
  *       rec.done: Promise<BuildRecorded> {eventCount, stats, boxes (when commit)}; rejects if cancelled/superseded
- *   const rayTl = await session.recordRay(ray, { triangle?: 'watertight' | 'moller', anyHit? })
- *       -> RayTimeline, complete; rayTl.result: {recorded, fast} (recorded == fast, asserted by the tests)
+ *   const rayTl = await session.recordRay(ray, { triangle?: 'watertight' | 'moller', anyHit?, farFirst?,
+ *                                              noClosestHitPruning? })
+ *       -> RayTimeline, complete; rayTl.result: {recorded, fast} (recorded == fast, asserted by the tests, unless a
+ *          teaching variant was recorded: then only the answer agrees, the counts are the variant's)
  *       ray: {ox, oy, oz, dx, dy, dz, tMin, tMax}
  *
  *   // Timelines (timeline.ts, build-timeline.ts, ray-timeline.ts)
@@ -40,7 +42,6 @@
  */
 import { BuildTimeline } from './build-timeline';
 import { RayTimeline } from './ray-timeline';
-import type { TriangleTest } from '../core/types';
 import {
   BVHWorkerClient,
   type BatchInfo,
@@ -52,7 +53,14 @@ import {
   spawnModuleWorker,
 } from '../worker/client';
 import type { EventBatch } from '../worker/event-codec';
-import type { EngineChoice, HeatmapRequest, HeatmapResult, WireBuildOptions, WireRay } from '../worker/protocol';
+import type {
+  EngineChoice,
+  HeatmapRequest,
+  HeatmapResult,
+  RecordRayOptions,
+  WireBuildOptions,
+  WireRay,
+} from '../worker/protocol';
 
 export type { SceneReady, BuildRecorded, RayRecorded, WireRay, WireBuildOptions, EngineChoice };
 
@@ -153,7 +161,7 @@ export class Session {
     return { timeline, done, stream };
   }
 
-  async recordRay(ray: WireRay, options: { triangle?: TriangleTest; anyHit?: boolean } = {}): Promise<RecordedRay> {
+  async recordRay(ray: WireRay, options: RecordRayOptions = {}): Promise<RecordedRay> {
     const timeline = new RayTimeline() as RecordedRay;
     const result = await this.client.recordRay(ray, (b) => timeline.append(b), options);
     timeline.finish();

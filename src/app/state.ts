@@ -54,6 +54,15 @@ export interface AppState {
   camera: { position: Vec3; target: Vec3 } | null;
   /** Selected node id; -1 = none. */
   selected: number;
+  /**
+   * Highlighted nodes, each with a short label ("root box", "near child"): drawn in the 3D view and the tree view
+   * on top of whatever the mode draws. Lessons point at boxes with it; an embedding page may too.
+   */
+  highlight: Highlight[];
+  /** Ray mode: record the traversal visiting the far child first (the article's pitfall 3, on purpose). */
+  farFirst: boolean;
+  /** Ray mode: record the traversal without pruning by the closest hit (the article's pitfall 2, on purpose). */
+  noClosestHitPruning: boolean;
   /** The open lesson (src/lessons) and its step, or null. */
   lesson: string | null;
   lessonStep: number;
@@ -85,6 +94,12 @@ export const MAX_MOTION_FRAME = 16_384;
 
 export type StatePatch = Partial<AppState>;
 
+/** A highlighted node: its id in the tree on screen and a label of at most MAX_HIGHLIGHT_LABEL characters. */
+export interface Highlight {
+  node: number;
+  label: string;
+}
+
 export const STRATEGIES: readonly Strategy[] = ['sah-binned', 'sah-sweep', 'median', 'lbvh'];
 export const ENGINES: readonly EngineChoice[] = ['auto', 'ts', 'wasm'];
 export const TRIANGLE_TESTS: readonly TriangleTest[] = ['watertight', 'moller'];
@@ -94,6 +109,8 @@ export const DEFAULT_DEPTH: [number, number] = [0, 5];
 export const MAX_DEPTH = 64;
 export const MAX_BINS = 256;
 export const MAX_LEAF_SIZE = 64;
+export const MAX_HIGHLIGHTS = 16;
+export const MAX_HIGHLIGHT_LABEL = 60;
 /** A step that means "the last step of whatever timeline is shown" (lessons use it): clamped without a notice. */
 export const LAST_STEP = 2 ** 31 - 1;
 
@@ -163,6 +180,9 @@ export function defaultState(scene: string = DEFAULT_SCENE_ID): AppState {
     heatMetric: 'boxTests',
     camera: null,
     selected: -1,
+    highlight: [],
+    farFirst: false,
+    noClosestHitPruning: false,
     lesson: null,
     lessonStep: 0,
     motionPolicy: 'threshold',
@@ -293,6 +313,35 @@ function checkThreshold(v: unknown): Checked<number> {
   return ok(v);
 }
 
+/** Highlights as a list of { node, label } (or bare node ids, labelled "node <id>"). */
+function checkHighlight(v: unknown): Checked<Highlight[]> {
+  if (!Array.isArray(v)) return bad(`expected a list of { node, label }, got ${describe(v)}`);
+  if (v.length > MAX_HIGHLIGHTS) return bad(`at most ${MAX_HIGHLIGHTS} highlights, got ${v.length}`);
+  const out: Highlight[] = [];
+  for (let i = 0; i < v.length; i++) {
+    const item: unknown = v[i];
+    const h = typeof item === 'number' ? { node: item, label: `node ${item}` } : item;
+    if (typeof h !== 'object' || h === null) return bad(`item ${i + 1}: expected { node, label }, got ${describe(h)}`);
+    const { node, label } = h as Record<string, unknown>;
+    if (typeof node !== 'number' || !Number.isInteger(node) || node < 0)
+      return bad(`item ${i + 1}: node must be an integer >= 0, got ${describe(node)}`);
+    if (typeof label !== 'string' || label.length > MAX_HIGHLIGHT_LABEL || /[;\n]/.test(label))
+      return bad(`item ${i + 1}: label must be a text of at most ${MAX_HIGHLIGHT_LABEL} characters without ";"`);
+    out.push({ node, label });
+  }
+  return ok(out);
+}
+
+/** URL form of highlights: "0:root box;5:near child" (a bare "5" is node 5 with its default label). */
+function readHighlight(text: string): unknown {
+  if (text === '') return [];
+  return text.split(';').map((part) => {
+    const colon = part.indexOf(':');
+    const id = readInt(colon < 0 ? part : part.slice(0, colon));
+    return colon < 0 ? id : { node: id, label: part.slice(colon + 1) };
+  });
+}
+
 function checkLesson(v: unknown): Checked<string | null> {
   if (v === null) return ok(null);
   return typeof v === 'string' && /^[a-z0-9][a-z0-9-]{0,63}$/.test(v)
@@ -354,6 +403,15 @@ const FIELDS = [
     write: (c) => (c ? [...c.position, ...c.target].map(String).join(',') : 'scene'),
   }),
   field({ key: 'selected', param: 'node', check: integer(-1, 2 ** 31 - 1), read: readInt, write: String }),
+  field({
+    key: 'highlight',
+    param: 'hl',
+    check: checkHighlight,
+    read: readHighlight,
+    write: (list) => list.map((h) => `${h.node}:${h.label}`).join(';'),
+  }),
+  field({ key: 'farFirst', param: 'farfirst', check: boolean, read: readBool, write: writeBool }),
+  field({ key: 'noClosestHitPruning', param: 'noprune', check: boolean, read: readBool, write: writeBool }),
   field({
     key: 'lesson',
     param: 'lesson',
@@ -438,6 +496,7 @@ export function applyPatch(state: AppState, patch: StatePatch): AppState {
     next.ray = null;
     next.camera = null;
     next.selected = -1;
+    next.highlight = [];
     next.depth = d.depth;
     // A moving scene starts at its first frame, playing, with the default policy.
     next.motionPolicy = d.motionPolicy;
@@ -453,10 +512,15 @@ export function applyPatch(state: AppState, patch: StatePatch): AppState {
   const newTree = ['scene', 'strategy', 'bins', 'leafSize', 'engine'].some((k) => changed(k as keyof AppState));
   if (
     !has('step') &&
-    (newTree || ['mode', 'ray', 'triangle', 'motionFrame', 'probe'].some((k) => changed(k as keyof AppState)))
+    (newTree ||
+      ['mode', 'ray', 'triangle', 'motionFrame', 'probe', 'farFirst', 'noClosestHitPruning'].some((k) =>
+        changed(k as keyof AppState),
+      ))
   )
     next.step = -1;
   if (!has('selected') && newTree) next.selected = -1;
+  // Node ids name nodes of one tree: a new tree drops the highlights unless the patch gives new ones.
+  if (!has('highlight') && newTree) next.highlight = [];
   return next;
 }
 

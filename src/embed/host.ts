@@ -25,6 +25,9 @@ export interface LabState {
   heatMetric: string;
   camera: { position: [number, number, number]; target: [number, number, number] } | null;
   selected: number;
+  highlight: { node: number; label: string }[];
+  farFirst: boolean;
+  noClosestHitPruning: boolean;
   lesson: string | null;
   lessonStep: number;
   [field: string]: unknown;

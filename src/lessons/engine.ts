@@ -6,7 +6,8 @@
 import { CONTROL_IDS } from './controls';
 import { FACT_NAMES, type FactName, type Facts, type MeasureKind } from './facts';
 import { FACT_SOURCE } from './fact-sources';
-import { templateRefs } from './narrate';
+import { renderSentence, templateRefs } from './narrate';
+import { MAX_HIGHLIGHT_LABEL, type Highlight as AppHighlight } from '../app/state';
 import type { Lesson, LessonStep, ResolvedState, Sentence, StepState } from './types';
 import { findScene } from '../scenes/registry';
 
@@ -21,6 +22,8 @@ export const STEP_DEFAULTS: Omit<ResolvedState, 'scene'> = {
   camera: null,
   selected: -1,
   motion: null,
+  farFirst: false,
+  noClosestHitPruning: false,
 };
 
 /** Scenes in the plane y = 0, which the 2D 'boxes' panel draws from above. */
@@ -101,6 +104,7 @@ export function sentencesOf(step: LessonStep): string[] {
         ]
       : []),
     ...(step.task ? [step.task.prompt, step.task.hint, ...texts(step.task.praise)] : []),
+    ...(step.highlight ?? []).map((h) => h.label),
   ];
 }
 
@@ -144,6 +148,9 @@ export function stateProblems(s: ResolvedState): string[] {
     p.push(`depth [${d0}, ${d1}] is not a range`);
   if (s.camera && (!vecOk(s.camera.position) || !vecOk(s.camera.target))) p.push('camera needs position and target');
   if (!Number.isInteger(s.selected) || s.selected < -1) p.push(`selected ${s.selected} must be a node id or -1`);
+  if (typeof s.farFirst !== 'boolean' || typeof s.noClosestHitPruning !== 'boolean')
+    p.push('farFirst and noClosestHitPruning must be true or false');
+  if ((s.farFirst || s.noClosestHitPruning) && s.mode !== 'ray') p.push('a traversal variant needs mode "ray"');
   return p;
 }
 
@@ -174,6 +181,13 @@ export function validateLesson(lesson: Lesson): string[] {
       !FLAT_SCENES.includes(s.scene)
     )
       out.push(`${where}: the ${step.panel} panel draws the flat scenes only (${FLAT_SCENES.join(', ')})`);
+    for (const h of step.highlight ?? []) {
+      if (typeof h.node === 'number' && !(Number.isInteger(h.node) && h.node >= 0))
+        out.push(`${where}: highlight node ${h.node} must be a node id >= 0`);
+      if (h.label.trim() === '' || h.label.length > MAX_HIGHLIGHT_LABEL || /[;\n]/.test(h.label))
+        out.push(`${where}: highlight label "${h.label}" must be 1..${MAX_HIGHLIGHT_LABEL} characters without ";"`);
+      if (h.afterAnswer && !step.question) out.push(`${where}: highlight afterAnswer without a question`);
+    }
     if (step.question && step.question.choices.length < 2) out.push(`${where}: a question needs two or more choices`);
     if (step.task && !(step.task.hintAfter > 0)) out.push(`${where}: task hintAfter must be > 0 seconds`);
     if (lesson.tour && !(step.seconds && step.seconds > 0)) out.push(`${where}: a tour step needs seconds`);
@@ -197,6 +211,29 @@ export function correctChoices(step: LessonStep, f: Facts): number[] {
       /* a choice that cannot be judged on these facts is not right */
     }
   });
+  return out;
+}
+
+/**
+ * The highlights of a step for these facts, as the app state holds them: nodes worked out, labels rendered (a
+ * highlight whose node or label cannot be computed is left out; `afterAnswer` ones only once `answered`).
+ */
+export function resolveHighlights(step: LessonStep, f: Facts, answered: boolean): AppHighlight[] {
+  const out: AppHighlight[] = [];
+  for (const h of step.highlight ?? []) {
+    if (h.afterAnswer && !answered) continue;
+    let node: number | undefined;
+    try {
+      node = typeof h.node === 'number' ? h.node : h.node(f);
+    } catch {
+      node = undefined;
+    }
+    if (node === undefined || !Number.isInteger(node) || node < 0) continue;
+    if (f.nodes !== undefined && node >= f.nodes) continue;
+    const label = renderSentence(h.label, f);
+    if (label === null) continue;
+    out.push({ node, label: label.slice(0, MAX_HIGHLIGHT_LABEL).replace(/[;\n]/g, ',') });
+  }
   return out;
 }
 

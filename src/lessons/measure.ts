@@ -9,6 +9,7 @@
 import { buildBVH, bruteForceClosestHit, closestHit, computeMetrics } from '../core';
 import { computePrimData } from '../core/build/common';
 import { CountingRecorder } from '../core/record/counting';
+import { PRUNE_MISSED } from '../core/record/recorder';
 import { recordTraversal } from '../core/record/traverse';
 import type { BVH, Mesh, Strategy } from '../core/types';
 import type { Ray } from '../core/query/traverse';
@@ -83,6 +84,15 @@ class LessonRecorder extends CountingRecorder {
       this.first = first;
       this.second = second;
     }
+  }
+  /** The biggest subtree skipped (either reason) and the biggest skipped beyond the closest hit. */
+  biggest = { node: -1, tris: 0 };
+  biggestBeyond = { node: -1, tris: 0 };
+  override pruned(node: number, reason: number, trianglesSkipped: number): void {
+    super.pruned(node, reason, trianglesSkipped);
+    if (trianglesSkipped > this.biggest.tris) this.biggest = { node, tris: trianglesSkipped };
+    if (reason !== PRUNE_MISSED && trianglesSkipped > this.biggestBeyond.tris)
+      this.biggestBeyond = { node, tris: trianglesSkipped };
   }
   override nodeEntered(node: number): void {
     this.entered.add(node);
@@ -218,6 +228,14 @@ function rayFacts(bvh: BVH, mesh: Mesh, ray: Ray, f: Facts): void {
   f.trianglesSkipped = rec.trianglesSkippedMissed + rec.trianglesSkippedBeyond;
   if (n > 0) f.skippedPct = (100 * f.trianglesSkipped) / n;
   f.maxStackDepth = rec.maxStackDepth;
+  if (rec.biggest.node >= 0) {
+    f.biggestPrunedNode = rec.biggest.node;
+    f.biggestPrunedTriangles = rec.biggest.tris;
+  }
+  if (rec.biggestBeyond.node >= 0) {
+    f.biggestBeyondNode = rec.biggestBeyond.node;
+    f.biggestBeyondTriangles = rec.biggestBeyond.tris;
+  }
   f.firstChild = rec.first;
   f.secondChild = rec.second;
   if (f.rootLeft !== undefined && f.rootRight !== undefined)

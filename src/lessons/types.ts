@@ -47,6 +47,26 @@ export interface StepState {
   selected?: number;
   /** Mode 'motion' only: the frame and policy (the scene is paused on that frame). */
   motion?: MotionStepState | null;
+  /**
+   * Ray mode: record the traversal with the far child first / without closest-hit pruning (the article's pitfalls
+   * 3 and 2, on purpose), so the 3D view and the player show the extra boxes tested. Default false; a step's
+   * `toggles` let the learner flip them.
+   */
+  farFirst?: boolean;
+  noClosestHitPruning?: boolean;
+}
+
+/**
+ * A box the step points at: drawn in the 3D view, the tree view and the 2D picture with its label. The node is an
+ * id or a function of the live facts (the near child, the biggest pruned subtree), so it follows the ray on screen;
+ * a node that cannot be worked out for the state (undefined or < 0) is not drawn.
+ */
+export interface Highlight {
+  node: number | ((f: Facts) => number | undefined);
+  /** A short label (a template; at most 60 characters once rendered). */
+  label: string;
+  /** Drawn only once the step's question is answered (it would give the answer away). */
+  afterAnswer?: boolean;
 }
 
 /** Which 2D picture the step shows next to (or instead of) the 3D view. */
@@ -122,7 +142,8 @@ export interface LessonStep {
   bars?: FactName[];
   /** For panel 'structures': the structure shown first (default 'kd'). */
   structure?: StructureKind;
-  /** For panel 'slab': which axes the code walk shows (default x, y, z). */
+  /** Boxes to point at (3D view, tree view, 2D picture). */
+  highlight?: Highlight[];
   question?: Question;
   task?: Task;
   /** Controls the learner may use at this step (others are disabled while the step is shown). */
@@ -157,4 +178,6 @@ export interface ResolvedState {
   camera: { position: Vec3; target: Vec3 } | null;
   selected: number;
   motion: MotionStepState | null;
+  farFirst: boolean;
+  noClosestHitPruning: boolean;
 }

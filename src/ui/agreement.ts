@@ -26,7 +26,18 @@ function differences(recorded: RayResult, fast: RayResult, anyHit: boolean): str
   return keys.filter((k) => !Object.is(recorded[k], fast[k])).map((k) => `${k} ${fast[k]} vs ${recorded[k]}`);
 }
 
-export function agreementOf(recorded: RayResult, fast: RayResult, fastEngine: EngineName, anyHit = false): Agreement {
+/**
+ * `variant` names a teaching variant the recording ran with ("far child first"): the fast query runs the real
+ * traversal, so only the answer must agree, and the counts are set side by side as what the mistake costs.
+ */
+export function agreementOf(
+  recorded: RayResult,
+  fast: RayResult,
+  fastEngine: EngineName,
+  anyHit = false,
+  variant: string | null = null,
+): Agreement {
+  if (variant !== null) return variantAgreement(recorded, fast, fastEngine, anyHit, variant);
   const diff = differences(recorded, fast, anyHit);
   const who = fastEngine === 'wasm' ? 'Both cores agree' : 'The fast TypeScript query and the recorded traversal agree';
   if (diff.length === 0) {
@@ -39,5 +50,26 @@ export function agreementOf(recorded: RayResult, fast: RayResult, fastEngine: En
   return {
     agree: false,
     text: `Warning: the ${CORE[fastEngine]} query and the recorded TypeScript traversal disagree: ${CORE[fastEngine]} says ${answer(fast, anyHit)}, the recording ${answer(recorded, anyHit)} (${diff.join(', ')}).`,
+  };
+}
+
+function variantAgreement(
+  recorded: RayResult,
+  fast: RayResult,
+  fastEngine: EngineName,
+  anyHit: boolean,
+  variant: string,
+): Agreement {
+  const diff = differences(recorded, fast, anyHit).filter((d) => !/^(boxTests|triangleTests|nodesVisited) /.test(d));
+  if (diff.length > 0) {
+    return {
+      agree: false,
+      text: `Warning: the recorded traversal (${variant}) and the ${CORE[fastEngine]} query disagree: the recording says ${answer(recorded, anyHit)}, ${CORE[fastEngine]} ${answer(fast, anyHit)} (${diff.join(', ')}).`,
+    };
+  }
+  const what = anyHit ? answer(fast, true) : fast.hit ? answer(fast, false) : 'the ray hits nothing';
+  return {
+    agree: true,
+    text: `Recorded with ${variant}: the same answer (${what}) after ${recorded.boxTests} box and ${recorded.triangleTests} triangle tests; the ${CORE[fastEngine]} query, near child first with pruning, needed ${fast.boxTests} and ${fast.triangleTests}.`,
   };
 }

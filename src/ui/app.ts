@@ -12,7 +12,7 @@ import type { Session } from '../app/session';
 import type { WorkTracker } from '../app/work';
 import type { SceneEffect } from '../scenes/registry';
 import type { OverlayBox } from '../view/overlay-boxes';
-import { SELECT_COLOR } from '../view/palette';
+import { HIGHLIGHT_COLOR, SELECT_COLOR } from '../view/palette';
 import type { Vec3 } from '../view/ray-layer';
 import type { SceneView, ViewLabel } from '../view/scene-view';
 import { topologyOf } from '../view/tree-topology';
@@ -389,7 +389,13 @@ export class Visualizer {
     const c = this.active();
     const current = c ? c.draw(frame) : -1;
     const labels: ViewLabel[] = frame.labels;
-    // Hover and selection, the same in every mode.
+    // The state's highlights, then hover and selection: the same in every mode, on top of what the mode drew.
+    for (const h of this.store.get().highlight) {
+      const o = this.boxOverlay(h.node, HIGHLIGHT_COLOR, 1, false);
+      if (!o) continue;
+      frame.overlay.push(o);
+      labels.push({ position: this.labelPoint(h.node), text: h.label, kind: 'highlight' });
+    }
     for (const node of [this.store.get().selected, this.hoveredNode]) {
       const o = this.boxOverlay(node, SELECT_COLOR, 1, false);
       if (o) {
@@ -401,6 +407,7 @@ export class Visualizer {
     this.view.setOverlay(frame.overlay);
     this.view.setLabels(labels);
     this.tree.setMarks(this.marks, current);
+    this.tree.setHighlighted(this.store.get().highlight.filter((h) => h.node < tree.topo.nodeCount));
     this.narration.textContent = frame.narration;
     this.selectionInfo.textContent = this.selectionText();
   }

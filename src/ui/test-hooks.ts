@@ -11,6 +11,8 @@ export interface BVHLabTestHooks {
   /** A frame is asked for and not drawn yet. */
   renderPending(): boolean;
   visibleBoxCount(): number;
+  /** Boxes the mode and the shell draw on top of the tree's boxes (overlays) now. */
+  overlayCount(): number;
   /** Node ids of the boxes drawn now and the instance ranges (per depth) that draw them. */
   drawnBoxes(): ReturnType<SceneView['drawnBoxes']>;
   /** Renders a frame now and reads it back in the same task: RGBA rows, bottom row first. */
@@ -40,6 +42,7 @@ export function installTestHooks(
     renderCount: () => view.renderCount,
     renderPending: () => view.renderPending,
     visibleBoxCount: () => view.visibleBoxCount(),
+    overlayCount: () => view.overlayCount(),
     drawnBoxes: () => view.drawnBoxes(),
     readPixels() {
       view.render();

@@ -75,6 +75,8 @@ export class TreeView {
   private current = -1;
   private hovered = -1;
   private selected = -1;
+  /** Highlighted nodes (the app state's `highlight`) and their labels. */
+  private highlighted = new Map<number, string>();
   private focused = 0;
   private viewRoot = 0;
   private rects = new Map<number, SVGRectElement>();
@@ -156,6 +158,17 @@ export class TreeView {
     this.restyle();
   }
 
+  /** Highlights from the app state (node -> label): outlined and named in the node's label for screen readers. */
+  setHighlighted(list: readonly { node: number; label: string }[]): void {
+    const next = new Map(list.map((h) => [h.node, h.label]));
+    const same = next.size === this.highlighted.size && [...next].every(([n, l]) => this.highlighted.get(n) === l);
+    if (same) return;
+    const missing = [...next.keys()].some((n) => !this.rects.has(n));
+    this.highlighted = next;
+    if (missing) this.layout();
+    else this.restyle();
+  }
+
   get selectedNode(): number {
     return this.selected;
   }
@@ -211,7 +224,8 @@ export class TreeView {
       const w = topo.leafCount[node] * scale;
       const level = topo.depth[node] - rootDepth;
       if (level >= levels) return;
-      const important = node === this.focused || node === this.selected || node === this.current;
+      const important =
+        node === this.focused || node === this.selected || node === this.current || this.highlighted.has(node);
       if (w < MIN_WIDTH && !important) return;
       const r = document.createElementNS(SVG, 'rect');
       r.setAttribute('x', x.toFixed(2));
@@ -252,6 +266,8 @@ export class TreeView {
       if (node === this.current) cls += ' current';
       if (node === this.hovered) cls += ' hovered';
       if (node === this.selected) cls += ' selected';
+      const hl = this.highlighted.get(node);
+      if (hl !== undefined) cls += ' highlighted';
       if (r.classList.contains('has-more')) cls += ' has-more';
       r.setAttribute('class', cls.trim());
       r.setAttribute('aria-selected', String(node === this.selected));
@@ -260,7 +276,7 @@ export class TreeView {
         'aria-label',
         `Node ${node}, depth ${topo.depth[node]}, ${leaf ? 'leaf' : `inner, ${topo.leafCount[node]} leaves below`}${
           MARK_TEXT[m] ?? ''
-        }${node === this.current ? ', current' : ''}`,
+        }${node === this.current ? ', current' : ''}${hl !== undefined ? `, highlighted: ${hl}` : ''}`,
       );
     }
   }

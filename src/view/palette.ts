@@ -33,6 +33,8 @@ export const BEYOND_COLOR = 0xcc79a7;
 export const CLOSEST_HIT_COLOR = 0xf0e442;
 export const RAY_COLOR = 0xffffff;
 export const SELECT_COLOR = 0xffffff;
+/** Boxes the state highlights (a lesson pointing at "the root box"): always drawn with their label too. */
+export const HIGHLIGHT_COLOR = 0xf0e442;
 /** The colour the tree's boxes fade to while a ray or a build is shown, so the highlights stand out. */
 export const DIMMED_BOX_COLOR = 0x5a606c;
 /** Build animation: the node being split and its split plane. */

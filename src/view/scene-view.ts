@@ -82,6 +82,7 @@ export class SceneView {
   private readonly camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   private readonly controls: OrbitControls;
   private readonly overlay = new OverlayBoxes();
+  private overlayBoxes = 0;
   private readonly labelLayer: HTMLElement;
   private labels: { label: ViewLabel; el: HTMLElement }[] = [];
   private mesh: THREE.Mesh | null = null;
@@ -399,7 +400,13 @@ export class SceneView {
 
   setOverlay(boxes: readonly OverlayBox[]): void {
     this.overlay.set(boxes);
+    this.overlayBoxes = boxes.length;
     this.requestRender();
+  }
+
+  /** Boxes drawn on top of the tree's boxes now (the mode's highlights, hover, selection): tests. */
+  overlayCount(): number {
+    return this.overlayBoxes;
   }
 
   /** Node ids of the boxes drawn now, and the instance ranges drawing them (tests). */
@@ -879,6 +886,7 @@ export class SceneView {
     this.setHeatmap(null);
     this.setLabels([]);
     this.overlay.set([]);
+    this.overlayBoxes = 0;
     this.ray.setRayVisible(false);
     this.ray.setSplitPlane(null);
   }

@@ -21,8 +21,8 @@ import {
   type WireBuildOptions,
   type WireRay,
   type CompareRequest,
+  type RecordRayOptions,
 } from './protocol';
-import type { TriangleTest } from '../core/types';
 import type { MeasureProgress, MeasureRow } from '../core/measure/types';
 
 export type SceneReady = Extract<FromWorker, { type: 'scene-ready' }>;
@@ -314,7 +314,7 @@ export class BVHWorkerClient {
   recordRay(
     ray: WireRay,
     onBatch: (batch: EventBatch, info: BatchInfo) => void,
-    options: { triangle?: TriangleTest; anyHit?: boolean } = {},
+    options: RecordRayOptions = {},
   ): Promise<RayRecorded> {
     return this.request<RayRecorded>((gen) => ({ type: 'record-ray', gen, ray, ...options }), onBatch);
   }

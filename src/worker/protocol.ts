@@ -60,7 +60,7 @@ export type ToWorker =
       /** Replace the worker's current tree by the recorded one (then record-done carries its boxes and stats). */
       commit?: boolean;
     }
-  | { type: 'record-ray'; gen: number; ray: WireRay; triangle?: TriangleTest; anyHit?: boolean }
+  | ({ type: 'record-ray'; gen: number; ray: WireRay } & RecordRayOptions)
   /** Per-pixel traversal cost of camera rays on the current tree (src/core/heatmap.ts). */
   | { type: 'heatmap'; gen: number; req: HeatmapRequest }
   /** Measure every quality knob on the current scene's mesh (src/core/measure); rows stream as they are measured. */
@@ -72,6 +72,16 @@ export type ToWorker =
   | { type: 'debug-crash'; gen: number; how: 'throw' | 'hang' }
   /** Test aid: a copy of the scene tree's words (node array and leaf-order index), to compare trees exactly. */
   | { type: 'debug-tree'; gen: number };
+
+/** How a ray is recorded: the triangle test, any-hit, and the traversal's teaching variants (recorded run only). */
+export interface RecordRayOptions {
+  triangle?: TriangleTest;
+  anyHit?: boolean;
+  /** Descend into the child entered later first (src/core/record/traverse.ts). */
+  farFirst?: boolean;
+  /** Test boxes against the ray's own tMax, never against the closest hit so far. */
+  noClosestHitPruning?: boolean;
+}
 
 export interface CompareRequest {
   preset: Preset;

@@ -434,7 +434,13 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     const writer = new EventWriter((b) => postBatch(job.gen, 'ray', b));
     const counters = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
     const h = { t: Infinity, prim: -1, u: 0, v: 0 };
-    recordTraversal(sc.bvh, EMPTY_MESH, job.ray, h, writer, { triangle: job.triangle, anyHit: job.anyHit, counters });
+    recordTraversal(sc.bvh, EMPTY_MESH, job.ray, h, writer, {
+      triangle: job.triangle,
+      anyHit: job.anyHit,
+      farFirst: job.farFirst,
+      noClosestHitPruning: job.noClosestHitPruning,
+      counters,
+    });
     writer.flush();
     const recorded: RayResult = { hit: h.prim >= 0, prim: h.prim, t: h.t, u: h.u, v: h.v, ...counters };
     const fc = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };

@@ -133,6 +133,74 @@ test('a prediction answered by clicking a box in the 2D view', async ({ page }) 
   await expect(page.getByTestId('lesson-choice-1')).toHaveAttribute('aria-pressed', 'true');
 });
 
+test('the traversal toggles re-record the ray in the 3D view and the player: the extra boxes are drawn', async ({
+  page,
+}) => {
+  const errors = watchErrors(page);
+  const lesson = LESSONS.find((l) => l.id === 'traversal')!;
+  const n = lesson.steps.findIndex((s) => s.toggles?.length);
+  await page.goto(`./?lesson=traversal&step=${n}`);
+  await stepShown(page, 'traversal', n, resolveStep(lesson, n).scene);
+  const narration = page.getByTestId('lesson-narration');
+  // The lessons worker's counts (in the narration) and the page's recording (trace panel) are two pipelines.
+  const said = (await narration.textContent())!;
+  const m = said.match(/This ray: ([\d,]+) box tests done right, ([\d,]+) with the far child first, ([\d,]+) without/);
+  expect(m, said).not.toBeNull();
+  const [right, farFirst, noPrune] = m!.slice(1, 4);
+  const recorded = () => page.evaluate(() => window.__bvhlab!.app()!);
+  // The trace panel at the end of the recording: "<n> of <n>".
+  const all = (k: string) => `${k} of ${k}`;
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(all(right));
+  const base = await recorded();
+  expect(base.cursor).toBe(base.length - 1);
+  const overlays = () => page.evaluate(() => window.__bvhlab!.overlayCount());
+  const baseOverlays = await overlays();
+  await page.getByTestId('lesson-toggle-noClosestHitPruning').check();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.state()!.noClosestHitPruning)).toBe(true);
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(all(noPrune));
+  await expect(page.getByTestId('ray-agreement')).toContainText('Recorded with no closest-hit pruning');
+  const unpruned = await recorded();
+  expect(unpruned.length).toBeGreaterThan(base.length);
+  expect(unpruned.cursor).toBe(unpruned.length - 1);
+  expect(await overlays()).toBeGreaterThan(baseOverlays);
+  // Far first only: the other count, and the player steps through that recording.
+  await page.getByTestId('lesson-toggle-noClosestHitPruning').uncheck();
+  await page.getByTestId('lesson-toggle-farFirst').check();
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(all(farFirst));
+  await expect(page.getByTestId('narration')).toContainText('Recorded with the far child first');
+  // Back to the real traversal.
+  await page.getByTestId('lesson-toggle-farFirst').uncheck();
+  await expect(page.getByTestId('ray-box-tests')).toHaveText(all(right));
+  expect(errors).toEqual([]);
+});
+
+test('a step highlights the boxes it talks about, in the 3D view and the tree view', async ({ page }) => {
+  await page.goto('./?lesson=pruning&step=0');
+  await stepShown(page, 'pruning', 0, 'bunny');
+  await expect
+    .poll(() => page.evaluate(() => window.__bvhlab!.state()!.highlight))
+    .toEqual([{ node: 0, label: 'root box: all 3,674 triangles' }]);
+  await expect(page.locator('.view-label--highlight')).toHaveText('root box: all 3,674 triangles');
+  await expect(page.locator('.tree-view rect.highlighted')).toHaveAttribute('data-node', '0');
+  // A highlight that would give the answer away waits for it: the skipped subtree of "A hit: what was skipped".
+  const lesson = LESSONS.find((l) => l.id === 'pruning')!;
+  const n = lesson.steps.findIndex((s) => s.highlight?.some((h) => h.afterAnswer));
+  await page.goto(`./?lesson=pruning&step=${n}`);
+  await stepShown(page, 'pruning', n, 'bunny');
+  await expect(page.locator('.view-label--highlight')).toHaveCount(0);
+  await page.getByTestId('lesson-choice-0').click();
+  await expect(page.locator('.view-label--highlight')).toHaveText(/^skipped: [\d,]+ triangles$/);
+  const hl = await page.evaluate(() => window.__bvhlab!.state()!.highlight);
+  expect(hl).toHaveLength(1);
+  // The page's own recorded traversal (its BVH worker, not the lessons worker) pruned that very node.
+  await expect(page.locator(`.tree-view rect[data-node="${hl[0].node}"]`)).toHaveClass(/m-pruned-(missed|beyond)/);
+  await expect(page.locator(`.tree-view rect[data-node="${hl[0].node}"]`)).toHaveClass(/highlighted/);
+  // Leaving the lessons drops the highlights.
+  await page.getByTestId('lesson-leave').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.state()!.highlight)).toEqual([]);
+  await expect(page.locator('.view-label--highlight')).toHaveCount(0);
+});
+
 test('a lesson step link works in the embed page too', async ({ page }) => {
   const errors = watchErrors(page);
   await page.goto('./?lesson=slab-test&step=3&embed=1');

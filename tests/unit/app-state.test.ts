@@ -56,6 +56,15 @@ const stateArb: fc.Arbitrary<AppState> = fc.record({
     { nil: null },
   ),
   selected: fc.integer({ min: -1, max: 1_000_000 }),
+  highlight: fc.array(
+    fc.record({
+      node: fc.integer({ min: 0, max: 1_000_000 }),
+      label: fc.string({ maxLength: 60 }).filter((t) => !/[;\n]/.test(t)),
+    }),
+    { maxLength: 4 },
+  ),
+  farFirst: fc.boolean(),
+  noClosestHitPruning: fc.boolean(),
   // A lesson link carries only the lesson and its step (the step's data is the rest): tested on its own below.
   lesson: fc.constant(null),
   lessonStep: fc.constant(0),
@@ -274,6 +283,33 @@ describe('StateStore', () => {
     expect(a).toEqual([1, 2]);
     expect(b).toEqual([1, 2]);
     expect(store.get().step).toBe(2);
+  });
+
+  it('highlights: read from the URL with labels or bare ids, bad ones reported by field; dropped with the tree', () => {
+    const r = stateFromSearch('?scene=bunny&hl=0:root box;5');
+    expect(r.problems).toEqual([]);
+    expect(r.state.highlight).toEqual([
+      { node: 0, label: 'root box' },
+      { node: 5, label: 'node 5' },
+    ]);
+    expect(stateFromSearch('?scene=bunny&hl=x:a').problems).toEqual([
+      'hl: item 1: node must be an integer >= 0, got "x"; using the default',
+    ]);
+    expect(checkPatch({ highlight: [{ node: 1, label: 'a;b' }] }).problems[0]).toMatch(/^highlight: item 1: label/);
+    expect(checkPatch({ highlight: new Array(17).fill(0) }).problems[0]).toMatch(/at most 16/);
+    const s0: AppState = { ...defaultState('bunny'), highlight: [{ node: 2, label: 'x' }] };
+    expect(applyPatch(s0, { strategy: s0.strategy === 'lbvh' ? 'median' : 'lbvh' }).highlight).toEqual([]);
+    expect(applyPatch(s0, { ray: { origin: [0, 0, 0], direction: [1, 0, 0] } }).highlight).toEqual(s0.highlight);
+  });
+
+  it('a traversal variant is a new timeline: the step goes back to -1 unless the patch gives it', () => {
+    const s0: AppState = { ...defaultState('bunny'), ray: { origin: [0, 0, 9], direction: [0, 0, -1] }, step: 12 };
+    expect(applyPatch(s0, { farFirst: true }).step).toBe(-1);
+    expect(applyPatch(s0, { noClosestHitPruning: true, step: 40 }).step).toBe(40);
+    expect(stateFromSearch('?scene=bunny&farfirst=1&noprune=1').state).toMatchObject({
+      farFirst: true,
+      noClosestHitPruning: true,
+    });
   });
 
   it('refuses an invalid typed patch, naming the field, and keeps the state', () => {

@@ -17,6 +17,7 @@ import {
   applyPatch,
   stepHref,
   parseLessonQuery,
+  resolveHighlights,
 } from '../../src/lessons/engine';
 import { LESSONS, TOUR } from '../../src/lessons/index';
 import { TreeCache, measureFacts } from '../../src/lessons/measure';
@@ -131,6 +132,16 @@ describe('narration renders from measured facts on every scene it names', () => 
           for (const c of step.question.choices) expect(renderSentence(c.label, f), where).not.toBeNull();
           expect(renderNarration(step.question.reveal, f).length, where).toBeGreaterThan(10);
         }
+        if (step.highlight) {
+          const shown = resolveHighlights(step, f, true);
+          expect(shown, `${where}: every highlight is drawn`).toHaveLength(step.highlight.length);
+          for (const h of shown) {
+            expect(h.node, where).toBeLessThan(f.nodes!);
+            expect(h.label, where).not.toMatch(/[{};]|NaN|undefined/);
+          }
+          if (step.highlight.some((h) => h.afterAnswer))
+            expect(resolveHighlights(step, f, false).length, `${where}: held back`).toBeLessThan(shown.length);
+        }
         if (step.task) {
           expect(taskDone(step, f, s), `${where}: task not done at the start`).toBe(false);
           const shown = applyPatch(s, step.task.showMe(f, s));
@@ -163,5 +174,64 @@ describe('templates and links', () => {
     expect(parseLessonQuery('?lesson=sah')).toEqual({ lesson: 'sah', step: null });
     expect(parseLessonQuery('?lesson=sah&step=-2')).toEqual({ lesson: 'sah', step: null });
     expect(parseLessonQuery('?scene=bunny')).toEqual({ lesson: null, step: null });
+  });
+});
+
+/** The textbook slab test (written here, not the core's): entry t of a ray into a box, or Infinity on a miss. */
+function entryT(o: number[], d: number[], b: ArrayLike<number>, at: number): number {
+  let t0 = 0;
+  let t1 = Infinity;
+  for (let a = 0; a < 3; a++) {
+    const lo = b[at + a];
+    const hi = b[at + 3 + a];
+    if (d[a] === 0) {
+      if (o[a] < lo || o[a] > hi) return Infinity;
+      continue;
+    }
+    let n = (lo - o[a]) / d[a];
+    let x = (hi - o[a]) / d[a];
+    if (n > x) [n, x] = [x, n];
+    t0 = Math.max(t0, n);
+    t1 = Math.min(t1, x);
+  }
+  return t0 <= t1 ? t0 : Infinity;
+}
+
+describe('highlights point at the boxes they name (oracles: a slab test and a tree walk written here)', () => {
+  it('"near child" is the root child the ray enters first; "far child" the other', () => {
+    const lesson = LESSONS.find((l) => l.id === 'traversal')!;
+    const s = resolveStep(lesson, 0);
+    const f = factsFor(s, measuresOf(lesson.steps[0]));
+    const [near, far] = resolveHighlights(lesson.steps[0], f, true);
+    const bvh = caches.get(s.scene)!.get(s.strategy, s.bins, s.leafSize).bvh;
+    const left = 1;
+    const right = bvh.u32[6];
+    const o = s.ray!.origin;
+    const d = s.ray!.direction;
+    const tl = entryT(o, d, bvh.f32, 8 * left);
+    const tr = entryT(o, d, bvh.f32, 8 * right);
+    expect(Number.isFinite(tl) && Number.isFinite(tr)).toBe(true);
+    expect(tl).not.toBe(tr);
+    expect(near.node).toBe(tl < tr ? left : right);
+    expect(far.node).toBe(tl < tr ? right : left);
+  });
+
+  it('"skipped" is a subtree the ray cannot hit anything in, holding the triangles its label says', () => {
+    const lesson = LESSONS.find((l) => l.id === 'pruning')!;
+    const i = lesson.steps.findIndex((st) => st.highlight?.some((h) => h.label.startsWith('skipped')));
+    const s = resolveStep(lesson, i);
+    const f = factsFor(s, measuresOf(lesson.steps[i]));
+    const [h] = resolveHighlights(lesson.steps[i], f, true);
+    const bvh = caches.get(s.scene)!.get(s.strategy, s.bins, s.leafSize).bvh;
+    // Triangles under the node, by walking its subtree.
+    const count = (n: number): number => {
+      const meta = bvh.u32[8 * n + 7];
+      return meta >= 4 ? meta >>> 2 : count(n + 1) + count(bvh.u32[8 * n + 6]);
+    };
+    expect(h.label).toBe(`skipped: ${count(h.node).toLocaleString('en-US')} triangles`);
+    expect(h.node).toBeGreaterThan(0);
+    const t = entryT(s.ray!.origin, s.ray!.direction, bvh.f32, 8 * h.node);
+    // Missed, or entered only beyond the closest hit.
+    expect(t === Infinity || t > (f.hitT ?? Infinity)).toBe(true);
   });
 });

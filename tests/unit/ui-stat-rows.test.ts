@@ -99,4 +99,14 @@ describe('agreement of the fast answer and the recorded traversal', () => {
     // Any-hit: t and prim are not part of the answer.
     expect(agreementOf(r, { ...r, t: NaN, prim: -1 }, 'wasm', true).agree).toBe(true);
   });
+  it('a teaching variant: the answer must agree, the counts are set side by side', () => {
+    const v = agreementOf({ ...r, boxTests: 301, nodesVisited: 80 }, { ...r }, 'wasm', false, 'the far child first');
+    expect(v.agree).toBe(true);
+    expect(v.text).toBe(
+      'Recorded with the far child first: the same answer (triangle 90 at t = 2.920) after 301 box and 39 triangle tests; the WASM query, near child first with pruning, needed 159 and 39.',
+    );
+    const w = agreementOf({ ...r, prim: 91 }, { ...r }, 'ts', false, 'no closest-hit pruning');
+    expect(w.agree).toBe(false);
+    expect(w.text).toContain('prim 90 vs 91');
+  });
 });

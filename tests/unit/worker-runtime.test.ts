@@ -126,6 +126,22 @@ describe('worker runtime + client', () => {
     session.dispose();
   });
 
+  it('records a teaching variant: same answer as the fast path, more box tests, no closest-hit prunes', async () => {
+    const { session } = newSession();
+    await session.loadScene('rand-400', BUILD);
+    const normal = await session.recordRay(RAY);
+    const v = await session.recordRay(RAY, { farFirst: true, noClosestHitPruning: true });
+    expect(v.result.fast).toEqual(normal.result.fast); // the fast query is the real traversal either way
+    expect(v.result.recorded.prim).toBe(v.result.fast.prim);
+    expect(v.result.recorded.t).toBe(v.result.fast.t);
+    expect(v.result.recorded.boxTests).toBeGreaterThan(v.result.fast.boxTests);
+    const fin = v.seek(v.length - 1);
+    expect(fin.best?.prim ?? -1).toBe(v.result.fast.prim);
+    expect(fin.counters.boxTests).toBe(v.result.recorded.boxTests);
+    expect(fin.pruned.filter((p) => p.reason !== 'missed')).toEqual([]);
+    session.dispose();
+  });
+
   it('events of a superseded recording are never applied', async () => {
     const { session } = newSession();
     await session.loadScene('rand-2000', BUILD);

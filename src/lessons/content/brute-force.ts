@@ -47,6 +47,7 @@ export const bruteForce: Lesson = {
         ],
         why: 'A box the ray misses rules out everything inside it with one test.',
       },
+      highlight: [{ node: 0, label: 'root box: tested first' }],
     },
     {
       title: 'The frame again',

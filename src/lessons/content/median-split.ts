@@ -26,6 +26,10 @@ export const medianSplit: Lesson = {
       title: 'Level 1: two halves',
       panel: 'boxes',
       state: { depth: [0, 1] },
+      highlight: [
+        { node: (f) => f.rootLeft, label: 'left half' },
+        { node: (f) => f.rootRight, label: 'right half' },
+      ],
       narration: [
         'Sort the triangles by their centre on {rootSplitAxis|axis} and cut at the median: half go left, half go right.',
         'Each child box then shrinks to fit its own triangles, so siblings may overlap or leave a gap.',

@@ -17,6 +17,7 @@ export const pruning: Lesson = {
         'Every box encloses everything beneath it in the tree. So if a ray misses a box, it cannot hit anything inside it: the whole subtree can be skipped.',
         'The root box wraps all {triangles} triangles.',
       ],
+      highlight: [{ node: 0, label: 'root box: all {triangles} triangles' }],
       controls: ['ray'],
       task: {
         prompt: 'Aim a ray that misses the root box.',
@@ -30,6 +31,7 @@ export const pruning: Lesson = {
     {
       title: 'A miss at the top',
       state: { ray: OVER },
+      highlight: [{ node: 0, label: 'root box: missed' }],
       narration: [
         {
           text: 'This ray passes over the bunny. It tested {boxTests} box and no triangles: missing the root ruled out all {triangles} at once.',
@@ -59,6 +61,13 @@ export const pruning: Lesson = {
         ],
         why: 'Each descent keeps roughly half of what is left, so a few misses near the top remove almost everything.',
       },
+      highlight: [
+        {
+          node: (f) => f.biggestPrunedNode,
+          label: 'skipped: {biggestPrunedTriangles} triangles',
+          afterAnswer: true,
+        },
+      ],
     },
     {
       title: 'Empty space is free',

@@ -41,6 +41,10 @@ export const sahLesson: Lesson = {
     {
       title: 'The whole curve',
       panel: 'sah',
+      highlight: [
+        { node: (f) => f.rootLeft, label: 'left of the cheapest plane' },
+        { node: (f) => f.rootRight, label: 'right of it' },
+      ],
       narration: [
         'The chart scores all {sahCandidates} planes between neighbouring centres along {sahAxis|axis}; the builder takes the minimum ({sahBestCost|f2}).',
         'Since the minimum is below the leaf cost ({sahLeafCost}), the root is split.',

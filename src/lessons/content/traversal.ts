@@ -35,10 +35,18 @@ export const traversal: Lesson = {
         ],
         why: 'The nearer box is the likelier to hold the closest hit, and an early hit lets the far box be skipped.',
       },
+      highlight: [
+        { node: (f) => f.firstChild, label: 'near child: visited first', afterAnswer: true },
+        { node: (f) => f.secondChild, label: 'far child: waits on the stack', afterAnswer: true },
+      ],
     },
     {
       title: 'The stack is the frontier',
       controls: ['player'],
+      highlight: [
+        { node: (f) => f.firstChild, label: 'near child' },
+        { node: (f) => f.secondChild, label: 'far child' },
+      ],
       narration: [
         'When both children are hit, the traversal goes into the nearer one and pushes the other on a small stack: the boxes still to look at.',
         'For this ray the stack never held more than {maxStackDepth} nodes. A tree {maxDepth} levels deep needs at most {maxDepth} entries, so a fixed array is enough: nothing is allocated per ray.',
@@ -48,6 +56,7 @@ export const traversal: Lesson = {
     {
       title: 'Pruning by the closest hit',
       controls: ['player'],
+      highlight: [{ node: (f) => f.biggestBeyondNode, label: 'beyond the hit: {biggestBeyondTriangles} triangles' }],
       narration: [
         'Once a triangle is hit at distance t, any box that starts beyond t can hold only farther hits.',
         {
@@ -65,9 +74,13 @@ export const traversal: Lesson = {
       panel: 'bars',
       bars: ['boxTests', 'farFirstBoxTests', 'noPruneBoxTests', 'bothVariantsBoxTests'],
       toggles: ['farFirst', 'noClosestHitPruning'],
-      controls: ['ray'],
+      controls: ['ray', 'player'],
+      highlight: [
+        { node: (f) => f.firstChild, label: 'near child' },
+        { node: (f) => f.secondChild, label: 'far child' },
+      ],
       narration: [
-        'Turn the mistakes on and off. This ray: {boxTests} box tests done right, {farFirstBoxTests} with the far child first, {noPruneBoxTests} without closest-hit pruning, {bothVariantsBoxTests} with both. With your toggles: {toggledBoxTests}.',
+        'Turn the mistakes on and off: the 3D view and the player show the traversal recorded with them, every extra box it tests. This ray: {boxTests} box tests done right, {farFirstBoxTests} with the far child first, {noPruneBoxTests} without closest-hit pruning, {bothVariantsBoxTests} with both. With your toggles: {toggledBoxTests}.',
         'One ray can go either way; over {variantRays} rays from all around: {meanBoxTests|f1} box tests per ray done right, {meanFarFirstBoxTests|f1} far first, {meanNoPruneBoxTests|f1} without pruning, {meanBothBoxTests|f1} with both.',
       ],
     },

@@ -10,7 +10,7 @@
  */
 import { LAST_STEP, type AppState, type StateStore } from '../../app/state';
 import { CONTROLS, type ControlId } from '../controls';
-import { clampStep, correctChoices, measuresOf, resolveStep, stepHref, taskDone } from '../engine';
+import { clampStep, correctChoices, measuresOf, resolveHighlights, resolveStep, stepHref, taskDone } from '../engine';
 import type { Facts } from '../facts';
 import { FactsClient, type MeasuredFacts } from '../facts-client';
 import { findLesson, LESSONS, TOUR } from '../index';
@@ -43,6 +43,8 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
     p.motionPlaying = false;
     if (s.motion.threshold !== undefined) p.motionThreshold = s.motion.threshold;
   }
+  if (s.farFirst !== undefined) p.farFirst = s.farFirst;
+  if (s.noClosestHitPruning !== undefined) p.noClosestHitPruning = s.noClosestHitPruning;
   return p;
 }
 
@@ -60,6 +62,8 @@ function resolvedOf(a: Readonly<AppState>): ResolvedState {
     camera: a.camera,
     selected: a.selected,
     motion: a.mode === 'motion' ? { policy: a.motionPolicy, frame: a.motionFrame, threshold: a.motionThreshold } : null,
+    farFirst: a.farFirst,
+    noClosestHitPruning: a.noClosestHitPruning,
   };
 }
 
@@ -124,7 +128,6 @@ export class LessonMode {
   private taskSolved = false;
   private hintTimer = 0;
   private hintShown = false;
-  private toggleState: Record<Toggle, boolean> = { farFirst: false, noClosestHitPruning: false };
   private disabled: HTMLElement[] = [];
 
   constructor(private readonly options: LessonModeOptions) {
@@ -240,8 +243,9 @@ export class LessonMode {
     document.body.dataset.lessonStep = String(n);
     this.root.dataset.tour = lesson.tour ? 'true' : 'false';
     const step = lesson.steps[n];
-    // The step's state, whole: a deep link and a click on "Next" show exactly the same thing.
-    this.store.set(statePatchOf(resolveStep(lesson, n)));
+    // The step's state, whole: a deep link and a click on "Next" show exactly the same thing. Highlights need the
+    // step's facts: they follow once measured (renderBody).
+    this.store.set({ ...statePatchOf(resolveStep(lesson, n)), highlight: [] });
     if (this.store.get().lessonStep !== n) this.store.set({ lessonStep: n });
     saveStep(lesson.id, n);
     this.options.onNavigate?.(stepHref(lesson.id, n), !wasOpen || !newLesson);
@@ -263,6 +267,8 @@ export class LessonMode {
     window.clearTimeout(this.hintTimer);
     this.tourControls.setLesson(false, 0);
     this.applyControls(null);
+    // What only a lesson step puts on screen does not outlive the lesson.
+    this.store.set({ highlight: [], farFirst: false, noClosestHitPruning: false });
   }
 
   /** Disables the app controls a step does not list (null: enable everything again). */
@@ -324,7 +330,7 @@ export class LessonMode {
   /** The facts on screen plus those the lesson UI itself decides (the toggled variant's count). */
   private liveFacts(): Facts {
     const f: Facts = { ...(this.measured?.facts ?? {}) };
-    const t = this.toggleState;
+    const t = this.store.get();
     const pick =
       t.farFirst && t.noClosestHitPruning
         ? f.bothVariantsBoxTests
@@ -395,8 +401,10 @@ export class LessonMode {
     this.renderQuestion(step, f);
     this.renderTask(step, f);
     this.renderToggles(step);
+    const stepHighlights = resolveHighlights(step, f, this.answer !== null);
+    this.store.set({ highlight: stepHighlights });
     const a = this.store.get();
-    const highlight: number[] = [];
+    const highlight: number[] = stepHighlights.map((x) => x.node);
     if (this.answer !== null && step.question) {
       const c = step.question.choices[this.answer];
       const node = c?.node?.(f);
@@ -528,11 +536,9 @@ export class LessonMode {
     for (const t of list) {
       const id = `lesson-toggle-${t}`;
       const input = h('input', { type: 'checkbox', id, 'data-testid': id });
-      input.checked = this.toggleState[t];
-      input.addEventListener('change', () => {
-        this.toggleState[t] = input.checked;
-        this.renderBody();
-      });
+      input.checked = this.store.get()[t];
+      // The variant is app state: the ray mode records it and the 3D view and the player show it, at its end.
+      input.addEventListener('change', () => this.store.set({ [t]: input.checked, step: STEP_END }));
       const label = h('label', { for: id });
       label.append(input, ` ${labels[t]}`);
       items.push(label);

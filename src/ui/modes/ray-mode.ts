@@ -33,6 +33,14 @@ export function fromWire(r: WireRay): StateRay {
   return { origin: [r.ox, r.oy, r.oz], direction: [r.dx, r.dy, r.dz] };
 }
 
+/** The teaching variant the state asks the recording for, in words ('' = the real traversal). */
+function variantOf(s: Readonly<AppState>): string {
+  const parts: string[] = [];
+  if (s.farFirst) parts.push('the far child first');
+  if (s.noClosestHitPruning) parts.push('no closest-hit pruning');
+  return parts.join(' and ');
+}
+
 function sameRay(a: AppState['ray'], b: AppState['ray']): boolean {
   if (a === b) return true;
   if (!a || !b) return false;
@@ -57,8 +65,8 @@ export class RayMode implements ModeController {
   /** A point the ray aims at, kept while the origin is dragged. */
   private aim: Vec3 | null = null;
   private recorded: RecordedRay | null = null;
-  /** The ray `recorded` is of (and the triangle test), so a state change that keeps them keeps the recording. */
-  private recordedFor: { ray: StateRay; triangle: string } | null = null;
+  /** The ray `recorded` is of (the triangle test, the traversal variant): a state that keeps them keeps the recording. */
+  private recordedFor: { ray: StateRay; triangle: string; variant: string } | null = null;
   private touched: Uint8Array | null = null;
   /** Play the next recording when it arrives (a cast by the user, not a link opened at a step). */
   private autoplayNext = false;
@@ -152,7 +160,13 @@ export class RayMode implements ModeController {
   }
 
   stateChanged(s: Readonly<AppState>, prev: Readonly<AppState>): void {
-    if (!sameRay(s.ray, prev.ray) || s.triangle !== prev.triangle || s.mode !== prev.mode) this.record(s);
+    if (
+      !sameRay(s.ray, prev.ray) ||
+      s.triangle !== prev.triangle ||
+      s.mode !== prev.mode ||
+      variantOf(s) !== variantOf(prev)
+    )
+      this.record(s);
     if (s.ray && !sameRay(s.ray, prev.ray)) this.controls.show(toWire(s.ray));
   }
 
@@ -168,19 +182,23 @@ export class RayMode implements ModeController {
       }
       return;
     }
-    if (this.recordedFor && sameRay(this.recordedFor.ray, s.ray) && this.recordedFor.triangle === s.triangle) return;
+    const variant = variantOf(s);
+    const rf = this.recordedFor;
+    if (rf && sameRay(rf.ray, s.ray) && rf.triangle === s.triangle && rf.variant === variant) return;
     const ray = s.ray;
     const triangle = s.triangle;
-    this.recordedFor = { ray, triangle };
+    this.recordedFor = { ray, triangle, variant };
     this.recorded = null;
     this.touched = null;
     this.ctx.timelineChanged();
     const autoplay = this.autoplayNext;
     this.autoplayNext = false;
-    const job = this.ctx.session.recordRay(toWire(ray), { triangle }).then((tl) => {
-      if (this.recordedFor?.ray !== ray || this.ctx.tree() !== tree) return;
+    const options = { triangle, farFirst: s.farFirst, noClosestHitPruning: s.noClosestHitPruning };
+    const job = this.ctx.session.recordRay(toWire(ray), options).then((tl) => {
+      if (this.recordedFor?.ray !== ray || this.recordedFor.variant !== variant || this.ctx.tree() !== tree) return;
       this.recorded = tl;
-      this.trace.showAgreement(agreementOf(tl.result.recorded, tl.result.fast, tl.result.fastEngine));
+      const r = tl.result;
+      this.trace.showAgreement(agreementOf(r.recorded, r.fast, r.fastEngine, false, variant || null));
       const touched = new Uint8Array(tree.topo.nodeCount);
       for (const b of tl.final().boxes) touched[b.node] = 1;
       this.touched = touched;
@@ -404,6 +422,8 @@ export class RayMode implements ModeController {
         triangles
       ).toFixed(1)}%) were skipped without a test.`;
     }
+    const variant = variantOf(this.ctx.store.get());
+    if (variant) text += ` (Recorded with ${variant}, on purpose: ${s.counters.boxTests} box tests so far.)`;
     f.narration = text;
     return s.currentNode;
   }
