@@ -292,4 +292,10 @@ export const FACT_SOURCE: Readonly<Record<FactName, 'tree' | 'ray' | MeasureKind
   nearestBoxesPerQuery: 'beyond',
   nearestTrisPerQuery: 'beyond',
   nearestAgree: 'beyond',
+  wasmMismatches: 'speed',
+  wasmSahMrays: 'speed',
+  wasmMedianMrays: 'speed',
+  wasmSpeedRatio: 'speed',
+  wasmSpeedRatioLo: 'speed',
+  wasmSpeedRatioHi: 'speed',
 };

@@ -15,7 +15,7 @@ export type MeasureKind =
   | 'sah'
   /** Root split search timed three ways (naive O(n^2), sorted sweep, bins), and full builds timed with their SAH cost. */
   | 'builds'
-  /** SAH vs median trace speed: the same rays through both trees, timed side by side. */
+  /** SAH vs median trace speed: the same rays through both trees, timed side by side (TS core and WASM core). */
   | 'speed'
   // Second half (measure-pitfalls.ts): the pitfalls failing then fixed, wide BVHs, the FAQ's extras.
   /** Rays aimed exactly at shared edges: unpadded vs padded boxes, Moller-Trumbore vs watertight. */
@@ -351,6 +351,12 @@ export const FACT_DOCS = {
   policyMsPerFrame: 'threshold policy: refit and rebuild ms per frame, on average',
   breatheTestsRefit: 'box + triangle tests per ray, refitted tree, at the worst frame',
   breatheTestsRebuilt: 'the same rays through a fresh build of that frame',
+  wasmMismatches: 'rays whose WASM closest hit differs from the TS core (both trees); WASM speeds are shown only at 0',
+  wasmSahMrays: 'WASM engine, SAH tree: million rays per second (median of rounds)',
+  wasmMedianMrays: 'WASM engine, median tree: million rays per second',
+  wasmSpeedRatio: 'WASM engine: SAH speed / median speed (median of per-round ratios)',
+  wasmSpeedRatioLo: 'WASM engine: lowest per-round ratio',
+  wasmSpeedRatioHi: 'WASM engine: highest per-round ratio',
 } as const;
 
 export type FactName = keyof typeof FACT_DOCS;

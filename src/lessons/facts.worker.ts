@@ -1,11 +1,13 @@
 /**
  * The lessons worker: loads a lesson step's scene (the same loaders as the BVH worker) and measures the step's
- * live facts with the TS core (measure.ts), off the page's main thread. One request at a time, in order; the
+ * live facts with the TS core (measure.ts), and the trace-speed step also with the WASM core (loaded only then), off
+ * the page's main thread. One request at a time, in order; the
  * page drops answers it no longer needs.
  */
 import { loadSceneMesh } from '../scenes/load';
 import { measureFacts, TreeCache, type FactsRequest } from './measure';
 import type { Facts } from './facts';
+import type { WasmCore } from '../wasm/wasm-core';
 
 export interface FactsQuery {
   id: number;
@@ -36,7 +38,18 @@ async function answer(q: FactsQuery): Promise<FactsAnswer> {
     }
     current = { scene: q.scene, cache, tris };
   }
-  return { id: q.id, facts: measureFacts(current.cache, q.req), tris: current.tris };
+  const wasm = q.req.measure.includes('speed') ? await wasmCore() : null;
+  return { id: q.id, facts: measureFacts(current.cache, q.req, { wasm }), tris: current.tris };
+}
+
+/** The WASM core, loaded on first need (only the trace-speed step uses it); null when it cannot load here. */
+let wasmLoad: Promise<WasmCore | null> | null = null;
+function wasmCore(): Promise<WasmCore | null> {
+  wasmLoad ??= import('../wasm/wasm-core').then(
+    (m) => m.createWasmCore(),
+    () => null,
+  );
+  return wasmLoad.catch(() => null);
 }
 
 self.onmessage = (e: MessageEvent<FactsQuery>) => {

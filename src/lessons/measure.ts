@@ -3,7 +3,7 @@
  * step (same scene, strategy, bins and leaf size; the WASM builders mirror the TS ones node for node), the step's
  * ray through it with the recorded traversal (and its teaching variants), and, when a step asks, the timed
  * measurements: ns per brute-force test, the root SAH curves, builds timed with their SAH cost, SAH vs median trace
- * speed. Runs in the lessons worker (facts.worker.ts) and in the unit tests; never on the page's main thread.
+ * speed (in the TS core and, when the lessons worker has it, in the WASM core). Runs in the lessons worker (facts.worker.ts) and in the unit tests; never on the page's main thread.
  * Timed figures are medians of several rounds, measured side by side in one run.
  */
 import { buildBVH, bruteForceClosestHit, closestHit, computeMetrics } from '../core';
@@ -34,6 +34,7 @@ import { structureFacts } from './measure-structures';
 import { motionFacts } from './measure-motion';
 import { instanceFacts } from './measure-instances';
 import { beyondFacts } from './measure-beyond';
+import type { WasmCore } from '../wasm/wasm-core';
 
 export interface FactsRequest {
   strategy: Strategy;
@@ -441,11 +442,15 @@ function buildFacts(cache: TreeCache, f: Facts): void {
   f.bin8Loss = 100 * (b8.sah / sweep.sah - 1);
 }
 
+/** Rays per timed round and rounds of the SAH vs median speed measurement (both engines). */
+const SPEED_RAYS = 20_000;
+const SPEED_ROUNDS = 7;
+
 function speedFacts(cache: TreeCache, f: Facts): void {
   const leaf = 4;
   const sah = cache.get('sah-sweep', 16, leaf).bvh;
   const med = cache.get('median', 16, leaf).bvh;
-  const rays = sampleRays(sah, 20_000, 11);
+  const rays = sampleRays(sah, SPEED_RAYS, 11);
   const hit = { t: Infinity, prim: -1, u: 0, v: 0 };
   const trace = (bvh: BVH) => {
     const t0 = performance.now();
@@ -457,7 +462,7 @@ function speedFacts(cache: TreeCache, f: Facts): void {
   const ratios: number[] = [];
   const sahMs: number[] = [];
   const medMs: number[] = [];
-  const rounds = 7;
+  const rounds = SPEED_ROUNDS;
   for (let r = 0; r < rounds; r++) {
     // Alternate which tree goes first so drift in the machine's speed does not favour one.
     const a = r % 2 === 0 ? trace(sah) : 0;
@@ -484,8 +489,67 @@ function speedFacts(cache: TreeCache, f: Facts): void {
   f.testsRatio = f.medianTestsPerRay / f.sahTestsPerRay;
 }
 
+/**
+ * SAH vs median trace speed in the WASM engine (the one the page traces rays with at scale), on the same two trees
+ * and rays as the TS figures: batch closest-hit traces, each round preceded by an untimed upload of the tree (the
+ * WASM memory holds one tree at a time; the page's one tree is always resident). Every WASM answer is checked
+ * against the TS core's closest hit: a fast answer that is wrong is reported as wrong, and its speed not shown.
+ */
+function wasmSpeedFacts(cache: TreeCache, f: Facts, wasm: WasmCore): void {
+  const leaf = 4;
+  const sah = cache.get('sah-sweep', 16, leaf).bvh;
+  const med = cache.get('median', 16, leaf).bvh;
+  const rays = sampleRays(sah, SPEED_RAYS, 11);
+  const flat = new Float64Array(6 * rays.length);
+  rays.forEach((r, i) => flat.set([r.ox, r.oy, r.oz, r.dx, r.dy, r.dz], 6 * i));
+  const outT = new Float64Array(rays.length);
+  const outPrim = new Int32Array(rays.length);
+  const hit = { t: Infinity, prim: -1, u: 0, v: 0 };
+  let mismatches = 0;
+  for (const bvh of [sah, med]) {
+    wasm.traceClosest(bvh, cache.mesh, flat, outT, outPrim);
+    for (let i = 0; i < rays.length; i++) {
+      closestHit(bvh, cache.mesh, rays[i], hit);
+      if (outPrim[i] !== hit.prim) mismatches++;
+    }
+  }
+  f.wasmMismatches = mismatches;
+  if (mismatches > 0) return;
+  /** Passes over the rays per timed round: WASM is fast enough that one pass is only a few ms. */
+  const passes = 3;
+  const trace = (bvh: BVH) => {
+    wasm.prepareQueries(bvh, cache.mesh);
+    const t0 = performance.now();
+    for (let p = 0; p < passes; p++) wasm.traceClosest(bvh, cache.mesh, flat, outT, outPrim);
+    return performance.now() - t0;
+  };
+  trace(sah);
+  trace(med);
+  const ratios: number[] = [];
+  const sahMs: number[] = [];
+  const medMs: number[] = [];
+  for (let r = 0; r < SPEED_ROUNDS; r++) {
+    const a = r % 2 === 0 ? trace(sah) : 0;
+    const m = trace(med);
+    const s = r % 2 === 0 ? a : trace(sah);
+    sahMs.push(s);
+    medMs.push(m);
+    ratios.push(m / s);
+  }
+  f.wasmSahMrays = (passes * rays.length) / median(sahMs) / 1e3;
+  f.wasmMedianMrays = (passes * rays.length) / median(medMs) / 1e3;
+  f.wasmSpeedRatio = median(ratios);
+  f.wasmSpeedRatioLo = Math.min(...ratios);
+  f.wasmSpeedRatioHi = Math.max(...ratios);
+}
+
+/** What measuring may use besides the TS core: the WASM core, for the 'speed' measurement (null: TS only). */
+export interface MeasureEngines {
+  wasm: WasmCore | null;
+}
+
 /** All the facts of one state on one mesh. */
-export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
+export function measureFacts(cache: TreeCache, req: FactsRequest, engines: MeasureEngines = { wasm: null }): Facts {
   const f: Facts = {};
   const { bvh } = cache.get(req.strategy, req.bins, req.leafSize);
   treeFacts(bvh, f);
@@ -499,7 +563,10 @@ export function measureFacts(cache: TreeCache, req: FactsRequest): Facts {
   if (m.has('frame')) frameFacts(bvh, cache.mesh, f);
   if (m.has('sah')) sahFacts(cache, bvh, f);
   if (m.has('builds')) buildFacts(cache, f);
-  if (m.has('speed')) speedFacts(cache, f);
+  if (m.has('speed')) {
+    speedFacts(cache, f);
+    if (engines.wasm) wasmSpeedFacts(cache, f, engines.wasm);
+  }
   // Second half (measure-pitfalls.ts).
   const needSample = ['fan', 'overlap', 'stack', 'drift', 'wide', 'faq'].some((k) => m.has(k as MeasureKind));
   const sample = needSample && bvh.nodeCount > 0 ? sampleRays(bvh, SAMPLE_RAYS, 5) : [];

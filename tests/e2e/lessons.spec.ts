@@ -7,6 +7,9 @@
  *  - a prediction answered wrong, then right, judged against the app's own stats panel (the page's BVH worker,
  *    not the lessons worker that judges the answer);
  *  - a task done by hand (typing a ray in the 2D view) and by "show me";
+ *  - the traversal toggles re-record the ray in the 3D view and the player; highlights in the 3D and tree views;
+ *  - a task's hint after its timer (the page clock fast-forwarded); read-aloud (a stubbed speechSynthesis);
+ *    reduced motion (the tour waits for Play);
  *  - progress resumes after a reload;
  *  - the tour plays to its end in at most 60 s of lesson time (its clock sped up 10x).
  */
@@ -15,22 +18,36 @@ import { stepShown, watchErrors } from './lesson-helpers';
 import { LESSONS, TOUR } from '../../src/lessons/index';
 import { resolveStep } from '../../src/lessons/engine';
 
-// One test per lesson (the list doubled with the second half): each has its own time budget and its own report.
-for (const lesson of [...LESSONS, TOUR]) {
-  test(`${lesson.id}: every step opens by its deep link, narrated and drawn, without console errors`, async ({
+/**
+ * Every step of every lesson by its deep link, one test per lesson. The first step is a fresh page load; the others
+ * are read from their link by the page's own URL reader (history.pushState, then popstate: what Back and Forward
+ * do), which costs no reload, no new workers and no new scene when the scene stays. Lessons alternate between
+ * the full page and the embed page (?embed=1), so both are covered without loading every step twice.
+ */
+for (const [index, lesson] of [...LESSONS, TOUR].entries()) {
+  const embed = index % 2 === 1;
+  test(`every step of ${lesson.id} opens by its deep link${embed ? ' in the embed page' : ''}, narrated and drawn, without console errors`, async ({
     page,
   }) => {
-    test.setTimeout(600_000);
+    test.setTimeout(60_000 + 20_000 * lesson.steps.length);
     const errors = watchErrors(page);
+    const extra = embed ? '&embed=1' : '';
     for (let n = 0; n < lesson.steps.length; n++) {
       const where = `${lesson.id} step ${n}`;
-      const s = resolveStep(lesson, n);
-      await page.goto(`./?lesson=${lesson.id}&step=${n}`);
-      await stepShown(page, lesson.id, n, s.scene);
+      const link = `?lesson=${lesson.id}&step=${n}${extra}${lesson.tour ? '&tourRate=0.001' : ''}`;
+      if (n === 0) await page.goto(`./${link}`);
+      else
+        await page.evaluate((href) => {
+          history.pushState(null, '', href);
+          dispatchEvent(new PopStateEvent('popstate'));
+        }, link);
+      await stepShown(page, lesson.id, n, resolveStep(lesson, n).scene);
       const narration = page.getByTestId('lesson-narration');
-      await expect(narration, where).not.toHaveText('');
-      await expect(narration, where).not.toContainText('Measuring');
+      await expect(narration, where).not.toHaveText(/^$|Measuring/);
       expect(await narration.textContent(), where).not.toMatch(/[{}]|NaN|undefined/);
+      // Trace speed is measured in both engines of the page, the WASM one in the lessons worker too.
+      if (lesson.steps[n].measure?.includes('speed'))
+        await expect(narration, where).toContainText(/WASM engine.*: \d+\.\d\dx/);
       await expect(page.getByTestId('lesson-step-title'), where).toContainText(lesson.steps[n].title);
       // The 3D view drew frames of the scene.
       expect(await page.evaluate(() => window.__bvhlab!.renderCount()), where).toBeGreaterThan(0);
@@ -39,6 +56,7 @@ for (const lesson of [...LESSONS, TOUR]) {
         expect(drawn, `${where}: 2D picture`).toBeGreaterThan(3);
       }
       expect(page.url(), where).toContain(`lesson=${lesson.id}&step=${n}`);
+      if (embed) expect(page.url(), where).toContain('embed=1');
     }
     expect(errors).toEqual([]);
   });
@@ -280,26 +298,82 @@ test('the tour plays to its end within 60 s of lesson time', async ({ page }) =>
   expect(errors).toEqual([]);
 });
 
-test('screenshots of one step of each lesson and of the tour (docs/images/lessons)', async ({ page }) => {
-  test.skip(!process.env.BVHLAB_LESSON_SCREENSHOTS, 'set BVHLAB_LESSON_SCREENSHOTS=1 to write them');
-  test.setTimeout(300_000);
-  await page.setViewportSize({ width: 1400, height: 860 });
-  const picks: [string, number][] = [
-    ['brute-force', 2],
-    ['slab-test', 3],
-    ['pruning', 2],
-    ['median-split', 2],
-    ['sah', 2],
-    ['traversal', 3],
-    ['numbers', 3],
-    ['tour', 2],
-  ];
-  for (const [id, n] of picks) {
-    const lesson = [...LESSONS, TOUR].find((l) => l.id === id)!;
-    await page.goto(`./?lesson=${id}&step=${n}${id === 'tour' ? '&tourRate=0.0001' : ''}`);
-    await stepShown(page, id, n, resolveStep(lesson, n).scene);
-    if (lesson.steps[n].question) await page.getByTestId('lesson-question').getByRole('button').first().click();
-    await page.waitForTimeout(1500);
-    await page.screenshot({ path: `docs/images/lessons/${id}.png` });
-  }
+test('a task hint appears after its timer (the page clock fast-forwarded, no waiting)', async ({ page }) => {
+  const lesson = LESSONS.find((l) => l.id === 'pruning')!;
+  const n = lesson.steps.findIndex((s) => s.task);
+  const after = lesson.steps[n].task!.hintAfter * 1000;
+  await page.clock.install();
+  // Open the next step, stop the page's clock, then go back: the task's timer starts on the stopped clock.
+  await page.goto(`./?lesson=pruning&step=${n + 1}`);
+  await stepShown(page, 'pruning', n + 1, 'bunny');
+  await page.clock.pauseAt((await page.evaluate(() => Date.now())) + 1000);
+  await page.getByTestId('lesson-prev').click();
+  await stepShown(page, 'pruning', n, 'bunny');
+  const hint = page.getByTestId('lesson-hint');
+  await page.clock.fastForward(after - 2000);
+  await expect(page.getByTestId('lesson-task')).toHaveAttribute('data-done', 'false');
+  await expect(hint).toHaveCount(0);
+  await page.clock.fastForward(2500);
+  await expect(hint).toContainText('Hint:');
+  // Not done yet: the hint helps, "Show me" is still there.
+  await expect(page.getByTestId('lesson-show-me')).toBeVisible();
+});
+
+test('read-aloud is off by default, and speaks each caption once when turned on', async ({ page }) => {
+  // A stand-in for the browser's speech synthesis that notes what it is asked to say, and the caption on screen then.
+  await page.addInitScript(() => {
+    const said: { text: string; shown: string; step: string }[] = [];
+    (window as unknown as { __said: typeof said }).__said = said;
+    class Utterance {
+      constructor(readonly text: string) {}
+    }
+    const speak = (u: Utterance) =>
+      said.push({
+        text: u.text,
+        shown: document.querySelector('[data-testid="lesson-narration"]')?.textContent ?? '',
+        step: document.body.dataset.lessonStep ?? '',
+      });
+    Object.defineProperty(window, 'SpeechSynthesisUtterance', { value: Utterance, configurable: true });
+    Object.defineProperty(window, 'speechSynthesis', {
+      value: { speak, cancel: () => {}, pause: () => {}, resume: () => {} },
+      configurable: true,
+    });
+  });
+  const said = () =>
+    page.evaluate(() => (window as unknown as { __said: { text: string; shown: string; step: string }[] }).__said);
+  await page.goto('./?lesson=tour&step=0&tourRate=4');
+  await stepShown(page, 'tour', 0, resolveStep(TOUR, 0).scene);
+  const speak = page.getByTestId('tour-speak');
+  await expect(speak).toBeEnabled();
+  await expect(speak).not.toBeChecked();
+  const controls = page.getByTestId('tour-controls');
+  // Off: the tour moves on, nothing is spoken.
+  await expect.poll(async () => Number(await controls.getAttribute('data-lesson-time'))).toBeGreaterThan(3000);
+  expect(await said()).toEqual([]);
+  // On: the caption on screen is spoken at once, then each new step's caption, each once.
+  await speak.check();
+  await expect.poll(async () => (await said()).length).toBeGreaterThanOrEqual(1);
+  await expect(controls).toHaveAttribute('data-state', 'ended');
+  const spoken = await said();
+  for (const u of spoken) expect(u.text).toBe(u.shown);
+  const steps = spoken.map((u) => u.step);
+  expect(new Set(steps).size).toBe(steps.length);
+  expect(steps[steps.length - 1]).toBe(String(TOUR.steps.length - 1));
+  expect(steps.length).toBeGreaterThanOrEqual(2);
+});
+
+test('under reduced motion the tour waits for Play', async ({ page }) => {
+  await page.emulateMedia({ reducedMotion: 'reduce' });
+  await page.clock.install();
+  await page.goto('./?lesson=tour&step=0&tourRate=10');
+  await stepShown(page, 'tour', 0, resolveStep(TOUR, 0).scene);
+  const controls = page.getByTestId('tour-controls');
+  await expect(controls).toHaveAttribute('data-state', 'ready');
+  // Ten seconds on (a running tour would have ticked at least once): still the first step, the clock at 0.
+  await page.clock.fastForward(10_000);
+  await expect(controls).toHaveAttribute('data-lesson-time', '0');
+  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', '0');
+  await page.getByTestId('tour-play').click();
+  await expect(controls).toHaveAttribute('data-state', 'playing');
+  await expect(page.locator('body')).toHaveAttribute('data-lesson-step', '1');
 });

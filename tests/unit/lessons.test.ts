@@ -27,9 +27,11 @@ import type { Lesson, ResolvedState } from '../../src/lessons/types';
 import { loadSceneMesh } from '../../src/scenes/load';
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
+import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
 
 const ALL: Lesson[] = [...LESSONS, TOUR];
 const caches = new Map<string, TreeCache>();
+let wasm: WasmCore | null = null;
 
 /** In Node the packed gallery meshes (generated/meshes/, made by `npm ci`'s prepare) are read from disk, not fetched. */
 async function withDiskFetch<T>(run: () => Promise<T>): Promise<T> {
@@ -49,6 +51,7 @@ async function withDiskFetch<T>(run: () => Promise<T>): Promise<T> {
 }
 
 beforeAll(async () => {
+  wasm = await createWasmCore();
   const scenes = new Set<string>();
   for (const l of ALL) l.steps.forEach((_s, i) => scenes.add(resolveStep(l, i).scene));
   for (const id of scenes) caches.set(id, new TreeCache(await withDiskFetch(() => loadSceneMesh(id))));
@@ -56,14 +59,18 @@ beforeAll(async () => {
 
 /** Facts for a state, with the expensive timed measurements left out where only their presence matters. */
 function factsFor(s: ResolvedState, measure: ReturnType<typeof measuresOf>): Facts {
-  const f = measureFacts(caches.get(s.scene)!, {
-    strategy: s.strategy,
-    bins: s.bins,
-    leafSize: s.leafSize,
-    ray: s.ray,
-    measure,
-    motion: s.motion,
-  });
+  const f = measureFacts(
+    caches.get(s.scene)!,
+    {
+      strategy: s.strategy,
+      bins: s.bins,
+      leafSize: s.leafSize,
+      ray: s.ray,
+      measure,
+      motion: s.motion,
+    },
+    { wasm },
+  );
   if (f.boxTests !== undefined) f.toggledBoxTests = f.boxTests;
   return f;
 }
@@ -233,5 +240,36 @@ describe('highlights point at the boxes they name (oracles: a slab test and a tr
     const t = entryT(s.ray!.origin, s.ray!.direction, bvh.f32, 8 * h.node);
     // Missed, or entered only beyond the closest hit.
     expect(t === Infinity || t > (f.hitT ?? Infinity)).toBe(true);
+  });
+});
+
+describe('SAH vs median speed, both engines', () => {
+  it('the WASM figures come with every WASM answer checked against the TS core, and a consistent spread', () => {
+    const s = resolveStep(
+      LESSONS.find((l) => l.id === 'numbers')!,
+      0,
+    );
+    const f = measureFacts(
+      caches.get(s.scene)!,
+      { strategy: s.strategy, bins: s.bins, leafSize: s.leafSize, ray: null, measure: ['speed'] },
+      { wasm },
+    );
+    expect(f.wasmMismatches).toBe(0);
+    for (const k of ['speedRatio', 'wasmSpeedRatio'] as const) {
+      const lo = k === 'speedRatio' ? f.speedRatioLo! : f.wasmSpeedRatioLo!;
+      const hi = k === 'speedRatio' ? f.speedRatioHi! : f.wasmSpeedRatioHi!;
+      expect(f[k]! > 0 && lo <= f[k]! && f[k]! <= hi, k).toBe(true);
+    }
+    expect(f.wasmSahMrays! > 0 && f.wasmMedianMrays! > 0).toBe(true);
+    // Without the WASM core, no WASM figure is made up.
+    const ts = measureFacts(caches.get(s.scene)!, {
+      strategy: s.strategy,
+      bins: s.bins,
+      leafSize: s.leafSize,
+      ray: null,
+      measure: ['speed'],
+    });
+    expect(ts.wasmSpeedRatio).toBeUndefined();
+    expect(ts.speedRatio! > 0).toBe(true);
   });
 });

@@ -48,18 +48,30 @@ export const numbers: Lesson = {
     {
       title: 'SAH vs median, traced here',
       panel: 'bars',
-      bars: ['medianMrays', 'sahMrays'],
+      bars: ['medianMrays', 'sahMrays', 'wasmMedianMrays', 'wasmSahMrays'],
       measure: ['speed'],
       narration: [
-        'The same {speedRays} rays went through an SAH tree and a median tree of this mesh, {speedRounds} rounds side by side in this browser.',
-        'SAH: {sahMrays|f2} million rays/s; median: {medianMrays|f2}. SAH is {speedRatio|f2}x as fast (rounds from {speedRatioLo|f2}x to {speedRatioHi|f2}x). The article says 1.5 to 2x.',
+        'The same {speedRays} rays went through an SAH tree and a median tree of this mesh, {speedRounds} rounds side by side in this browser, in both engines of this page. The article says SAH traces 1.5 to 2x faster.',
+        'TypeScript core (the one that records every step): SAH {sahMrays|f2} million rays/s, median {medianMrays|f2}: {speedRatio|f2}x (rounds from {speedRatioLo|f2}x to {speedRatioHi|f2}x).',
+        'WASM engine (the one that traces the page’s rays at scale): SAH {wasmSahMrays|f2} million rays/s, median {wasmMedianMrays|f2}: {wasmSpeedRatio|f2}x (rounds from {wasmSpeedRatioLo|f2}x to {wasmSpeedRatioHi|f2}x). Its answers were checked against the TS core’s, ray by ray.',
         {
-          text: 'Here the gain is smaller than that. Counted in tests, not time: {sahTestsPerRay|f1} per ray with SAH, {medianTestsPerRay|f1} with the median ({testsRatio|f2}x). A compact scanned mesh has little empty space for SAH to cut away, so a median split is already decent; timings on a shared machine are noisy too.',
-          when: (f) => (f.speedRatio ?? 0) < SLOW,
+          text: 'Warning: the WASM engine gave a different closest hit for {wasmMismatches} rays, so its speed is not shown.',
+          when: (f) => (f.wasmMismatches ?? 0) > 0,
+        },
+        {
+          text: 'Here the gain is smaller than the article’s. Counted in tests, not time: {sahTestsPerRay|f1} per ray with SAH, {medianTestsPerRay|f1} with the median ({testsRatio|f2}x). A compact scanned mesh has little empty space for SAH to cut away, so a median split is already decent; timings on a shared machine are noisy too.',
+          when: (f) => (f.speedRatio ?? 0) < SLOW && (f.wasmSpeedRatio ?? 0) < SLOW,
         },
         {
           text: 'That is in line with the claim: in tests, {sahTestsPerRay|f1} per ray against {medianTestsPerRay|f1}.',
-          when: (f) => (f.speedRatio ?? 0) >= SLOW,
+          when: (f) => (f.speedRatio ?? 0) >= SLOW && (f.wasmSpeedRatio ?? SLOW) >= SLOW,
+        },
+        {
+          text: 'The two engines disagree about the gain: the trees and rays are the same ({testsRatio|f2}x fewer tests per ray with SAH), but each engine pays its own price per box and per triangle test, so the same saving in tests buys a different saving in time.',
+          when: (f) =>
+            f.wasmSpeedRatio !== undefined &&
+            f.speedRatio !== undefined &&
+            f.speedRatio >= SLOW !== f.wasmSpeedRatio >= SLOW,
         },
       ],
     },
@@ -67,11 +79,12 @@ export const numbers: Lesson = {
       title: 'Where SAH pays',
       state: { scene: 'cluster-outlier' },
       panel: 'bars',
-      bars: ['medianMrays', 'sahMrays'],
+      bars: ['medianMrays', 'sahMrays', 'wasmMedianMrays', 'wasmSahMrays'],
       measure: ['speed'],
       narration: [
         'A cluster with one outlier: the median split drags the empty gap down the tree, SAH cuts it off at once.',
-        'SAH {sahMrays|f2} million rays/s, median {medianMrays|f2}: {speedRatio|f2}x. In tests per ray: {sahTestsPerRay|f1} against {medianTestsPerRay|f1} ({testsRatio|f2}x).',
+        'TypeScript core: SAH {sahMrays|f2} million rays/s, median {medianMrays|f2}: {speedRatio|f2}x. In tests per ray: {sahTestsPerRay|f1} against {medianTestsPerRay|f1} ({testsRatio|f2}x).',
+        'WASM engine: SAH {wasmSahMrays|f2} million rays/s, median {wasmMedianMrays|f2}: {wasmSpeedRatio|f2}x.',
       ],
     },
   ],
