@@ -77,7 +77,11 @@ export class SceneLoader {
   /** Starts a load when the state asks for another tree than the one shown (or on its way). */
   private follow(s: Readonly<AppState>): Promise<void> | null {
     const key = keyOf(s);
-    if (key === this.shown?.key || key === this.inflight) return null;
+    if (key === this.inflight) return null;
+    // Back on the tree on screen while another load is on its way (a state that passed through another scene, as
+    // Back to a lesson step does): load it again, which cancels the other, so neither the view nor the worker ends
+    // on the scene the state only passed through.
+    if (key === this.shown?.key && this.inflight === null) return null;
     return s.scene.startsWith('file:') ? this.rebuildFile(s, key) : this.loadGallery(s, key);
   }
 

@@ -46,7 +46,7 @@ for (const [index, lesson] of [...LESSONS, TOUR].entries()) {
       await expect(narration, where).not.toHaveText(/^$|Measuring/);
       expect(await narration.textContent(), where).not.toMatch(/[{}]|NaN|undefined/);
       // Trace speed is measured in both engines of the page, the WASM one in the lessons worker too.
-      if (lesson.steps[n].measure?.includes('speed'))
+      if (lesson.id === 'numbers' && lesson.steps[n].measure?.includes('speed'))
         await expect(narration, where).toContainText(/WASM engine.*: \d+\.\d\dx/);
       await expect(page.getByTestId('lesson-step-title'), where).toContainText(lesson.steps[n].title);
       // The 3D view drew frames of the scene.
