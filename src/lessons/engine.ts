@@ -121,7 +121,7 @@ export function stateProblems(s: ResolvedState): string[] {
   if (s.mode === 'ray' && !effects.has('rays')) p.push(`scene ${s.scene} has no rays, so mode "ray" is not offered`);
   if (s.mode === 'build' && !effects.has('build')) p.push(`scene ${s.scene} has no build mode`);
   if (s.mode === 'motion' && !effects.has('motion')) p.push(`scene ${s.scene} does not move (no motion mode)`);
-  const queryEffect = { collide: 'collision', cull: 'culling', nearest: 'nearest' } as const;
+  const queryEffect = { collide: 'collision', cull: 'culling', nearest: 'nearest', instances: 'instancing' } as const;
   if (s.mode in queryEffect && !effects.has(queryEffect[s.mode as keyof typeof queryEffect]))
     p.push(`scene ${s.scene} has no ${s.mode} mode`);
   if (s.mode === 'motion' && !s.motion) p.push('mode "motion" needs motion: { policy, frame }');

@@ -26,7 +26,7 @@ export interface MotionStepState {
 }
 
 /** The app modes a step can open: the built-in ones and those of the effects a scene declares (docs/proximity.md). */
-export type LessonMode = 'ray' | 'build' | 'motion' | 'collide' | 'cull' | 'nearest';
+export type LessonMode = 'ray' | 'build' | 'motion' | 'collide' | 'cull' | 'nearest' | 'instances';
 
 /** The part of the app state (src/app/state.ts) a lesson step sets. Omitted fields take the lesson's base. */
 

@@ -54,6 +54,13 @@ export const twoLevel: Lesson = {
         'A ray walks the TLAS like any BVH; at an instance’s leaf it is moved into that instance’s own space by the inverse transform and walks the shared BLAS there, keeping its closest hit as it goes.',
         'Over {instanceRays} seeded rays ({instanceRayHits} hit a bunny) the two-level walk made {twoLevelTestsPerRay|f1} box + triangle tests per ray, entering {instancesEnteredPerRay|f2} BLASes on average; the flat tree {flatTestsPerRay|f1}. Both found the same hit for {instanceSameHits} of {instanceRays} rays.',
         'Memory: {twoLevelKB|f1} KB of nodes for TLAS and BLAS against {flatKB|int} KB for the flat tree: one copy of the bunny’s tree, however many bunnies.',
+      ],
+    },
+    {
+      title: 'At scale: a thousand instances',
+      state: { scene: 'instances-tumble', mode: 'instances' },
+      narration: [
+        'The instance scene: rocks, teapots and bunnies, {triangles} triangles once flattened into the world, but only three BLASes. Press Play: each frame only the TLAS over the instances is rebuilt, and the panel charts its time against what one flat rebuild costs, measured live in the effect worker.',
         'This is the abstraction the Vulkan and DirectX ray-tracing APIs expose: bottom-level structures per mesh, a top-level one over instances with their transforms.',
       ],
     },

@@ -52,7 +52,7 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
 function resolvedOf(a: Readonly<AppState>): ResolvedState {
   return {
     scene: a.scene,
-    mode: (['build', 'motion', 'collide', 'cull', 'nearest'] as const).find((m) => m === a.mode) ?? 'ray',
+    mode: (['build', 'motion', 'collide', 'cull', 'nearest', 'instances'] as const).find((m) => m === a.mode) ?? 'ray',
     strategy: a.strategy,
     bins: a.bins,
     leafSize: a.leafSize,
