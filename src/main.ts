@@ -107,6 +107,8 @@ function boot(): void {
       panel.setError(message);
       panel.setStatus(sceneLoader.readyStatus());
     },
+    // The WASM engine compiles and warms up while the user drags, and while the page reads the file.
+    onFileComing: () => client.preloadEngine(store.get().engine),
     onFile(fileName, bytes) {
       // The error is shown by the worker client's onError; the scene on screen stays.
       sceneLoader.loadFile(fileName, bytes).catch(() => undefined);

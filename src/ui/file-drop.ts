@@ -14,6 +14,8 @@ export interface FileDropCallbacks {
   onReadProgress(fileName: string, fraction: number): void;
   /** The file was refused or could not be read; the message names it. */
   onError(message: string): void;
+  /** A file is being dragged over the page, or one was chosen and is about to be read: the worker can get ready. */
+  onFileComing?(): void;
 }
 
 /** Reads a File into one ArrayBuffer in chunks, reporting progress (falls back to arrayBuffer()). */
@@ -91,6 +93,7 @@ export class FileDrop {
 
   private dragOver(e: DragEvent): void {
     e.preventDefault();
+    if (e.type === 'dragenter') this.callbacks.onFileComing?.();
     if (e.dataTransfer) e.dataTransfer.dropEffect = 'copy';
     this.root.classList.add('dragging');
   }
@@ -111,6 +114,7 @@ export class FileDrop {
       this.callbacks.onError(refused);
       return;
     }
+    this.callbacks.onFileComing?.();
     let bytes: ArrayBuffer;
     try {
       bytes = await readFileWithProgress(file, (f) => this.callbacks.onReadProgress(file.name, f));

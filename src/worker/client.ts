@@ -178,6 +178,11 @@ export class BVHWorkerClient {
     this.post({ type: 'prefetch-scene', sceneId, engine });
   }
 
+  /** A user's file is on its way (dragged over the page, or chosen): the worker loads and warms its engine. */
+  preloadEngine(engine?: EngineChoice): void {
+    this.post({ type: 'preload-engine', engine });
+  }
+
   /** When `sceneId` was prefetched (once: the next call gives null), so a load report can count from there. */
   takePrefetchTime(sceneId: string): number | null {
     const t = this.prefetchedAt.get(sceneId) ?? null;

@@ -39,6 +39,8 @@ export type ToWorker =
   | { type: 'load-scene'; gen: number; sceneId: string; build: WireBuildOptions; engine?: EngineChoice }
   /** Start fetching a gallery scene's mesh (and loading the engine) now, for a load-scene that follows; no reply. */
   | { type: 'prefetch-scene'; sceneId: string; engine?: EngineChoice }
+  /** A user's file is on its way: load and warm the engine now (while the page reads the file); no reply. */
+  | { type: 'preload-engine'; engine?: EngineChoice }
   | {
       type: 'load-file';
       gen: number;
@@ -111,7 +113,7 @@ export interface CompareSummary {
   deformAmplitude: number;
 }
 
-export type RequestType = Exclude<ToWorker['type'], 'cancel' | 'compare-cancel' | 'prefetch-scene'>;
+export type RequestType = Exclude<ToWorker['type'], 'cancel' | 'compare-cancel' | 'prefetch-scene' | 'preload-engine'>;
 export type Lane = 'scene' | 'record' | 'heatmap' | 'compare';
 
 export function laneOf(type: RequestType): Lane {

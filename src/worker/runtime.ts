@@ -52,7 +52,10 @@ export interface RuntimeDeps {
 }
 
 type Post = (msg: FromWorker, transfer: Transferable[]) => void;
-type Request = Exclude<ToWorker, { type: 'cancel' } | { type: 'compare-cancel' } | { type: 'prefetch-scene' }>;
+type Request = Exclude<
+  ToWorker,
+  { type: 'cancel' } | { type: 'compare-cancel' } | { type: 'prefetch-scene' } | { type: 'preload-engine' }
+>;
 
 /** A gallery mesh being fetched ahead of its load-scene request (prefetch-scene). */
 interface Prefetch {
@@ -170,6 +173,11 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
   const stale = (r: Request) => r.type !== 'debug-crash' && r.gen < latest[laneOf(r.type)];
 
   function handle(msg: ToWorker): void {
+    if (msg.type === 'preload-engine') {
+      // A dropped file is almost always a real mesh, big enough for WASM (as in load-file below).
+      engines.preload(msg.engine ?? 'auto', Infinity);
+      return;
+    }
     if (msg.type === 'prefetch-scene') {
       // Not queued: the download runs while the page is still starting (and while earlier jobs run).
       engines.preload(msg.engine ?? 'auto', findScene(msg.sceneId)?.triangles ?? 0);

@@ -11,7 +11,7 @@ import { anyHit, buildBVH, closestHit } from '../../src/core';
 import { computeHeatmap } from '../../src/core/heatmap';
 import type { Mesh } from '../../src/core/types';
 import { EngineSelector } from '../../src/worker/engine';
-import type { RuntimeDeps } from '../../src/worker/runtime';
+import { createRuntime, type RuntimeDeps } from '../../src/worker/runtime';
 import { randomMesh, randomRays } from './record-fixtures';
 import { delay, FakeWorker, makeHarness } from './worker-harness';
 
@@ -63,6 +63,25 @@ describe('worker runtime + client', () => {
     // rand-80 was fetched by its own load; the prefetched rand-50 was dropped, never sent (the sent are detached).
     expect(h.meshes.map((m) => m.indices!.length / 3)).toEqual([0, 50, 0]);
     session.dispose();
+  });
+
+  it('preload-engine (a file on its way) loads the engine for an unknown-size mesh at once and posts nothing', () => {
+    const engines = new EngineSelector(null);
+    const calls: [string, number][] = [];
+    engines.preload = (choice, n) => void calls.push([choice, n]);
+    const posted: FromWorker[] = [];
+    const runtime = createRuntime((m) => posted.push(m), {
+      loadSceneMesh: () => Promise.reject(new Error('not used')),
+      loadMeshFromFile: () => Promise.reject(new Error('not used')),
+      engines,
+    });
+    runtime.handle({ type: 'preload-engine', engine: 'wasm' });
+    runtime.handle({ type: 'preload-engine' });
+    expect(calls).toEqual([
+      ['wasm', Infinity],
+      ['auto', Infinity],
+    ]);
+    expect(posted).toEqual([]);
   });
 
   it('a prefetch that fails is reported by the load that takes it over, naming the scene', async () => {
