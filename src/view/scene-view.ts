@@ -851,7 +851,9 @@ export class SceneView {
     const t0 = performance.now();
     if (this.feedGpu()) this.requestRender();
     this.renderer.clear();
-    this.renderer.render(this.scene, this.camera);
+    // Before the first scene there is nothing to draw; three.js would still make every visible (empty) layer's
+    // program current, and that waits for its compile (warmShaders): up to seconds on a loaded machine.
+    if (this.mesh) this.renderer.render(this.scene, this.camera);
     if (this.heatQuad.visible) this.renderer.render(this.heatScene, this.heatCamera);
     this.placeLabels();
     this.renderCount++;
