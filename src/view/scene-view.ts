@@ -67,9 +67,6 @@ function meshMaterial(): THREE.MeshStandardMaterial {
   });
 }
 
-/** The first uses of the compiled shader programs start this long after their compiles (warmShaders). */
-const SETTLE_DELAY_MS = 1500;
-
 const CLICK_SLOP_PX = 5;
 /** Meshes with more bytes than this (positions, normals, indices) upload a slice per frame (mesh-upload.ts). */
 const SPLIT_UPLOAD_BYTES = 4 * 1024 * 1024;
@@ -100,7 +97,6 @@ export class SceneView {
   private suspended = false;
   private frameWanted = false;
   private warmed = false;
-  private settling: Promise<void> | null = null;
   private readonly resizeObserver: ResizeObserver;
   private intents: ViewIntents = {};
   private readonly cameraListeners = new Set<(moving: boolean) => void>();
@@ -185,16 +181,13 @@ export class SceneView {
   }
 
   /**
-   * Starts compiling every shader program the view can use (the lit mesh, the box lines, the overlay, the ray layer,
-   * the heatmap quad) at start-up, while the worker is still fetching and building. The GPU process compiles them
-   * in the background; what blocks the main thread is a program's first use (three.js reads its link status and
-   * uniform locations), which waits for that compile to finish: in software WebGL without
-   * KHR_parallel_shader_compile (SwiftShader has none) 100-300 ms per program right after the compile, 20-90 ms two
-   * seconds later (measured at load 17 on 2 cores). So the first uses are put off until SETTLE_DELAY_MS after the
-   * compiles and made one program per task (settlePrograms), before a big scene arrives; frames do not wait for
-   * them (a scene that arrives sooner pays in its first frames, as before).
-   * Stand-ins with the same materials are compiled for the mesh and the box lines; three.js keeps the programs,
-   * keyed by the material settings, for the real objects.
+   * Starts compiling the shader programs of the first frames (the lit mesh, the box lines, the overlay, the ray
+   * layer) at start-up, while the worker is still fetching and building. The GPU process compiles them in
+   * the background; a program's first use (three.js reads its link status and uniform locations, in the first frame
+   * that draws with it) waits for that compile to finish. Stand-ins with the same materials are compiled for the mesh
+   * and the box lines; three.js keeps the programs, keyed by the material settings, for the real objects.
+   * (Making the first uses earlier, one program per task before the scene arrives, was tried and measured: on the
+   * loaded machine the compiles were not done by then, and the blocking moved before "Ready": docs/performance.md.)
    */
   private warmShaders(): void {
     const tri = new THREE.BufferGeometry();
@@ -214,28 +207,12 @@ export class SceneView {
     });
     this.scene.add(mesh, lines.object);
     // compile() prepares every object's material, shown or not: the ray layer and the overlay are in the scene.
+    // (Not the heatmap quad: only the heatmap mode needs it, and the GPU process has enough to do before the first
+    // frame.)
     this.renderer.compile(this.scene, this.camera);
-    this.renderer.compile(this.heatScene, this.heatCamera);
     // Taken out of the scene but not disposed: three.js frees a program when the last material using it is
     // disposed, and these keep the programs alive for the scenes to come.
     this.scene.remove(mesh, lines.object);
-    setTimeout(() => void this.settlePrograms(), SETTLE_DELAY_MS);
-  }
-
-  /**
-   * The first use of each compiled program, one per task (see warmShaders), while no scene is on screen yet; once
-   * one is, its frames have used the programs they need, and the rest are left to their first frame (tasks that
-   * block now would only delay the user's first interactions).
-   */
-  private settlePrograms(): Promise<void> {
-    this.settling ??= (async () => {
-      for (const program of [...(this.renderer.info.programs ?? [])]) {
-        if (this.mesh) return;
-        (program as unknown as { getUniforms(): unknown }).getUniforms();
-        await new Promise((r) => setTimeout(r, 0));
-      }
-    })();
-    return this.settling;
   }
 
   setIntents(intents: ViewIntents): void {
