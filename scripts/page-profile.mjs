@@ -5,12 +5,9 @@
 // For every long task (PerformanceObserver 'longtask', over 50 ms) it prints the task's start and duration and the
 // functions the profiler's samples in it were in: self time (the innermost frame; "(program)" is native work outside
 // JavaScript, such as the GPU command buffer or layout) and total time (any frame of the stack).
-import { spawn, spawnSync } from 'node:child_process';
-import { mkdtempSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join, basename } from 'node:path';
+import { basename } from 'node:path';
 import { chromium } from '@playwright/test';
-import { resolveChromium } from '../tests/e2e/browser-path.mjs';
+import { buildAndServe, LAUNCH, LONGTASK_SCRIPT } from './page-server.mjs';
 
 const argv = process.argv.slice(2);
 const opt = (name, def) => {
@@ -22,34 +19,10 @@ const PORT = Number(opt('port', '4199'));
 const TOP = Number(opt('top', '10'));
 const UI = argv.includes('--ui');
 const DROP = opt('drop', null);
-const BASE = `http://127.0.0.1:${PORT}`;
+const { base: BASE, server } = buildAndServe({ port: PORT, prefix: 'bvhlab-profile-', minify: false });
 
-const dist = mkdtempSync(join(tmpdir(), 'bvhlab-profile-'));
-const built = spawnSync(
-  'node_modules/.bin/vite',
-  ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'error', '--minify', 'false'],
-  { stdio: 'inherit' },
-);
-if (built.status !== 0) process.exit(built.status ?? 1);
-const server = spawn(
-  'node_modules/.bin/vite',
-  ['preview', '--host', '127.0.0.1', '--port', String(PORT), '--strictPort', '--outDir', dist, '--bypass-lock'],
-  { stdio: 'ignore' },
-);
-
-const LAUNCH = {
-  executablePath: resolveChromium(),
-  args: ['--no-sandbox', '--no-first-run', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-};
-
-const LONGTASK_SCRIPT = `
-  window.__longTasks = [];
-  try {
-    new PerformanceObserver((list) => {
-      for (const e of list.getEntries()) window.__longTasks.push([e.startTime, e.duration]);
-    }).observe({ type: 'longtask', buffered: true });
-  } catch {}
-  // Busy for 'ms' in a function the profile can find by name: ties the profile's clock to performance.now().
+// Busy for 'ms' in a function the profile can find by name: ties the profile's clock to performance.now().
+const MARKER_SCRIPT = `
   window.__profileMarker = function __profileMarker(ms) {
     const t = performance.now();
     while (performance.now() - t < ms) {}
@@ -139,7 +112,7 @@ try {
   const browser = await chromium.launch(LAUNCH);
   const page = await browser.newPage({ viewport: { width: 1100, height: 760 }, reducedMotion: 'reduce' });
   page.setDefaultTimeout(300_000);
-  await page.addInitScript(LONGTASK_SCRIPT);
+  await page.addInitScript(LONGTASK_SCRIPT + MARKER_SCRIPT);
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Profiler.enable');
   await cdp.send('Profiler.setSamplingInterval', { interval: 250 });

@@ -8,16 +8,26 @@ import { join } from 'node:path';
 import { resolveChromium } from '../tests/e2e/browser-path.mjs';
 
 /**
- * Builds the app into a temporary folder (or serves `dist` as it is when `build` is false) and serves it on
+ * Builds the app into a temporary folder (or serves `dist` as it is when `build` is false; `minify` false keeps
+ * function names for profiles) and serves it on
  * 127.0.0.1:`port`. Exits the process when the build fails. Returns the base URL and the server (kill it when done).
  */
-export function buildAndServe({ port, prefix = 'bvhlab-page-', build = true }) {
+export function buildAndServe({ port, prefix = 'bvhlab-page-', build = true, minify = true }) {
   let dist = 'dist';
   if (build) {
     dist = mkdtempSync(join(tmpdir(), prefix));
     const built = spawnSync(
       'node_modules/.bin/vite',
-      ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'warn'],
+      [
+        'build',
+        '--outDir',
+        dist,
+        '--emptyOutDir',
+        '--bypass-lock',
+        '--logLevel',
+        'warn',
+        ...(minify ? [] : ['--minify', 'false']),
+      ],
       { stdio: 'inherit' },
     );
     if (built.status !== 0) process.exit(built.status ?? 1);

@@ -5,7 +5,7 @@
 //   node bench/offscreen/run.mjs [--port 4199] [main worker main worker]
 import { spawn } from 'node:child_process';
 import { chromium } from '@playwright/test';
-import { resolveChromium } from '../../tests/e2e/browser-path.mjs';
+import { LAUNCH } from '../../scripts/page-server.mjs';
 
 const argv = process.argv.slice(2);
 const pi = argv.indexOf('--port');
@@ -17,8 +17,7 @@ const server = spawn('node_modules/.bin/vite', ['--host', '127.0.0.1', '--port',
 });
 try {
   await new Promise((r) => setTimeout(r, 4000));
-  const args = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'];
-  const browser = await chromium.launch({ executablePath: resolveChromium(), args });
+  const browser = await chromium.launch(LAUNCH);
   for (const where of order) {
     const page = await browser.newPage();
     await page.goto(`http://127.0.0.1:${port}/bench/offscreen/offscreen.html?where=${where}`);
