@@ -39,7 +39,14 @@ export const checkYourself: Lesson = {
           { label: 'one or more: straddlers are in several', correct: (f: Facts) => (f.maxLeafRefs ?? 0) > 1 },
         ],
         reveal: [
-          'Every triangle is in {minLeafRefs} to {maxLeafRefs} leaf: a BVH partitions the objects.',
+          {
+            text: 'Every one of the {triangles} triangles is in exactly one leaf: a BVH partitions the objects.',
+            when: (f: Facts) => f.minLeafRefs === 1 && f.maxLeafRefs === 1,
+          },
+          {
+            text: 'Triangles are in {minLeafRefs} to {maxLeafRefs} leaves.',
+            when: (f: Facts) => !(f.minLeafRefs === 1 && f.maxLeafRefs === 1),
+          },
           "The price: sibling boxes may overlap. The root's two children share {rootOverlapPct|pct} of the root box, and {rootBothPct|pct} of {overlapRays} rays descend into both.",
         ],
         why: "A BVH splits the list of triangles, so each lands on one side; its boxes then grow to fit and may overlap. Lesson 13 counts the kd-tree's references.",
