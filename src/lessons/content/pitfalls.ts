@@ -19,7 +19,6 @@ const SEAM = ray(
   [0.6145149901961001, 1.136955998135699, 0.0783014390167085],
   [-0.4909912929390582, -0.9737515069972407, 0.08585595204343521],
 );
-const SCATTERED = ray([0.1, 0.05, 3], [0, 0, -1]);
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
 /** The frame of the drift-apart scene the last steps show: 5 s in (30 frames a second). */
 const DRIFT_FRAME = 150;
@@ -106,13 +105,13 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'No pruning, far child first (lesson 6)',
-      state: { scene: 'scattered', ray: SCATTERED, leafSize: 4, depth: [0, 5] },
+      state: { scene: 'bunny', ray: FRONT, strategy: 'sah-binned', leafSize: 4, depth: [0, 5] },
       toggles: ['farFirst', 'noClosestHitPruning'],
       panel: 'bars',
       bars: ['boxTests', 'farFirstBoxTests', 'noPruneBoxTests', 'bothVariantsBoxTests'],
       controls: ['ray'],
       narration: [
-        'Lesson 6 ("Two mistakes, measured") made these two fail and fixed them; here they are again on the scattered objects.',
+        'Lesson 6 ("Two mistakes, measured") made these two fail and fixed them; here they are again on the bunny, with a binned SAH tree.',
         'This ray: {boxTests} box tests near first with pruning, {farFirstBoxTests} far first, {noPruneBoxTests} without closest-hit pruning, {bothVariantsBoxTests} with both. With your toggles: {toggledBoxTests}.',
         'Over {variantRays} rays: {meanBoxTests|f1} per ray done right, {meanFarFirstBoxTests|f1} far first, {meanNoPruneBoxTests|f1} without pruning, {meanBothBoxTests|f1} with both.',
       ],
