@@ -15,6 +15,7 @@ import { sampleRays } from './measure';
 export const INSTANCES = 8;
 const FRAMES = 15;
 const RAYS = 400;
+const REPEATS = 50;
 
 function median(xs: number[]): number {
   const s = [...xs].sort((a, b) => a - b);
@@ -34,11 +35,13 @@ export function instanceFacts(mesh: Mesh, f: Facts): void {
   tumbleAt(tumble, 0, xf);
   const scene = createInstanceScene([{ bvh: blas, mesh }], new Uint32Array(INSTANCES), xf);
   const tlasMs: number[] = [];
+  // A TLAS over a few boxes takes microseconds, below a browser's timer resolution: each frame's rebuild is
+  // repeated REPEATS times and the time divided.
   for (let k = 1; k <= FRAMES; k++) {
     tumbleAt(tumble, k / 30, xf);
     const s0 = performance.now();
-    setInstanceTransforms(scene, xf);
-    tlasMs.push(performance.now() - s0);
+    for (let r = 0; r < REPEATS; r++) setInstanceTransforms(scene, xf);
+    tlasMs.push((performance.now() - s0) / REPEATS);
   }
   const flat = flattenInstances(scene);
   const f0 = performance.now();
