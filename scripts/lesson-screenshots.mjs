@@ -23,6 +23,9 @@ const PICKS = {
   sah: 2,
   traversal: 3,
   numbers: 3,
+  pitfalls: 6,
+  'wide-bvh': 2,
+  'check-yourself': 1,
   tour: 2,
 };
 
