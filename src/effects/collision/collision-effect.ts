@@ -7,32 +7,15 @@
  * dashed when they are apart (pruned). The readouts count box-pair and triangle-pair tests against brute force's n x m.
  */
 import * as THREE from 'three';
-import {
-  collideReducer,
-  PAIR_APART,
-  PAIR_OVERLAP,
-  type CollideStepState,
-  type ProximityTimeline,
-} from '../../app/proximity-timeline';
+import { collideReducer, PAIR_APART, PAIR_OVERLAP, type CollideStepState } from '../../app/proximity-timeline';
 import { describeProximityEvent } from '../../ui/narrate-proximity';
 import type { DrawFrame } from '../../ui/modes/registry';
 import { MARK_APART, MARK_VISITED } from '../../ui/tree-view';
 import type { OverlayBox } from '../../view/overlay-boxes';
 import { BEYOND_COLOR, HIT_COLOR, MISS_COLOR } from '../../view/palette';
 import type { WireBatch } from '../../worker/event-codec';
-import type { AppState } from '../../app/state';
-import type { EffectContext, EffectModule, EffectParams } from '../types';
-import {
-  disposeObjects,
-  fmt,
-  handleObject,
-  num,
-  queryParams,
-  showReadouts,
-  timelineOf,
-  type QueryEffectView,
-  type Vec3,
-} from '../query/query-view';
+import type { EffectContext, EffectModule } from '../types';
+import { fmt, handleObject, num, QueryViewBase, showReadouts, soFar, type Vec3 } from '../query/query-view';
 
 const B_COLOR = BEYOND_COLOR;
 const CONTACT_COLOR = 0xd55e00;
@@ -51,20 +34,16 @@ interface CollideFrame {
   events: WireBatch[];
 }
 
-class CollisionView implements QueryEffectView {
-  readonly section = document.createElement('div');
+class CollisionView extends QueryViewBase<CollideFrame, CollideStepState> {
   readonly pointName = 'Centre of mesh B';
   readonly handle: THREE.Mesh;
   private readonly meshB: THREE.Mesh;
   private readonly contacts: THREE.Mesh;
-  private readonly readouts = document.createElement('dl');
-  private live: CollideFrame | null = null;
-  private frameNo = 0;
-  private tl: ProximityTimeline<CollideStepState> | null = null;
   /** Contact pairs drawn now (by reference and count, to rebuild the geometry only when they change). */
   private drawnContacts: { of: unknown; n: number } = { of: null, n: -1 };
 
-  constructor(private readonly ctx: EffectContext) {
+  constructor(ctx: EffectContext) {
+    super(ctx, 'collision-effect', 'Collision: A (the scene) against B (purple)');
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(ctx.positions, 3));
     g.setIndex(new THREE.BufferAttribute(ctx.indices, 1));
@@ -82,49 +61,23 @@ class CollisionView implements QueryEffectView {
     this.contacts.renderOrder = 7;
     this.contacts.frustumCulled = false;
     this.handle = handleObject(ctx.view.radius, 0xffffff, 'collision-b-centre');
-    for (const o of [this.meshB, this.contacts, this.handle]) o.visible = false;
-    ctx.view.addObject(this.meshB, this.contacts, this.handle);
-    this.section.className = 'query-effect';
-    this.section.dataset.testid = 'collision-effect';
-    this.readouts.className = 'query-readouts';
-    this.readouts.dataset.testid = 'query-readouts';
-    const h = document.createElement('h3');
-    h.textContent = 'Collision: A (the scene) against B (purple)';
-    this.section.append(h, this.readouts);
+    this.addObjects(this.meshB, this.contacts, this.handle);
   }
 
-  params(state: Readonly<AppState>): EffectParams {
-    return queryParams(state);
+  protected pointOf(d: CollideFrame): Vec3 {
+    return d.centerB;
   }
 
-  point(): Vec3 | null {
-    return this.live ? this.live.centerB : null;
-  }
-
-  timeline(): ProximityTimeline<CollideStepState> | null {
-    return this.tl;
-  }
-
-  frame(data: Record<string, unknown>, frame: number): void {
-    const d = data as unknown as CollideFrame;
-    this.live = d;
-    this.frameNo = frame;
+  protected reducerOf(d: CollideFrame) {
     const nodes = d.boxesB.length / 6;
-    this.tl = timelineOf(d.events, collideReducer(nodes, nodes));
+    return collideReducer(nodes, nodes);
+  }
+
+  protected place(d: CollideFrame): void {
     const t = d.transform;
     this.meshB.matrix.set(t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[9], t[10], t[11], 0, 0, 0, 1);
     this.meshB.matrixWorldNeedsUpdate = true;
     this.meshB.visible = true;
-    this.handle.position.set(...d.centerB);
-    this.handle.visible = true;
-  }
-
-  private state(): CollideStepState | null {
-    return this.tl && this.tl.cursor >= 0 ? this.tl.state() : null;
-  }
-
-  describeStep(k: number): string {
-    return this.tl && k >= 0 ? describeProximityEvent(this.tl.proximityEvent(k)) : 'start';
   }
 
   /** Both triangles of each pair (A's as drawn, B's under the transform) as one vermillion mesh. */
@@ -218,8 +171,7 @@ class CollisionView implements QueryEffectView {
 
   private rows(d: CollideFrame, s: CollideStepState | null): void {
     const c = s?.counters;
-    const so = (now: number | undefined, total: number) =>
-      c && !s.done ? `${fmt.format(now ?? 0)} of ${fmt.format(total)}` : fmt.format(total);
+    const so = (now: number | undefined, total: number) => soFar(s, now, total);
     showReadouts(this.readouts, [
       ['Centre of B', d.centerB.map(num).join(', ')],
       ['Intersecting triangle pairs', so(c?.pairs, d.pairCount)],
@@ -235,10 +187,6 @@ class CollisionView implements QueryEffectView {
     ]);
   }
 
-  narration(): string {
-    return '';
-  }
-
   snapshot(): Record<string, unknown> {
     const d = this.live;
     const s = this.state();
@@ -252,13 +200,6 @@ class CollisionView implements QueryEffectView {
       atStep: s ? { ...s.counters, done: s.done } : null,
       readouts: this.readouts.textContent,
     };
-  }
-
-  dispose(): void {
-    this.ctx.view.removeObject(this.meshB, this.contacts, this.handle);
-    // The B mesh shares the page's position and index arrays: only its own buffers are freed.
-    disposeObjects(this.meshB, this.contacts, this.handle);
-    this.section.remove();
   }
 }
 

@@ -8,8 +8,8 @@
 import { collide } from '../../core/query/collide';
 import type { BVH } from '../../core/types';
 import { collideRecorder } from '../../worker/proximity-events';
-import { FRAME_RATE, type EffectParams, type EffectScene, type EffectSimulationFactory } from '../types';
-import { placedPoint, prepareQueryScene, recordEvents, type QueryScene, type Vec3 } from '../query/sim-common';
+import { FRAME_RATE } from '../types';
+import { placedPoint, querySimulation, recordEvents, type Vec3 } from '../query/sim-common';
 
 /** Seconds for B to pass through A and back. */
 export const COLLISION_PERIOD_S = 8;
@@ -67,57 +67,38 @@ export function transformedBoxes(bvh: BVH, t: ArrayLike<number>): Float32Array {
   return out;
 }
 
-export const createCollisionSimulation: EffectSimulationFactory = () => {
-  let q: QueryScene | null = null;
-  let params: EffectParams = {};
-
-  const frameData = (frame: number, record: boolean) => {
-    if (!q) throw new Error('the collision simulation has not started');
-    const scene = q;
-    const placed = placedPoint(params);
-    const transform = collisionTransform(scene.center, scene.radius, frame, placed);
-    const counters = { boxPairTests: 0, trianglePairTests: 0 };
-    const t0 = performance.now();
-    const pairs = collide(scene.bvh, scene.mesh, scene.bvh, scene.mesh, transform, { counters });
-    const ms = performance.now() - t0;
-    const boxesB = transformedBoxes(scene.bvh, transform);
-    const rec = record
-      ? recordEvents((w) =>
-          collide(scene.bvh, scene.mesh, scene.bvh, scene.mesh, transform, { recorder: collideRecorder(w) }),
-        )
-      : { events: [], transfer: [] };
-    const data = {
-      transform,
-      boxesB,
-      pairs,
-      pairCount: pairs.length / 2,
-      boxPairTests: counters.boxPairTests,
-      trianglePairTests: counters.trianglePairTests,
-      trianglesA: scene.triangles,
-      trianglesB: scene.triangles,
-      // B's centre in A's space (where its drag handle is): T applied to the mesh's centre.
-      centerB: [0, 1, 2].map(
-        (i) =>
-          transform[4 * i] * scene.center[0] +
-          transform[4 * i + 1] * scene.center[1] +
-          transform[4 * i + 2] * scene.center[2] +
-          transform[4 * i + 3],
-      ),
-      ms,
-      events: rec.events,
-    };
-    return { data, transfer: [transform.buffer, boxesB.buffer, pairs.buffer, ...rec.transfer] };
+export const createCollisionSimulation = querySimulation('collision', (scene, params, frame, record) => {
+  const placed = placedPoint(params);
+  const transform = collisionTransform(scene.center, scene.radius, frame, placed);
+  const counters = { boxPairTests: 0, trianglePairTests: 0 };
+  const t0 = performance.now();
+  const pairs = collide(scene.bvh, scene.mesh, scene.bvh, scene.mesh, transform, { counters });
+  const ms = performance.now() - t0;
+  const boxesB = transformedBoxes(scene.bvh, transform);
+  const rec = record
+    ? recordEvents((w) =>
+        collide(scene.bvh, scene.mesh, scene.bvh, scene.mesh, transform, { recorder: collideRecorder(w) }),
+      )
+    : { events: [], transfer: [] };
+  const data = {
+    transform,
+    boxesB,
+    pairs,
+    pairCount: pairs.length / 2,
+    boxPairTests: counters.boxPairTests,
+    trianglePairTests: counters.trianglePairTests,
+    trianglesA: scene.triangles,
+    trianglesB: scene.triangles,
+    // B's centre in A's space (where its drag handle is): T applied to the mesh's centre.
+    centerB: [0, 1, 2].map(
+      (i) =>
+        transform[4 * i] * scene.center[0] +
+        transform[4 * i + 1] * scene.center[1] +
+        transform[4 * i + 2] * scene.center[2] +
+        transform[4 * i + 3],
+    ),
+    ms,
+    events: rec.events,
   };
-
-  return {
-    start(scene: EffectScene) {
-      params = { ...scene.params };
-      q = prepareQueryScene(scene);
-    },
-    setParams(p: EffectParams) {
-      params = { ...params, ...p };
-    },
-    step: (frame) => frameData(frame, false),
-    record: (frame) => frameData(frame, true),
-  };
-};
+  return { data, transfer: [transform.buffer, boxesB.buffer, pairs.buffer, ...rec.transfer] };
+});

@@ -12,25 +12,21 @@ import {
   CULL_MARK_STRADDLING,
   cullReducer,
   type CullStepState,
-  type ProximityTimeline,
 } from '../../app/proximity-timeline';
 import { describeProximityEvent, planeName } from '../../ui/narrate-proximity';
 import type { DrawFrame } from '../../ui/modes/registry';
 import { MARK_ACCEPTED, MARK_REJECTED, MARK_SKIPPED, MARK_STRADDLING } from '../../ui/tree-view';
 import { CLOSEST_HIT_COLOR, CURRENT_COLOR, MISS_COLOR } from '../../view/palette';
 import type { WireBatch } from '../../worker/event-codec';
-import type { AppState } from '../../app/state';
-import type { EffectContext, EffectModule, EffectParams } from '../types';
+import type { EffectContext, EffectModule } from '../types';
 import {
-  disposeObjects,
   fmt,
   handleObject,
   markSubtree,
   num,
-  queryParams,
+  QueryViewBase,
   showReadouts,
-  timelineOf,
-  type QueryEffectView,
+  soFar,
   type Vec3,
 } from '../query/query-view';
 
@@ -56,54 +52,31 @@ interface CullFrame {
 /** Corner pairs of the frustum's 12 edges (corners: near 0-3, far 4-7). */
 const EDGES = [0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4, 0, 4, 1, 5, 2, 6, 3, 7];
 
-class CullingView implements QueryEffectView {
-  readonly section = document.createElement('div');
+class CullingView extends QueryViewBase<CullFrame, CullStepState> {
   readonly pointName = "Second camera's eye";
   readonly handle: THREE.Mesh;
   private readonly frustum: THREE.LineSegments;
-  private readonly readouts = document.createElement('dl');
-  private live: CullFrame | null = null;
-  private frameNo = 0;
-  private tl: ProximityTimeline<CullStepState> | null = null;
 
-  constructor(private readonly ctx: EffectContext) {
+  constructor(ctx: EffectContext) {
+    super(ctx, 'culling-effect', 'Frustum culling');
     this.handle = handleObject(ctx.view.radius, 0xffffff, 'cull-eye');
     this.frustum = new THREE.LineSegments(
       new THREE.BufferGeometry().setAttribute('position', new THREE.BufferAttribute(new Float32Array(72), 3)),
       new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.8 }),
     );
     this.frustum.frustumCulled = false;
-    this.handle.visible = false;
-    this.frustum.visible = false;
-    ctx.view.addObject(this.frustum, this.handle);
-    this.section.className = 'query-effect';
-    this.section.dataset.testid = 'culling-effect';
-    this.readouts.className = 'query-readouts';
-    this.readouts.dataset.testid = 'query-readouts';
-    const h = document.createElement('h3');
-    h.textContent = 'Frustum culling';
-    this.section.append(h, this.readouts);
+    this.addObjects(this.frustum, this.handle);
   }
 
-  params(state: Readonly<AppState>): EffectParams {
-    return queryParams(state);
+  protected pointOf(d: CullFrame): Vec3 {
+    return d.eye;
   }
 
-  point(): Vec3 | null {
-    return this.live ? this.live.eye : null;
+  protected reducerOf(d: CullFrame) {
+    return cullReducer(d.verdicts.length);
   }
 
-  timeline(): ProximityTimeline<CullStepState> | null {
-    return this.tl;
-  }
-
-  frame(data: Record<string, unknown>, frame: number): void {
-    const d = data as unknown as CullFrame;
-    this.live = d;
-    this.frameNo = frame;
-    this.tl = timelineOf(d.events, cullReducer(d.verdicts.length));
-    this.handle.position.set(...d.eye);
-    this.handle.visible = true;
+  protected place(d: CullFrame): void {
     const a = this.frustum.geometry.getAttribute('position') as THREE.BufferAttribute;
     for (let k = 0; k < EDGES.length; k++) {
       const c = 3 * EDGES[k];
@@ -112,14 +85,6 @@ class CullingView implements QueryEffectView {
     a.needsUpdate = true;
     this.frustum.geometry.computeBoundingSphere();
     this.frustum.visible = true;
-  }
-
-  private state(): CullStepState | null {
-    return this.tl && this.tl.cursor >= 0 ? this.tl.state() : null;
-  }
-
-  describeStep(k: number): string {
-    return this.tl && k >= 0 ? describeProximityEvent(this.tl.proximityEvent(k)) : 'start';
   }
 
   /** Boxes and tree marks of a verdict array (the recorded state's, or the live frame's). */
@@ -199,8 +164,7 @@ class CullingView implements QueryEffectView {
       else if (v === CULL_MARK_STRADDLING) straddling++;
     }
     const c = s?.counters;
-    const so = (now: number | undefined, total: number) =>
-      c && !s.done ? `${fmt.format(now ?? 0)} of ${fmt.format(total)}` : fmt.format(total);
+    const so = (now: number | undefined, total: number) => soFar(s, now, total);
     showReadouts(this.readouts, [
       ['Eye', d.eye.map(num).join(', ')],
       ['Triangles to draw', `${so(c?.visible, d.visibleCount)} of ${fmt.format(d.triangles)} in the mesh`],
@@ -211,10 +175,6 @@ class CullingView implements QueryEffectView {
       ['Triangle-box tests', so(c?.trianglesTested, d.trianglesTested)],
       ['Query time (fast path)', `${d.ms.toFixed(3)} ms`],
     ]);
-  }
-
-  narration(): string {
-    return '';
   }
 
   snapshot(): Record<string, unknown> {
@@ -231,12 +191,6 @@ class CullingView implements QueryEffectView {
       atStep: s ? { ...s.counters, done: s.done } : null,
       readouts: this.readouts.textContent,
     };
-  }
-
-  dispose(): void {
-    this.ctx.view.removeObject(this.frustum, this.handle);
-    disposeObjects(this.frustum, this.handle);
-    this.section.remove();
   }
 }
 

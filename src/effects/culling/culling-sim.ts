@@ -8,8 +8,8 @@
 import { CULL_INSIDE, CULL_OUTSIDE, type CullRecorder } from '../../core/record/query-recorders';
 import { frustumCull, frustumPlanesFromMatrix, type CullCounters } from '../../core/query/cull';
 import { cullRecorder } from '../../worker/proximity-events';
-import { FRAME_RATE, type EffectParams, type EffectScene, type EffectSimulationFactory } from '../types';
-import { placedPoint, prepareQueryScene, recordEvents, type QueryScene, type Vec3 } from '../query/sim-common';
+import { FRAME_RATE } from '../types';
+import { placedPoint, querySimulation, recordEvents, type Vec3 } from '../query/sim-common';
 
 /** Seconds for the second camera to circle the mesh once. */
 export const CULL_PERIOD_S = 12;
@@ -111,54 +111,35 @@ function verdictRecorder(marks: Uint8Array): CullRecorder {
   };
 }
 
-export const createCullingSimulation: EffectSimulationFactory = () => {
-  let q: QueryScene | null = null;
-  let params: EffectParams = {};
-
-  const frameData = (frame: number, record: boolean) => {
-    if (!q) throw new Error('the culling simulation has not started');
-    const scene = q;
-    const cam = cullCamera(scene.center, scene.radius, frame, placedPoint(params));
-    const planes = frustumPlanesFromMatrix(cullMatrix(cam));
-    const corners = frustumCorners(cam);
-    const verdicts = new Uint8Array(scene.bvh.nodeCount);
-    const counters: CullCounters = { nodesClassified: 0, trianglesTested: 0, trianglesAccepted: 0 };
-    const t0 = performance.now();
-    const visible = frustumCull(scene.bvh, scene.mesh, planes, { counters });
-    const ms = performance.now() - t0;
-    frustumCull(scene.bvh, scene.mesh, planes, { recorder: verdictRecorder(verdicts) });
-    const rec = record
-      ? recordEvents((w) => frustumCull(scene.bvh, scene.mesh, planes, { recorder: cullRecorder(w) }))
-      : { events: [], transfer: [] };
-    const data = {
-      planes,
-      corners,
-      eye: cam.eye,
-      verdicts,
-      visible,
-      visibleCount: visible.length,
-      nodesClassified: counters.nodesClassified,
-      trianglesTested: counters.trianglesTested,
-      trianglesAccepted: counters.trianglesAccepted,
-      triangles: scene.triangles,
-      ms,
-      events: rec.events,
-    };
-    return {
-      data,
-      transfer: [planes.buffer, corners.buffer, verdicts.buffer, visible.buffer, ...rec.transfer],
-    };
+export const createCullingSimulation = querySimulation('culling', (scene, params, frame, record) => {
+  const cam = cullCamera(scene.center, scene.radius, frame, placedPoint(params));
+  const planes = frustumPlanesFromMatrix(cullMatrix(cam));
+  const corners = frustumCorners(cam);
+  const verdicts = new Uint8Array(scene.bvh.nodeCount);
+  const counters: CullCounters = { nodesClassified: 0, trianglesTested: 0, trianglesAccepted: 0 };
+  const t0 = performance.now();
+  const visible = frustumCull(scene.bvh, scene.mesh, planes, { counters });
+  const ms = performance.now() - t0;
+  frustumCull(scene.bvh, scene.mesh, planes, { recorder: verdictRecorder(verdicts) });
+  const rec = record
+    ? recordEvents((w) => frustumCull(scene.bvh, scene.mesh, planes, { recorder: cullRecorder(w) }))
+    : { events: [], transfer: [] };
+  const data = {
+    planes,
+    corners,
+    eye: cam.eye,
+    verdicts,
+    visible,
+    visibleCount: visible.length,
+    nodesClassified: counters.nodesClassified,
+    trianglesTested: counters.trianglesTested,
+    trianglesAccepted: counters.trianglesAccepted,
+    triangles: scene.triangles,
+    ms,
+    events: rec.events,
   };
-
   return {
-    start(scene: EffectScene) {
-      params = { ...scene.params };
-      q = prepareQueryScene(scene);
-    },
-    setParams(p: EffectParams) {
-      params = { ...params, ...p };
-    },
-    step: (frame) => frameData(frame, false),
-    record: (frame) => frameData(frame, true),
+    data,
+    transfer: [planes.buffer, corners.buffer, verdicts.buffer, visible.buffer, ...rec.transfer],
   };
-};
+});

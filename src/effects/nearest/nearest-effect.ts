@@ -12,25 +12,21 @@ import {
   NEAR_WITHIN,
   nearestReducer,
   type NearestStepState,
-  type ProximityTimeline,
 } from '../../app/proximity-timeline';
 import { describeProximityEvent } from '../../ui/narrate-proximity';
 import type { DrawFrame } from '../../ui/modes/registry';
 import { MARK_PRUNED_BEYOND, MARK_SKIPPED, MARK_VISITED } from '../../ui/tree-view';
 import { BEYOND_COLOR, CLOSEST_HIT_COLOR, CURRENT_COLOR, HIT_COLOR, VISITED_COLOR } from '../../view/palette';
 import type { WireBatch } from '../../worker/event-codec';
-import type { AppState } from '../../app/state';
-import type { EffectContext, EffectModule, EffectParams } from '../types';
+import type { EffectContext, EffectModule } from '../types';
 import {
-  disposeObjects,
   fmt,
   handleObject,
   markSubtree,
   num,
-  queryParams,
+  QueryViewBase,
   showReadouts,
-  timelineOf,
-  type QueryEffectView,
+  soFar,
   type Vec3,
 } from '../query/query-view';
 
@@ -47,19 +43,15 @@ interface NearestFrame {
   events: WireBatch[];
 }
 
-class NearestView implements QueryEffectView {
-  readonly section = document.createElement('div');
+class NearestView extends QueryViewBase<NearestFrame, NearestStepState> {
   readonly pointName = 'Probe';
   readonly handle: THREE.Mesh;
   private readonly sphere: THREE.LineSegments;
   private readonly closest: THREE.Mesh;
   private readonly line: THREE.Line;
-  private readonly readouts = document.createElement('dl');
-  private live: NearestFrame | null = null;
-  private frameNo = 0;
-  private tl: ProximityTimeline<NearestStepState> | null = null;
 
-  constructor(private readonly ctx: EffectContext) {
+  constructor(ctx: EffectContext) {
+    super(ctx, 'nearest-effect', 'Nearest point');
     const r = ctx.view.radius;
     this.handle = handleObject(r, 0xffffff, 'nearest-probe');
     this.sphere = new THREE.LineSegments(
@@ -72,47 +64,20 @@ class NearestView implements QueryEffectView {
       new THREE.LineBasicMaterial({ color: CLOSEST_HIT_COLOR, depthTest: false }),
     );
     this.line.renderOrder = 7;
-    for (const o of [this.handle, this.sphere, this.closest, this.line]) o.visible = false;
-    ctx.view.addObject(this.sphere, this.line, this.closest, this.handle);
-    this.section.className = 'query-effect';
-    this.section.dataset.testid = 'nearest-effect';
-    this.readouts.className = 'query-readouts';
-    this.readouts.dataset.testid = 'query-readouts';
-    const h = document.createElement('h3');
-    h.textContent = 'Nearest point';
-    this.section.append(h, this.readouts);
+    this.addObjects(this.sphere, this.line, this.closest, this.handle);
   }
 
-  params(state: Readonly<AppState>): EffectParams {
-    return queryParams(state);
+  protected pointOf(d: NearestFrame): Vec3 {
+    return d.probe;
   }
 
-  point(): Vec3 | null {
-    return this.live ? this.live.probe : null;
+  protected reducerOf(d: NearestFrame) {
+    return nearestReducer(d.nodes);
   }
 
-  timeline(): ProximityTimeline<NearestStepState> | null {
-    return this.tl;
-  }
+  protected place(): void {}
 
-  frame(data: Record<string, unknown>, frame: number): void {
-    const d = data as unknown as NearestFrame;
-    this.live = d;
-    this.frameNo = frame;
-    this.tl = timelineOf(d.events, nearestReducer(d.nodes));
-    this.handle.position.set(...d.probe);
-    this.handle.visible = true;
-  }
-
-  private state(): NearestStepState | null {
-    return this.tl && this.tl.cursor >= 0 ? this.tl.state() : null;
-  }
-
-  describeStep(k: number): string {
-    return this.tl && k >= 0 ? describeProximityEvent(this.tl.proximityEvent(k)) : 'start';
-  }
-
-  private place(radius: number, point: Vec3 | null): void {
+  private showSphere(radius: number, point: Vec3 | null): void {
     const d = this.live!;
     const ok = Number.isFinite(radius) && point !== null;
     this.sphere.visible = ok;
@@ -138,7 +103,7 @@ class NearestView implements QueryEffectView {
     const s = this.state();
     const n = fmt.format(d.triangles);
     if (!tl || !s) {
-      this.place(d.distance, d.prim >= 0 ? d.point : null);
+      this.showSphere(d.distance, d.prim >= 0 ? d.point : null);
       this.rows(d, null);
       f.narration = tl
         ? `A probe at (${d.probe.map(num).join(', ')}): the search is recorded in ${fmt.format(tl.length)} steps. Press Play in the player, or → to step through it.`
@@ -189,7 +154,7 @@ class NearestView implements QueryEffectView {
     }
     if (s.best)
       f.labels.push({ position: s.best.point, text: `closest so far: ${num(s.best.distance)}`, kind: 'hitpoint' });
-    this.place(s.radius, s.best ? s.best.point : null);
+    this.showSphere(s.radius, s.best ? s.best.point : null);
     this.rows(d, s);
     let text = describeProximityEvent(ev);
     if (s.done) {
@@ -200,8 +165,7 @@ class NearestView implements QueryEffectView {
   }
 
   private rows(d: NearestFrame, s: NearestStepState | null): void {
-    const so = (now: number, total: number) =>
-      s && !s.done ? `${fmt.format(now)} of ${fmt.format(total)}` : fmt.format(total);
+    const so = (now: number, total: number) => soFar(s, now, total);
     showReadouts(this.readouts, [
       ['Probe', d.probe.map(num).join(', ')],
       ['Closest triangle', s ? (s.best ? String(s.best.prim) : '–') : String(d.prim)],
@@ -222,10 +186,6 @@ class NearestView implements QueryEffectView {
         : []),
       ['Query time (fast path)', `${d.ms.toFixed(3)} ms`],
     ]);
-  }
-
-  narration(): string {
-    return '';
   }
 
   snapshot(): Record<string, unknown> {
@@ -250,12 +210,6 @@ class NearestView implements QueryEffectView {
         : null,
       readouts: this.readouts.textContent,
     };
-  }
-
-  dispose(): void {
-    this.ctx.view.removeObject(this.sphere, this.line, this.closest, this.handle);
-    disposeObjects(this.sphere, this.line, this.closest, this.handle);
-    this.section.remove();
   }
 }
 

@@ -7,8 +7,8 @@
  */
 import { nearestPoint, type NearestHit } from '../../core/query/nearest';
 import { nearestRecorder } from '../../worker/proximity-events';
-import { FRAME_RATE, type EffectParams, type EffectScene, type EffectSimulationFactory } from '../types';
-import { placedPoint, prepareQueryScene, recordEvents, type QueryScene, type Vec3 } from '../query/sim-common';
+import { FRAME_RATE } from '../types';
+import { placedPoint, querySimulation, recordEvents, type Vec3 } from '../query/sim-common';
 
 /** Seconds for the probe to circle the mesh once. */
 export const NEAREST_PERIOD_S = 10;
@@ -24,48 +24,31 @@ export function nearestProbe(center: Vec3, radius: number, frame: number, placed
   ];
 }
 
-export const createNearestSimulation: EffectSimulationFactory = () => {
-  let q: QueryScene | null = null;
-  let params: EffectParams = {};
-  const hit: NearestHit = { prim: -1, distance: Infinity, x: NaN, y: NaN, z: NaN };
+/** Scratch answer of the fast query (one simulation runs at a time in the effect worker). */
+const hit: NearestHit = { prim: -1, distance: Infinity, x: NaN, y: NaN, z: NaN };
 
-  const frameData = (frame: number, record: boolean) => {
-    if (!q) throw new Error('the nearest-point simulation has not started');
-    const scene = q;
-    const p = nearestProbe(scene.center, scene.radius, frame, placedPoint(params));
-    const counters = { boxTests: 0, triangleTests: 0 };
-    const t0 = performance.now();
-    nearestPoint(scene.bvh, scene.mesh, p[0], p[1], p[2], hit, { counters });
-    const ms = performance.now() - t0;
-    const rec = record
-      ? recordEvents((w) =>
-          nearestPoint(scene.bvh, scene.mesh, p[0], p[1], p[2], { ...hit }, { recorder: nearestRecorder(w) }),
-        )
-      : { events: [], transfer: [] };
-    const data = {
-      probe: p,
-      prim: hit.prim,
-      distance: hit.distance,
-      point: [hit.x, hit.y, hit.z],
-      boxTests: counters.boxTests,
-      triangleTests: counters.triangleTests,
-      triangles: scene.triangles,
-      nodes: scene.bvh.nodeCount,
-      ms,
-      events: rec.events,
-    };
-    return { data, transfer: rec.transfer };
+export const createNearestSimulation = querySimulation('nearest-point', (scene, params, frame, record) => {
+  const p = nearestProbe(scene.center, scene.radius, frame, placedPoint(params));
+  const counters = { boxTests: 0, triangleTests: 0 };
+  const t0 = performance.now();
+  nearestPoint(scene.bvh, scene.mesh, p[0], p[1], p[2], hit, { counters });
+  const ms = performance.now() - t0;
+  const rec = record
+    ? recordEvents((w) =>
+        nearestPoint(scene.bvh, scene.mesh, p[0], p[1], p[2], { ...hit }, { recorder: nearestRecorder(w) }),
+      )
+    : { events: [], transfer: [] };
+  const data = {
+    probe: p,
+    prim: hit.prim,
+    distance: hit.distance,
+    point: [hit.x, hit.y, hit.z],
+    boxTests: counters.boxTests,
+    triangleTests: counters.triangleTests,
+    triangles: scene.triangles,
+    nodes: scene.bvh.nodeCount,
+    ms,
+    events: rec.events,
   };
-
-  return {
-    start(scene: EffectScene) {
-      params = { ...scene.params };
-      q = prepareQueryScene(scene);
-    },
-    setParams(p: EffectParams) {
-      params = { ...params, ...p };
-    },
-    step: (frame) => frameData(frame, false),
-    record: (frame) => frameData(frame, true),
-  };
-};
+  return { data, transfer: rec.transfer };
+});

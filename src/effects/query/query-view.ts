@@ -10,7 +10,8 @@ import type { StepReducer } from '../../app/timeline';
 import type { DrawFrame } from '../../ui/modes/registry';
 import { fromWire, type WireBatch } from '../../worker/event-codec';
 import type { AppState } from '../../app/state';
-import type { EffectParams, EffectView } from '../types';
+import { describeProximityEvent } from '../../ui/narrate-proximity';
+import type { EffectContext, EffectParams, EffectView } from '../types';
 
 export type Vec3 = [number, number, number];
 
@@ -99,4 +100,96 @@ export function markSubtree(f: DrawFrame, node: number, mark: number, inner: num
   const end = node + 2 * f.tree.topo.leafCount[node] - 1;
   f.marks.fill(inner, node + 1, Math.min(end, f.marks.length));
   f.marks[node] = mark;
+}
+
+/** "12 of 40" while a query is stepped (its count so far of the frame's total), else the total. */
+export function soFar(stepping: { done: boolean } | null, now: number | undefined, total: number): string {
+  return stepping && !stepping.done ? `${fmt.format(now ?? 0)} of ${fmt.format(total)}` : fmt.format(total);
+}
+
+/**
+ * What the three query views share: the panel section with its readouts, the last frame's data and the timeline
+ * recorded with it, the objects added to the scene (removed and disposed with the view). A view says how to read
+ * its frame (pointOf, reducerOf, place) and how to draw and count it.
+ */
+export abstract class QueryViewBase<F extends { events: WireBatch[] }, S> implements QueryEffectView {
+  readonly section = document.createElement('div');
+  abstract readonly handle: THREE.Object3D;
+  abstract readonly pointName: string;
+  protected readonly readouts = document.createElement('dl');
+  protected live: F | null = null;
+  protected frameNo = 0;
+  protected tl: ProximityTimeline<S> | null = null;
+  private objects: THREE.Object3D[] = [];
+
+  constructor(
+    protected readonly ctx: EffectContext,
+    testid: string,
+    title: string,
+  ) {
+    this.section.className = 'query-effect';
+    this.section.dataset.testid = testid;
+    this.readouts.className = 'query-readouts';
+    this.readouts.dataset.testid = 'query-readouts';
+    const h = document.createElement('h3');
+    h.textContent = title;
+    this.section.append(h, this.readouts);
+  }
+
+  /** Adds the view's objects to the scene, hidden until the first frame places them. */
+  protected addObjects(...objects: THREE.Object3D[]): void {
+    for (const o of objects) o.visible = false;
+    this.objects = objects;
+    this.ctx.view.addObject(...objects);
+  }
+
+  /** The point of a frame (where the handle goes). */
+  protected abstract pointOf(d: F): Vec3;
+  /** The reducer of the frame's recorded query. */
+  protected abstract reducerOf(d: F): StepReducer<S>;
+  /** Moves the view's objects to the frame. */
+  protected abstract place(d: F): void;
+  abstract draw(f: DrawFrame): number;
+  abstract snapshot(): Record<string, unknown>;
+
+  params(state: Readonly<AppState>): EffectParams {
+    return queryParams(state);
+  }
+
+  point(): Vec3 | null {
+    return this.live ? this.pointOf(this.live) : null;
+  }
+
+  timeline(): ProximityTimeline<S> | null {
+    return this.tl;
+  }
+
+  frame(data: Record<string, unknown>, frame: number): void {
+    const d = data as unknown as F;
+    this.live = d;
+    this.frameNo = frame;
+    this.tl = timelineOf(d.events, this.reducerOf(d));
+    this.handle.position.set(...this.pointOf(d));
+    this.handle.visible = true;
+    this.place(d);
+  }
+
+  /** The recorded state at the player's cursor, or null (live frame, or the cursor before the first step). */
+  protected state(): S | null {
+    return this.tl && this.tl.cursor >= 0 ? this.tl.state() : null;
+  }
+
+  describeStep(k: number): string {
+    return this.tl && k >= 0 ? describeProximityEvent(this.tl.proximityEvent(k)) : 'start';
+  }
+
+  narration(): string {
+    return '';
+  }
+
+  dispose(): void {
+    this.ctx.view.removeObject(...this.objects);
+    disposeObjects(...this.objects);
+    this.section.remove();
+  }
 }

@@ -8,7 +8,7 @@ import { buildBVH } from '../../core/build/index';
 import type { BVH, Mesh, Strategy } from '../../core/types';
 import { EventWriter, toWire, wireTransferables, type WireBatch } from '../../worker/event-codec';
 import { frameOf } from '../motion/deform';
-import type { EffectParams, EffectScene } from '../types';
+import type { EffectFrameData, EffectParams, EffectScene, EffectSimulationFactory } from '../types';
 
 export type Vec3 = [number, number, number];
 
@@ -57,4 +57,37 @@ export function recordEvents(query: (w: EventWriter) => void): { events: WireBat
   query(w);
   w.flush();
   return { events, transfer };
+}
+
+/** One frame of a query simulation: its data and the buffers to transfer. */
+export type QueryFrame = { data: EffectFrameData; transfer: ArrayBufferLike[] };
+
+/**
+ * A query simulation from its frame function: prepares the scene's tree at the start, merges params as they come,
+ * and answers step (the fast query) and record (the same plus its step events) with `frameOf(scene, params, frame,
+ * record)`.
+ */
+export function querySimulation(
+  name: string,
+  frameOf: (scene: QueryScene, params: EffectParams, frame: number, record: boolean) => QueryFrame,
+): EffectSimulationFactory {
+  return () => {
+    let q: QueryScene | null = null;
+    let params: EffectParams = {};
+    const run = (frame: number, record: boolean): QueryFrame => {
+      if (!q) throw new Error(`the ${name} simulation has not started`);
+      return frameOf(q, params, frame, record);
+    };
+    return {
+      start(scene: EffectScene) {
+        params = { ...scene.params };
+        q = prepareQueryScene(scene);
+      },
+      setParams(p: EffectParams) {
+        params = { ...params, ...p };
+      },
+      step: (frame) => run(frame, false),
+      record: (frame) => run(frame, true),
+    };
+  };
 }
