@@ -10,18 +10,12 @@ import { createInstanceScene, flattenInstances, setInstanceTransforms } from '..
 import type { Mesh } from '../core/types';
 import { makeTumble, tumbleAt } from '../effects/instances/tumble';
 import type { Facts } from './facts';
-import { sampleRays } from './measure';
+import { median, sampleRays } from './measure';
 
 export const INSTANCES = 8;
 const FRAMES = 15;
 const RAYS = 400;
 const REPEATS = 50;
-
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  const k = s.length >> 1;
-  return s.length % 2 ? s[k] : 0.5 * (s[k - 1] + s[k]);
-}
 
 export function instanceFacts(mesh: Mesh, f: Facts): void {
   const t0 = performance.now();

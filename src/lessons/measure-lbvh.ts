@@ -8,7 +8,7 @@ import { buildBVH, closestHit, computeMetrics } from '../core';
 import { computePrimData } from '../core/build/common';
 import type { BVH, Mesh, Strategy } from '../core/types';
 import type { Facts } from './facts';
-import { sampleRays } from './measure';
+import { median, sampleRays } from './measure';
 import { morton2D } from './morton2d';
 
 /** Meshes up to this size get the Morton picture (codes, order and splits sent to the page). */
@@ -47,12 +47,6 @@ export function mortonFacts(mesh: Mesh, leafSize: number, f: Facts): void {
       region: s.region,
     })),
   };
-}
-
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  const k = s.length >> 1;
-  return s.length % 2 ? s[k] : 0.5 * (s[k - 1] + s[k]);
 }
 
 const LEAF = 4;

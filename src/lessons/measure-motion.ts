@@ -11,19 +11,13 @@ import type { BVH, Mesh } from '../core/types';
 import { makeTwistBreathe, twistBreatheAt } from '../effects/motion/deform';
 import { FRAME_RATE } from '../effects/types';
 import type { Facts } from './facts';
-import { sampleRays } from './measure';
+import { median, sampleRays } from './measure';
 
 const FRAMES = 60;
 /** The threshold measured when the state names none (the motion panel's default). */
 export const DEFAULT_THRESHOLD = 1.3;
 const REBUILD_ROUNDS = 5;
 const RAYS = 500;
-
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  const k = s.length >> 1;
-  return s.length % 2 ? s[k] : 0.5 * (s[k - 1] + s[k]);
-}
 
 const build = (mesh: Mesh) => buildBVH(mesh, { strategy: 'sah-binned', bins: 16, maxLeafSize: 4 });
 

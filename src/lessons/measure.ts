@@ -116,7 +116,8 @@ export function toCoreRay(r: LessonRay): Ray {
   };
 }
 
-function median(xs: number[]): number {
+/** The median of a list of timings (the lessons' timed figures are medians of rounds). */
+export function median(xs: number[]): number {
   const s = [...xs].sort((a, b) => a - b);
   const m = s.length >> 1;
   return s.length % 2 ? s[m] : 0.5 * (s[m - 1] + s[m]);

@@ -13,6 +13,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { buildBVH } from '../../src/core';
 import { computePrimData } from '../../src/core/build/common';
 import type { BVH, Mesh } from '../../src/core/types';
+import { trianglesFromAbove } from '../../src/lessons/measure-structures';
 import { morton2, morton2D, MORTON_BITS } from '../../src/lessons/morton2d';
 import {
   buildGrid2D,
@@ -30,19 +31,6 @@ let flat: Mesh;
 beforeAll(async () => {
   flat = await loadSceneMesh('flat-2d');
 });
-
-/** x, z of each vertex, 6 numbers per triangle. */
-function tris2d(mesh: Mesh): Float64Array {
-  const n = mesh.indices ? mesh.indices.length / 3 : mesh.positions.length / 9;
-  const out = new Float64Array(6 * n);
-  for (let t = 0; t < n; t++)
-    for (let k = 0; k < 3; k++) {
-      const v = mesh.indices ? mesh.indices[3 * t + k] : 3 * t + k;
-      out[6 * t + 2 * k] = mesh.positions[3 * v];
-      out[6 * t + 2 * k + 1] = mesh.positions[3 * v + 2];
-    }
-  return out;
-}
 
 /** Triangles in the subtree of each node, and each inner node's children, read from the core's node buffer. */
 function subtreeCounts(bvh: BVH): { count: number[]; left: number[]; right: number[] } {
@@ -229,7 +217,7 @@ describe('2D space partitions (structures lesson)', () => {
   };
 
   it('kd-tree, grid and quadtree on the flat scene: references counted by brute force; straddlers exist', () => {
-    const tris = tris2d(flat);
+    const tris = trianglesFromAbove(flat);
     const kd = check(buildKdTree2D(tris, 1), tris);
     const grid = check(buildGrid2D(tris), tris);
     const quad = check(buildQuadtree2D(tris, 1), tris);

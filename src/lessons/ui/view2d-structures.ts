@@ -53,6 +53,17 @@ function drawTris(s: SVGSVGElement, fr: Frame2D, tris: Float32Array, fill: (t: n
   s.append(g);
 }
 
+/** A world rectangle [minX, minZ, maxX, maxZ] as an SVG rect. */
+function rect(fr: Frame2D, r: readonly number[], attrs: Record<string, string | number>): SVGRectElement {
+  return svgEl('rect', {
+    x: fr.x(r[0]),
+    y: fr.y(r[1]),
+    width: Math.max(1, fr.x(r[2]) - fr.x(r[0])),
+    height: Math.max(1, fr.y(r[3]) - fr.y(r[1])),
+    ...attrs,
+  });
+}
+
 function line(s: SVGSVGElement, fr: Frame2D, r: readonly number[], attrs: Record<string, string | number>): void {
   s.append(svgEl('line', { x1: fr.x(r[0]), y1: fr.y(r[1]), x2: fr.x(r[2]), y2: fr.y(r[3]), ...attrs }));
 }
@@ -197,36 +208,14 @@ export function drawStructures(p: PictureParts, kind: StructureKind, choose: (k:
         );
       }
     }
-    for (const o of st.overlaps) {
-      const r = o.rect;
-      s.append(
-        svgEl('rect', {
-          x: fr.x(r[0]),
-          y: fr.y(r[1]),
-          width: Math.max(1, fr.x(r[2]) - fr.x(r[0])),
-          height: Math.max(1, fr.y(r[3]) - fr.y(r[1])),
-          fill: 'rgba(224, 49, 49, 0.35)',
-          stroke: '#c92a2a',
-          class: 'overlap',
-        }),
-      );
-    }
+    for (const o of st.overlaps)
+      s.append(rect(fr, o.rect, { fill: 'rgba(224, 49, 49, 0.35)', stroke: '#c92a2a', class: 'overlap' }));
   } else {
     const part = st[kind];
     const per = st.perTri[kind];
     for (const c of part.cells) {
       if (c.count > 0) continue;
-      const r = c.rect;
-      s.append(
-        svgEl('rect', {
-          x: fr.x(r[0]),
-          y: fr.y(r[1]),
-          width: fr.x(r[2]) - fr.x(r[0]),
-          height: fr.y(r[3]) - fr.y(r[1]),
-          fill: '#f1f3f5',
-          class: 'empty-cell',
-        }),
-      );
+      s.append(rect(fr, c.rect, { fill: '#f1f3f5', class: 'empty-cell' }));
     }
     drawTris(s, fr, p.tris, (t) => refFill(per[t]));
     const b = part.cells.reduce(
@@ -238,16 +227,7 @@ export function drawStructures(p: PictureParts, kind: StructureKind, choose: (k:
       ],
       [Infinity, Infinity, -Infinity, -Infinity],
     );
-    s.append(
-      svgEl('rect', {
-        x: fr.x(b[0]),
-        y: fr.y(b[1]),
-        width: fr.x(b[2]) - fr.x(b[0]),
-        height: fr.y(b[3]) - fr.y(b[1]),
-        fill: 'none',
-        stroke: '#495057',
-      }),
-    );
+    s.append(rect(fr, b, { fill: 'none', stroke: '#495057' }));
     for (const l of part.lines) line(s, fr, l, { stroke: '#1864ab', 'stroke-width': 1, class: 'cut' });
     // The number of cells each straddler is in, at its centroid.
     for (let t = 0; t < per.length; t++) {
