@@ -1,16 +1,12 @@
 // Screenshots of one step of every lesson and of the tour, for docs/images/lessons/ (the lesson issue's closing
 // note): node scripts/lesson-screenshots.mjs [outDir] [port]
-// Builds the app into a temporary folder, serves it with `vite preview` on 127.0.0.1:<port> (default 4198) and
-// drives Chromium (SwiftShader, the e2e tests' launch options) at 1400 x 860, device scale 1, reduced motion (the
-// tour then waits on its step). The lessons are read from the page's own lesson list, so a new lesson gets its
+// Builds the app into a temporary folder, serves it with `vite preview` on 127.0.0.1:<port> (default 4198; both
+// from page-server.mjs, as the page benchmarks do) and drives Chromium (SwiftShader) at 1400 x 860, device scale 1,
+// reduced motion (the tour then waits on its step). The lessons are read from the page's own lesson list, so a new lesson gets its
 // picture without editing this file: the step in PICKS, else its middle step. A step with a question is shown
 // answered (first choice), a step with traversal toggles with "no closest-hit pruning" on.
-import { spawn, spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
 import { chromium } from '@playwright/test';
-import { resolveChromium } from '../tests/e2e/browser-path.mjs';
+import { buildAndServe, LAUNCH } from './page-server.mjs';
 
 const outDir = process.argv[2] ?? 'docs/images/lessons';
 const PORT = Number(process.argv[3] ?? 4198);
@@ -29,20 +25,8 @@ const PICKS = {
   tour: 2,
 };
 
-mkdirSync(outDir, { recursive: true });
-const dist = mkdtempSync(join(tmpdir(), 'bvhlab-lesson-shots-'));
-const built = spawnSync(
-  'node_modules/.bin/vite',
-  ['build', '--outDir', dist, '--emptyOutDir', '--bypass-lock', '--logLevel', 'warn'],
-  { stdio: 'inherit' },
-);
-if (built.status !== 0) process.exit(built.status ?? 1);
-const server = spawn(
-  'node_modules/.bin/vite',
-  ['preview', '--host', '127.0.0.1', '--port', String(PORT), '--strictPort', '--outDir', dist, '--bypass-lock'],
-  { stdio: 'ignore' },
-);
-const base = `http://127.0.0.1:${PORT}/`;
+const { base: root, server } = buildAndServe({ port: PORT, prefix: 'bvhlab-lesson-shots-' });
+const base = `${root}/`;
 const shots = [];
 let browser = null;
 try {
@@ -56,19 +40,7 @@ try {
     if (i > 300) throw new Error(`vite preview did not answer on ${base}`);
     await new Promise((r) => setTimeout(r, 200));
   }
-  browser = await chromium.launch({
-    executablePath: resolveChromium(),
-    args: [
-      '--no-sandbox',
-      '--disable-quic',
-      '--no-first-run',
-      '--disable-background-networking',
-      '--disable-component-update',
-      '--disable-sync',
-      '--use-angle=swiftshader',
-      '--enable-unsafe-swiftshader',
-    ],
-  });
+  browser = await chromium.launch(LAUNCH);
   const page = await browser.newPage({
     viewport: { width: 1400, height: 860 },
     deviceScaleFactor: 1,
@@ -124,6 +96,5 @@ try {
 } finally {
   await browser?.close();
   server.kill();
-  rmSync(dist, { recursive: true, force: true });
 }
 console.log(`wrote ${shots.length} screenshots:\n${shots.join('\n')}`);

@@ -447,6 +447,28 @@ function buildFacts(cache: TreeCache, f: Facts): void {
 const SPEED_RAYS = 20_000;
 const SPEED_ROUNDS = 7;
 
+/**
+ * Times `trace` on both trees, SPEED_ROUNDS rounds side by side after one warm-up trace of each (JIT, the
+ * traversal's per-tree entries), alternating which tree goes first so drift in the machine's speed favours neither.
+ * Returns each tree's times and the per-round ratios median / SAH.
+ */
+function sideBySide(trace: (bvh: BVH) => number, sah: BVH, med: BVH) {
+  trace(sah);
+  trace(med);
+  const ratios: number[] = [];
+  const sahMs: number[] = [];
+  const medMs: number[] = [];
+  for (let r = 0; r < SPEED_ROUNDS; r++) {
+    const a = r % 2 === 0 ? trace(sah) : 0;
+    const m = trace(med);
+    const s = r % 2 === 0 ? a : trace(sah);
+    sahMs.push(s);
+    medMs.push(m);
+    ratios.push(m / s);
+  }
+  return { sahMs, medMs, ratios };
+}
+
 function speedFacts(cache: TreeCache, f: Facts): void {
   const leaf = 4;
   const sah = cache.get('sah-sweep', 16, leaf).bvh;
@@ -458,21 +480,8 @@ function speedFacts(cache: TreeCache, f: Facts): void {
     for (let i = 0; i < rays.length; i++) closestHit(bvh, cache.mesh, rays[i], hit);
     return performance.now() - t0;
   };
-  trace(sah); // warm both (JIT and the traversal's per-tree entries) before timing
-  trace(med);
-  const ratios: number[] = [];
-  const sahMs: number[] = [];
-  const medMs: number[] = [];
+  const { sahMs, medMs, ratios } = sideBySide(trace, sah, med);
   const rounds = SPEED_ROUNDS;
-  for (let r = 0; r < rounds; r++) {
-    // Alternate which tree goes first so drift in the machine's speed does not favour one.
-    const a = r % 2 === 0 ? trace(sah) : 0;
-    const m = trace(med);
-    const s = r % 2 === 0 ? a : trace(sah);
-    sahMs.push(s);
-    medMs.push(m);
-    ratios.push(m / s);
-  }
   const count = (bvh: BVH) => {
     const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
     for (let i = 0; i < rays.length; i++) closestHit(bvh, cache.mesh, rays[i], hit, { counters: c });
@@ -524,19 +533,7 @@ function wasmSpeedFacts(cache: TreeCache, f: Facts, wasm: WasmCore): void {
     for (let p = 0; p < passes; p++) wasm.traceClosest(bvh, cache.mesh, flat, outT, outPrim);
     return performance.now() - t0;
   };
-  trace(sah);
-  trace(med);
-  const ratios: number[] = [];
-  const sahMs: number[] = [];
-  const medMs: number[] = [];
-  for (let r = 0; r < SPEED_ROUNDS; r++) {
-    const a = r % 2 === 0 ? trace(sah) : 0;
-    const m = trace(med);
-    const s = r % 2 === 0 ? a : trace(sah);
-    sahMs.push(s);
-    medMs.push(m);
-    ratios.push(m / s);
-  }
+  const { sahMs, medMs, ratios } = sideBySide(trace, sah, med);
   f.wasmSahMrays = (passes * rays.length) / median(sahMs) / 1e3;
   f.wasmMedianMrays = (passes * rays.length) / median(medMs) / 1e3;
   f.wasmSpeedRatio = median(ratios);
