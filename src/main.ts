@@ -37,8 +37,10 @@ function boot(): void {
   const header = document.createElement('header');
   header.innerHTML =
     '<h1>BVH Lab</h1><p>How one ray skips most of a mesh: a bounding volume hierarchy, built and measured live.</p>';
-  const viewEl = document.createElement('main');
+  // The 3D view is a named region of the page's <main> (the stage: view, narration, player; src/ui/app.ts).
+  const viewEl = document.createElement('section');
   viewEl.className = 'view';
+  viewEl.setAttribute('aria-label', '3D view');
   viewEl.setAttribute('data-testid', 'view');
 
   const panel = new Panel({

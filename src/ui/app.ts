@@ -17,7 +17,10 @@ import type { Vec3 } from '../view/ray-layer';
 import type { SceneView, ViewLabel } from '../view/scene-view';
 import { topologyOf } from '../view/tree-topology';
 import type { BoxSet, TreeStats, WireRay } from '../worker/protocol';
+import { Announcer, HAND_GAP_MS, PLAYING_GAP_MS } from './announcer';
 import { el, isEditing } from './dom';
+import { KeysDialog } from './keys-dialog';
+import { legendEntries, ViewLegend } from './legend';
 import type { HeatmapMetric } from './heatmap-panel';
 import type { HeatmapRequest } from '../core/heatmap';
 import type { DrawFrame, ModeController, ShownTree } from './modes/registry';
@@ -54,6 +57,9 @@ export interface VisualizerSnapshot {
   heatmap: { width: number; height: number; max: number; metric: HeatmapMetric; request: HeatmapRequest } | null;
 }
 
+/** The one-column layout's media query (style.css, "Layouts"). */
+const ONE_COLUMN = '(max-width: 899px) and (min-height: 561px)';
+
 const sameVec = (a: readonly number[], b: readonly number[]) => a.every((x, i) => x === b[i]);
 /** Camera coordinates kept in the state (and links) to 6 significant digits. */
 const round6 = (v: number) => Number(v.toPrecision(6));
@@ -63,12 +69,22 @@ export class Visualizer {
   readonly tree: TreeView;
   /** Messages about the link (bad parameters) and the state (a clamped step), above the view. */
   readonly notices: HTMLElement;
+  private readonly noticeList: HTMLElement;
   private readonly view: SceneView;
   private readonly panel: Panel;
   private readonly store: StateStore;
   private readonly narration: HTMLElement;
   /** Why a mode is not offered on this scene (the modes it hides say so here). */
   private readonly modesNote: HTMLElement;
+  /** What a screen reader hears (announcer.ts): steps by hand, pauses, and at most one sentence a second in play. */
+  readonly announcer = new Announcer(
+    el('div', { class: 'sr-only', role: 'status', 'aria-live': 'polite', 'data-testid': 'announcer' }),
+  );
+  /** The view's state in words (describe()), for the canvas's description and the D key. */
+  private readonly viewText: HTMLElement;
+  readonly keys = new KeysDialog();
+  /** The key to the 3D view, made from what it draws each frame (legend.ts). */
+  readonly legend = new ViewLegend();
   private readonly selectionInfo: HTMLElement;
   private readonly modes = new Map<
     string,
@@ -87,11 +103,24 @@ export class Visualizer {
     this.store = parts.store;
     const store = parts.store;
 
-    this.narration = el('p', { class: 'narration', role: 'status', 'data-testid': 'narration' });
-    this.notices = el('ul', { class: 'notices', role: 'alert', 'data-testid': 'notices' });
+    // Not a live region: it changes on every step; the announcer says what matters.
+    this.narration = el('p', { class: 'narration', id: 'view-narration', 'data-testid': 'narration' });
+    this.viewText = el('div', { class: 'sr-only', id: 'view-text', 'data-testid': 'view-text' });
+    this.notices = el('div', { class: 'notices', role: 'alert', 'data-testid': 'notices' });
+    this.noticeList = el('ul');
+    this.notices.append(this.noticeList);
     this.notices.hidden = true;
     this.player = new Player({
-      onSeek: (k) => store.set({ step: k }),
+      onSeek: (k, cause) => {
+        store.set({ step: k });
+        // store.set drew the step (update()): its narration is the sentence to announce.
+        if (cause === 'hand') this.announcer.soon(this.narration.textContent ?? '', HAND_GAP_MS);
+        else if (cause === 'play') this.announcer.soon(this.narration.textContent ?? '', PLAYING_GAP_MS);
+      },
+      onPlayingChange: (playing) => {
+        if (playing) this.announcer.soon('Playing.', PLAYING_GAP_MS);
+        else this.announcer.say(`Paused. ${this.narration.textContent ?? ''}`);
+      },
       describe: (k) => this.active()?.describeStep?.(k) ?? 'start',
     });
     this.tree = new TreeView({
@@ -104,13 +133,34 @@ export class Visualizer {
     this.selectionInfo = el('span', { class: 'selection-info', 'data-testid': 'selection-info' });
     this.tree.root.querySelector('.tree-head')?.append(this.selectionInfo);
 
-    const stage = el('div', { class: 'stage' });
-    stage.append(this.notices, parts.viewEl, this.narration, this.player.root, this.tree.root);
+    // Landmarks: the stage is the page's <main> (notices, the 3D view region, the narration, the player region,
+    // the tree view region); the panel is the complementary landmark beside it.
+    const stage = el('main', { class: 'stage' });
+    stage.append(
+      this.notices,
+      parts.viewEl,
+      this.narration,
+      this.player.root,
+      this.tree.root,
+      this.announcer.root,
+      this.viewText,
+      this.keys.root,
+    );
+    parts.view.renderer.domElement.setAttribute('aria-describedby', 'view-text');
+    parts.viewEl.append(this.viewTools());
     parts.root.replaceChildren(parts.header, stage, parts.panel.root);
+    // In one column the panel (the mode's controls) comes right after the player and the tree view goes last.
+    const oneColumn = matchMedia(ONE_COLUMN);
+    const placeTree = () => {
+      if (oneColumn.matches) parts.root.append(this.tree.root);
+      else stage.append(this.tree.root);
+    };
+    placeTree();
+    oneColumn.addEventListener('change', placeTree);
 
     // The mode switch: one radio per registered mode (native keyboard behaviour), each with its panel section.
     const modes = el('fieldset', { class: 'modes' });
-    modes.append(el('legend', {}, 'Show'));
+    modes.append(el('legend', {}, 'Mode'));
     parts.panel.modeSlot.append(modes);
     this.modesNote = el('p', { class: 'modes-note', 'data-testid': 'modes-unavailable' });
     this.modesNote.hidden = true;
@@ -141,6 +191,8 @@ export class Visualizer {
       this.modes.set(m, { controller, input, needs: reg.needs ?? null });
     }
     modes.append(this.modesNote);
+    parts.panel.modeSlot.after(this.legend.root);
+    this.legend.root.append(el('h2', {}, 'Key to the tree view'), this.tree.key);
 
     this.view.setIntents({
       onHoverBox: (box) => {
@@ -161,12 +213,51 @@ export class Visualizer {
     });
 
     window.addEventListener('keydown', (e) => {
-      if (e.defaultPrevented || isEditing(e.target, e.key)) return;
-      if (this.player.handleKey(e)) e.preventDefault();
+      if (e.defaultPrevented || isEditing(e.target, e.key) || this.keys.open) return;
+      if (e.key === '?' && !e.ctrlKey && !e.metaKey && !e.altKey) {
+        this.keys.show();
+        e.preventDefault();
+      } else if ((e.key === 'd' || e.key === 'D') && !e.ctrlKey && !e.metaKey && !e.altKey) {
+        this.announcer.say(this.describe());
+        e.preventDefault();
+      } else if (this.player.handleKey(e)) e.preventDefault();
     });
     store.subscribe((s, prev) => this.stateChanged(s, prev));
     this.activate(store.get().mode);
     this.update();
+  }
+
+  /** The view's corner buttons: the list of keys, and the view described in words. */
+  private viewTools(): HTMLElement {
+    const tools = el('div', { class: 'view-tools' });
+    const keys = el('button', { type: 'button', 'data-testid': 'keys-open', 'aria-keyshortcuts': '?' }, 'Keys ?');
+    keys.title = 'Every key the page answers to (?)';
+    keys.addEventListener('click', () => this.keys.show());
+    const describe = el(
+      'button',
+      { type: 'button', 'data-testid': 'describe-view', 'aria-keyshortcuts': 'D' },
+      'Describe',
+    );
+    describe.title = 'Say what the view shows now, in words (D)';
+    describe.addEventListener('click', () => this.announcer.say(this.describe()));
+    tools.append(keys, describe);
+    return tools;
+  }
+
+  /** The view's state in words: the mode, the step, what is being tested, the stack and the counts. */
+  describe(): string {
+    const c = this.active();
+    const label = registeredModes().find((r) => r.id === this.activeId)?.label ?? this.activeId;
+    const tl = c?.timeline?.() ?? null;
+    const parts = [`Mode: ${label}.`];
+    if (tl && tl.length > 0) parts.push(`Step ${tl.cursor + 1} of ${tl.length}.`);
+    const narration = this.narration.textContent ?? '';
+    if (narration) parts.push(narration);
+    const extra = c?.describe?.();
+    if (extra) parts.push(extra);
+    const selection = this.selectionText();
+    if (selection) parts.push(`${selection}.`);
+    return parts.join(' ');
   }
 
   // ---- the state ----
@@ -220,6 +311,10 @@ export class Visualizer {
     }
     const c = this.active();
     this.player.root.hidden = !c?.timeline;
+    // What the last mode said (a recorded build, say) is stale in this one; the tree view shows its root again.
+    this.panel.setModeStatus('');
+    this.tree.showRoot();
+    this.announcer.cancel();
     this.attachTimeline(false);
     c?.enter?.();
   }
@@ -270,7 +365,7 @@ export class Visualizer {
 
   /** Shows messages about the link or the state (each on its own line); an empty list hides them. */
   showNotices(messages: readonly string[]): void {
-    this.notices.replaceChildren();
+    this.noticeList.replaceChildren();
     for (const m of messages) this.addNotice(m);
     this.notices.hidden = messages.length === 0;
   }
@@ -281,9 +376,9 @@ export class Visualizer {
     li.append(close);
     close.addEventListener('click', () => {
       li.remove();
-      this.notices.hidden = this.notices.childElementCount === 0;
+      this.notices.hidden = this.noticeList.childElementCount === 0;
     });
-    this.notices.append(li);
+    this.noticeList.append(li);
     this.notices.hidden = false;
   }
 
@@ -396,7 +491,11 @@ export class Visualizer {
       frame.overlay.push(o);
       labels.push({ position: this.labelPoint(h.node), text: h.label, kind: 'highlight' });
     }
-    for (const node of [this.store.get().selected, this.hoveredNode]) {
+    // Hover and selection, the same in every mode.
+    const selected = this.store.get().selected;
+    const modeOverlays = frame.overlay.slice();
+    // Hovering the selected node draws it (and labels it) once.
+    for (const node of this.hoveredNode === selected ? [selected] : [selected, this.hoveredNode]) {
       const o = this.boxOverlay(node, SELECT_COLOR, 1, false);
       if (o) {
         frame.overlay.push(o);
@@ -405,11 +504,22 @@ export class Visualizer {
     }
     this.applyBoxFilter();
     this.view.setOverlay(frame.overlay);
+    this.legend.show(
+      legendEntries({
+        mode: this.activeId,
+        boxes: this.view.boxesDrawn(),
+        overlays: modeOverlays,
+        ray: this.view.ray.drawn(),
+        selection: frame.overlay.length > modeOverlays.length,
+        heatmap: this.view.heatmapShown,
+      }),
+    );
     this.view.setLabels(labels);
     this.tree.setMarks(this.marks, current);
     this.tree.setHighlighted(this.store.get().highlight.filter((h) => h.node < tree.topo.nodeCount));
     this.narration.textContent = frame.narration;
     this.selectionInfo.textContent = this.selectionText();
+    this.viewText.textContent = this.describe();
   }
 
   private selectionText(): string {

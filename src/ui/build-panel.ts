@@ -6,7 +6,7 @@
 import type { BuildStepState, BuildTimeline } from '../app/build-timeline';
 import type { Strategy } from '../core/types';
 import { el } from './dom';
-import { formatT } from './narrate';
+import { formatT, SAH_COST_MEANING, STRATEGY_NAMES } from './narrate';
 
 export interface BuildPanelCallbacks {
   onRecord(strategy: Strategy): void;
@@ -28,12 +28,7 @@ function costLabel(v: number): string {
   return Math.abs(v) >= 1000 ? `${(v / 1000).toPrecision(3)}k` : v.toPrecision(3);
 }
 
-const STRATEGIES: [Strategy, string][] = [
-  ['sah-binned', 'SAH, binned'],
-  ['sah-sweep', 'SAH, full sweep'],
-  ['median', 'Median split'],
-  ['lbvh', 'LBVH (Morton codes)'],
-];
+const STRATEGIES = Object.entries(STRATEGY_NAMES) as [Strategy, string][];
 
 function svg<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Record<string, string | number>) {
   const e = document.createElementNS(SVG, tag);
@@ -46,6 +41,9 @@ export class BuildPanel {
   readonly strategy: HTMLSelectElement;
   readonly recordButton: HTMLButtonElement;
   private readonly chart: SVGSVGElement;
+  /** The chart's words (axis ends, costs, axis names): HTML over the SVG, on an opaque ground, so their contrast
+   * is the page's own (text inside an SVG has no background a checker can determine). */
+  private readonly chartLabels: HTMLElement;
   private readonly caption: HTMLElement;
   private readonly counts: HTMLElement;
 
@@ -66,6 +64,9 @@ export class BuildPanel {
       class: 'split-chart',
       'data-testid': 'build-chart',
     });
+    this.chartLabels = el('div', { class: 'chart-labels', 'aria-hidden': 'true' });
+    const chartWrap = el('div', { class: 'split-chart-wrap' });
+    chartWrap.append(this.chart, this.chartLabels);
     this.caption = el('p', { class: 'chart-caption', 'data-testid': 'build-chart-caption' });
     this.counts = el('p', { class: 'build-counts', 'data-testid': 'build-counts' });
     const row = el('div', { class: 'button-row' });
@@ -74,7 +75,7 @@ export class BuildPanel {
       row,
       this.recordButton,
       el('h2', {}, 'Split of the current node'),
-      this.chart,
+      chartWrap,
       this.caption,
       this.counts,
     );
@@ -83,6 +84,7 @@ export class BuildPanel {
 
   clear(): void {
     this.chart.replaceChildren();
+    this.chartLabels.replaceChildren();
     this.chart.setAttribute('aria-label', 'No split yet');
     this.caption.textContent = 'Press “Watch the build” to record how the tree is built, node by node.';
     this.counts.textContent = '';
@@ -91,6 +93,7 @@ export class BuildPanel {
   show(s: BuildStepState, tl: BuildTimeline): void {
     this.counts.textContent = `${s.nodesCreated.toLocaleString('en-US')} nodes, ${s.leaves.toLocaleString('en-US')} leaves so far`;
     this.chart.replaceChildren();
+    this.chartLabels.replaceChildren();
     const nodes = tl.nodesUpTo(s.step);
     const split = tl.lastSplitOf(s);
     const cands = tl.candidatesOf(s);
@@ -117,10 +120,13 @@ export class BuildPanel {
       svg('line', { x1: PAD.l, y1: H - PAD.b, x2: W - PAD.r, y2: H - PAD.b, class: 'axis' }),
       svg('line', { x1: PAD.l, y1: PAD.t, x2: PAD.l, y2: H - PAD.b, class: 'axis' }),
     );
-    const text = (x: number, y: number, t: string, anchor = 'middle') => {
-      const e = svg('text', { x, y, 'text-anchor': anchor, class: 'chart-text' });
-      e.textContent = t;
-      this.chart.append(e);
+    // (x, y) is the text's anchor point and baseline in chart units, as an SVG <text> would take them.
+    const text = (x: number, y: number, t: string, anchor = 'middle', color = '') => {
+      const e = el('span', { class: `chart-text anchor-${anchor}` }, t);
+      e.style.left = `${((100 * x) / W).toFixed(2)}%`;
+      e.style.top = `${((100 * y) / H).toFixed(2)}%`;
+      if (color) e.style.color = color;
+      this.chartLabels.append(e);
     };
     text(PAD.l, H - 6, 'min', 'start');
     text(W - PAD.r, H - 6, 'max', 'end');
@@ -155,8 +161,7 @@ export class BuildPanel {
             'stroke-dasharray': st.dash,
           }),
         );
-        text(W - PAD.r - 2, PAD.t + 10 + 11 * c.axis, AXES[c.axis], 'end');
-        this.chart.lastElementChild!.setAttribute('fill', st.color);
+        text(W - PAD.r - 2, PAD.t + 10 + 11 * c.axis, AXES[c.axis], 'end', st.color);
       }
       if (splitHere && Number.isFinite(splitHere.cost)) {
         const x = xOf(splitHere.axis, splitHere.position);
@@ -170,9 +175,10 @@ export class BuildPanel {
         );
       }
       const best = splitHere
-        ? `chosen: ${AXES[splitHere.axis]} = ${formatT(splitHere.position)}, cost ${splitHere.cost.toFixed(2)} (leaf: ${splitHere.leafCost.toFixed(2)})`
-        : 'choosing…';
-      this.caption.textContent = `SAH cost of ${cands.reduce((n, c) => n + c.positions.length, 0)} candidate planes at node ${node}; ${best}.`;
+        ? `chosen: ${AXES[splitHere.axis]} = ${formatT(splitHere.position)}, cost ${splitHere.cost.toFixed(2)} (as a leaf: ${splitHere.leafCost.toFixed(2)}).`
+        : 'choosing the cheapest…';
+      const axes = cands.map((c) => AXES[c.axis]).join(', ');
+      this.caption.textContent = `${cands.reduce((n, c) => n + c.positions.length, 0)} candidate planes along ${axes} at node ${node}; ${best} ${SAH_COST_MEANING}.`;
     } else if (splitHere && !Number.isFinite(splitHere.position)) {
       // An LBVH split is chosen by a bit of the Morton codes, not at a plane position: nothing to mark on the axis.
       this.caption.textContent = `Node ${node} is split along ${AXES[splitHere.axis]} where its sorted Morton codes first differ (${splitHere.split}).`;

@@ -36,6 +36,8 @@ export function isEditing(target: EventTarget | null, key: string): boolean {
     if (type === 'checkbox') return key === ' ';
     return true;
   }
-  if ((tag === 'BUTTON' || tag === 'SUMMARY') && (key === ' ' || key === 'Enter')) return true;
+  // Enter presses a button; Space plays and pauses wherever the focus is, as the Play button's label says (a
+  // button the player does not take Space from, with nothing to play, still gets its Space).
+  if ((tag === 'BUTTON' || tag === 'SUMMARY' || tag === 'A') && key === 'Enter') return true;
   return false;
 }

@@ -23,6 +23,8 @@ export interface GalleryCallbacks {
 }
 
 const FILE_OPTION = '__file__';
+/** Keys that move a closed picker's choice without opening it (and letters, which jump to a scene). */
+const MOVE_KEYS = new Set(['ArrowUp', 'ArrowDown', 'ArrowLeft', 'ArrowRight', 'Home', 'End', 'PageUp', 'PageDown']);
 const fmt = new Intl.NumberFormat('en-US');
 
 export class Gallery {
@@ -32,6 +34,11 @@ export class Gallery {
   private readonly trianglesRow: HTMLElement;
   private readonly triangles: HTMLInputElement;
   private currentShape: string | null = null;
+  /** The picker's value for the scene on screen (what Escape or leaving the picker goes back to). */
+  private shownValue = '';
+  /** Set while a key that moves the choice is being handled: the change it makes only previews. */
+  private moving = false;
+  private readonly pendingHint: HTMLElement;
 
   constructor(scenes: readonly SceneDescription[], callbacks: GalleryCallbacks) {
     this.root = document.createElement('section');
@@ -61,9 +68,46 @@ export class Gallery {
     this.extraGroup.label = 'Other';
     this.extraGroup.hidden = true;
     this.select.append(this.extraGroup);
-    this.select.addEventListener('change', () => {
-      if (this.select.value !== FILE_OPTION) callbacks.onSelect(this.select.value);
+    // A scene changes only on an explicit choice: a click in the list, or Enter. Arrow keys (and letters) on the
+    // closed picker only move the choice, so arrowing past the 871k dragon does not load it.
+    this.pendingHint = document.createElement('p');
+    this.pendingHint.className = 'hint';
+    this.pendingHint.setAttribute('role', 'status');
+    this.pendingHint.setAttribute('data-testid', 'scene-pending');
+    const commit = () => {
+      this.pendingHint.textContent = '';
+      if (this.select.value !== FILE_OPTION && this.select.value !== this.shownValue) {
+        callbacks.onSelect(this.select.value);
+      }
+    };
+    const revert = () => {
+      this.select.value = this.shownValue;
+      this.pendingHint.textContent = '';
+    };
+    this.select.addEventListener('keydown', (e) => {
+      if (e.key === 'Enter') {
+        if (this.select.value !== this.shownValue) {
+          e.preventDefault();
+          commit();
+        }
+      } else if (e.key === 'Escape') {
+        if (this.select.value !== this.shownValue) e.preventDefault();
+        revert();
+      } else if (MOVE_KEYS.has(e.key) || (e.key.length === 1 && !e.ctrlKey && !e.metaKey && !e.altKey)) {
+        this.moving = true;
+        setTimeout(() => (this.moving = false), 0);
+      }
     });
+    this.select.addEventListener('change', () => {
+      if (!this.moving) {
+        commit();
+        return;
+      }
+      const title = this.select.selectedOptions[0]?.textContent ?? '';
+      this.pendingHint.textContent =
+        this.select.value === this.shownValue ? '' : `Press Enter to load “${title}” (Escape keeps this scene).`;
+    });
+    this.select.addEventListener('blur', revert);
     label.append(caption, this.select);
 
     this.trianglesRow = document.createElement('label');
@@ -87,7 +131,7 @@ export class Gallery {
     this.trianglesRow.append(tCaption, this.triangles);
     this.trianglesRow.hidden = true;
 
-    this.root.append(label, this.trianglesRow);
+    this.root.append(label, this.pendingHint, this.trianglesRow);
   }
 
   private option(s: SceneDescription): HTMLOptionElement {
@@ -107,6 +151,8 @@ export class Gallery {
       this.extraGroup.hidden = false;
     }
     this.select.value = scene ? scene.id : '';
+    this.shownValue = this.select.value;
+    this.pendingHint.textContent = '';
     const t = scene ? parseTessellatedId(scene.id) : null;
     this.currentShape = t ? t.shape : null;
     this.trianglesRow.hidden = !t;
@@ -122,6 +168,7 @@ export class Gallery {
     this.extraGroup.append(o);
     this.extraGroup.hidden = false;
     this.select.value = FILE_OPTION;
+    this.shownValue = FILE_OPTION;
     this.currentShape = null;
     this.trianglesRow.hidden = true;
   }

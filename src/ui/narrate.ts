@@ -3,6 +3,19 @@
  * line under the view and the scrubber's aria-valuetext. Pure functions of the event (no DOM).
  */
 import type { BuildEvent, TraversalEvent } from '../app/events';
+import type { Strategy } from '../core/types';
+
+/** The strategies' names for people (the build picker, the narration, the status line). */
+export const STRATEGY_NAMES: Readonly<Record<Strategy, string>> = {
+  'sah-binned': 'SAH, binned',
+  'sah-sweep': 'SAH, full sweep',
+  median: 'Median split',
+  lbvh: 'LBVH (Morton codes)',
+};
+
+/** What the SAH cost numbers mean, in one sentence (the build chart, the narration). */
+export const SAH_COST_MEANING =
+  'SAH cost: the expected box and triangle tests for a ray that enters the node, each side’s triangles weighted by its share of the node’s surface area';
 
 const fmt = new Intl.NumberFormat('en-US');
 const AXES = ['x', 'y', 'z'];
@@ -42,7 +55,9 @@ export function describeTraversalEvent(e: TraversalEvent): string {
     case 'leaf-entered':
       return `Visit leaf ${e.node}: test its ${e.count} triangle${e.count === 1 ? '' : 's'} one by one.`;
     case 'triangle-tested':
-      return e.hit ? `Test triangle ${e.prim}: hit at t = ${formatT(e.t)}.` : `Test triangle ${e.prim}: miss.`;
+      return e.hit
+        ? `Test triangle ${e.prim}: hit at t = ${formatT(e.t)} along the ray.`
+        : `Test triangle ${e.prim}: miss.`;
     case 'closest-hit-improved':
       return `New closest hit: triangle ${e.prim} at t = ${formatT(e.t)}; boxes beyond it can now be skipped.`;
     case 'done':
@@ -57,14 +72,14 @@ export function describeBuildEvent(e: BuildEvent): string {
     case 'node-created':
       return `Create node ${e.node} at depth ${e.depth} around ${fmt.format(e.count)} triangle${e.count === 1 ? '' : 's'}.`;
     case 'split-candidates':
-      return `Evaluate ${e.positions.length} candidate splits along ${AXES[e.axis] ?? '?'} with the surface area heuristic.`;
+      return `Evaluate ${e.positions.length} candidate planes along ${AXES[e.axis] ?? '?'} with the surface area heuristic (SAH): for each, the expected tests of a ray entering the node.`;
     case 'split-chosen':
       return e.split === 'median' || e.split === 'fallback-median'
         ? `Split node ${e.node} at the ${e.split === 'fallback-median' ? 'fallback ' : ''}median along ${AXES[e.axis]} (${formatT(e.position)}).`
-        : `Split node ${e.node} along ${AXES[e.axis]} at ${formatT(e.position)}: cost ${e.cost.toFixed(2)} against ${e.leafCost.toFixed(2)} as a leaf.`;
+        : `Split node ${e.node} along ${AXES[e.axis]} at ${formatT(e.position)}: SAH cost ${e.cost.toFixed(2)} expected tests per ray, against ${e.leafCost.toFixed(2)} as a leaf.`;
     case 'leaf-made':
       return `Node ${e.node} becomes a leaf with ${e.count} triangle${e.count === 1 ? '' : 's'}.`;
     case 'build-done':
-      return `Build done: ${fmt.format(e.nodes)} nodes, ${fmt.format(e.leaves)} leaves, depth ${e.maxDepth}, SAH cost ${e.sahCost.toFixed(2)}.`;
+      return `Build done: ${fmt.format(e.nodes)} nodes, ${fmt.format(e.leaves)} leaves, depth ${e.maxDepth}, SAH cost ${e.sahCost.toFixed(2)} (expected tests per ray that hits the root).`;
   }
 }

@@ -35,6 +35,10 @@ export class Panel {
   private readonly depthMinOut: HTMLOutputElement;
   private readonly depthMaxOut: HTMLOutputElement;
   private readonly status: HTMLElement;
+  /** The mode's own status (a recorded build), cleared when the mode changes. */
+  private readonly modeStatus: HTMLElement;
+  /** The status as a screen reader hears it: without the progress percentages, so a load is not read out 100 times. */
+  private readonly statusLive: HTMLElement;
   private readonly progress: HTMLProgressElement;
   private readonly error: HTMLElement;
   /** Where the app mounts the current mode's controls (after the status and error lines). */
@@ -47,7 +51,9 @@ export class Panel {
     this.root = el('aside', { 'aria-label': 'Controls and statistics' });
     this.title = el('h2', { 'data-testid': 'scene-title' });
     this.purpose = el('p', { 'data-testid': 'scene-purpose' });
-    this.status = el('div', { class: 'status', role: 'status', 'data-testid': 'status' });
+    this.status = el('div', { class: 'status', 'data-testid': 'status' });
+    this.modeStatus = el('div', { class: 'status', 'data-testid': 'mode-status' });
+    this.statusLive = el('div', { class: 'sr-only', role: 'status' });
     this.progress = el('progress', {
       max: '1',
       'data-testid': 'progress',
@@ -130,6 +136,8 @@ export class Panel {
       this.title,
       this.purpose,
       this.status,
+      this.modeStatus,
+      this.statusLive,
       this.progress,
       this.error,
       this.modeSlot,
@@ -138,7 +146,7 @@ export class Panel {
       hi.wrap,
       leaves.wrap,
       touched.wrap,
-      el('h2', {}, 'Tree'),
+      el('h2', {}, 'Tree statistics'),
       engineRow,
       stats,
     );
@@ -155,8 +163,16 @@ export class Panel {
 
   setStatus(text: string, fraction?: number): void {
     this.status.textContent = text;
+    const spoken = text.replace(/\s*\d+%$/, '');
+    if (this.statusLive.textContent !== spoken) this.statusLive.textContent = spoken;
     this.progress.hidden = fraction === undefined;
     if (fraction !== undefined) this.progress.value = fraction;
+  }
+
+  /** A mode's status line under the scene's (empty: none). The page clears it when the mode changes. */
+  setModeStatus(text: string): void {
+    this.modeStatus.textContent = text;
+    this.modeStatus.hidden = text === '';
   }
 
   setError(message: string): void {

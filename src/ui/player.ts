@@ -12,9 +12,14 @@ export interface PlayerTimeline {
   seek(k: number): unknown;
 }
 
+/** Why the cursor moved: a step taken by hand (a button, a key, the scrubber), playback, or the page itself. */
+export type SeekCause = 'hand' | 'play' | 'page';
+
 export interface PlayerOptions {
   /** The cursor moved (by the player, the scrubber or a key). */
-  onSeek(cursor: number): void;
+  onSeek(cursor: number, cause: SeekCause): void;
+  /** Playback started or stopped (by hand, or at the end of the timeline). */
+  onPlayingChange?(playing: boolean): void;
   /** A short description of step k for the scrubber's aria-valuetext. */
   describe?(cursor: number): string;
 }
@@ -23,12 +28,31 @@ const fmt = new Intl.NumberFormat('en-US');
 
 export const SPEEDS: readonly number[] = [1, 2, 4, 8, 16, 32, 64, 256, 1024];
 
-function button(label: string, text: string, testid: string): HTMLButtonElement {
+const SVG = 'http://www.w3.org/2000/svg';
+/** The step buttons' glyphs, drawn (not typed) so the button's name is its label alone (24 x 24 view box). */
+const ICONS: Record<string, string> = {
+  first: 'M6 5h2.5v14H6zM19 5v14L9 12z',
+  back: 'M17 5v14L6 12z',
+  forward: 'M7 5v14l11-7z',
+  last: 'M15.5 5H18v14h-2.5zM5 5v14l10-7z',
+};
+
+/** An icon button: its accessible name is `label`; `keys` (aria-keyshortcuts) and the tooltip name its key. */
+function iconButton(label: string, icon: string, key: string, keyName: string, testid: string): HTMLButtonElement {
   const b = document.createElement('button');
   b.type = 'button';
-  b.textContent = text;
+  b.className = 'icon';
+  const svg = document.createElementNS(SVG, 'svg');
+  svg.setAttribute('viewBox', '0 0 24 24');
+  svg.setAttribute('aria-hidden', 'true');
+  svg.setAttribute('focusable', 'false');
+  const path = document.createElementNS(SVG, 'path');
+  path.setAttribute('d', ICONS[icon]);
+  svg.append(path);
+  b.append(svg);
   b.setAttribute('aria-label', label);
-  b.title = label;
+  b.setAttribute('aria-keyshortcuts', key);
+  b.title = `${label} (${keyName})`;
   b.dataset.testid = testid;
   return b;
 }
@@ -40,11 +64,11 @@ export function prefersReducedMotion(): boolean {
 export class Player {
   readonly root: HTMLElement;
   private timeline: PlayerTimeline | null = null;
-  private readonly firstBtn = button('First step (Home)', '|◀', 'player-first');
-  private readonly backBtn = button('Step back (Left arrow)', '◀', 'player-back');
-  private readonly playBtn = button('Play (Space)', 'Play', 'player-play');
-  private readonly fwdBtn = button('Step forward (Right arrow)', '▶', 'player-forward');
-  private readonly lastBtn = button('Last step (End)', '▶|', 'player-last');
+  private readonly firstBtn = iconButton('First step', 'first', 'Home', 'Home', 'player-first');
+  private readonly backBtn = iconButton('Step back', 'back', 'ArrowLeft', 'Left arrow', 'player-back');
+  private readonly playBtn = document.createElement('button');
+  private readonly fwdBtn = iconButton('Step forward', 'forward', 'ArrowRight', 'Right arrow', 'player-forward');
+  private readonly lastBtn = iconButton('Last step', 'last', 'End', 'End', 'player-last');
   private readonly scrubber: HTMLInputElement;
   private readonly speed: HTMLSelectElement;
   private readonly readout: HTMLElement;
@@ -54,10 +78,14 @@ export class Player {
   private carry = 0;
 
   constructor(private readonly options: PlayerOptions) {
-    this.root = document.createElement('div');
+    // A named region (landmark) of its own, so a screen reader user can jump to it.
+    this.root = document.createElement('section');
     this.root.className = 'player';
-    this.root.setAttribute('role', 'group');
     this.root.setAttribute('aria-label', 'Step player');
+    this.playBtn.type = 'button';
+    this.playBtn.className = 'play';
+    this.playBtn.dataset.testid = 'player-play';
+    this.playBtn.setAttribute('aria-keyshortcuts', 'Space');
     this.scrubber = document.createElement('input');
     this.scrubber.type = 'range';
     this.scrubber.min = '-1';
@@ -82,16 +110,15 @@ export class Player {
     const speedLabel = document.createElement('label');
     speedLabel.className = 'player-speed';
     speedLabel.append('Speed ', this.speed);
-    this.root.append(
-      this.firstBtn,
-      this.backBtn,
-      this.playBtn,
-      this.fwdBtn,
-      this.lastBtn,
-      this.scrubber,
-      this.readout,
-      speedLabel,
-    );
+    this.speed.setAttribute('aria-label', 'Speed, steps per second');
+    // Three groups that wrap as whole rows on a narrow screen: the buttons, the scrubber, the readout and speed.
+    const buttons = document.createElement('div');
+    buttons.className = 'player-buttons';
+    buttons.append(this.firstBtn, this.backBtn, this.playBtn, this.fwdBtn, this.lastBtn);
+    const tail = document.createElement('div');
+    tail.className = 'player-tail';
+    tail.append(this.readout, speedLabel);
+    this.root.append(buttons, this.scrubber, tail);
 
     this.firstBtn.addEventListener('click', () => this.first());
     this.backBtn.addEventListener('click', () => this.stepBy(-1));
@@ -100,7 +127,7 @@ export class Player {
     this.lastBtn.addEventListener('click', () => this.last());
     this.scrubber.addEventListener('input', () => {
       this.pause();
-      this.seek(Number(this.scrubber.value));
+      this.seek(Number(this.scrubber.value), 'hand');
     });
     this.sync();
   }
@@ -124,7 +151,7 @@ export class Player {
     this.timeline = timeline;
     if (timeline) timeline.seek(opts.at ?? -1);
     this.sync();
-    if (timeline) this.options.onSeek(timeline.cursor);
+    if (timeline) this.options.onSeek(timeline.cursor, 'page');
     if (timeline && opts.autoplay && !prefersReducedMotion()) this.play();
   }
 
@@ -133,25 +160,25 @@ export class Player {
     this.sync();
   }
 
-  private seek(k: number): void {
+  private seek(k: number, cause: SeekCause): void {
     const tl = this.timeline;
     if (!tl) return;
     tl.seek(Math.max(-1, Math.min(tl.length - 1, Math.round(k))));
     this.sync();
-    this.options.onSeek(tl.cursor);
+    this.options.onSeek(tl.cursor, cause);
   }
 
   first(): void {
     this.pause();
-    this.seek(-1);
+    this.seek(-1, 'hand');
   }
   last(): void {
     this.pause();
-    if (this.timeline) this.seek(this.timeline.length - 1);
+    if (this.timeline) this.seek(this.timeline.length - 1, 'hand');
   }
   stepBy(delta: number): void {
     this.pause();
-    this.seek(this.cursor + delta);
+    this.seek(this.cursor + delta, 'hand');
   }
 
   toggle(): void {
@@ -162,12 +189,13 @@ export class Player {
   play(): void {
     const tl = this.timeline;
     if (!tl || tl.length === 0 || this.playingNow) return;
-    if (tl.cursor >= tl.length - 1) this.seek(-1);
+    if (tl.cursor >= tl.length - 1) this.seek(-1, 'play');
     this.playingNow = true;
     this.lastTime = performance.now();
     this.carry = 0;
     this.raf = requestAnimationFrame((t) => this.tick(t));
     this.sync();
+    this.options.onPlayingChange?.(true);
   }
 
   pause(): void {
@@ -175,6 +203,7 @@ export class Player {
     this.playingNow = false;
     cancelAnimationFrame(this.raf);
     this.sync();
+    this.options.onPlayingChange?.(false);
   }
 
   private tick(time: number): void {
@@ -186,7 +215,7 @@ export class Player {
     const steps = Math.floor(this.carry);
     if (steps > 0) {
       this.carry -= steps;
-      this.seek(tl.cursor + steps);
+      this.seek(tl.cursor + steps, 'play');
     }
     if (tl.cursor >= tl.length - 1) {
       this.pause();
@@ -232,10 +261,9 @@ export class Player {
       this.firstBtn.disabled = this.backBtn.disabled = k < 0;
       this.fwdBtn.disabled = this.lastBtn.disabled = k >= n - 1;
     }
+    // The name is the visible word (Play or Pause): a toggle's name changes or its pressed state does, not both.
     this.playBtn.textContent = this.playingNow ? 'Pause' : 'Play';
-    this.playBtn.setAttribute('aria-label', this.playingNow ? 'Pause (Space)' : 'Play (Space)');
-    this.playBtn.title = this.playBtn.getAttribute('aria-label')!;
-    this.playBtn.setAttribute('aria-pressed', String(this.playingNow));
+    this.playBtn.title = `${this.playBtn.textContent} (Space)`;
     this.readout.textContent = none ? 'No steps yet' : `Step ${fmt.format(k + 1)} / ${fmt.format(n)}`;
     this.scrubber.setAttribute(
       'aria-valuetext',

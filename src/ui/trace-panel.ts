@@ -1,12 +1,11 @@
 /**
  * The traversal readouts beside the view: live counts for the current ray (box tests, triangle tests, what brute
- * force would have tested and the ratio, triangles skipped, the closest hit so far), the traversal stack, and a key
- * to the colours and shapes used in the 3D view.
+ * force would have tested and the ratio, triangles skipped, the closest hit so far, what t means) and the
+ * traversal stack. The key to the 3D view's colours is the page's (src/ui/legend.ts), made from what is drawn.
  */
 import type { RayStepState } from '../app/ray-timeline';
 import type { RayResult } from '../worker/protocol';
 import type { Agreement } from './agreement';
-import { CLOSEST_HIT_COLOR, HIT_COLOR, MISS_COLOR, PRUNED_COLOR, cssHex } from '../view/palette';
 import { el, fmtInt, fmtRatio } from './dom';
 import { formatT } from './narrate';
 
@@ -36,29 +35,23 @@ export class TracePanel {
       this.cells.set(key, dd);
     }
     this.stack = el('ol', { class: 'stack', 'data-testid': 'stack', 'aria-label': 'Traversal stack, top first' });
+    this.stack.tabIndex = 0;
     this.stackEmpty = el('p', { class: 'hint' }, 'empty');
     this.agreement = el('p', { class: 'agreement', 'data-testid': 'ray-agreement' });
-    const key = el('ul', { class: 'key', 'aria-label': 'Key to the 3D view' });
-    const item = (cls: string, color: number, text: string) => {
-      const li = el('li');
-      const sw = el('span', { class: `swatch ${cls}`, 'aria-hidden': 'true' });
-      sw.style.setProperty('--c', cssHex(color));
-      li.append(sw, text);
-      key.append(li);
-    };
-    item('solid', HIT_COLOR, '✓ box hit (solid)');
-    item('dashed', MISS_COLOR, '✗ box missed (dashed)');
-    item('dashed faded', PRUNED_COLOR, 'pruned subtree (faded)');
-    item('diamond', CLOSEST_HIT_COLOR, '◆ closest hit');
+    // t is the ray's parameter: the hit point is origin + t × direction (a unit direction: t scene units away).
+    const tNote = el(
+      'p',
+      { class: 'hint', 'data-testid': 'ray-t-note' },
+      't: how far along the ray, in scene units (the point origin + t × direction; the direction has length 1 unless typed otherwise).',
+    );
     this.root.append(
       el('h2', {}, 'This ray'),
       dl,
+      tNote,
       this.agreement,
       el('h2', {}, 'Stack'),
       this.stack,
       this.stackEmpty,
-      el('h2', {}, 'Key'),
-      key,
     );
     this.clear();
   }

@@ -4,7 +4,7 @@
  * root, nodes too narrow to see are not drawn, and moving the focus below the window re-roots it.
  *
  * Keyboard (the diagram is one tab stop, role="tree" with aria-activedescendant): Up = parent, Down = left child,
- * Left / Right = neighbour on the same level, Home = root, Enter or Space = select, Escape = clear the selection.
+ * Left / Right = neighbour on the same level, Home = root, Enter = select (Space plays, as everywhere), Escape = clear the selection.
  * Marks (visited, pruned, current, on the stack, not built yet) use fills and patterns, never colour alone.
  */
 import type { TreeTopology } from '../view/tree-topology';
@@ -57,6 +57,16 @@ const MARK_TEXT = [
   ', pruned: its boxes were apart',
 ];
 
+/** The tree view's key: what each mark looks like (style.css draws them), shown for the marks on screen. */
+const MARK_KEY: [number, string, string][] = [
+  [MARK_VISITED, 'visited', 'visited by the ray'],
+  [MARK_STACK, 'stack', 'waiting on the stack'],
+  [MARK_PRUNED_MISSED, 'pruned-missed', 'pruned: box missed'],
+  [MARK_PRUNED_BEYOND, 'pruned-beyond', 'pruned: beyond the closest hit'],
+  [MARK_SKIPPED, 'skipped', 'inside a pruned subtree'],
+  [MARK_ABSENT, 'absent', 'not built yet'],
+];
+
 const SVG = 'http://www.w3.org/2000/svg';
 const ROW = 20;
 const MIN_WIDTH = 1.5;
@@ -70,6 +80,9 @@ export class TreeView {
   readonly root: HTMLElement;
   private readonly svg: SVGSVGElement;
   private readonly info: HTMLElement;
+  /** The key to the tree view's fills and marks (the page shows it beside the key to the 3D view). */
+  readonly key: HTMLElement;
+  private keyText = '';
   private topo: TreeTopology | null = null;
   private marks: Uint8Array = new Uint8Array(0);
   private current = -1;
@@ -91,17 +104,21 @@ export class TreeView {
     const head = document.createElement('div');
     head.className = 'tree-head';
     const title = document.createElement('h2');
-    title.textContent = 'Tree';
+    title.textContent = 'Tree view';
     this.info = document.createElement('span');
     this.info.className = 'tree-info';
     this.info.dataset.testid = 'tree-info';
+    this.key = document.createElement('ul');
+    this.key.className = 'tree-key';
+    this.key.setAttribute('aria-label', 'Key to the tree view');
+    this.key.dataset.testid = 'tree-key';
     head.append(title, this.info);
     this.svg = document.createElementNS(SVG, 'svg');
     this.svg.setAttribute('role', 'tree');
     this.svg.setAttribute('tabindex', '0');
     this.svg.setAttribute(
       'aria-label',
-      'BVH tree, root on top. Up: parent, Down: left child, Left and Right: neighbours, Enter: select.',
+      'BVH tree, root on top. Up: parent, Down: left child, Left and Right: neighbours, Enter: select, Escape: clear. Press ? for every key.',
     );
     this.svg.dataset.testid = 'tree-svg';
     this.svg.innerHTML =
@@ -149,6 +166,31 @@ export class TreeView {
     this.current = current;
     if (current >= 0) this.reveal(current);
     this.restyle();
+    this.showKey();
+  }
+
+  /** The key lists the fill by depth, then each mark drawn now (and the current / selected outlines). */
+  private showKey(): void {
+    const present = new Set<number>();
+    for (const node of this.rects.keys()) present.add(this.marks[node] ?? 0);
+    const items: [string, string][] = [['depth', 'fill: depth (1 row per level, root on top)']];
+    for (const [mark, cls, text] of MARK_KEY) if (present.has(mark)) items.push([cls, text]);
+    if (this.current >= 0) items.push(['current', 'white outline: current node']);
+    if (this.selected >= 0) items.push(['selected', 'white: selected']);
+    const text = items.map((i) => i[0]).join(',');
+    if (text === this.keyText) return;
+    this.keyText = text;
+    this.key.replaceChildren(
+      ...items.map(([cls, t]) => {
+        const li = document.createElement('li');
+        const sw = document.createElement('span');
+        sw.className = `tree-swatch m-${cls}`;
+        sw.setAttribute('aria-hidden', 'true');
+        li.append(sw, t);
+        li.dataset.mark = cls;
+        return li;
+      }),
+    );
   }
 
   /** Hover highlight coming from the 3D view. */
@@ -235,7 +277,8 @@ export class TreeView {
       r.setAttribute('data-node', String(node));
       r.setAttribute('id', `tree-node-${node}`);
       r.setAttribute('role', 'treeitem');
-      r.setAttribute('aria-level', String(topo.depth[node] + 1));
+      // No aria-level: trees run 20+ levels deep and screen readers support levels up to 6 only; the depth is
+      // in each item's name ("Node 37, depth 6, ...").
       const leaf = topo.left[node] < 0;
       if (!leaf) r.setAttribute('aria-expanded', String(level < levels - 1));
       r.dataset.depth = String(topo.depth[node] % 7);
@@ -331,8 +374,8 @@ export class TreeView {
       case 'Home':
         next = 0;
         break;
+      // Enter only: Space plays and pauses, as everywhere on the page.
       case 'Enter':
-      case ' ':
         this.select(f);
         break;
       case 'Escape':
@@ -344,6 +387,13 @@ export class TreeView {
     e.preventDefault();
     e.stopPropagation();
     if (next >= 0) this.setFocused(next);
+  }
+
+  /** Shows the tree from its root again (a mode that re-rooted it is gone). */
+  showRoot(): void {
+    if (this.viewRoot === 0) return;
+    this.viewRoot = 0;
+    this.layout();
   }
 
   dispose(): void {

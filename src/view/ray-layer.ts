@@ -36,9 +36,22 @@ function discTexture(ring: boolean): THREE.Texture {
   return t;
 }
 
+/** What the ray layer draws now: counts of its marks (0: not drawn). */
+export interface RayLayerDrawn {
+  ray: boolean;
+  entries: number;
+  exits: number;
+  trianglesHit: number;
+  trianglesMissed: number;
+  hit: boolean;
+  splitPlane: boolean;
+}
+
 export class RayLayer {
   readonly group = new THREE.Group();
   private readonly rayGroup = new THREE.Group();
+  private trianglesHit = 0;
+  private trianglesMissed = 0;
   /** The origin handle: the 3D view drags it. */
   readonly handle: THREE.Mesh;
   private readonly near: THREE.Line;
@@ -228,6 +241,23 @@ export class RayLayer {
     g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
     g.setAttribute('color', new THREE.BufferAttribute(col, 3));
     this.triangles.visible = n > 0;
+    this.trianglesHit = marks.filter((m) => m.hit).length;
+    this.trianglesMissed = n - this.trianglesHit;
+  }
+
+  /** What the layer draws now (the key to the view lists exactly these: src/ui/legend.ts). */
+  drawn(): RayLayerDrawn {
+    const on = this.rayGroup.visible;
+    const count = (p: THREE.Points) => (on && p.visible ? (p.geometry.getAttribute('position')?.count ?? 0) : 0);
+    return {
+      ray: on,
+      entries: count(this.entries),
+      exits: count(this.exits),
+      trianglesHit: on && this.triangles.visible ? this.trianglesHit : 0,
+      trianglesMissed: on && this.triangles.visible ? this.trianglesMissed : 0,
+      hit: on && this.hit.visible,
+      splitPlane: this.plane.visible,
+    };
   }
 
   /** Centre of triangle `prim` (for its label). */

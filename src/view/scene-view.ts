@@ -71,6 +71,8 @@ const CLICK_SLOP_PX = 5;
 /** Meshes with more bytes than this (positions, normals, indices) upload a slice per frame (mesh-upload.ts). */
 const SPLIT_UPLOAD_BYTES = 4 * 1024 * 1024;
 const HANDLE_GRAB_PX = 16;
+/** A finger is less exact than a mouse: the origin dot can be grabbed from further away by touch. */
+const HANDLE_GRAB_TOUCH_PX = 28;
 
 export class SceneView {
   readonly renderer: THREE.WebGLRenderer;
@@ -124,10 +126,13 @@ export class SceneView {
     this.renderer.autoClear = false;
     const canvas = this.renderer.domElement;
     canvas.setAttribute('data-testid', 'view-canvas');
-    canvas.setAttribute('role', 'img');
+    // It takes keys (arrows turn the camera), so it is an interactive widget, not an image; its description
+    // (aria-describedby, set by the page) is the view's state in words.
+    canvas.setAttribute('role', 'application');
+    canvas.setAttribute('aria-roledescription', '3D view');
     canvas.setAttribute(
       'aria-label',
-      'BVH view: the mesh and its bounding boxes. Click to aim the ray, shift-click to select a box, drag to turn the camera. With focus: arrow keys turn, + and - zoom.',
+      'The mesh and its bounding boxes. Keys: arrows turn the camera, + and - zoom, Space plays, D describes the view, ? lists every key. Click or tap to aim the ray, shift-click to select a box, drag to turn.',
     );
     canvas.tabIndex = 0;
     container.appendChild(canvas);
@@ -393,6 +398,21 @@ export class SceneView {
       : { nodes: [], ranges: [] };
   }
 
+  /** The tree's boxes as drawn now: shown at all, dimmed to one grey, and the depths with a box on screen. */
+  boxesDrawn(): { visible: boolean; dimmed: boolean; depths: number[] } {
+    const b = this.boxes;
+    if (!b || !b.object.visible) return { visible: false, dimmed: false, depths: [] };
+    const depths = [
+      ...new Set(
+        b
+          .drawnRanges()
+          .filter((r) => r.count > 0)
+          .map((r) => r.depth),
+      ),
+    ].sort((x, y) => x - y);
+    return { visible: depths.length > 0, dimmed: b.isDimmed, depths };
+  }
+
   visibleBoxCount(): number {
     return this.boxes ? this.boxes.visibleCount() : 0;
   }
@@ -552,28 +572,30 @@ export class SceneView {
     this.effectHandle = handle;
   }
 
-  private handleGrabbed(clientX: number, clientY: number): boolean {
+  private handleGrabbed(clientX: number, clientY: number, touch = false): boolean {
     const h = this.effectHandle;
-    if (h && h.object.visible && this.nearPoint(clientX, clientY, h.object.position)) {
+    if (h && h.object.visible && this.nearPoint(clientX, clientY, h.object.position, touch)) {
       this.dragged = 'effect';
       return true;
     }
     if (!this.ray.rayVisible) return false;
     this.dragged = 'ray';
-    return this.nearPoint(clientX, clientY, this.ray.handle.position);
+    return this.nearPoint(clientX, clientY, this.ray.handle.position, touch);
   }
 
-  private nearPoint(clientX: number, clientY: number, p: THREE.Vector3): boolean {
+  private nearPoint(clientX: number, clientY: number, p: THREE.Vector3, touch = false): boolean {
     const s = this.project([p.x, p.y, p.z]);
     if (!s) return false;
     const r = this.renderer.domElement.getBoundingClientRect();
-    return Math.hypot(clientX - r.left - s[0], clientY - r.top - s[1]) <= HANDLE_GRAB_PX;
+    return (
+      Math.hypot(clientX - r.left - s[0], clientY - r.top - s[1]) <= (touch ? HANDLE_GRAB_TOUCH_PX : HANDLE_GRAB_PX)
+    );
   }
 
   private pointerDown(e: PointerEvent): void {
     if (e.button !== 0) return;
     this.down = { x: e.clientX, y: e.clientY, id: e.pointerId };
-    if (this.handleGrabbed(e.clientX, e.clientY)) {
+    if (this.handleGrabbed(e.clientX, e.clientY, e.pointerType === 'touch')) {
       this.dragging = true;
       this.controls.enabled = false;
       this.renderer.domElement.setPointerCapture(e.pointerId);
@@ -666,7 +688,10 @@ export class SceneView {
   private frame(cam: SceneData['camera']): void {
     const sphere = this.sphere;
     const dir = new THREE.Vector3(...cam.direction).normalize();
-    const dist = ((sphere.radius || 1) / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 1.05;
+    // The narrower of the two fields of view decides: on an upright phone the width, not the height, is tighter.
+    const halfV = THREE.MathUtils.degToRad(this.camera.fov / 2);
+    const halfH = Math.atan(Math.tan(halfV) * Math.max(1e-3, this.camera.aspect));
+    const dist = ((sphere.radius || 1) / Math.sin(Math.min(halfV, halfH))) * 1.05;
     this.camera.up.set(...cam.up);
     this.camera.position.copy(sphere.center).addScaledVector(dir, dist);
     this.camera.near = dist / 100;

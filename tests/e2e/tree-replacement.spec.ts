@@ -9,7 +9,7 @@ import { expect, test, type Page } from '@playwright/test';
 import bunny from 'bunny';
 import { bruteForceClosestHit, type Mesh, type Ray } from '../../src/core/index';
 import type { HeatmapRequest } from '../../src/core/heatmap';
-import { formatT } from '../../src/ui/narrate';
+import { formatT, STRATEGY_NAMES } from '../../src/ui/narrate';
 
 test.use({ reducedMotion: 'reduce' });
 
@@ -103,7 +103,7 @@ for (const engine of ['ts', 'wasm']) {
       await page.getByTestId('mode-build').check();
       await page.getByTestId('build-strategy').selectOption(strategy);
       await page.getByTestId('build-record').click();
-      await expect(page.getByTestId('status')).toContainText(`Recorded the ${strategy} build`);
+      await expect(page.getByTestId('mode-status')).toContainText(`Recorded the ${STRATEGY_NAMES[strategy]} build`);
       await expect(page.getByTestId('stat-strategy')).toHaveText(strategy);
       await expect(page.getByTestId('stat-rays')).toHaveText(engine);
       // The recorded tree carries its leaf triangle copy: 36 bytes per triangle (the bug: 0 after the build).

@@ -376,13 +376,15 @@ test('a still scene with a ray on screen draws no frames for 2 s', async ({ page
   await page.locator('body').click({ position: { x: 5, y: 5 } });
   await page.keyboard.press('ArrowRight');
   await page.keyboard.press('ArrowRight');
-  // Let the frames those steps asked for land (software rendering on a busy machine can take a while), then watch.
+  // Let the frames those steps asked for land (software rendering on a busy machine can take a while: a frame
+  // asked for can wait a second or more behind the one before), then watch.
   const frames = () => page.evaluate(() => window.__bvhlab!.renderCount());
   await expect
     .poll(async () => {
       const a = await frames();
       await page.waitForTimeout(300);
-      return (await frames()) - a;
+      const pending = await page.evaluate(() => window.__bvhlab!.renderPending());
+      return pending ? -1 : (await frames()) - a;
     })
     .toBe(0);
   const before = await frames();

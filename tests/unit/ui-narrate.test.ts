@@ -47,7 +47,7 @@ describe('narration', () => {
         leafCost: 20,
         split: 'sah',
       }),
-    ).toBe('Split node 3 along y at 0.250: cost 10.50 against 20.00 as a leaf.');
+    ).toBe('Split node 3 along y at 0.250: SAH cost 10.50 expected tests per ray, against 20.00 as a leaf.');
     expect(
       describeBuildEvent({
         kind: 'split-chosen',

@@ -169,7 +169,13 @@ export class CompareMode {
 
     const t = rowsTable(this.actions);
     this.tableBody = t.body;
-    const tableWrap = el('div', { class: 'compare-table-wrap' });
+    // Scrolls sideways on a narrow panel: a named, focusable region, so the keyboard can scroll it too.
+    const tableWrap = el('div', {
+      class: 'compare-table-wrap',
+      tabindex: '0',
+      role: 'region',
+      'aria-label': 'Measured settings (table)',
+    });
     tableWrap.append(t.root, this.leafNote);
     this.root.append(
       intro,

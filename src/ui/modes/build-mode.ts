@@ -12,7 +12,7 @@ import type { Strategy } from '../../core/types';
 import type { SceneEffect } from '../../scenes/registry';
 import { CURRENT_COLOR, SPLIT_NODE_COLOR } from '../../view/palette';
 import { BuildPanel } from '../build-panel';
-import { describeBuildEvent } from '../narrate';
+import { describeBuildEvent, STRATEGY_NAMES } from '../narrate';
 import { MARK_ABSENT } from '../tree-view';
 import type { DrawFrame, ModeContext, ModeController, ShownTree } from './registry';
 import { registerMode } from './registry';
@@ -82,7 +82,7 @@ export class BuildMode implements ModeController {
     this.build = null;
     ctx.timelineChanged();
     this.panel.recordButton.disabled = true;
-    ctx.panel.setStatus('Recording the build…');
+    ctx.panel.setModeStatus('Recording the build…');
     const rec = ctx.session.recordBuild({ strategy, bins: s.bins, maxLeafSize: s.leafSize }, { commit: true });
     const job = rec.done
       .then((done) => {
@@ -92,7 +92,9 @@ export class BuildMode implements ModeController {
         const tree = ctx.tree()!;
         this.build = { timeline: rec.timeline, strategy };
         this.createdMask = new Uint8Array(tree.topo.nodeCount);
-        ctx.panel.setStatus(`Recorded the ${strategy} build: ${rec.timeline.length.toLocaleString('en-US')} steps.`);
+        ctx.panel.setModeStatus(
+          `Recorded the ${STRATEGY_NAMES[strategy]} build: ${rec.timeline.length.toLocaleString('en-US')} steps.`,
+        );
         ctx.player.setSpeed(Math.max(8, Math.min(256, rec.timeline.length / 30)));
         // A recording asked for at a step (a link) keeps that step; the button starts from the beginning.
         if (autoplay) ctx.store.set({ step: -1 });
@@ -111,6 +113,13 @@ export class BuildMode implements ModeController {
     this.recording = job.catch(() => undefined);
     ctx.work.track(job);
     return this.recording;
+  }
+
+  describe(): string {
+    const b = this.build;
+    if (!b) return '';
+    const s = b.timeline.state();
+    return `${STRATEGY_NAMES[b.strategy]} build: ${s.nodesCreated.toLocaleString('en-US')} nodes and ${s.leaves.toLocaleString('en-US')} leaves made so far${s.currentNode >= 0 ? `; working on node ${s.currentNode}` : ''}.`;
   }
 
   describeStep(k: number): string {
@@ -165,7 +174,7 @@ export class BuildMode implements ModeController {
     f.narration =
       tl.cursor >= 0
         ? describeBuildEvent(tl.event(tl.cursor) as BuildEvent)
-        : `The ${b.strategy} build: ${tl.length.toLocaleString('en-US')} steps recorded. Press Play, or → to watch it step by step.`;
+        : `The ${STRATEGY_NAMES[b.strategy]} build: ${tl.length.toLocaleString('en-US')} steps recorded. Press Play, or → to watch it step by step.`;
     return s.currentNode;
   }
 }

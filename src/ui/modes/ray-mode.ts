@@ -12,8 +12,8 @@ import type { SceneEffect } from '../../scenes/registry';
 import { BEYOND_COLOR, CURRENT_COLOR, HIT_COLOR, MISS_COLOR, PRUNED_COLOR, VISITED_COLOR } from '../../view/palette';
 import type { Vec3 } from '../../view/ray-layer';
 import type { WireRay } from '../../worker/protocol';
-import { el } from '../dom';
-import { describeTraversalEvent, prunedLabel } from '../narrate';
+import { el, fmtInt } from '../dom';
+import { describeTraversalEvent, formatT, prunedLabel } from '../narrate';
 import { RayControls } from '../ray-controls';
 import { TracePanel } from '../trace-panel';
 import { MARK_PRUNED_BEYOND, MARK_PRUNED_MISSED, MARK_SKIPPED, MARK_STACK, MARK_VISITED } from '../tree-view';
@@ -217,6 +217,36 @@ export class RayMode implements ModeController {
   clear(): void {
     this.ctx.view.ray.setRayVisible(false);
     this.ctx.view.setBoxesDimmed(false);
+  }
+
+  describe(): string {
+    const tl = this.timeline();
+    const ray = this.preview ?? this.ctx.store.get().ray;
+    const tree = this.ctx.tree();
+    if (!ray || !tl || !tree) return ray ? '' : 'No ray yet.';
+    const s = tl.state();
+    const f = (v: number) => String(Number(v.toFixed(3)));
+    const parts = [
+      `The ray starts at (${ray.origin.map(f).join(', ')}) and points along (${ray.direction.map(f).join(', ')}).`,
+    ];
+    if (s.currentNode >= 0) parts.push(`Now at node ${s.currentNode}, depth ${tree.topo.depth[s.currentNode]}.`);
+    parts.push(
+      s.stack.length > 0
+        ? `Stack, top first: ${[...s.stack]
+            .reverse()
+            .map((n) => `node ${n}`)
+            .join(', ')}.`
+        : 'The stack is empty.',
+    );
+    const c = s.counters;
+    const r = tl.result.recorded;
+    parts.push(
+      `${fmtInt(c.boxTests)} of ${fmtInt(r.boxTests)} box tests and ${fmtInt(c.triangleTests)} of ${fmtInt(r.triangleTests)} triangle tests so far; brute force would test all ${fmtInt(tree.stats.triangles)} triangles.`,
+    );
+    parts.push(
+      s.best ? `Closest hit so far: triangle ${s.best.prim} at t = ${formatT(s.best.t)} along the ray.` : 'No hit yet.',
+    );
+    return parts.join(' ');
   }
 
   describeStep(k: number): string {

@@ -107,6 +107,8 @@ export interface ModeController {
   draw(frame: DrawFrame): number;
   /** Removes what the mode put in the view (called when it becomes inactive). */
   clear?(): void;
+  /** The mode's state in words beyond the narration (what is tested, the stack, the counts), for "Describe". */
+  describe?(): string;
   /** A few words for step k (the scrubber's aria-valuetext). */
   describeStep?(k: number): string;
   /** Fields the end-to-end tests read through window.__bvhlab.app(). */
