@@ -104,7 +104,8 @@ export class Visualizer {
     const store = parts.store;
 
     // Not a live region: it changes on every step; the announcer says what matters.
-    this.narration = el('p', { class: 'narration', id: 'view-narration', 'data-testid': 'narration' });
+    // Focusable: a long sentence scrolls inside its two lines, and the keyboard must be able to scroll it.
+    this.narration = el('p', { class: 'narration', id: 'view-narration', tabindex: '0', 'data-testid': 'narration' });
     this.viewText = el('div', { class: 'sr-only', id: 'view-text', 'data-testid': 'view-text' });
     this.notices = el('div', { class: 'notices', role: 'alert', 'data-testid': 'notices' });
     this.noticeList = el('ul');
@@ -493,7 +494,7 @@ export class Visualizer {
     }
     // Hover and selection, the same in every mode.
     const selected = this.store.get().selected;
-    const modeOverlays = frame.overlay.slice();
+    const modeCount = frame.overlay.length;
     // Hovering the selected node draws it (and labels it) once.
     for (const node of this.hoveredNode === selected ? [selected] : [selected, this.hoveredNode]) {
       const o = this.boxOverlay(node, SELECT_COLOR, 1, false);
@@ -503,6 +504,15 @@ export class Visualizer {
       }
     }
     this.applyBoxFilter();
+    // One box, one state: a box given two overlays (a prune drawn faded and, this step, strong) keeps the last.
+    const selectionBoxes = new Set(frame.overlay.slice(modeCount));
+    const last = new Map<number, OverlayBox>();
+    for (const o of frame.overlay) {
+      last.delete(o.offset);
+      last.set(o.offset, o);
+    }
+    frame.overlay = [...last.values()];
+    const modeOverlays = frame.overlay.filter((o) => !selectionBoxes.has(o));
     this.view.setOverlay(frame.overlay);
     this.legend.show(
       legendEntries({
@@ -510,7 +520,7 @@ export class Visualizer {
         boxes: this.view.boxesDrawn(),
         overlays: modeOverlays,
         ray: this.view.ray.drawn(),
-        selection: frame.overlay.length > modeOverlays.length,
+        selection: selectionBoxes.size > 0,
         heatmap: this.view.heatmapShown,
       }),
     );

@@ -80,6 +80,10 @@ export class KeysDialog {
   }
 
   show(): void {
-    if (!this.root.open) this.root.showModal();
+    if (this.root.open) return;
+    // Focus goes back where it was when the dialog closes (Escape, Close, the backdrop).
+    const back = document.activeElement as HTMLElement | null;
+    this.root.addEventListener('close', () => back?.focus(), { once: true });
+    this.root.showModal();
   }
 }

@@ -126,31 +126,51 @@ export function legendEntries(d: DrawnSummary): LegendEntry[] {
   }
   for (const o of d.overlays) push(overlayEntry(o, d.mode));
   const r = d.ray;
+  /** The census variants of a mark drawn in `color` at these opacities. */
+  const at = (color: number, ...opacities: number[]) => opacities.map((opacity) => ({ color, opacity }));
   if (r.ray) {
     push({
       id: 'ray',
       color: RAY_COLOR,
       shape: 'line',
       text: 'the ray (dashed past the closest hit); white dot: its origin, drag it',
+      census: at(RAY_COLOR, 1, 0.9),
     });
   }
   if (r.entries > 0) {
-    push({ id: 'entry', color: HIT_COLOR, shape: 'dot', text: '● where the ray enters a box it hits' });
+    push({
+      id: 'entry',
+      color: HIT_COLOR,
+      shape: 'dot',
+      text: '● where the ray enters a box it hits',
+      census: at(HIT_COLOR, 1),
+    });
   }
-  if (r.exits > 0) push({ id: 'exit', color: HIT_COLOR, shape: 'ring', text: '○ where it leaves that box' });
+  if (r.exits > 0) {
+    push({ id: 'exit', color: HIT_COLOR, shape: 'ring', text: '○ where it leaves that box', census: at(HIT_COLOR, 1) });
+  }
+  // Drawn over the mesh (blended with its shading): no flat colour to count.
   if (r.trianglesHit > 0) push({ id: 'tri-hit', color: HIT_COLOR, shape: 'fill', text: 'triangle tested: hit' });
-  if (r.trianglesMissed > 0)
+  if (r.trianglesMissed > 0) {
     push({ id: 'tri-miss', color: MISS_COLOR, shape: 'fill', text: 'triangle tested: missed' });
+  }
   if (r.hit) {
     push({
       id: 'closest',
       color: CLOSEST_HIT_COLOR,
       shape: 'diamond',
       text: '◆ the closest hit so far (and its triangle)',
+      census: at(CLOSEST_HIT_COLOR, 1),
     });
   }
   if (r.splitPlane) {
-    push({ id: 'plane', color: SPLIT_PLANE_COLOR, shape: 'plane', text: 'the split plane chosen for the node' });
+    push({
+      id: 'plane',
+      color: SPLIT_PLANE_COLOR,
+      shape: 'plane',
+      text: 'the split plane chosen for the node',
+      census: at(SPLIT_PLANE_COLOR, 0.28, 1),
+    });
   }
   if (d.selection) {
     // White like the current node: the text says which.
@@ -159,6 +179,7 @@ export function legendEntries(d: DrawnSummary): LegendEntry[] {
       color: CURRENT_COLOR,
       shape: 'box',
       text: 'white outline with “node N”: the node you selected or point at',
+      census: at(CURRENT_COLOR, 1),
     });
   }
   return out;
@@ -181,12 +202,15 @@ export class ViewLegend {
   }
 
   show(entries: readonly LegendEntry[]): void {
-    const key = entries.map((e) => `${e.id}:${e.text}`).join('|');
+    const key = entries
+      .map((e) => `${e.id}:${e.text}:${(e.census ?? []).map((c) => `${c.color}@${c.opacity}`).join(',')}`)
+      .join('|');
     if (key === this.key) return;
     this.key = key;
     this.list.replaceChildren(
       ...entries.map((e) => {
         const li = el('li', { 'data-legend': e.id, 'data-color': cssHex(e.color) });
+        if (e.census) li.dataset.census = e.census.map((c) => `${cssHex(c.color).slice(1)}@${c.opacity}`).join(' ');
         const sw = el('span', { class: `swatch swatch-${e.shape}${e.faded ? ' faded' : ''}`, 'aria-hidden': 'true' });
         sw.style.setProperty('--c', cssHex(e.color));
         li.append(sw, e.text);

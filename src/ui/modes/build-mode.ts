@@ -25,7 +25,7 @@ export class BuildMode implements ModeController {
   private createdMask: Uint8Array | null = null;
 
   constructor(private readonly ctx: ModeContext) {
-    this.panel = new BuildPanel({ onRecord: () => void this.record(true) });
+    this.panel = new BuildPanel({ onRecord: () => void (this.recording ? undefined : this.record(true)) });
     this.section = this.panel.root;
     this.panel.strategy.value = ctx.store.get().strategy;
     this.panel.strategy.addEventListener('change', () =>
@@ -81,7 +81,8 @@ export class BuildMode implements ModeController {
     const wantStep = s.step;
     this.build = null;
     ctx.timelineChanged();
-    this.panel.recordButton.disabled = true;
+    // aria-disabled, not disabled: a disabled button would drop the keyboard focus to the page.
+    this.panel.recordButton.setAttribute('aria-disabled', 'true');
     ctx.panel.setModeStatus('Recording the build…');
     const rec = ctx.session.recordBuild({ strategy, bins: s.bins, maxLeafSize: s.leafSize }, { commit: true });
     const job = rec.done
@@ -107,7 +108,7 @@ export class BuildMode implements ModeController {
         throw err;
       })
       .finally(() => {
-        this.panel.recordButton.disabled = false;
+        this.panel.recordButton.removeAttribute('aria-disabled');
         this.recording = null;
       });
     this.recording = job.catch(() => undefined);

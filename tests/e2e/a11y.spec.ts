@@ -1,0 +1,416 @@
+/**
+ * The page for every reader (issue #20), in Chromium against the production build:
+ * - layouts at 390 x 844, 768 x 1024, 1280 x 800 and a 700 x 500 frame: no horizontal scroll, the view and the
+ *   mode's main control both in the first screen, every control at least 24 px;
+ * - axe-core (with WCAG 2.2 AA and best-practice rules) finds no violation and leaves nothing for review in every
+ *   mode (a ray, the build, the heatmap, the comparison, a lesson, the moving scene's mode) at the three widths;
+ * - a keyboard-only walk of a ray and of a build; Space and the arrows do what the labels say; the "?" dialog;
+ * - the scene picker loads nothing on arrow keys, only on Enter;
+ * - the screen reader's live region during playback: at most one announcement a second, while the narration
+ *   line changes on every step;
+ * - the key to the 3D view against the pixels: the colour classes found on the canvas (each palette colour at the
+ *   opacity it is drawn with, blended over the background) are exactly the key's entries.
+ * Small scenes only (the bunny, flat-2d, the breathing bunny).
+ */
+import AxeBuilder from '@axe-core/playwright';
+import { expect, test, type Page } from '@playwright/test';
+import {
+  BACKGROUND,
+  BEYOND_COLOR,
+  CLOSEST_HIT_COLOR,
+  DEPTH_COLORS,
+  DIMMED_BOX_COLOR,
+  HIT_COLOR,
+  MISS_COLOR,
+  PRUNED_COLOR,
+  SPLIT_PLANE_COLOR,
+} from '../../src/view/palette';
+
+test.use({ reducedMotion: 'reduce' });
+
+const WIDTHS = [
+  { width: 390, height: 844 },
+  { width: 768, height: 1024 },
+  { width: 1280, height: 800 },
+] as const;
+
+async function open(page: Page, query: string): Promise<void> {
+  await page.goto(`./${query}`);
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+}
+
+/** Every axe rule for WCAG 2.0-2.2 A and AA and best practice; returns violations and needs-review items. */
+async function axe(page: Page): Promise<string[]> {
+  const r = await new AxeBuilder({ page })
+    .withTags(['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa', 'wcag22aa', 'best-practice'])
+    .analyze();
+  const name = (kind: string, v: (typeof r.violations)[number]) =>
+    `${kind} ${v.id}: ${v.nodes
+      .slice(0, 3)
+      .map((n) => `${n.target.join(' ')} (${[...n.any, ...n.all, ...n.none].map((c) => c.message).join('; ')})`)
+      .join(' | ')}`;
+  return [...r.violations.map((v) => name('violation', v)), ...r.incomplete.map((v) => name('review', v))];
+}
+
+/** Resizes the window and waits for the layout (and the page's media-query listeners) to follow. */
+async function resize(page: Page, size: { width: number; height: number }): Promise<void> {
+  await page.setViewportSize(size);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+
+async function axeAtEveryWidth(page: Page, mode: string): Promise<void> {
+  for (const size of WIDTHS) {
+    await resize(page, size);
+    expect(await axe(page), `${mode} at ${size.width} x ${size.height}`).toEqual([]);
+  }
+}
+
+/** The rectangle of an element, and the window's size and scroll width. */
+async function layoutOf(page: Page, testid: string) {
+  return page.evaluate((id) => {
+    const r = document.querySelector(`[data-testid="${id}"]`)!.getBoundingClientRect();
+    return {
+      rect: { left: r.left, top: r.top, right: r.right, bottom: r.bottom },
+      width: innerWidth,
+      height: innerHeight,
+      scrollWidth: document.documentElement.scrollWidth,
+    };
+  }, testid);
+}
+
+/** Visible controls smaller than 24 x 24 CSS px (check boxes and radios are inside their labels' larger targets). */
+async function smallTargets(page: Page): Promise<string[]> {
+  return page.evaluate(() => {
+    const out: string[] = [];
+    for (const e of document.querySelectorAll<HTMLElement>('button, select, input, a[href], summary')) {
+      const r = e.getBoundingClientRect();
+      if (r.width === 0 || r.height === 0 || getComputedStyle(e).visibility === 'hidden') continue;
+      const input = e as HTMLInputElement;
+      if (e.tagName === 'INPUT' && (input.type === 'checkbox' || input.type === 'radio')) {
+        const label = e.closest('label')?.getBoundingClientRect();
+        if (label && label.height >= 24) continue;
+      }
+      if (r.height < 24 || r.width < 24)
+        out.push(`${e.tagName} ${e.dataset.testid ?? e.textContent} ${r.width}x${r.height}`);
+    }
+    return out;
+  });
+}
+
+test('at phone, tablet and desktop widths (and a 700 x 500 frame): no sideways scroll, the view and "Cast a ray" in the first screen, 24 px targets', async ({
+  page,
+}) => {
+  await open(page, '?scene=bunny');
+  for (const size of [...WIDTHS, { width: 700, height: 500 }]) {
+    await resize(page, size);
+    const view = await layoutOf(page, 'view');
+    const cast = await layoutOf(page, 'ray-cast');
+    const player = await layoutOf(page, 'player-play');
+    const at = `${size.width} x ${size.height}`;
+    expect(view.scrollWidth, at).toBeLessThanOrEqual(size.width);
+    expect(view.rect.left, at).toBeGreaterThanOrEqual(0);
+    expect(view.rect.right, at).toBeLessThanOrEqual(size.width);
+    expect(view.rect.bottom - view.rect.top, at).toBeGreaterThanOrEqual(180);
+    for (const r of [view.rect, cast.rect, player.rect]) {
+      expect(r.top, at).toBeGreaterThanOrEqual(0);
+      expect(r.bottom, at).toBeLessThanOrEqual(size.height);
+      expect(r.right, at).toBeLessThanOrEqual(size.width);
+    }
+    expect(await smallTargets(page), at).toEqual([]);
+    if (process.env.BVHLAB_SHOTS)
+      await page.screenshot({ path: `docs/images/a11y/bunny-${size.width}x${size.height}.png` });
+  }
+});
+
+test('axe finds nothing to fix or review in any mode, at every width', async ({ page }) => {
+  test.setTimeout(240_000);
+  await open(page, '?scene=bunny');
+  await page.getByTestId('ray-cast').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+  await page.keyboard.press('End');
+  await axeAtEveryWidth(page, 'ray');
+
+  await page.getByTestId('mode-build').check();
+  await page.getByTestId('build-record').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(0);
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await axeAtEveryWidth(page, 'build');
+
+  await page.getByTestId('mode-heatmap').check();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.heatmap !== null)).toBe(true);
+  await axeAtEveryWidth(page, 'heatmap');
+
+  await page.getByTestId('mode-compare').check();
+  await expect(page.getByTestId('compare-table')).toBeVisible();
+  await axeAtEveryWidth(page, 'compare');
+
+  await open(page, '?lesson=brute-force&step=0');
+  await expect(page.getByTestId('lesson-steps')).toBeVisible();
+  await axeAtEveryWidth(page, 'lesson');
+
+  await open(page, '?scene=bunny-breathing');
+  await expect(page.getByTestId('motion-section')).toBeVisible();
+  await axeAtEveryWidth(page, 'motion');
+});
+
+test('keyboard only: a ray cast, stepped and played; a build recorded and stepped; Space plays wherever focus is', async ({
+  page,
+}) => {
+  await open(page, '?scene=bunny');
+  const tabTo = async (testid: string) => {
+    for (let i = 0; i < 60; i++) {
+      if (await page.evaluate((id) => document.activeElement?.getAttribute('data-testid') === id, testid)) return;
+      await page.keyboard.press('Tab');
+    }
+    throw new Error(`Tab never reached ${testid}`);
+  };
+  // The view takes the focus with a visible ring.
+  await tabTo('view-canvas');
+  const ring = await page.evaluate(() => {
+    const s = getComputedStyle(document.activeElement!);
+    return { style: s.outlineStyle, width: parseFloat(s.outlineWidth) };
+  });
+  expect(ring.style).not.toBe('none');
+  expect(ring.width).toBeGreaterThanOrEqual(2);
+
+  await tabTo('ray-cast');
+  await page.keyboard.press('Enter');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+  const ray = await page.evaluate(() => JSON.stringify(window.__bvhlab!.app()!.ray));
+  // The focus is still on "Cast a ray": the arrows step, Space plays (and does not cast again).
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('ArrowRight');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.cursor)).toBe(1);
+  await page.keyboard.press('Space');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(true);
+  await page.keyboard.press('Space');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(false);
+  expect(await page.evaluate(() => JSON.stringify(window.__bvhlab!.app()!.ray))).toBe(ray);
+  expect(await page.evaluate(() => window.__bvhlab!.app()!.cursor)).toBeGreaterThan(0);
+  await page.keyboard.press('End');
+  await expect(page.getByTestId('narration')).toContainText('Done:');
+  await page.keyboard.press('Home');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.cursor)).toBe(-1);
+
+  // The mode switch is a radio group: the arrows move to "The build".
+  await tabTo('mode-ray');
+  await page.keyboard.press('ArrowRight');
+  await expect(page.getByTestId('mode-build')).toBeChecked();
+  await tabTo('build-record');
+  await page.keyboard.press('Enter');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(0);
+  await page.keyboard.press('ArrowRight');
+  await expect(page.getByTestId('narration')).toContainText('Create node 0');
+  await page.keyboard.press('End');
+  await expect(page.getByTestId('narration')).toContainText('Build done');
+  // No raw strategy id in what is said.
+  await expect(page.getByTestId('mode-status')).toContainText('Recorded the Median split build');
+
+  // "?" lists every key; Escape closes the list and gives the focus back.
+  await page.keyboard.press('?');
+  const dialog = page.getByTestId('keys-dialog');
+  await expect(dialog).toBeVisible();
+  for (const k of ['Space', 'Home / End', '+ / −', 'Enter', 'Escape']) await expect(dialog).toContainText(k);
+  await page.keyboard.press('Escape');
+  await expect(dialog).toBeHidden();
+  await expect
+    .poll(() => page.evaluate(() => document.activeElement?.getAttribute('data-testid')))
+    .toBe('build-record');
+});
+
+test('the scene picker ignores the arrow keys until Enter', async ({ page }) => {
+  await open(page, '?scene=flat-2d');
+  const select = page.getByTestId('scene-select');
+  await select.focus();
+  await page.keyboard.press('ArrowDown');
+  await expect(select).toHaveValue('scattered');
+  await expect(page.getByTestId('scene-pending')).toContainText('Press Enter to load');
+  await page.keyboard.press('ArrowDown');
+  // Two arrows later the state still names the scene on screen, and nothing is loading.
+  expect(await page.evaluate(() => window.__bvhlab!.state()!.scene)).toBe('flat-2d');
+  await expect(page.getByTestId('status')).toHaveText(/^Ready/);
+  await page.keyboard.press('ArrowUp');
+  await page.keyboard.press('Enter');
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.state()!.scene)).toBe('scattered');
+  await expect(page.getByTestId('scene-title')).not.toHaveText(/flat/i);
+  // Escape after an arrow goes back to the scene on screen.
+  await page.keyboard.press('ArrowDown');
+  await page.keyboard.press('Escape');
+  await expect(select).toHaveValue('scattered');
+});
+
+test('while a build plays, the screen reader hears at most one sentence a second; a step by hand is said at once', async ({
+  page,
+}) => {
+  await open(page, '?scene=bunny&mode=build');
+  await page.getByTestId('build-record').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(50);
+  await page.getByTestId('player-speed').selectOption('32');
+  // Count the live region's and the narration line's changes, timed in the page.
+  await page.evaluate(() => {
+    const w = window as unknown as { __said: [number, string][]; __narrated: number };
+    w.__said = [];
+    w.__narrated = 0;
+    const live = document.querySelector('[data-testid="announcer"]')!;
+    // Counted per record: each write of the text is one record, even when two land in one callback.
+    new MutationObserver((records) => {
+      for (const r of records) if (r.addedNodes.length > 0) w.__said.push([performance.now(), live.textContent ?? '']);
+    }).observe(live, {
+      childList: true,
+      characterData: true,
+      subtree: true,
+    });
+    new MutationObserver((records) => (w.__narrated += records.filter((r) => r.addedNodes.length > 0).length)).observe(
+      document.querySelector('[data-testid="narration"]')!,
+      {
+        childList: true,
+        characterData: true,
+        subtree: true,
+      },
+    );
+  });
+  await page.getByTestId('player-play').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.cursor), { timeout: 60_000 }).toBeGreaterThan(40);
+  await page.getByTestId('player-play').click();
+  const { said, narrated } = await page.evaluate(() => {
+    const w = window as unknown as { __said: [number, string][]; __narrated: number };
+    return { said: w.__said, narrated: w.__narrated };
+  });
+  // The last one is the pause ("Paused. ..."), said at once; before it, playback announcements 1 s apart at least.
+  expect(said[said.length - 1][1]).toMatch(/^Paused\./);
+  const playing = said.slice(0, -1);
+  expect(playing.length).toBeGreaterThanOrEqual(1);
+  for (let i = 1; i < playing.length; i++) expect(playing[i][0] - playing[i - 1][0]).toBeGreaterThanOrEqual(1000);
+  // The narration line changed on every frame drawn, at least as often as the screen reader was told.
+  expect(narrated).toBeGreaterThanOrEqual(playing.length);
+
+  // A step by hand is said at once (its narration).
+  await page.keyboard.press('ArrowRight');
+  await expect(page.getByTestId('announcer')).toHaveText((await page.getByTestId('narration').textContent())!.trim());
+  // "Describe" says the view's state in words, on demand.
+  await page.getByTestId('describe-view').click();
+  await expect(page.getByTestId('announcer')).toContainText('Mode: The build. Step');
+});
+
+/**
+ * Colour classes: each palette colour at each opacity the view draws it with (src/view), blended over what lies
+ * under it: the background, or (a highlighted box over its own dimmed tree line, during a ray) that dimmed line.
+ */
+function candidateClasses(): { key: string; rgb: [number, number, number][] }[] {
+  const draws: [number, number][] = [
+    ...DEPTH_COLORS.map((c) => [c, 0.9] as [number, number]),
+    [DIMMED_BOX_COLOR, 0.45],
+    [HIT_COLOR, 1],
+    [HIT_COLOR, 0.35],
+    [MISS_COLOR, 1],
+    [MISS_COLOR, 0.9],
+    [PRUNED_COLOR, 0.3],
+    [BEYOND_COLOR, 0.3],
+    [BEYOND_COLOR, 0.9],
+    [0xffffff, 1],
+    [0xffffff, 0.9],
+    [CLOSEST_HIT_COLOR, 1],
+    [SPLIT_PLANE_COLOR, 0.28],
+  ];
+  const ch = (c: number, s: number) => (c >> s) & 255;
+  const over = (c: number, a: number, under: number[]) =>
+    [16, 8, 0].map((s, i) => Math.round(a * ch(c, s) + (1 - a) * under[i])) as [number, number, number];
+  const bg = [16, 8, 0].map((s) => ch(BACKGROUND, s));
+  const dimmedLine = [16, 8, 0].map((s, i) => 0.45 * ch(DIMMED_BOX_COLOR, s) + 0.55 * bg[i]);
+  const seen = new Set<string>();
+  return draws
+    .map(([c, a]) => ({
+      key: `${c.toString(16).padStart(6, '0')}@${a}`,
+      rgb: [over(c, a, bg), over(c, a, dimmedLine)],
+    }))
+    .filter((k) => !seen.has(k.key) && (seen.add(k.key), true));
+}
+
+/**
+ * The classes with at least `min` pixels within 1 of their colour in every channel (a line's antialiased edge
+ * passes through a few stray colours on its way: a class is present when a line's worth of pixels has it).
+ */
+async function census(page: Page, min = 25): Promise<string[]> {
+  const classes = candidateClasses();
+  const counts = await page.evaluate((classes) => {
+    const { width, height, data } = window.__bvhlab!.readPixels();
+    const n = classes.map(() => 0);
+    for (let i = 0; i < width * height; i++) {
+      const r = data[4 * i];
+      const g = data[4 * i + 1];
+      const b = data[4 * i + 2];
+      for (let k = 0; k < classes.length; k++) {
+        for (const c of classes[k].rgb) {
+          if (Math.abs(r - c[0]) <= 1 && Math.abs(g - c[1]) <= 1 && Math.abs(b - c[2]) <= 1) {
+            n[k]++;
+            break;
+          }
+        }
+      }
+    }
+    return n;
+  }, classes);
+  return classes
+    .filter((_, k) => counts[k] >= min)
+    .map((c) => c.key)
+    .sort();
+}
+
+/** The key's entries with their colour classes, as the page lists them (data-census on each entry). */
+async function legendClasses(page: Page): Promise<{ id: string; classes: string[] }[]> {
+  return page
+    .getByTestId('view-legend')
+    .locator('[data-census]')
+    .evaluateAll((els) =>
+      els.map((e) => ({
+        id: e.getAttribute('data-legend') ?? '',
+        classes: (e.getAttribute('data-census') ?? '').split(' ').filter(Boolean),
+      })),
+    );
+}
+
+/** Every entry of the key is on the canvas (one of its classes is), and every class on the canvas is in the key. */
+async function expectKeyMatchesCanvas(page: Page, when: string): Promise<string[]> {
+  const key = await legendClasses(page);
+  const found = await census(page);
+  for (const e of key)
+    expect(
+      e.classes.some((c) => found.includes(c)),
+      `${when}: ${e.id} ${e.classes} drawn`,
+    ).toBe(true);
+  for (const c of found)
+    expect(
+      key.some((e) => e.classes.includes(c)),
+      `${when}: ${c} is in the key`,
+    ).toBe(true);
+  return key.map((e) => e.id);
+}
+
+test('the key to the 3D view lists exactly the colour classes on the canvas: by depth before a ray, by state during one', async ({
+  page,
+}) => {
+  await open(page, '?scene=bunny');
+  const before = await expectKeyMatchesCanvas(page, 'before a ray');
+  expect(before.filter((id) => id.startsWith('depth-')).length).toBeGreaterThanOrEqual(5);
+
+  await page.getByTestId('ray-cast').click();
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+  const stepTo = async (pattern: RegExp) => {
+    for (let k = 0; k < 200; k++) {
+      if (pattern.test((await page.getByTestId('narration').textContent()) ?? '')) return;
+      await page.keyboard.press('ArrowRight');
+    }
+    throw new Error(`no step matches ${pattern}`);
+  };
+  // The first missed box: box hit and missed, the current node, the ray and its marks, the dimmed tree.
+  await stepTo(/^Test box of node \d+: miss/);
+  const miss = await expectKeyMatchesCanvas(page, 'at the first miss');
+  expect(miss).toEqual(expect.arrayContaining(['dimmed', 'box-e69f00', 'box-ffffff', 'ray']));
+  expect(miss.some((id) => id.startsWith('depth-'))).toBe(false);
+  // The end: pruned (missed, beyond the closest hit), visited, the closest hit.
+  await page.keyboard.press('End');
+  await expect(page.getByTestId('narration')).toContainText('Done:');
+  const done = await expectKeyMatchesCanvas(page, 'at the end');
+  expect(done).toEqual(expect.arrayContaining(['box-8a8f99', 'box-cc79a7', 'box-56b4e9-faded', 'closest']));
+});
