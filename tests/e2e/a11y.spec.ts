@@ -122,9 +122,10 @@ test('at phone, tablet and desktop widths (and a 700 x 500 frame): no sideways s
   }
 });
 
-// FIXME (#20, open): fails at 390 px on two needs-review items: the heatmap legend's hint and the build chart's axis
-// words ("background could not be determined: partially overlaps / obscured"). Ray, build (before a split), and
-// the layout tests pass; see docs/accessibility.md, "Not done yet".
+// FIXME (#20, open): ray, build (before a split) and heatmap pass at every width; compare at 390 px fails on
+// needs-review items: the results table scrolls sideways inside its region, so axe cannot tell the background of
+// the clipped header cells, and the empty table (before a run) has header cells without data cells. The build
+// chart's axis words (once a split is drawn) are also left for review at 390 px. See docs/accessibility.md.
 test.fixme('axe finds nothing to fix or review in any mode, at every width', async ({ page }) => {
   test.setTimeout(240_000);
   await open(page, '?scene=bunny');
