@@ -136,6 +136,8 @@ test('a file dropped on the drop zone is loaded', async ({ page }) => {
 
 test('a broken file gets a message naming it, and the previous scene stays loaded and drawn', async ({ page }) => {
   await open(page, './', 'bunny');
+  // The load's stage timings fill their row after the first frame: wait for it, so `before` is the whole panel.
+  await expect(page.getByTestId('stat-loadStages')).toContainText('Loaded in');
   const before = await statsText(page);
   const pixelsBefore = await drawnPixels(page);
   expect(pixelsBefore).toBeGreaterThan(1000);
