@@ -162,6 +162,11 @@ export interface CullStepState {
   step: number;
   /** Per node: CULL_MARK_*. */
   verdict: Uint8Array;
+  /**
+   * Per input-order triangle, when the reducer was given the tree's leaf order (CullLeaves): CULL_TRI_* (kept so
+   * far, culled so far, or not decided yet); empty without it.
+   */
+  tri: Uint8Array;
   /** The latest node classified. */
   node: { node: number; verdict: CullVerdict; plane: number; triangles: number } | null;
   /** The latest triangle box tested at a straddling leaf. */
@@ -186,11 +191,41 @@ export interface CullStepState {
 
 const VERDICTS: readonly CullVerdict[] = ['inside', 'outside', 'straddling'];
 
-export function cullReducer(nodes: number): StepReducer<CullStepState> {
+export const CULL_TRI_UNDECIDED = 0;
+export const CULL_TRI_KEPT = 1;
+export const CULL_TRI_CULLED = 2;
+
+/**
+ * The tree's leaf order, so a step can say which triangles it decided: an inside or outside node decides the
+ * triangles under it at once, prims[first[node] .. first[node] + triangles) (a subtree's leaves are contiguous in
+ * the depth-first layout, format.ts).
+ */
+export interface CullLeaves {
+  /** Leaf-order slot -> input-order triangle (BVH.primIndices). */
+  prims: Uint32Array;
+  /** Per node: its subtree's first leaf-order slot. */
+  first: Uint32Array;
+}
+
+/** Each node's first leaf-order slot (children follow their parent; the left child is node + 1). */
+export function subtreeFirstSlots(u32: Uint32Array, nodeCount: number): Uint32Array {
+  const first = new Uint32Array(nodeCount);
+  for (let i = nodeCount - 1; i >= 0; i--) first[i] = u32[8 * i + 7] >= 4 ? u32[8 * i + 6] : first[i + 1];
+  return first;
+}
+
+export function cullReducer(nodes: number, leaves?: CullLeaves): StepReducer<CullStepState> {
+  const decide = (s: CullStepState, index: number, node: number, tris: number, mark: number) => {
+    if (!leaves) return;
+    const f = leaves.first[node];
+    if (f + tris > leaves.prims.length) fail(index, `node ${node}'s ${tris} triangles run past the leaf order`);
+    for (let k = f; k < f + tris; k++) s.tri[leaves.prims[k]] = mark;
+  };
   return {
     initial: () => ({
       step: -1,
       verdict: new Uint8Array(nodes),
+      tri: new Uint8Array(leaves ? leaves.prims.length : 0),
       node: null,
       triangle: null,
       counters: {
@@ -206,7 +241,7 @@ export function cullReducer(nodes: number): StepReducer<CullStepState> {
       },
       done: false,
     }),
-    clone: (s) => ({ ...s, verdict: s.verdict.slice(), counters: { ...s.counters } }),
+    clone: (s) => ({ ...s, verdict: s.verdict.slice(), tri: s.tri.slice(), counters: { ...s.counters } }),
     apply(s, bt, i, index) {
       s.step = index;
       const a = bt.a[i];
@@ -222,9 +257,11 @@ export function cullReducer(nodes: number): StepReducer<CullStepState> {
             c.inside++;
             c.trianglesAccepted += tris;
             c.visible += tris;
+            decide(s, index, a, tris, CULL_TRI_KEPT);
           } else if (v === 1) {
             c.outside++;
             c.trianglesRejected += tris;
+            decide(s, index, a, tris, CULL_TRI_CULLED);
           } else c.straddling++;
           s.node = { node: a, verdict: VERDICTS[v], plane: bt.d[i], triangles: tris };
           break;
@@ -235,6 +272,10 @@ export function cullReducer(nodes: number): StepReducer<CullStepState> {
           if (visible) {
             c.trianglesTestedVisible++;
             c.visible++;
+          }
+          if (leaves) {
+            if (bt.b[i] >= s.tri.length) fail(index, `triangle ${bt.b[i]} is not in the mesh`);
+            s.tri[bt.b[i]] = visible ? CULL_TRI_KEPT : CULL_TRI_CULLED;
           }
           s.triangle = { node: a, prim: bt.b[i], visible, plane: bt.d[i] };
           break;

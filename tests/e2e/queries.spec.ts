@@ -114,6 +114,65 @@ test('collide-bunnies: the box-pair traversal steps forwards and back; counts eq
   );
 });
 
+interface Marked {
+  kept: { triangles: number; checksum: number };
+  culled: { triangles: number; checksum: number };
+}
+
+/**
+ * What the mesh should show as kept and culled for these triangle sets: each set's count and a hash of its drawn
+ * vertex indices, triangle by triangle in ascending order (the page hashes the index buffers it draws).
+ */
+function expectedMarks(mesh: Mesh, kept: Set<number>, culled: Set<number>): Marked {
+  const idx = mesh.indices!;
+  const of = (set: Set<number>) => {
+    let h = 0;
+    const sorted = [...set].sort((a, b) => a - b);
+    for (const t of sorted) for (let j = 0; j < 3; j++) h = (Math.imul(h, 31) + idx[3 * t + j]) >>> 0;
+    return { triangles: sorted.length, checksum: h };
+  };
+  return { kept: of(kept), culled: of(culled) };
+}
+
+/**
+ * The triangles the core's cull in Node has kept and culled after each of its steps (a plain recorder; an inside or
+ * outside node decides every triangle under it, found by walking the tree).
+ */
+function cullStepsInNode(bvh: ReturnType<typeof tree>, mesh: Mesh, planes: Float64Array) {
+  const under = (node: number, out: number[]): number[] => {
+    const meta = bvh.u32[8 * node + 7];
+    if (meta < 4) return under(bvh.u32[8 * node + 6], under(node + 1, out));
+    const first = bvh.u32[8 * node + 6];
+    for (let k = first; k < first + (meta >>> 2); k++) out.push(bvh.primIndices[k]);
+    return out;
+  };
+  const kept = new Set<number>();
+  const culled = new Set<number>();
+  const after: Marked[] = [];
+  frustumCull(bvh, mesh, planes, {
+    recorder: {
+      nodeClassified: (node, _p, verdict) => {
+        if (verdict !== 2) for (const t of under(node, [])) (verdict === 0 ? kept : culled).add(t);
+        after.push(expectedMarks(mesh, kept, culled));
+      },
+      triangleTested: (_n, prim, visible) => {
+        (visible ? kept : culled).add(prim);
+        after.push(expectedMarks(mesh, kept, culled));
+      },
+      done: () => after.push(expectedMarks(mesh, kept, culled)),
+    },
+  });
+  return after;
+}
+
+/** The marks brute force says the mesh shows once the cull is done: its visible set kept, the rest culled. */
+function bruteMarks(mesh: Mesh, planes: Float64Array): Marked {
+  const visible = new Set(bruteForceCull(mesh, planes));
+  const rest = new Set<number>();
+  for (let t = 0; t < mesh.indices!.length / 3; t++) if (!visible.has(t)) rest.add(t);
+  return expectedMarks(mesh, visible, rest);
+}
+
 test('cull-frustum: verdicts step forwards and back; the visible count equals brute force in Node', async ({
   page,
 }) => {
@@ -128,13 +187,44 @@ test('cull-frustum: verdicts step forwards and back; the visible count equals br
   expect(visible.length).toBe(brute.length);
   expect(brute.length).toBeGreaterThan(0);
   expect(brute.length).toBeLessThan(11_102);
+  const steps = cullStepsInNode(bvh, mesh, planes);
   const { early, end } = await stepThrough(page);
   expect(early.nodesClassified).toBe(3);
+  expect(steps.length).toBe(end.steps);
+  // The mesh marks what the cull has decided so far (drawn on the next frame), stepping forwards and back.
+  const marked = async () => (await app(page)).query!.marked;
+  expect(steps[steps.length - 1]).toEqual(bruteMarks(mesh, planes));
+  await expect.poll(marked).toEqual(steps[steps.length - 1]);
+  // The first step that decides triangles (the ones before it open straddling boxes), two steps after it, and back.
+  const first = steps.findIndex((m) => m.kept.triangles + m.culled.triangles > 0);
+  expect(first).toBeGreaterThan(0);
+  expect(first).toBeLessThan(40);
+  await page.keyboard.press('Home');
+  for (let k = 0; k <= first + 2; k++) await page.keyboard.press('ArrowRight');
+  await expect.poll(marked).toEqual(steps[first + 2]);
+  for (let k = 0; k < 3; k++) await page.keyboard.press('ArrowLeft');
+  await expect.poll(marked).toEqual(steps[first - 1]);
+  expect(steps[first - 1]).toEqual(expectedMarks(mesh, new Set(), new Set()));
+  await page.keyboard.press('End');
   expect(end.atStep!.visible).toBe(brute.length);
   expect(end.atStep!.nodesClassified).toBe(counters.nodesClassified);
   expect(end.atStep!.trianglesTested).toBe(counters.trianglesTested);
   expect(end.readouts).toContain(`${fmt.format(brute.length)} of ${fmt.format(11_102)}`);
   await expect(page.getByTestId('narration')).toContainText(`${fmt.format(brute.length)} triangles to draw`);
+
+  // The second camera moved (its eye typed in): the mesh marks what the new frustum keeps, brute force's set.
+  const eye = [center[0] + 1.2 * radius, center[1] + 0.2 * radius, center[2] - 1.6 * radius];
+  const section = page.getByTestId('culling-section');
+  for (const [i, axis] of ['x', 'y', 'z'].entries())
+    await section.getByTestId(`query-point-${axis}`).fill(String(eye[i]));
+  await section.getByTestId('query-place').click();
+  await expect.poll(async () => (await app(page)).query?.eye).toEqual(eye);
+  await expect.poll(async () => (await app(page)).length).toBeGreaterThan(0);
+  await page.keyboard.press('End');
+  const moved = frustumPlanesFromMatrix(cullMatrix(cullCamera(center, radius, 0, eye as [number, number, number])));
+  const movedMarks = bruteMarks(mesh, moved);
+  expect(movedMarks).not.toEqual(bruteMarks(mesh, planes));
+  await expect.poll(marked).toEqual(movedMarks);
 });
 
 test('nearest-probe: the radius shrinks step by step; a typed probe records again; equal to brute force', async ({

@@ -8,12 +8,28 @@
  * core/query/proximity-brute.ts and the core's counters of an unrecorded run.
  */
 import { describe, expect, it } from 'vitest';
-import { bruteForceCollide, bruteForceCull, bruteForceNearest, buildBVH, type NearestHit } from '../../src/core/index';
+import {
+  bruteForceCollide,
+  bruteForceCull,
+  bruteForceNearest,
+  buildBVH,
+  frustumCull,
+  type NearestHit,
+} from '../../src/core/index';
+import { CULL_INSIDE } from '../../src/core/record/query-recorders';
 import { torus } from '../../src/core/testing/scenes';
 import { createEffectHost } from '../../src/effects/worker/host';
 import type { FromEffectWorker } from '../../src/effects/worker/protocol';
 import type { EffectParams } from '../../src/effects/types';
-import { collideReducer, cullReducer, nearestReducer, ProximityTimeline } from '../../src/app/proximity-timeline';
+import {
+  collideReducer,
+  CULL_TRI_CULLED,
+  CULL_TRI_KEPT,
+  cullReducer,
+  nearestReducer,
+  ProximityTimeline,
+  type CullLeaves,
+} from '../../src/app/proximity-timeline';
 import { fromWire, type WireBatch } from '../../src/worker/event-codec';
 import type { StepReducer } from '../../src/app/timeline';
 
@@ -123,6 +139,50 @@ describe('culling effect', () => {
       // The live verdicts are the recorded ones.
       expect(Array.from(fast.verdicts as Uint8Array)).toEqual(Array.from(end.verdict));
       checkSeeks(tl);
+    }
+  });
+
+  it("the triangles marked at each step are those the cull has decided by then; at the end, brute force's", async () => {
+    // Oracle for the steps: the core's own cull in Node with a plain recorder, its inside nodes' triangles found by
+    // walking the tree (not the leaf-order table the page is sent), its tested triangles by their own verdicts.
+    const under = (node: number, out: number[]) => {
+      const meta = tree.u32[8 * node + 7];
+      if (meta >= 4) {
+        const first = tree.u32[8 * node + 6];
+        for (let k = first; k < first + (meta >>> 2); k++) out.push(tree.primIndices[k]);
+      } else {
+        under(node + 1, out);
+        under(tree.u32[8 * node + 6], out);
+      }
+      return out;
+    };
+    const res = await recordFrames('culling', [0, 150]);
+    for (const { rec } of res) {
+      const planes = rec.planes as Float64Array;
+      const steps: { kept: number[]; culled: number[] }[] = [];
+      frustumCull(tree, mesh, planes, {
+        recorder: {
+          nodeClassified: (node, _p, verdict) => {
+            const tris = verdict === CULL_INSIDE || verdict === 1 ? under(node, []) : [];
+            steps.push(verdict === CULL_INSIDE ? { kept: tris, culled: [] } : { kept: [], culled: tris });
+          },
+          triangleTested: (_n, prim, visible) =>
+            steps.push(visible ? { kept: [prim], culled: [] } : { kept: [], culled: [prim] }),
+          done: () => steps.push({ kept: [], culled: [] }),
+        },
+      });
+      const tl = timelineOf(cullReducer(tree.nodeCount, rec.leaves as CullLeaves), rec.events as WireBatch[]);
+      expect(tl.length).toBe(steps.length);
+      const want = new Uint8Array(indices.length / 3);
+      const probe = new Set([0, 1, 2, 7, Math.floor(tl.length / 3), Math.floor((2 * tl.length) / 3), tl.length - 1]);
+      for (let k = 0; k < steps.length; k++) {
+        for (const t of steps[k].kept) want[t] = CULL_TRI_KEPT;
+        for (const t of steps[k].culled) want[t] = CULL_TRI_CULLED;
+        if (probe.has(k)) expect(Array.from(tl.seek(k).tri)).toEqual(Array.from(want));
+      }
+      const brute = new Set(bruteForceCull(mesh, planes));
+      const end = tl.final().tri;
+      for (let t = 0; t < end.length; t++) expect(end[t]).toBe(brute.has(t) ? CULL_TRI_KEPT : CULL_TRI_CULLED);
     }
   });
 });

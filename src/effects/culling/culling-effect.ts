@@ -2,15 +2,20 @@
  * The culling effect's page module (src/effects/types.ts, query-view.ts): the second camera's eye (a handle to drag,
  * or typed in the mode's point inputs) and its frustum drawn as lines, and the tree's boxes coloured by verdict:
  * inside (green, accepted with the whole subtree), outside (orange dashed, rejected with it by one plane), straddling
- * (yellow, opened). Stepping the recorded cull shows each verdict as it is made; the readouts count the triangles to
- * draw against the total and the box tests against the tree's nodes.
+ * (yellow, opened). The mesh shows the verdicts on its triangles: the kept ones (to draw) in sky blue, the culled ones
+ * dimmed, the ones not decided yet in the mesh's own colour; stepping the recorded cull marks what it has decided so
+ * far, a moving camera what each live frame keeps. The readouts count the triangles to draw against the total and the
+ * box tests against the tree's nodes.
  */
 import * as THREE from 'three';
 import {
   CULL_MARK_INSIDE,
   CULL_MARK_OUTSIDE,
   CULL_MARK_STRADDLING,
+  CULL_TRI_CULLED,
+  CULL_TRI_KEPT,
   cullReducer,
+  type CullLeaves,
   type CullStepState,
 } from '../../app/proximity-timeline';
 import { describeProximityEvent, planeName } from '../../ui/narrate-proximity';
@@ -33,6 +38,65 @@ import {
 /** Accepted boxes: bluish green (Okabe-Ito), distinct from the orange of rejected ones. */
 const INSIDE_COLOR = 0x009e73;
 const STRADDLING_COLOR = CLOSEST_HIT_COLOR;
+/** The mesh's kept triangles (sky blue, Okabe-Ito) and its culled ones (dimmed toward the background). */
+const KEPT_COLOR = 0x56b4e9;
+const CULLED_COLOR = 0x3b3f48;
+
+/**
+ * A polynomial hash of a u32 sequence (the drawn index buffer of a mark), so a test can compare the marked
+ * triangles with its own set without moving them all through the test hook.
+ */
+export function indexChecksum(a: ArrayLike<number>, n: number): number {
+  let h = 0;
+  for (let k = 0; k < n; k++) h = (Math.imul(h, 31) + a[k]) >>> 0;
+  return h;
+}
+
+/**
+ * One class of marked triangles (kept or culled): an index subset of the scene's mesh drawn over it (same
+ * positions and normals; the scene's mesh is pushed back by its polygon offset, so the mark wins the depth test).
+ */
+class TriangleMark {
+  readonly mesh: THREE.Mesh;
+  private readonly index: THREE.BufferAttribute;
+  count = 0;
+
+  constructor(position: THREE.BufferAttribute, normal: THREE.BufferAttribute, triangles: number, color: number) {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', position);
+    g.setAttribute('normal', normal);
+    this.index = new THREE.BufferAttribute(new Uint32Array(3 * triangles), 1);
+    this.index.setUsage(THREE.DynamicDrawUsage);
+    g.setIndex(this.index);
+    g.setDrawRange(0, 0);
+    g.computeBoundingSphere();
+    this.mesh = new THREE.Mesh(
+      g,
+      new THREE.MeshStandardMaterial({ color, roughness: 0.75, metalness: 0, side: THREE.DoubleSide }),
+    );
+  }
+
+  /** Marks the triangles t with marks[t] === mark (in ascending order). */
+  set(indices: Uint32Array, marks: Uint8Array, mark: number): void {
+    const out = this.index.array as Uint32Array;
+    let n = 0;
+    for (let t = 0; t < marks.length; t++) {
+      if (marks[t] !== mark) continue;
+      out[n++] = indices[3 * t];
+      out[n++] = indices[3 * t + 1];
+      out[n++] = indices[3 * t + 2];
+    }
+    this.count = n / 3;
+    this.index.needsUpdate = true;
+    this.mesh.geometry.setDrawRange(0, n);
+    this.mesh.visible = n > 0;
+  }
+
+  /** What is drawn: the triangle count and the checksum of the drawn indices. */
+  drawn(): { triangles: number; checksum: number } {
+    return { triangles: this.count, checksum: indexChecksum(this.index.array, 3 * this.count) };
+  }
+}
 
 interface CullFrame {
   planes: Float64Array;
@@ -41,6 +105,8 @@ interface CullFrame {
   verdicts: Uint8Array;
   visible: Uint32Array;
   visibleCount: number;
+  /** With a recorded frame: the tree's leaf order, so each step's decided triangles can be marked. */
+  leaves: CullLeaves | null;
   nodesClassified: number;
   trianglesTested: number;
   trianglesAccepted: number;
@@ -56,6 +122,11 @@ class CullingView extends QueryViewBase<CullFrame, CullStepState> {
   readonly pointName = "Second camera's eye";
   readonly handle: THREE.Mesh;
   private readonly frustum: THREE.LineSegments;
+  private readonly kept: TriangleMark;
+  private readonly culled: TriangleMark;
+  /** Per input-order triangle, the marks drawn now (CULL_TRI_*), and what they were made from. */
+  private readonly marks: Uint8Array;
+  private marked: { frame: CullFrame; step: number } | null = null;
 
   constructor(ctx: EffectContext) {
     super(ctx, 'culling-effect', 'Frustum culling');
@@ -65,7 +136,37 @@ class CullingView extends QueryViewBase<CullFrame, CullStepState> {
       new THREE.LineBasicMaterial({ color: 0xffffff, transparent: true, opacity: 0.8 }),
     );
     this.frustum.frustumCulled = false;
-    this.addObjects(this.frustum, this.handle);
+    const triangles = ctx.indices.length / 3;
+    const shape = new THREE.BufferGeometry();
+    shape.setAttribute('position', new THREE.BufferAttribute(ctx.positions, 3));
+    shape.setIndex(new THREE.BufferAttribute(ctx.indices, 1));
+    shape.computeVertexNormals();
+    const position = shape.getAttribute('position') as THREE.BufferAttribute;
+    const normal = shape.getAttribute('normal') as THREE.BufferAttribute;
+    this.kept = new TriangleMark(position, normal, triangles, KEPT_COLOR);
+    this.culled = new TriangleMark(position, normal, triangles, CULLED_COLOR);
+    this.kept.mesh.name = 'cull-kept';
+    this.culled.mesh.name = 'cull-culled';
+    this.marks = new Uint8Array(triangles);
+    this.addObjects(this.frustum, this.handle, this.kept.mesh, this.culled.mesh);
+  }
+
+  /**
+   * Marks the mesh's triangles: at a recorded step, those decided so far (the state's); else the live frame's
+   * verdict (its visible set kept, the rest culled). Redone only when the frame or the step changes.
+   */
+  private markTriangles(d: CullFrame, s: CullStepState | null): void {
+    const step = s ? s.step : -2;
+    if (this.marked && this.marked.frame === d && this.marked.step === step) return;
+    this.marked = { frame: d, step };
+    if (s && s.tri.length === this.marks.length) this.marks.set(s.tri);
+    else if (s) this.marks.fill(0);
+    else {
+      this.marks.fill(CULL_TRI_CULLED);
+      for (let k = 0; k < d.visibleCount; k++) this.marks[d.visible[k]] = CULL_TRI_KEPT;
+    }
+    this.kept.set(this.ctx.indices, this.marks, CULL_TRI_KEPT);
+    this.culled.set(this.ctx.indices, this.marks, CULL_TRI_CULLED);
   }
 
   protected pointOf(d: CullFrame): Vec3 {
@@ -73,7 +174,7 @@ class CullingView extends QueryViewBase<CullFrame, CullStepState> {
   }
 
   protected reducerOf(d: CullFrame) {
-    return cullReducer(d.verdicts.length);
+    return cullReducer(d.verdicts.length, d.leaves ?? undefined);
   }
 
   protected place(d: CullFrame): void {
@@ -121,6 +222,7 @@ class CullingView extends QueryViewBase<CullFrame, CullStepState> {
     const tl = this.tl;
     const s = this.state();
     const pct = (n: number) => `${((100 * n) / Math.max(1, d.triangles)).toFixed(1)}%`;
+    this.markTriangles(d, s);
     if (!tl || !s) {
       this.drawVerdicts(f, d.verdicts);
       this.rows(d, null);
@@ -173,6 +275,7 @@ class CullingView extends QueryViewBase<CullFrame, CullStepState> {
       ['Rejected (outside)', so(c?.outside, outside)],
       ['Straddling (opened)', so(c?.straddling, straddling)],
       ['Triangle-box tests', so(c?.trianglesTested, d.trianglesTested)],
+      ['On the mesh', 'blue: kept (to draw) · dark: culled · pale: not decided yet'],
       ['Query time (fast path)', `${d.ms.toFixed(3)} ms`],
     ]);
   }
@@ -190,6 +293,7 @@ class CullingView extends QueryViewBase<CullFrame, CullStepState> {
       steps: this.tl?.length ?? 0,
       atStep: s ? { ...s.counters, done: s.done } : null,
       readouts: this.readouts.textContent,
+      marked: { kept: this.kept.drawn(), culled: this.culled.drawn() },
     };
   }
 }

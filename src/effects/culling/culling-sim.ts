@@ -3,8 +3,10 @@
  * (or stands where the learner put its eye), and each frame its frustum's six planes cull the scene's tree
  * (core/query/cull.ts): subtrees wholly inside are accepted unopened, wholly outside one plane rejected, straddling
  * ones opened. Sends the planes, the frustum's corners (to draw it), each node's verdict, the visible triangles and
- * the counts; record() adds the query's step events. Everything per frame is in transferred buffers.
+ * the counts; record() adds the query's step events and the tree's leaf order (which triangles each step decides,
+ * so the page marks the kept ones step by step). Everything per frame is in transferred buffers.
  */
+import { subtreeFirstSlots } from '../../app/proximity-timeline';
 import { CULL_INSIDE, CULL_OUTSIDE, type CullRecorder } from '../../core/record/query-recorders';
 import { frustumCull, frustumPlanesFromMatrix, type CullCounters } from '../../core/query/cull';
 import { cullRecorder } from '../../worker/proximity-events';
@@ -124,6 +126,8 @@ export const createCullingSimulation = querySimulation('culling', (scene, params
   const rec = record
     ? recordEvents((w) => frustumCull(scene.bvh, scene.mesh, planes, { recorder: cullRecorder(w) }))
     : { events: [], transfer: [] };
+  const prims = record ? scene.bvh.primIndices.slice() : null;
+  const first = record ? subtreeFirstSlots(scene.bvh.u32, scene.bvh.nodeCount) : null;
   const data = {
     planes,
     corners,
@@ -137,9 +141,17 @@ export const createCullingSimulation = querySimulation('culling', (scene, params
     triangles: scene.triangles,
     ms,
     events: rec.events,
+    leaves: prims && first ? { prims, first } : null,
   };
   return {
     data,
-    transfer: [planes.buffer, corners.buffer, verdicts.buffer, visible.buffer, ...rec.transfer],
+    transfer: [
+      planes.buffer,
+      corners.buffer,
+      verdicts.buffer,
+      visible.buffer,
+      ...rec.transfer,
+      ...(prims && first ? [prims.buffer, first.buffer] : []),
+    ],
   };
 });
