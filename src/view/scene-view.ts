@@ -33,6 +33,11 @@ export interface ViewLabel {
 export interface ViewIntents {
   /** A click (no drag) on the mesh (onMesh) or the background: aim the ray at `point`. */
   onAim?(point: Vec3, onMesh: boolean): void;
+  /**
+   * The same click as the camera's ray through the clicked pixel (origin: the camera; direction: unit), for a scene
+   * whose drawn geometry is not the view's mesh (instances): the core's own traversal then finds what it hits.
+   */
+  onAimRay?(origin: Vec3, direction: Vec3): void;
   /** The ray origin handle is being dragged (final = the pointer was released). */
   onOriginDrag?(origin: Vec3, final: boolean): void;
   /** The deepest drawn box under the pointer changed (-1: none). Box index into the BoxSet. */
@@ -655,6 +660,10 @@ export class SceneView {
     if (e.shiftKey) {
       this.intents.onSelectBox?.(this.boxAt(e.clientX, e.clientY));
       return;
+    }
+    if (this.intents.onAimRay) {
+      const r = this.pointerRay(e.clientX, e.clientY);
+      this.intents.onAimRay([r.origin.x, r.origin.y, r.origin.z], [r.direction.x, r.direction.y, r.direction.z]);
     }
     const aim = this.aimPoint(e.clientX, e.clientY);
     this.intents.onAim?.(aim.point, aim.onMesh);

@@ -2,9 +2,13 @@
  * The instance scene (instances-tumble): 1,000 tumbling instances drawn as instanced meshes, only the TLAS rebuilt per
  * frame in the effect worker, with the one-off flat BVH figure beside it; a ray cast through the moving scene pauses
  * it and its recorded steps play in the player, stepping from the TLAS into an instance's BLAS (the step names the
- * instance and its transform); the heatmap of the moving scene; a paused scene draws nothing.
+ * instance and its transform); the heatmap of the moving scene; a paused scene draws nothing. A click on the view
+ * casts the ray through the clicked pixel (oracle: the closest hit over every world triangle, brute force in Node).
  */
 import { expect, test, type Page } from '@playwright/test';
+import { FRAME_RATE } from '../../src/effects/types';
+import { tumbleBlases, tumbleMeshes, tumbleSceneAt } from '../../src/effects/instances/tumble-scene';
+import { oracleClosest } from '../unit/instance-helpers';
 
 interface InstSnap {
   playing: boolean;
@@ -84,4 +88,74 @@ test('instances: the TLAS is rebuilt per frame; a cast ray steps into a BLAS; th
   await page.getByTestId('effect-play').click();
   await expect.poll(async () => (await effect(page))!.frame, { timeout: 30_000 }).toBeGreaterThan(paused + 2);
   expect((await effect(page))!.heatmap).not.toBeNull();
+});
+
+test('instances: a click on the view casts the ray through that pixel; its hit is the closest over every world triangle', async ({
+  page,
+}) => {
+  test.setTimeout(180_000);
+  await page.goto('./?scene=instances-tumble');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.getByTestId('mode-instances')).toBeChecked();
+  await expect.poll(async () => (await effect(page))?.frame ?? 0, { timeout: 60_000 }).toBeGreaterThanOrEqual(3);
+  // Pause, and wait for the frame on screen to be the state's.
+  await page.getByTestId('effect-play').click();
+  await expect.poll(async () => (await effect(page))?.playing).toBe(false);
+  await expect.poll(async () => (await effect(page))?.inFlight).toBe(false);
+  const frame = (await effect(page))!.frame;
+  expect(await page.evaluate(() => window.__bvhlab!.state()!.motionFrame)).toBe(frame);
+  expect((await effect(page))!.raySteps).toBe(0);
+
+  // The oracle's scene at that frame (the scene's own definition, built in Node): click the instance whose centre
+  // is drawn nearest the middle of the view.
+  const { scene, transforms } = tumbleSceneAt(tumbleBlases(await tumbleMeshes()), frame / FRAME_RATE);
+  const centres = Array.from({ length: scene.count }, (_, i) => [
+    transforms[12 * i + 3],
+    transforms[12 * i + 7],
+    transforms[12 * i + 11],
+  ]);
+  const canvas = page.getByTestId('view-canvas');
+  const box = (await canvas.boundingBox())!;
+  const shown = await page.evaluate(
+    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
+    centres,
+  );
+  let pick: [number, number] | null = null;
+  for (const p of shown) {
+    if (!p || p[0] < 20 || p[1] < 20 || p[0] > box.width - 20 || p[1] > box.height - 20) continue;
+    const off = Math.hypot(p[0] - box.width / 2, p[1] - box.height / 2);
+    if (!pick || off < Math.hypot(pick[0] - box.width / 2, pick[1] - box.height / 2)) pick = [p[0], p[1]];
+  }
+  expect(pick).not.toBeNull();
+  const [px, py] = [Math.round(pick![0]), Math.round(pick![1])];
+  await canvas.click({ position: { x: px, y: py } });
+
+  await expect.poll(async () => (await effect(page))?.raySteps ?? 0, { timeout: 30_000 }).toBeGreaterThan(0);
+  await expect.poll(async () => (await effect(page))?.inFlight).toBe(false);
+  const s = await page.evaluate(() => window.__bvhlab!.state()!);
+  expect(s.mode).toBe('instances');
+  expect(s.motionFrame).toBe(frame);
+  const ray = s.ray!;
+  // The ray goes through the clicked pixel: a point along it is drawn there (half a pixel for the click's rounding).
+  const along = ray.origin.map((o, k) => o + 5 * ray.direction[k]) as [number, number, number];
+  const at = (await page.evaluate((p) => window.__bvhlab!.project(p), along))!;
+  expect(Math.hypot(at[0] - px, at[1] - py)).toBeLessThan(1);
+  // Its recorded hit is the brute-force closest hit over the flattened world triangles.
+  const want = oracleClosest(scene, {
+    ox: ray.origin[0],
+    oy: ray.origin[1],
+    oz: ray.origin[2],
+    dx: ray.direction[0],
+    dy: ray.direction[1],
+    dz: ray.direction[2],
+    tMin: 0,
+    tMax: Infinity,
+  });
+  expect(want.instance).toBeGreaterThanOrEqual(0);
+  expect(want.ambiguous).toBe(false);
+  const hit = (await effect(page))!.rayHit!;
+  expect(hit.instance).toBe(want.instance);
+  expect(hit.prim).toBe(want.prim);
+  expect(Math.abs(hit.t - want.t)).toBeLessThan(1e-5 * want.t);
+  await expect(page.getByTestId('instances-ray')).toContainText(`instance ${want.instance}`);
 });

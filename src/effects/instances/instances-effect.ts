@@ -154,6 +154,9 @@ class InstancesView implements EffectView {
     this.tri.renderOrder = 3;
     this.tri.visible = false;
     ctx.view.addObject(this.obb, this.tri);
+    // A click or tap on the view casts the ray through that pixel: the two-level traversal in the worker finds the
+    // instance and triangle under it (the drawn instances are not the view's pick mesh).
+    ctx.view.setIntents({ onAimRay: (origin, direction) => this.aimRay(origin, direction) });
     // The heatmap follows the camera: a camera move sends new camera rays (the frame is redrawn when paused).
     this.unsubscribeCamera = ctx.view.onCamera((moving) => {
       if (!moving && this.heat.checked) this.paramsChanged();
@@ -184,6 +187,24 @@ class InstancesView implements EffectView {
     this.cast.disabled = this.library === null;
   }
 
+  /** The camera's ray through a clicked pixel, at the frame on screen; pauses (only in this mode, once drawn). */
+  private aimRay(origin: Vec3, direction: Vec3): void {
+    if (!this.last || this.ctx.store.get().mode !== 'instances') return;
+    this.castFrom(origin, direction);
+  }
+
+  /** Makes a ray the state's (9 significant digits, as a link keeps it) and plays its steps when recorded. */
+  private castFrom(origin: Vec3, direction: Vec3): void {
+    const round = (v: Vec3) => v.map((x) => Number(x.toPrecision(9))) as Vec3;
+    this.castPending = true;
+    this.ctx.store.set({
+      mode: 'instances',
+      ray: { origin: round(origin), direction: round(direction) },
+      step: -1,
+      motionPlaying: false,
+    });
+  }
+
   /** A ray from the camera to the instance nearest the middle of the view, at the frame on screen; pauses. */
   private castRay(): void {
     const d = this.last;
@@ -204,14 +225,7 @@ class InstancesView implements EffectView {
     }
     if (best < 0) return;
     const target: Vec3 = [xf[12 * best + 3], xf[12 * best + 7], xf[12 * best + 11]];
-    const direction = target.map((x, k) => x - cam.position[k]) as Vec3;
-    this.castPending = true;
-    this.ctx.store.set({
-      mode: 'instances',
-      ray: { origin: cam.position.map((x) => Number(x.toPrecision(9))) as Vec3, direction },
-      step: -1,
-      motionPlaying: false,
-    });
+    this.castFrom(cam.position, target.map((x, k) => x - cam.position[k]) as Vec3);
   }
 
   frame(data: EffectFrameData): void {
@@ -548,6 +562,7 @@ class InstancesView implements EffectView {
 
   dispose(): void {
     this.unsubscribeCamera();
+    this.ctx.view.setIntents({ onAimRay: undefined });
     for (const m of this.meshes) {
       this.ctx.view.removeObject(m);
       m.geometry.dispose();
