@@ -133,6 +133,11 @@ export function stateProblems(s: ResolvedState): string[] {
     const t = s.motion.threshold;
     if (t !== undefined && !(t >= 1.01 && t <= 3)) p.push(`motion threshold ${t} outside 1.01..3`);
   }
+  if (s.frame !== undefined) {
+    if (!Number.isInteger(s.frame) || s.frame < 0 || s.frame > 16_384) p.push(`frame ${s.frame} outside 0..16384`);
+    if (!['collide', 'cull', 'nearest', 'instances'].includes(s.mode))
+      p.push(`frame needs a query or instance mode (collide, cull, nearest, instances), not "${s.mode}"`);
+  }
   if (!['median', 'sah-sweep', 'sah-binned', 'lbvh'].includes(s.strategy)) p.push(`unknown strategy ${s.strategy}`);
   if (!Number.isInteger(s.bins) || s.bins < 2 || s.bins > 256) p.push(`bins ${s.bins} outside 2..256`);
   if (!Number.isInteger(s.leafSize) || s.leafSize < 1 || s.leafSize > 64)

@@ -46,7 +46,7 @@ export class FactsClient {
 
   /** The facts of a state; resolves null when a newer question was asked meanwhile or measuring failed. */
   measure(scene: string, req: FactsRequest): Promise<MeasuredFacts | null> {
-    // The motion frame and policy are part of the state measured (drift and policy facts depend on them).
+    // The motion frame and policy, and a query scene's frame and placed point, are part of the state measured.
     const key = JSON.stringify([
       scene,
       req.strategy,
@@ -55,6 +55,7 @@ export class FactsClient {
       req.ray,
       [...req.measure].sort(),
       req.motion,
+      req.frame,
     ]);
     const id = this.nextId++;
     this.latest = id;

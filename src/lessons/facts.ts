@@ -39,10 +39,14 @@ export type MeasureKind =
   | 'lbvh'
   /** kd-tree, grid and quadtree of the scene seen from above against the BVH: references, straddlers, overlap. */
   | 'structures'
-  /** Two levels: the step's mesh as one BLAS placed by tumbling instances, TLAS rebuilt per frame vs one flat BVH. */
+  /** Two levels on the instance scene at the frame shown: BLAS per mesh, TLAS, flat BVH, rebuilt side by side. */
   | 'instances'
-  /** Broad-phase collision, frustum culling and nearest point with the core's queries, each against brute force. */
-  | 'beyond'
+  /** Broad-phase collision at the collision effect's frame (mesh B placed by its transform), against n x m. */
+  | 'collision'
+  /** Frustum culling with the culling effect's second camera at the frame, against brute force. */
+  | 'culling'
+  /** Nearest point to the nearest-point effect's probe at the frame, against brute force. */
+  | 'nearest'
   /** Refit vs rebuild on the step's mesh under the breathing twist of the motion effect, with the state's threshold. */
   | 'motion';
 
@@ -299,43 +303,79 @@ export const FACT_DOCS = {
   bvhSiblingPairs: 'BVH: sibling pairs (inner nodes)',
   bvhOverlapPairs: 'BVH: sibling pairs whose boxes overlap (seen from above)',
   bvhOverlapPct: 'BVH: summed sibling overlap area / root box area, in percent',
-  // beyond rays (measure-beyond.ts)
-  collidePairs: 'intersecting triangle pairs between the mesh and its turned, pushed copy',
+  // beyond rays (measure-beyond.ts): each on the frame its effect shows
+  queryFrame: "the frame of the query or instance scene measured (the state's motionFrame)",
+  scenePlaying: '1 while the query or instance scene plays (the lesson UI sets it; the facts stay those of queryFrame)',
+  queryPlaced: '1 when the learner placed the point (probe, centre of B, eye), 0 on the path',
+  collideCenterX: "x of mesh B's centre at that frame",
+  collideCenterY: "y of mesh B's centre",
+  collideCenterZ: "z of mesh B's centre",
+  collidePairs: 'intersecting triangle pairs between A and B at that frame',
   collideBoxPairs: 'box pairs the two-tree descent tested',
   collideTriPairs: 'triangle pairs it tested',
   collideBrutePairs: 'triangle pairs brute force tests (n x m)',
   collideSaving: 'collideBrutePairs / (box pairs + triangle pairs tested)',
+  cullEyeX: "x of the second camera's eye at that frame",
+  cullEyeY: "y of the second camera's eye",
+  cullEyeZ: "z of the second camera's eye",
   cullVisible: 'triangles kept by frustum culling (possibly visible)',
+  cullBruteVisible: 'triangles brute force keeps (every triangle box against the six planes)',
   cullNodes: 'node boxes classified against the frustum',
   cullTriTests: 'triangle boxes classified (in straddling leaves)',
   cullAccepted: 'triangles accepted whole under an inside node',
   cullTests: 'cullNodes + cullTriTests',
   cullAgree: '1 when the culled set equals brute force',
-  nearestQueries: 'nearest-point queries',
-  nearestBoxesPerQuery: 'boxes tested per nearest-point query',
-  nearestTrisPerQuery: 'triangles tested per query',
-  nearestAgree: 'queries whose distance equals brute force',
-  // two-level BVH (measure-instances.ts)
-  instanceCount: 'instances of the mesh placed in the world',
-  blasTriangles: 'triangles of the one BLAS (the mesh, object space)',
+  probeX: 'x of the nearest-point probe at that frame',
+  probeY: 'y of the probe',
+  probeZ: 'z of the probe',
+  probeDistance: 'distance from the probe to the mesh (the tree query)',
+  probePrim: 'the closest triangle',
+  probeBruteDistance: 'the same distance by brute force (every triangle)',
+  probeBoxTests: 'boxes tested for the probe',
+  probeTriTests: 'triangles tested for the probe',
+  probeAgree: '1 when the tree query and brute force find the same distance',
+  // two-level BVH (measure-instances.ts): the instance scene at the frame shown, TS core
+  rockTriangles: 'triangles of the rock mesh (its BLAS, object space)',
+  rockNodes: "nodes of the rock's BLAS",
+  rockBuildMs: "the rock's BLAS build (ms)",
+  rockInstances: 'instances of the rock',
+  teapotTriangles: 'triangles of the teapot mesh',
+  teapotNodes: "nodes of the teapot's BLAS",
+  teapotBuildMs: "the teapot's BLAS build (ms)",
+  teapotInstances: 'instances of the teapot',
+  bunnyTriangles: 'triangles of the bunny mesh',
+  bunnyNodes: "nodes of the bunny's BLAS",
+  bunnyBuildMs: "the bunny's BLAS build (ms)",
+  bunnyInstances: 'instances of the bunny',
+  blasCount: 'BLASes (distinct meshes)',
+  blasTriangles: 'triangles over the BLASes (each mesh once)',
+  blasNodes: 'nodes over the BLASes',
+  blasBuildMs: 'the BLAS builds together, once (ms)',
+  instanceCount: 'instances in the scene',
   instancedTriangles: 'world triangles over all instances (what one flat BVH holds)',
-  blasBuildMs: 'the BLAS build, once (ms)',
-  tlasBuildMs: 'TLAS rebuild per frame as the instances move (ms, median over frames)',
-  tlasFrames: 'frames the TLAS was rebuilt for',
-  flatBuildMs: 'one flat BVH over every world triangle (ms, built once)',
+  tlasFirstMs: 'placing the instances at the frame and building the TLAS the first time (ms)',
+  tlasBuildMs: "TLAS rebuild for the frame's transforms (ms, median of rounds)",
+  tlasBuildLo: 'fastest TLAS round (ms)',
+  tlasBuildHi: 'slowest TLAS round (ms)',
+  flatBuildMs: 'flat rebuild: every world triangle transformed and one BVH built over them (ms, median of rounds)',
+  flatBuildLo: 'fastest flat round (ms)',
+  flatBuildHi: 'slowest flat round (ms)',
+  tlasRounds: 'rounds of the side-by-side timing',
   flatOverTlas: 'flatBuildMs / tlasBuildMs',
   tlasNodes: 'nodes of the TLAS',
-  blasNodes: 'nodes of the BLAS',
+  tlasSah: 'SAH cost of the TLAS',
   flatNodes: 'nodes of the flat BVH',
-  twoLevelKB: 'node bytes of TLAS + BLAS, in KB',
-  flatKB: 'node bytes of the flat BVH, in KB',
+  twoLevelKB: 'node and index bytes of TLAS + BLASes, in KB',
+  flatKB: 'node and index bytes of the flat BVH, in KB',
+  flatOverTwoLevelBytes: 'flat tree bytes / two-level tree bytes',
+  worldTrianglesMB: 'the world triangles the flat tree needs, in MB',
+  objectMeshesKB: 'the object-space meshes and the transforms two levels need instead, in KB',
   instanceRays: 'seeded world rays traced through both',
-  instanceRayHits: 'of them, rays that hit a triangle',
+  instanceRayHits: 'of them, rays that hit a triangle (flat tree)',
   instanceSameHits: 'rays where both found the same hit (or both missed)',
   twoLevelTestsPerRay: 'two levels: box + triangle tests per ray (TLAS and BLASes)',
   flatTestsPerRay: 'flat BVH: box + triangle tests per ray',
   instancesEnteredPerRay: 'BLASes entered per ray',
-  tlasSah: 'SAH cost of the TLAS',
   // refit + rebuild (measure-motion.ts)
   motionFrames: 'frames of the breathing motion simulated (30 per second)',
   motionSeconds: 'seconds of motion simulated',

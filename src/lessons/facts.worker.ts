@@ -8,6 +8,7 @@ import { loadSceneMesh } from '../scenes/load';
 import { measureFacts, TreeCache, type FactsRequest } from './measure';
 import type { Facts } from './facts';
 import type { WasmCore } from '../wasm/wasm-core';
+import type { Mesh } from '../core/types';
 
 export interface FactsQuery {
   id: number;
@@ -39,7 +40,15 @@ async function answer(q: FactsQuery): Promise<FactsAnswer> {
     current = { scene: q.scene, cache, tris };
   }
   const wasm = q.req.measure.includes('speed') ? await wasmCore() : null;
-  return { id: q.id, facts: measureFacts(current.cache, q.req, { wasm }), tris: current.tris };
+  const tumble = q.req.measure.includes('instances') ? await tumbleMeshes() : null;
+  return { id: q.id, facts: measureFacts(current.cache, q.req, { wasm, tumble }), tris: current.tris };
+}
+
+/** The instance scene's meshes (rock, teapot, bunny in object space), loaded on first need (the two-level lesson). */
+let tumbleLoad: Promise<Mesh[]> | null = null;
+function tumbleMeshes(): Promise<Mesh[]> {
+  tumbleLoad ??= import('../effects/instances/tumble-scene').then((m) => m.tumbleMeshes());
+  return tumbleLoad;
 }
 
 /** The WASM core, loaded on first need (only the trace-speed step uses it); null when it cannot load here. */

@@ -1,93 +1,92 @@
 /**
- * The "beyond rays" lesson's measurements (lessons worker), with the core's proximity queries on the step's mesh:
- *  - broad phase: the mesh against a copy of itself, turned and pushed half-way into it: box pairs and triangle
- *    pairs tested by the two-tree descent, against the n x m triangle pairs of brute force;
- *  - frustum culling: a camera frustum that sees part of the mesh: node boxes classified and triangles tested, against
- *    every triangle, and the visible count checked against brute force;
- *  - nearest point: seeded query points around the mesh: boxes and triangles tested per query, against every
- *    triangle, and the answers checked against brute force.
+ * The "beyond rays" lesson's measurements (lessons worker), each on the frame its effect shows: the lesson places
+ * mesh B, the second camera and the probe with the effects' own placement functions (src/effects/collision,
+ * culling, nearest: the same centre and radius of the mesh, the same frame, the learner's placed point), then runs
+ * the core's query on the page's tree, so the narration counts what the effect's panel counts:
+ *  - broad phase: box pairs and triangle pairs the two-tree descent tested, against the n x m of brute force;
+ *  - frustum culling: node boxes and triangle boxes classified, against every triangle, the kept set checked
+ *    against brute force;
+ *  - nearest point: boxes and triangles tested for the probe, against every triangle, the distance checked against
+ *    brute force.
  */
 import { bruteForceCull, bruteForceNearest, collide, frustumCull, nearestPoint } from '../core';
+import { frustumPlanesFromMatrix } from '../core/query/cull';
 import type { BVH, Mesh } from '../core/types';
+import { collisionTransform } from '../effects/collision/collision-sim';
+import { cullCamera, cullMatrix } from '../effects/culling/culling-sim';
+import { frameOf } from '../effects/motion/deform';
+import { nearestProbe } from '../effects/nearest/nearest-sim';
+import type { Vec3 } from '../app/state';
 import type { Facts } from './facts';
-import { sampleRays } from './measure';
 
-const NEAREST_POINTS = 100;
+/** The frame of a query or instance scene the lesson measures: the app state's motionFrame and probe. */
+export interface SceneFrame {
+  frame: number;
+  /** The point the learner placed (probe, centre of B, second camera's eye), or null: the path's at `frame`. */
+  probe: Vec3 | null;
+}
 
-export function beyondFacts(bvh: BVH, mesh: Mesh, f: Facts): void {
+/** Broad phase at the collision effect's frame: B is the mesh under the effect's transform for that frame. */
+export function collisionFacts(bvh: BVH, mesh: Mesh, q: SceneFrame, f: Facts): void {
   const n = bvh.triangleCount;
   if (n === 0) return;
-  const r = bvh.f32;
-  const c = [0.5 * (r[0] + r[3]), 0.5 * (r[1] + r[4]), 0.5 * (r[2] + r[5])];
-  const size = Math.max(r[3] - r[0], r[4] - r[1], r[5] - r[2]);
-  // Broad phase: B = A turned 90 degrees about y (about A's centre) and pushed 40% of its size along x.
-  const tx = c[0] + 0.4 * size;
-  // Row-major 3x4, a rotation about y through the centre: x' = z - cz + tx, y' = y, z' = -(x - cx) + cz.
-  const xf = [0, 0, 1, tx - c[2], 0, 1, 0, 0, -1, 0, 0, c[0] + c[2]];
-  const cc = { boxPairTests: 0, trianglePairTests: 0 };
-  const pairs = collide(bvh, mesh, bvh, mesh, xf, { counters: cc });
+  const { center, radius } = frameOf(mesh.positions);
+  const t = collisionTransform(center, radius, q.frame, q.probe);
+  const c = { boxPairTests: 0, trianglePairTests: 0 };
+  const pairs = collide(bvh, mesh, bvh, mesh, t, { counters: c });
+  // B's centre as the panel shows it: the transform applied to the mesh's centre.
+  const at = [0, 1, 2].map(
+    (i) => t[4 * i] * center[0] + t[4 * i + 1] * center[1] + t[4 * i + 2] * center[2] + t[4 * i + 3],
+  );
+  f.collideCenterX = at[0];
+  f.collideCenterY = at[1];
+  f.collideCenterZ = at[2];
   f.collidePairs = pairs.length / 2;
-  f.collideBoxPairs = cc.boxPairTests;
-  f.collideTriPairs = cc.trianglePairTests;
+  f.collideBoxPairs = c.boxPairTests;
+  f.collideTriPairs = c.trianglePairTests;
   f.collideBrutePairs = n * n;
-  f.collideSaving = (n * n) / Math.max(1, cc.trianglePairTests + cc.boxPairTests);
-  // Culling: a camera on +z, off to the side by half the size, 12-degree half angle, looking along -z.
-  const cam = [c[0] + size / 2, c[1], c[2] + 1.5 * size];
-  const t = Math.tan((12 * Math.PI) / 180);
-  const near = 0.1 * size;
-  const far = 4 * size;
-  // Inside where a x + b y + c z + d >= 0.
-  const planes = [
-    0,
-    0,
-    -1,
-    cam[2] - near,
-    0,
-    0,
-    1,
-    -(cam[2] - far),
-    1,
-    0,
-    -t,
-    -cam[0] + t * cam[2],
-    -1,
-    0,
-    -t,
-    cam[0] + t * cam[2],
-    0,
-    1,
-    -t,
-    -cam[1] + t * cam[2],
-    0,
-    -1,
-    -t,
-    cam[1] + t * cam[2],
-  ];
-  const cu = { nodesClassified: 0, trianglesTested: 0, trianglesAccepted: 0 };
-  const visible = frustumCull(bvh, mesh, planes, { counters: cu });
+  f.collideSaving = (n * n) / Math.max(1, c.trianglePairTests + c.boxPairTests);
+}
+
+/** Frustum culling with the culling effect's second camera at the frame (its eye placed, or on its circle). */
+export function cullingFacts(bvh: BVH, mesh: Mesh, q: SceneFrame, f: Facts): void {
+  if (bvh.triangleCount === 0) return;
+  const { center, radius } = frameOf(mesh.positions);
+  const cam = cullCamera(center, radius, q.frame, q.probe);
+  const planes = frustumPlanesFromMatrix(cullMatrix(cam));
+  const c = { nodesClassified: 0, trianglesTested: 0, trianglesAccepted: 0 };
+  const visible = frustumCull(bvh, mesh, planes, { counters: c });
   const brute = bruteForceCull(mesh, planes);
+  f.cullEyeX = cam.eye[0];
+  f.cullEyeY = cam.eye[1];
+  f.cullEyeZ = cam.eye[2];
   f.cullVisible = visible.length;
-  f.cullNodes = cu.nodesClassified;
-  f.cullTriTests = cu.trianglesTested;
-  f.cullAccepted = cu.trianglesAccepted;
-  f.cullTests = cu.nodesClassified + cu.trianglesTested;
+  f.cullBruteVisible = brute.length;
+  f.cullNodes = c.nodesClassified;
+  f.cullTriTests = c.trianglesTested;
+  f.cullAccepted = c.trianglesAccepted;
+  f.cullTests = c.nodesClassified + c.trianglesTested;
   f.cullAgree = visible.length === brute.length && visible.every((v, i) => v === brute[i]) ? 1 : 0;
-  // Nearest point: query points a little outside the mesh, along seeded rays toward it.
-  const rays = sampleRays(bvh, NEAREST_POINTS, 31);
+}
+
+/** The nearest point to the nearest-point effect's probe at the frame (placed, or on its path). */
+export function probeFacts(bvh: BVH, mesh: Mesh, q: SceneFrame, f: Facts): void {
+  if (bvh.triangleCount === 0) return;
+  const { center, radius } = frameOf(mesh.positions);
+  const p = nearestProbe(center, radius, q.frame, q.probe);
   const hit = { prim: -1, distance: Infinity, x: 0, y: 0, z: 0 };
   const ref = { prim: -1, distance: Infinity, x: 0, y: 0, z: 0 };
-  const nc = { boxTests: 0, triangleTests: 0 };
-  let agree = 0;
-  for (const ray of rays) {
-    const px = ray.ox + 0.4 * ray.dx;
-    const py = ray.oy + 0.4 * ray.dy;
-    const pz = ray.oz + 0.4 * ray.dz;
-    nearestPoint(bvh, mesh, px, py, pz, hit, { counters: nc });
-    bruteForceNearest(mesh, px, py, pz, ref);
-    if (Math.abs(hit.distance - ref.distance) <= 1e-9 * Math.max(1, ref.distance)) agree++;
-  }
-  f.nearestQueries = rays.length;
-  f.nearestBoxesPerQuery = nc.boxTests / rays.length;
-  f.nearestTrisPerQuery = nc.triangleTests / rays.length;
-  f.nearestAgree = agree;
+  const c = { boxTests: 0, triangleTests: 0 };
+  nearestPoint(bvh, mesh, p[0], p[1], p[2], hit, { counters: c });
+  bruteForceNearest(mesh, p[0], p[1], p[2], ref);
+  f.probeX = p[0];
+  f.probeY = p[1];
+  f.probeZ = p[2];
+  f.probeDistance = hit.distance;
+  f.probePrim = hit.prim;
+  f.probeBruteDistance = ref.distance;
+  f.probeBoxTests = c.boxTests;
+  f.probeTriTests = c.triangleTests;
+  // Same per-triangle function on both sides: the tree must find exactly brute force's distance.
+  f.probeAgree = hit.distance === ref.distance ? 1 : 0;
 }

@@ -33,7 +33,7 @@ import { lbvhBuildFacts, mortonFacts } from './measure-lbvh';
 import { structureFacts } from './measure-structures';
 import { motionFacts } from './measure-motion';
 import { instanceFacts } from './measure-instances';
-import { beyondFacts } from './measure-beyond';
+import { collisionFacts, cullingFacts, probeFacts, type SceneFrame } from './measure-beyond';
 import type { WasmCore } from '../wasm/wasm-core';
 
 export interface FactsRequest {
@@ -44,6 +44,11 @@ export interface FactsRequest {
   measure: MeasureKind[];
   /** A moving scene's frame and policy (mode 'motion'): the drift facts are measured at that frame. */
   motion?: MotionStepState | null;
+  /**
+   * A query or instance scene's frame (modes collide, cull, nearest, instances): the frame shown and the point the
+   * learner placed; the beyond-rays and two-level facts are measured there, as the effect shows it.
+   */
+  frame?: SceneFrame | null;
 }
 
 const PIXELS_1080 = 1920 * 1080;
@@ -544,6 +549,8 @@ function wasmSpeedFacts(cache: TreeCache, f: Facts, wasm: WasmCore): void {
 /** What measuring may use besides the TS core: the WASM core, for the 'speed' measurement (null: TS only). */
 export interface MeasureEngines {
   wasm: WasmCore | null;
+  /** The instance scene's meshes (tumbleMeshes(), loaded by the worker for the 'instances' measurement). */
+  tumble?: Mesh[] | null;
 }
 
 /** All the facts of one state on one mesh. */
@@ -583,7 +590,14 @@ export function measureFacts(cache: TreeCache, req: FactsRequest, engines: Measu
   if (m.has('lbvh')) lbvhBuildFacts(cache.mesh, f);
   if (m.has('structures')) structureFacts(cache.mesh, bvh, f);
   if (m.has('motion')) motionFacts(cache.mesh, req.motion?.threshold, f);
-  if (m.has('instances')) instanceFacts(cache.mesh, f);
-  if (m.has('beyond')) beyondFacts(bvh, cache.mesh, f);
+  const at: SceneFrame = req.frame ?? { frame: 0, probe: null };
+  if (req.frame) {
+    f.queryFrame = at.frame;
+    f.queryPlaced = at.probe ? 1 : 0;
+  }
+  if (m.has('collision')) collisionFacts(bvh, cache.mesh, at, f);
+  if (m.has('culling')) cullingFacts(bvh, cache.mesh, at, f);
+  if (m.has('nearest')) probeFacts(bvh, cache.mesh, at, f);
+  if (m.has('instances') && engines.tumble) instanceFacts(engines.tumble, at, f);
   return f;
 }

@@ -3,7 +3,7 @@
  * from the live facts. A sentence naming a fact that is absent (or not finite) for the run on screen is dropped,
  * so a number that cannot be computed is never shown. Pure functions, no DOM.
  *
- * Formats: {name} (integers grouped, other numbers to 3 significant digits), {name|int}, {name|f1}, {name|f2},
+ * Formats: {name} (integers grouped, other numbers to 3 significant digits), {name|int}, {name|f1}, {name|f2}, {name|f4},
  * {name|pct} (one decimal and a % sign), {name|x} (a ratio: 2 significant digits and "x"), {name|axis} (x, y, z),
  * {name|sci} (1.2e12 style for huge counts), {name|words} (12 billion, 3.4 trillion).
  */
@@ -11,7 +11,7 @@ import { FACT_NAMES, type FactName, type Facts } from './facts';
 import type { Sentence } from './types';
 
 const PLACEHOLDER = /\{([a-zA-Z0-9]+)(?:\|([a-z0-9]+))?\}/g;
-export const FORMATS = ['int', 'f1', 'f2', 'pct', 'x', 'axis', 'sci', 'words'] as const;
+export const FORMATS = ['int', 'f1', 'f2', 'f4', 'pct', 'x', 'axis', 'sci', 'words'] as const;
 const grouped = new Intl.NumberFormat('en-US');
 
 function words(v: number): string {
@@ -32,6 +32,8 @@ export function formatFact(v: number, format: string | undefined): string {
       return v.toFixed(1);
     case 'f2':
       return v.toFixed(2);
+    case 'f4':
+      return v.toFixed(4);
     case 'pct':
       return `${v.toFixed(1)}%`;
     case 'x':

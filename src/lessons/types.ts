@@ -48,6 +48,11 @@ export interface StepState {
   /** Mode 'motion' only: the frame and policy (the scene is paused on that frame). */
   motion?: MotionStepState | null;
   /**
+   * Query and instance scenes (modes collide, cull, nearest, instances): the frame shown, paused, on the scene's own
+   * path (a point the learner placed is dropped). The step's facts are measured at the frame on screen.
+   */
+  frame?: number;
+  /**
    * Ray mode: record the traversal with the far child first / without closest-hit pruning (the article's pitfalls
    * 3 and 2, on purpose), so the 3D view and the player show the extra boxes tested. Default false; a step's
    * `toggles` let the learner flip them.
@@ -178,6 +183,7 @@ export interface ResolvedState {
   camera: { position: Vec3; target: Vec3 } | null;
   selected: number;
   motion: MotionStepState | null;
+  frame?: number;
   farFirst: boolean;
   noClosestHitPruning: boolean;
 }

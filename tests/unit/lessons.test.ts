@@ -23,8 +23,10 @@ import { LESSONS, TOUR } from '../../src/lessons/index';
 import { TreeCache, measureFacts } from '../../src/lessons/measure';
 import { renderNarration, renderSentence, templateRefs } from '../../src/lessons/narrate';
 import type { Facts } from '../../src/lessons/facts';
+import type { Mesh } from '../../src/core/types';
 import type { Lesson, ResolvedState } from '../../src/lessons/types';
 import { loadSceneMesh } from '../../src/scenes/load';
+import { tumbleMeshes } from '../../src/effects/instances/tumble-scene';
 import { readFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
@@ -32,6 +34,10 @@ import { createWasmCore, type WasmCore } from '../../src/wasm/wasm-core';
 const ALL: Lesson[] = [...LESSONS, TOUR];
 const caches = new Map<string, TreeCache>();
 let wasm: WasmCore | null = null;
+/** The instance scene's meshes (the two-level lesson measures on them). */
+let tumble: Mesh[] | null = null;
+/** Facts per request: the two-level lesson's steps share one timed measurement of their frame, as on the page. */
+const measured = new Map<string, Facts>();
 
 /** In Node the packed gallery meshes (generated/meshes/, made by `npm ci`'s prepare) are read from disk, not fetched. */
 async function withDiskFetch<T>(run: () => Promise<T>): Promise<T> {
@@ -52,6 +58,7 @@ async function withDiskFetch<T>(run: () => Promise<T>): Promise<T> {
 
 beforeAll(async () => {
   wasm = await createWasmCore();
+  tumble = await tumbleMeshes();
   const scenes = new Set<string>();
   for (const l of ALL) l.steps.forEach((_s, i) => scenes.add(resolveStep(l, i).scene));
   for (const id of scenes) caches.set(id, new TreeCache(await withDiskFetch(() => loadSceneMesh(id))));
@@ -59,18 +66,18 @@ beforeAll(async () => {
 
 /** Facts for a state, with the expensive timed measurements left out where only their presence matters. */
 function factsFor(s: ResolvedState, measure: ReturnType<typeof measuresOf>): Facts {
-  const f = measureFacts(
-    caches.get(s.scene)!,
-    {
-      strategy: s.strategy,
-      bins: s.bins,
-      leafSize: s.leafSize,
-      ray: s.ray,
-      measure,
-      motion: s.motion,
-    },
-    { wasm },
-  );
+  const req = {
+    strategy: s.strategy,
+    bins: s.bins,
+    leafSize: s.leafSize,
+    ray: s.ray,
+    measure,
+    motion: s.motion,
+    frame: s.frame !== undefined ? { frame: s.frame, probe: null } : null,
+  };
+  const key = JSON.stringify([s.scene, req]);
+  const f = { ...(measured.get(key) ?? measureFacts(caches.get(s.scene)!, req, { wasm, tumble })) };
+  measured.set(key, { ...f });
   if (f.boxTests !== undefined) f.toggledBoxTests = f.boxTests;
   return f;
 }

@@ -43,10 +43,19 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
     p.motionPlaying = false;
     if (s.motion.threshold !== undefined) p.motionThreshold = s.motion.threshold;
   }
+  if (s.frame !== undefined) {
+    // A still picture of frame k on the scene's own path (no point placed by an earlier visit).
+    p.motionFrame = s.frame;
+    p.motionPlaying = false;
+    p.probe = null;
+  }
   if (s.farFirst !== undefined) p.farFirst = s.farFirst;
   if (s.noClosestHitPruning !== undefined) p.noClosestHitPruning = s.noClosestHitPruning;
   return p;
 }
+
+/** Modes whose lesson facts are measured at the scene's frame (motionFrame; the placed point for queries). */
+const FRAME_MODES: readonly string[] = ['collide', 'cull', 'nearest', 'instances'];
 
 /** The lesson view of the app state (what tasks and facts are judged on). */
 function resolvedOf(a: Readonly<AppState>): ResolvedState {
@@ -304,6 +313,10 @@ export class LessonMode {
       ray: a.ray,
       measure: measuresOf(step),
       motion: resolvedOf(a).motion,
+      // A query or instance scene's numbers are those of the frame shown (and the point the learner placed).
+      frame: FRAME_MODES.includes(a.mode)
+        ? { frame: a.motionFrame, probe: a.mode === 'instances' ? null : a.probe }
+        : null,
     };
     const key = JSON.stringify([a.scene, req]);
     if (key === this.measuredKey && this.measured) {
@@ -340,6 +353,8 @@ export class LessonMode {
             ? f.noPruneBoxTests
             : f.boxTests;
     if (pick !== undefined) f.toggledBoxTests = pick;
+    // While a query or instance scene plays, the facts are still those of the frame play started from.
+    if (FRAME_MODES.includes(t.mode)) f.scenePlaying = t.motionPlaying ? 1 : 0;
     return f;
   }
 
