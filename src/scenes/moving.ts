@@ -10,6 +10,7 @@
  * the effect takes over with the two-level tree.
  */
 import type { Mesh } from '../core/types';
+import type { MeshAttributes } from '../worker/protocol';
 import type { StageTimings } from '../mesh/parse';
 import { meshFromNested, type MovingGenerator } from './registry';
 
@@ -53,4 +54,15 @@ export async function movingMesh(generator: MovingGenerator, timings?: StageTimi
     timings.parse += performance.now() - t1;
   }
   return mesh;
+}
+
+/**
+ * The sphere a moving scene fills over its whole motion, worked out from the motion itself (null: the first frame's
+ * sphere frames it, as for the instances, which tumble inside a fixed box around it). The page frames its camera on
+ * it, so the drifted parts stay in view.
+ */
+export async function movingBounds(generator: MovingGenerator, mesh: Mesh): Promise<MeshAttributes['sphere'] | null> {
+  if (generator !== 'drift-apart') return null;
+  const { DRIFT_PARTS, DRIFT_SEED, driftApartCycleSphere, makeDriftApart } = await import('../effects/motion/deform');
+  return driftApartCycleSphere(makeDriftApart(mesh, DRIFT_SEED, DRIFT_PARTS));
 }

@@ -7,7 +7,7 @@ import type { EngineChoice, TreeStats } from '../worker/protocol';
 import { formatLoadReport, type LoadReport } from './load-stages';
 
 import { el } from './dom';
-import { STAT_LABELS, statTexts } from './stat-rows';
+import { STAT_LABELS, statLabels, statTexts } from './stat-rows';
 
 export interface PanelCallbacks {
   onDepthRange(min: number, max: number): void;
@@ -182,12 +182,15 @@ export class Panel {
   /** Shows the tree's measured stats (stat-rows.ts); a row with nothing to say is hidden. */
   setStats(s: TreeStats): void {
     const texts = statTexts(s);
+    const labels = statLabels(s);
     for (const [key, text] of Object.entries(texts)) {
       const cell = this.statCells.get(key);
       if (!cell) continue;
       cell.textContent = text;
       cell.hidden = text === '';
-      this.statTerms.get(key)!.hidden = text === '';
+      const term = this.statTerms.get(key)!;
+      term.textContent = labels[key as keyof typeof labels];
+      term.hidden = text === '';
     }
   }
 

@@ -4,7 +4,8 @@
  *
  * The article claims "about 2n − 1 nodes" for n primitives. That is exact for one triangle per leaf (a binary tree
  * with n leaves has n − 1 inner nodes); with up to L triangles per leaf there are fewer leaves than triangles, and
- * the tree has 2 · leaves − 1 nodes. The rows show the claim against the tree, with that one-line why.
+ * the tree has 2 · leaves − 1 nodes. The rows show the claim against the tree, with that one-line why. A TLAS's n
+ * counts instances, not triangles (TreeStats.primitives), and its labels say so.
  */
 import type { TreeStats } from '../worker/protocol';
 import { fmtInt } from './dom';
@@ -46,8 +47,18 @@ export const STAT_LABELS: [StatKey, string][] = [
 
 const CORE_NAME = { ts: 'TypeScript', wasm: 'WASM' } as const;
 
-function perTriangle(bytes: number, n: number): string {
-  return n > 0 ? ` (${(bytes / n).toFixed(1)} B / triangle)` : '';
+/** What a tree's n counts: a TLAS's leaves hold instances, every other tree's triangles. */
+function primitiveWord(s: TreeStats): { one: string; many: string } {
+  return s.primitives === 'instances' ? { one: 'instance', many: 'instances' } : { one: 'triangle', many: 'triangles' };
+}
+
+/** Each row's label for this tree (the counted primitive named: triangles, or a TLAS's instances). */
+export function statLabels(s: TreeStats): Record<StatKey, string> {
+  const out = Object.fromEntries(STAT_LABELS) as Record<StatKey, string>;
+  const w = primitiveWord(s);
+  out.triangles = `${w.many[0].toUpperCase()}${w.many.slice(1)} (n)`;
+  out.bytesIndex = `· ${w.one} index`;
+  return out;
 }
 
 /** The text of every row ('' hides the row: an engine note only when there is one). */
@@ -55,10 +66,14 @@ export function statTexts(s: TreeStats): Record<StatKey, string> {
   const n = s.triangles;
   const two = 2 * n - 1;
   const b = s.bytesByPart;
+  const w = primitiveWord(s);
+  const perTriangle = (bytes: number, count: number) =>
+    count > 0 ? ` (${(bytes / count).toFixed(1)} B / ${w.one})` : '';
+  const tlas = s.primitives === 'instances';
   const leafNote =
     s.leaves === n
-      ? 'one triangle per leaf: nodes = 2n − 1 exactly'
-      : `leaves of up to ${s.maxLeafSize} triangles (${(n / Math.max(1, s.leaves)).toFixed(2)} on average) make fewer leaves than triangles, so nodes = 2 · leaves − 1 = ${fmtInt(2 * s.leaves - 1)}; exact at leaf size 1`;
+      ? `one ${w.one} per leaf: nodes = 2n − 1 exactly`
+      : `leaves of up to ${s.maxLeafSize} ${w.many} (${(n / Math.max(1, s.leaves)).toFixed(2)} on average) make fewer leaves than ${w.many}, so nodes = 2 · leaves − 1 = ${fmtInt(2 * s.leaves - 1)}; exact at leaf size 1`;
   return {
     triangles: fmtInt(n),
     nodes: fmtInt(s.nodes),
@@ -72,9 +87,13 @@ export function statTexts(s: TreeStats): Record<StatKey, string> {
     bytes: `${fmtInt(s.bytes)}${perTriangle(s.bytes, n)}`,
     bytesNodes: `${fmtInt(b.nodes)}${s.nodes > 0 ? ` (${(b.nodes / s.nodes).toFixed(1)} B / node)` : ''}`,
     bytesIndex: `${fmtInt(b.index)}${perTriangle(b.index, n)}`,
-    bytesLeafTriangles: `${fmtInt(b.leafTriangles)}${perTriangle(b.leafTriangles, n)}`,
-    bytesTraversal:
-      b.traversal > 0 ? `${fmtInt(b.traversal)} (${CORE_NAME[s.rays]})` : 'not laid out yet (made by the first query)',
+    // A TLAS has no triangle copy or traversal entries of its own (its instances' BLASes do): no rows for them.
+    bytesLeafTriangles: tlas ? '' : `${fmtInt(b.leafTriangles)}${perTriangle(b.leafTriangles, n)}`,
+    bytesTraversal: tlas
+      ? ''
+      : b.traversal > 0
+        ? `${fmtInt(b.traversal)} (${CORE_NAME[s.rays]})`
+        : 'not laid out yet (made by the first query)',
     buildMs: `${s.buildMs.toFixed(1)} ms (${s.engine})`,
     strategy: s.strategy,
     rays: s.rays,

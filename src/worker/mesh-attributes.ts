@@ -104,3 +104,14 @@ export function boundingSphereOf(positions: Float32Array): MeshAttributes['spher
   }
   return { center: [cx, cy, cz], radius: Math.sqrt(r2) };
 }
+
+/** The smallest sphere holding two spheres. */
+export function unionSphere(a: MeshAttributes['sphere'], b: MeshAttributes['sphere']): MeshAttributes['sphere'] {
+  const d = Math.hypot(b.center[0] - a.center[0], b.center[1] - a.center[1], b.center[2] - a.center[2]);
+  if (d + b.radius <= a.radius) return a;
+  if (d + a.radius <= b.radius) return b;
+  const radius = (d + a.radius + b.radius) / 2;
+  const k = (radius - a.radius) / d;
+  const center = [0, 1, 2].map((i) => a.center[i] + (b.center[i] - a.center[i]) * k) as [number, number, number];
+  return { center, radius };
+}

@@ -196,6 +196,11 @@ export interface TreeBytes {
 }
 
 export interface TreeStats {
+  /**
+   * What the tree's leaves hold and `triangles` counts: triangles (a BLAS, one flat BVH; the default when absent) or
+   * instances (a TLAS over a two-level scene's instances).
+   */
+  primitives?: 'triangles' | 'instances';
   triangles: number;
   nodes: number;
   leaves: number;

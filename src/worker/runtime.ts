@@ -22,7 +22,7 @@ import { checkHeatmapRequest } from '../core/heatmap';
 import { emptyStageTimings, type StageTimings } from '../mesh/parse';
 import { findScene } from '../scenes/registry';
 import { boxSetOf } from './boxes';
-import { meshAttributesOf } from './mesh-attributes';
+import { meshAttributesOf, unionSphere } from './mesh-attributes';
 import { EngineSelector, tsRays, type Engine, type RayEngine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';
 import { runCompareJob } from './compare-job';
@@ -338,6 +338,13 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       for (let i = 0; i < indices.length; i++) indices[i] = i;
     }
     const attributes = meshAttributesOf(mesh.positions, indices);
+    const described = findScene(sceneId);
+    if (described?.source.kind === 'moving') {
+      // A moving scene is framed on where its motion takes it, not on its first frame.
+      const { movingBounds } = await import('../scenes/moving');
+      const cycle = await movingBounds(described.source.generator, mesh);
+      if (cycle) attributes.sphere = unionSphere(attributes.sphere, cycle);
+    }
     const boxes = boxSetOf(bvh);
     const prepareMs = performance.now() - tPrepare;
     send({

@@ -105,6 +105,10 @@ test('instances: a click on the view casts the ray through that pixel; its hit i
   const frame = (await effect(page))!.frame;
   expect(await page.evaluate(() => window.__bvhlab!.state()!.motionFrame)).toBe(frame);
   expect((await effect(page))!.raySteps).toBe(0);
+  // The stats name what the TLAS on screen counts: its 1,000 instances, not triangles.
+  const count = page.getByTestId('stat-triangles');
+  await expect(count).toHaveText('1,000');
+  await expect(page.getByTestId('stats').locator('dt', { hasText: /\(n\)$/ })).toHaveText('Instances (n)');
 
   // The oracle's scene at that frame (the scene's own definition, built in Node): click the instance whose centre
   // is drawn nearest the middle of the view.

@@ -3,9 +3,14 @@
  * a moving scene (the breathing bunny) loads its effect, draws frames while playing, none while paused and none
  * while the page is hidden; the refit / rebuild policy decides when rebuilds happen (frames are fixed time steps, so
  * the counts are deterministic: always refit never rebuilds, always rebuild rebuilds every frame, and a low threshold
- * rebuilds more often than a high one).
+ * rebuilds more often than a high one). The drifting scene's camera frames its whole cycle: every part's box,
+ * from the motion's own positions at every frame, projects inside the view.
  */
 import { expect, test, type Page } from '@playwright/test';
+import { driftApartAt, DRIFT_PERIOD_S, makeDriftApart } from '../../src/effects/motion/deform';
+import { DRIFT_PARTS, DRIFT_SEED } from '../../src/effects/motion/motion-sim';
+import { FRAME_RATE } from '../../src/effects/types';
+import { movingMesh } from '../../src/scenes/moving';
 
 /** Effect chunks: the framework's, the motion effect's and the query effects' (collision, culling, nearest). */
 const EFFECT_CODE =
@@ -178,4 +183,41 @@ test('drift-apart: a link sets the policy and the frame; refitting forever degra
   const after = (await effect(page))!;
   expect(after.policy).toBe('threshold');
   expect(after.frame).toBeGreaterThan(150);
+});
+
+test('drift-apart: the camera frames the whole cycle; every part stays in view at every frame', async ({ page }) => {
+  await page.goto('./?scene=drift-apart&play=0');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect.poll(async () => (await effect(page))?.started ?? false, { timeout: 30_000 }).toBe(true);
+  // The oracle: the motion's own positions at every frame of its 12 s cycle, each part's box from them (Node).
+  const mesh = await movingMesh('drift-apart');
+  const motion = makeDriftApart(mesh, DRIFT_SEED, DRIFT_PARTS);
+  const out = new Float32Array(motion.rest.length);
+  const corners: number[][] = [];
+  for (let frame = 0; frame <= DRIFT_PERIOD_S * FRAME_RATE; frame++) {
+    expect(driftApartAt(motion, frame / FRAME_RATE, out)).toBe(-1);
+    const lo = new Float64Array(3 * DRIFT_PARTS).fill(Infinity);
+    const hi = new Float64Array(3 * DRIFT_PARTS).fill(-Infinity);
+    for (let t = 0; t < motion.clusterOf.length; t++) {
+      const c = 3 * motion.clusterOf[t];
+      for (let k = 9 * t; k < 9 * t + 9; k++) {
+        const a = c + (k % 3);
+        lo[a] = Math.min(lo[a], out[k]);
+        hi[a] = Math.max(hi[a], out[k]);
+      }
+    }
+    for (let p = 0; p < DRIFT_PARTS; p++) {
+      for (let m = 0; m < 8; m++) {
+        corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[3 * p + a]));
+      }
+    }
+  }
+  const box = (await page.getByTestId('view-canvas').boundingBox())!;
+  const shown = await page.evaluate(
+    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
+    corners,
+  );
+  let outside = 0;
+  for (const p of shown) if (!p || p[0] < 0 || p[1] < 0 || p[0] > box.width || p[1] > box.height) outside++;
+  expect(outside).toBe(0);
 });

@@ -10,13 +10,16 @@ import { buildBVH } from '../../src/core/index';
 import { createInstanceScene, setInstanceTransforms } from '../../src/core/instances';
 import { icosphere, torus } from '../../src/core/testing/scenes';
 import {
+  DRIFT_PERIOD_S,
   driftApartAt,
+  driftApartCycleSphere,
   frameOf,
   makeDriftApart,
   makeTwistBreathe,
   twistBreatheAt,
 } from '../../src/effects/motion/deform';
 import { makeTumble, tumbleAt } from '../../src/effects/instances/tumble';
+import { unionSphere } from '../../src/worker/mesh-attributes';
 
 describe('twist and breathe', () => {
   const mesh = torus(24, 12);
@@ -104,5 +107,36 @@ describe('tumble', () => {
     tumbleAt(t, 2.6, xf);
     setInstanceTransforms(scene, xf);
     expect(scene.tlas.nodeCount).toBe(2 * n - 1);
+  });
+});
+
+describe('framing a moving scene', () => {
+  it("the drift cycle's sphere holds every vertex at every frame, and is no bigger than the farthest one needs", () => {
+    const m = makeDriftApart(torus(16, 8), 5, 6);
+    const s = driftApartCycleSphere(m);
+    const out = new Float32Array(m.rest.length);
+    let farthest = 0;
+    // Every frame of the cycle at 30 frames per second, and a few times between frames.
+    for (let k = 0; k <= DRIFT_PERIOD_S * 30; k += 0.5) {
+      driftApartAt(m, k / 30, out);
+      for (let i = 0; i < out.length; i += 3) {
+        const d = Math.hypot(out[i] - s.center[0], out[i + 1] - s.center[1], out[i + 2] - s.center[2]);
+        expect(d).toBeLessThanOrEqual(s.radius * (1 + 1e-6));
+        farthest = Math.max(farthest, d);
+      }
+    }
+    // At half the period the parts are farthest out: a vertex there touches the sphere.
+    expect(farthest).toBeGreaterThan(s.radius * (1 - 1e-6));
+  });
+
+  it('the union of two spheres holds both and touches each', () => {
+    const a = { center: [0, 0, 0] as [number, number, number], radius: 1 };
+    const b = { center: [4, 0, 3] as [number, number, number], radius: 2 };
+    // Hand-computed: the centres are 5 apart, so the union spans from -1 to 7 along their line: radius 4.
+    const u = unionSphere(a, b);
+    expect(u.radius).toBeCloseTo(4, 12);
+    expect(u.center[0]).toBeCloseTo(2.4, 12);
+    expect(u.center[2]).toBeCloseTo(1.8, 12);
+    expect(unionSphere(a, { center: [0.5, 0, 0], radius: 0.2 })).toBe(a);
   });
 });

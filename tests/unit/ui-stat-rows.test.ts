@@ -6,7 +6,9 @@ import { describe, expect, it } from 'vitest';
 import { buildBVH } from '../../src/core';
 import type { Strategy } from '../../src/core/types';
 import { agreementOf } from '../../src/ui/agreement';
-import { statTexts } from '../../src/ui/stat-rows';
+import { statLabels, statTexts } from '../../src/ui/stat-rows';
+import { createInstanceScene } from '../../src/core/instances';
+import { tlasStats } from '../../src/effects/instances/instances-sim';
 import type { RayResult } from '../../src/worker/protocol';
 import { statsOf, withLeafTriangles } from '../../src/worker/runtime';
 import { tsRays } from '../../src/worker/engine';
@@ -15,6 +17,33 @@ import bunny from 'bunny';
 const fmt = (n: number) => n.toLocaleString('en-US');
 
 const bunnyData = bunny as unknown as { positions: number[][]; cells: number[][] };
+
+describe('stat rows name what n counts', () => {
+  it('a TLAS counts instances (its labels, leaf note and bytes per instance); a flat tree, triangles', () => {
+    const mesh = { positions: new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]), indices: null };
+    const blas = { bvh: buildBVH(mesh, { strategy: 'sah-binned' }), mesh };
+    const count = 37;
+    const xf: number[] = [];
+    for (let i = 0; i < count; i++) xf.push(1, 0, 0, 3 * i, 0, 1, 0, 0, 0, 0, 1, (i * 7) % 5);
+    const scene = createInstanceScene([blas], new Uint32Array(count), xf);
+    const s = tlasStats(scene.tlas, 0.5, 'ts', null);
+    const labels = statLabels(s);
+    const texts = statTexts(s);
+    expect(labels.triangles).toBe('Instances (n)');
+    expect(texts.triangles).toBe('37');
+    expect(labels.bytesIndex).toBe('· instance index');
+    // One u32 index per instance: 4 bytes each.
+    expect(texts.bytesIndex).toBe(`${fmt(4 * count)} (4.0 B / instance)`);
+    expect(texts.twoNMinusOne).toMatch(/\binstances?\b/);
+    expect(texts.twoNMinusOne).not.toContain('triangle');
+    // A TLAS has no leaf triangle copy or traversal entries: those rows are hidden.
+    expect(texts.bytesLeafTriangles).toBe('');
+    expect(texts.bytesTraversal).toBe('');
+    const flat = statsOf(blas.bvh, 1, 'ts');
+    expect(statLabels(flat).triangles).toBe('Triangles (n)');
+    expect(statLabels(flat).bytesIndex).toBe('· triangle index');
+  });
+});
 
 describe('stat rows', () => {
   const mesh = {

@@ -120,8 +120,8 @@ function probeRays(seed: number): Float64Array {
   return rays;
 }
 
-/** The TLAS in the page's stats shape (its "triangles" are instances). */
-function tlasStats(tlas: BVH, buildMs: number, engine: EngineName, notice: string | null): TreeStats {
+/** The TLAS in the page's stats shape (its primitives, and so its "triangles" count, are instances). */
+export function tlasStats(tlas: BVH, buildMs: number, engine: EngineName, notice: string | null): TreeStats {
   const m = computeMetrics(tlas);
   const bytesByPart = {
     nodes: tlas.buffer.byteLength,
@@ -130,6 +130,7 @@ function tlasStats(tlas: BVH, buildMs: number, engine: EngineName, notice: strin
     traversal: 0,
   };
   return {
+    primitives: 'instances',
     triangles: m.triangles,
     nodes: m.nodes,
     leaves: m.leaves,

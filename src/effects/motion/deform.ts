@@ -159,11 +159,61 @@ export function makeDriftApart(mesh: Mesh, seed: number, clusters = 24, speed = 
   return { rest, clusterOf, velocity, radius };
 }
 
+/** Seconds for the drifting parts to fly out and come back. */
+export const DRIFT_PERIOD_S = 12;
+/** The drifting scene's parts and seed (its simulation, the page's framing, bench/motion.ts and the tests). */
+export const DRIFT_PARTS = 24;
+export const DRIFT_SEED = 2121;
+
+/**
+ * The sphere every frame of a drift cycle stays in: each vertex moves on a segment from its rest position to rest +
+ * velocity * period / 2 and back, and a distance from a fixed centre is largest at a segment's ends, so the sphere
+ * about the box of both ends' positions, through the farthest of them, holds every frame (not a sampled guess).
+ */
+export function driftApartCycleSphere(
+  m: DriftApart,
+  period = DRIFT_PERIOD_S,
+): { center: [number, number, number]; radius: number } {
+  const far = period / 2;
+  const rest = m.rest;
+  const v = m.velocity;
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  const each = (fn: (x: number, a: number) => void) => {
+    for (let t = 0; t < m.clusterOf.length; t++) {
+      const c = 3 * m.clusterOf[t];
+      for (let k = 9 * t; k < 9 * t + 9; k++) {
+        const a = k % 3;
+        fn(rest[k], a);
+        fn(rest[k] + v[c + a] * far, a);
+      }
+    }
+  };
+  each((x, a) => {
+    if (x < lo[a]) lo[a] = x;
+    if (x > hi[a]) hi[a] = x;
+  });
+  const center: [number, number, number] = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])];
+  let r2 = 0;
+  for (let t = 0; t < m.clusterOf.length; t++) {
+    const c = 3 * m.clusterOf[t];
+    for (let k = 9 * t; k < 9 * t + 9; k += 3) {
+      for (const f of [0, far]) {
+        const dx = rest[k] + v[c] * f - center[0];
+        const dy = rest[k + 1] + v[c + 1] * f - center[1];
+        const dz = rest[k + 2] + v[c + 2] * f - center[2];
+        r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
+      }
+    }
+  }
+  return { center, radius: Math.sqrt(r2) };
+}
+
 /**
  * Positions at time `time` into `out`: each cluster moves along its velocity, out and back (a triangle wave of
  * period `period` seconds), so the scene can loop. Returns -1 or the first non-finite vertex.
  */
-export function driftApartAt(m: DriftApart, time: number, out: Float32Array, period = 12): number {
+export function driftApartAt(m: DriftApart, time: number, out: Float32Array, period = DRIFT_PERIOD_S): number {
   const phase = (time / period) % 1;
   const f = (phase < 0.5 ? phase : 1 - phase) * period;
   const rest = m.rest;

@@ -29,11 +29,17 @@ import {
   type EffectSimulationFactory,
 } from '../types';
 import { findScene } from '../../scenes/registry';
-import { driftApartAt, frameOf, makeDriftApart, makeTwistBreathe, twistBreatheAt } from './deform';
+import {
+  DRIFT_PARTS,
+  DRIFT_SEED,
+  driftApartAt,
+  frameOf,
+  makeDriftApart,
+  makeTwistBreathe,
+  twistBreatheAt,
+} from './deform';
 
-/** The drifting scene's parts and seed (bench/motion.ts and the tests use the same). */
-export const DRIFT_PARTS = 24;
-export const DRIFT_SEED = 2121;
+export { DRIFT_PARTS, DRIFT_SEED } from './deform';
 
 export type RebuildPolicy = 'threshold' | 'refit' | 'rebuild';
 
