@@ -10,7 +10,8 @@
  *   refit-only frames, and what a rebuild costs next to a refit.
  * - tlas: 10,000 rigid instances of a few small meshes tumbling (src/effects/instances/tumble.ts); per frame only the
  *   TLAS is rebuilt (transform checks and inverses, world boxes, binned SAH), WASM and TS; one flat BVH over every
- *   transformed triangle built once for comparison. Goal: WASM TLAS rebuild <= 2 ms.
+ *   transformed triangle built once for comparison. Goal: WASM TLAS rebuild <= 2 ms. Side by side with the old path
+ *   (the inverses in TS, then the WASM build), in alternating order, and checked to build the same scenes.
  * Times are CPU time of this process (process.cpuUsage: user + system), as in bench/wasm-bench.ts, because the machine
  * is shared and wall-clock time mostly measures the other processes; "cold" is the first call in this fresh process (it includes the one-time setup:
  * the WASM refit's leaf-order vertex indices, the JIT warming up); warm figures are the median of the remaining
@@ -23,6 +24,7 @@ import {
   instancedTriangleCount,
   setInstanceTransforms,
   type Blas,
+  type TlasBuilder,
 } from '../src/core/instances';
 import { icosphere, torus } from '../src/core/testing/scenes';
 import type { BVH, Mesh } from '../src/core/types';
@@ -134,20 +136,49 @@ async function benchTlas(): Promise<void> {
   const xf = new Float64Array(12 * INSTANCES);
   tumbleAt(tumble, 0, xf);
   const wasm = await createWasmInstances();
+  // The old path side by side: the transforms checked and inverted in TS (inverseTransforms), then the WASM build.
+  const oldWasm = await createWasmInstances();
+  const tsInverses: TlasBuilder = (scene) => oldWasm.buildTlas(scene);
   const tsScene = createInstanceScene(blases, ids, xf);
-  // The WASM scene is made with the TS builder so that its first WASM rebuild below is the cold one.
+  // The WASM scenes are made with the TS builder so that their first WASM rebuilds below are the cold ones.
   const wasmScene = createInstanceScene(blases, ids, xf);
-  const lbvhScene = createInstanceScene(blases, ids, xf, { strategy: 'lbvh', maxLeafSize: 1 });
+  const lbvh = { strategy: 'lbvh', maxLeafSize: 1 } as const;
+  const lbvhScene = createInstanceScene(blases, ids, xf, lbvh);
+  const oldScene = createInstanceScene(blases, ids, xf);
+  const oldLbvhScene = createInstanceScene(blases, ids, xf, lbvh);
   const wasmMs: number[] = [];
   const tsMs: number[] = [];
   const lbvhMs: number[] = [];
+  const oldMs: number[] = [];
+  const oldLbvhMs: number[] = [];
   for (let f = 1; f <= FRAMES; f++) {
     tumbleAt(tumble, f / 30, xf);
+    // Alternate which path goes first, so neither always runs on the other's warm caches.
     const order = f % 2 === 0;
     if (order) tsMs.push(time(() => setInstanceTransforms(tsScene, xf)));
-    wasmMs.push(time(() => setInstanceTransforms(wasmScene, xf, wasm.builder)));
-    lbvhMs.push(time(() => setInstanceTransforms(lbvhScene, xf, wasm.builder)));
+    const fresh = () => {
+      wasmMs.push(time(() => setInstanceTransforms(wasmScene, xf, wasm.builder)));
+      lbvhMs.push(time(() => setInstanceTransforms(lbvhScene, xf, wasm.builder)));
+    };
+    const old = () => {
+      oldMs.push(time(() => setInstanceTransforms(oldScene, xf, tsInverses)));
+      oldLbvhMs.push(time(() => setInstanceTransforms(oldLbvhScene, xf, tsInverses)));
+    };
+    if (order) {
+      fresh();
+      old();
+    } else {
+      old();
+      fresh();
+    }
     if (!order) tsMs.push(time(() => setInstanceTransforms(tsScene, xf)));
+  }
+  for (const [a, b] of [
+    [wasmScene, oldScene],
+    [lbvhScene, oldLbvhScene],
+  ]) {
+    const same = a.tlas.nodeCount === b.tlas.nodeCount && a.inverses.every((x, i) => Object.is(x, b.inverses[i]));
+    if (!same) throw new Error('the WASM inverses path and the TS inverses path built different scenes');
   }
   const flat = flattenInstances(wasmScene);
   const core = await createWasmCore();
@@ -157,6 +188,12 @@ async function benchTlas(): Promise<void> {
   );
   console.log(summary('  WASM TLAS rebuild per frame (binned SAH)', wasmMs[0], wasmMs.slice(1)));
   console.log(summary('  WASM TLAS rebuild per frame (LBVH)', lbvhMs[0], lbvhMs.slice(1)));
+  console.log(summary('  old path, inverses in TS (binned SAH)', oldMs[0], oldMs.slice(1)));
+  console.log(summary('  old path, inverses in TS (LBVH)', oldLbvhMs[0], oldLbvhMs.slice(1)));
+  const ratio = (a: number[], b: number[]) => (quantile(a.slice(1), 0.5) / quantile(b.slice(1), 0.5)).toFixed(2);
+  console.log(
+    `  warm ratio old / new path: binned ${ratio(oldMs, wasmMs)}x, LBVH ${ratio(oldLbvhMs, lbvhMs)}x (per-frame pairs, alternating order)`,
+  );
   console.log(summary('  TS TLAS rebuild per frame', tsMs[0], tsMs.slice(1)));
   console.log(
     `  TLAS SAH cost: binned ${wasmScene.tlas.buildSahCost?.toFixed(2)}, LBVH ${lbvhScene.tlas.buildSahCost?.toFixed(2)}`,

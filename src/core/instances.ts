@@ -208,9 +208,14 @@ export function createInstanceScene(
 
 /**
  * Fills a scene's worldBoxes and tlas from its (checked) transforms: the TS core's tlasBuilderTS, or the WASM core's
- * (src/wasm/instances.ts), which gives the same boxes and the same tree.
+ * (src/wasm/instances.ts), which gives the same boxes and the same tree. A builder with `setTransforms` also checks
+ * and inverts the new transforms itself (the WASM core, in one pass over its own copy of them), with the contract of
+ * setInstanceTransforms: an InstanceError naming the first bad instance leaves the scene as it was; else the scene's
+ * transforms, inverses (bit-identical to invertTransform's), world boxes and tlas are the new ones.
  */
-export type TlasBuilder = (scene: InstanceScene) => void;
+export type TlasBuilder = ((scene: InstanceScene) => void) & {
+  setTransforms?: (scene: InstanceScene, transforms: ArrayLike<number>) => void;
+};
 
 /** The TS core's TLAS (re)build: world boxes of every instance, then buildTlas over them. */
 export const tlasBuilderTS: TlasBuilder = (scene) => {
@@ -222,6 +227,26 @@ export const tlasBuilderTS: TlasBuilder = (scene) => {
   scene.tlas = buildTlas(boxes, scene.tlasOptions);
 };
 
+/** Throws an InstanceError unless there are 12 transform floats for each of n instances. */
+export function checkTransformCount(transforms: ArrayLike<number>, n: number): void {
+  if (transforms.length !== TRANSFORM_FLOATS * n) {
+    throw new InstanceError(
+      -1,
+      `expected ${TRANSFORM_FLOATS * n} transform floats for ${n} instances, got ${transforms.length}`,
+    );
+  }
+}
+
+/** The InstanceError of transform i, which a check elsewhere (the WASM core's) refused: invertTransform's words. */
+export function transformError(transforms: ArrayLike<number>, i: number): InstanceError {
+  const problem = invertTransform(transforms, TRANSFORM_FLOATS * i, new Float64Array(TRANSFORM_FLOATS), 0);
+  if (problem === null) {
+    // Both checks are the same expressions: a disagreement is a bug in one core, never the user's transform.
+    return new InstanceError(i, `instance ${i}: the WASM core refused a transform the TS core accepts (a core bug)`);
+  }
+  return new InstanceError(i, `instance ${i}: ${problem}`);
+}
+
 // Grow-only scratch for the inverses of a frame (checked in full before the scene takes them).
 let inverseScratch = new Float64Array(0);
 
@@ -230,12 +255,7 @@ let inverseScratch = new Float64Array(0);
  * InstanceError naming the first bad instance.
  */
 export function inverseTransforms(transforms: ArrayLike<number>, n: number): Float64Array {
-  if (transforms.length !== TRANSFORM_FLOATS * n) {
-    throw new InstanceError(
-      -1,
-      `expected ${TRANSFORM_FLOATS * n} transform floats for ${n} instances, got ${transforms.length}`,
-    );
-  }
+  checkTransformCount(transforms, n);
   if (inverseScratch.length < TRANSFORM_FLOATS * n) inverseScratch = new Float64Array(TRANSFORM_FLOATS * n);
   const inv = inverseScratch.subarray(0, TRANSFORM_FLOATS * n);
   for (let i = 0; i < n; i++) {
@@ -255,6 +275,10 @@ export function setInstanceTransforms(
   transforms: ArrayLike<number>,
   builder: TlasBuilder = tlasBuilderTS,
 ): void {
+  if (builder.setTransforms) {
+    builder.setTransforms(scene, transforms);
+    return;
+  }
   const inv = inverseTransforms(transforms, scene.count);
   scene.transforms.set(transforms);
   scene.inverses.set(inv);

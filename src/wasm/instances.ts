@@ -10,7 +10,16 @@
  * transient: build records and scratch, or rays, answers and the two traversal stacks.
  */
 import { gatherLeafTriangles, resolveOptions } from '../core/build/common';
-import { TRANSFORM_FLOATS, tlasBuilderTS, type Blas, type InstanceScene, type TlasBuilder } from '../core/instances';
+import {
+  checkTransformCount,
+  inverseTransforms,
+  TRANSFORM_FLOATS,
+  tlasBuilderTS,
+  transformError,
+  type Blas,
+  type InstanceScene,
+  type TlasBuilder,
+} from '../core/instances';
 import { computeMetrics } from '../core/metrics';
 import type { InstanceCounters, InstanceHit } from '../core/query/instances';
 import { sceneScale, type Ray } from '../core/query/traverse';
@@ -19,6 +28,7 @@ import { loadWasm, type LoadOptions, type WasmExports } from './load';
 
 interface InstanceExports {
   instanceRecords(xf: number, blasOf: number, blasTable: number, n: number, recs: number): void;
+  invertTransforms(xf: number, inv: number, n: number): number;
   traceInstances(
     tlas: number,
     tlasCount: number,
@@ -93,8 +103,13 @@ export class WasmInstances {
   private readonly base: number;
   private blasRes: ResidentBlases | null = null;
   private instRes: ResidentInstances | null = null;
-  /** The TLAS builder to hand to createInstanceScene / setInstanceTransforms (src/core/instances.ts). */
-  readonly builder: TlasBuilder = (scene) => this.buildTlas(scene);
+  /**
+   * The TLAS builder to hand to createInstanceScene / setInstanceTransforms (src/core/instances.ts); new transforms
+   * are checked and inverted here too (setTransforms), in WASM.
+   */
+  readonly builder: TlasBuilder = Object.assign((scene: InstanceScene) => this.buildTlas(scene), {
+    setTransforms: (scene: InstanceScene, transforms: ArrayLike<number>) => this.setTransforms(scene, transforms),
+  });
 
   constructor(ex: WasmExports, memory: WebAssembly.Memory) {
     this.ex = ex as WasmExports & InstanceExports;
@@ -175,8 +190,16 @@ export class WasmInstances {
     return res;
   }
 
-  /** Lays out the instance region after the BLASes and uploads the scene's BLAS ids (and, with `upload`, the rest). */
-  private layoutInstances(scene: InstanceScene, br: ResidentBlases, nodeCap: number): ResidentInstances {
+  /**
+   * Lays out the instance region after the BLASes and uploads the scene's BLAS ids and (unless the caller writes
+   * them in place: setTransforms) its inverses.
+   */
+  private layoutInstances(
+    scene: InstanceScene,
+    br: ResidentBlases,
+    nodeCap: number,
+    uploadInverses = true,
+  ): ResidentInstances {
     const n = scene.count;
     const inv = br.end;
     const blasOf = align16(inv + n * 96);
@@ -185,9 +208,53 @@ export class WasmInstances {
     const end = align16(prims + n * 4);
     this.reserve(end + 4096);
     const buf = this.memory.buffer;
-    new Float64Array(buf, inv, TRANSFORM_FLOATS * n).set(scene.inverses);
+    if (uploadInverses) new Float64Array(buf, inv, TRANSFORM_FLOATS * n).set(scene.inverses);
     new Uint32Array(buf, blasOf, n).set(scene.blasOf);
     return { scene, tlas: scene.tlas, inv, blasOf, nodes, prims, end };
+  }
+
+  /** The build's transient regions after the instance region (forward transforms first, then records, stack, scratch). */
+  private buildRegions(res: ResidentInstances, n: number, lbvh: boolean) {
+    const ex = this.ex;
+    const xf = res.end;
+    const recs = align16(xf + n * 96);
+    const stack = align16(recs + n * 32);
+    const scratch = align16(stack + (n + 1) * 16);
+    const scratchBytes = Math.max(n * 8, ex.binnedScratchBytes(), lbvh ? ex.lbvhScratchBytes(n) : 0) + 64;
+    this.reserve(scratch + scratchBytes + 4096);
+    return { xf, recs, stack, scratch };
+  }
+
+  /**
+   * New transforms for the scene (setInstanceTransforms with this builder): copied into WASM memory once, checked
+   * and inverted there in one pass straight into the resident inverse region (invertTransforms: invertTransform's
+   * expressions, so the same inverses bit for bit and the same refusals), then the TLAS is built from that copy. A
+   * refused transform throws the TS core's InstanceError and leaves the scene as it was (the resident inverses are
+   * marked stale, so the next query uploads the scene's own again).
+   */
+  setTransforms(scene: InstanceScene, transforms: ArrayLike<number>): void {
+    const n = scene.count;
+    checkTransformCount(transforms, n);
+    const opts = resolveOptions(scene.tlasOptions);
+    if (opts.strategy === 'sah-sweep') {
+      const inv = inverseTransforms(transforms, n);
+      scene.transforms.set(transforms);
+      scene.inverses.set(inv);
+      tlasBuilderTS(scene);
+      return;
+    }
+    const br = this.useBlases(scene);
+    this.instRes = null;
+    const res = this.layoutInstances(scene, br, n > 0 ? 2 * n - 1 : 0, false);
+    const at = this.buildRegions(res, n, opts.strategy === 'lbvh');
+    const buf = this.memory.buffer;
+    const xf = new Float64Array(buf, at.xf, TRANSFORM_FLOATS * n);
+    xf.set(transforms);
+    const bad = this.ex.invertTransforms(at.xf, res.inv, n);
+    if (bad >= 0) throw transformError(transforms, bad);
+    scene.transforms.set(xf);
+    scene.inverses.set(new Float64Array(buf, res.inv, TRANSFORM_FLOATS * n));
+    this.buildResident(scene, br, res, at, opts);
   }
 
   /**
@@ -201,20 +268,26 @@ export class WasmInstances {
       tlasBuilderTS(scene);
       return;
     }
-    const ex = this.ex;
     const br = this.useBlases(scene);
     const n = scene.count;
     const res = this.layoutInstances(scene, br, n > 0 ? 2 * n - 1 : 0);
-    // The forward transforms go where the records' scratch starts; records follow.
-    const xf = res.end;
-    const recs = align16(xf + n * 96);
-    const stack = align16(recs + n * 32);
-    const scratch = align16(stack + (n + 1) * 16);
+    const at = this.buildRegions(res, n, opts.strategy === 'lbvh');
+    new Float64Array(this.memory.buffer, at.xf, TRANSFORM_FLOATS * n).set(scene.transforms);
+    this.buildResident(scene, br, res, at, opts);
+  }
+
+  /** The TLAS from the forward transforms already at `at.xf`: world-box records, the build, the tree copied out. */
+  private buildResident(
+    scene: InstanceScene,
+    br: ResidentBlases,
+    res: ResidentInstances,
+    at: { xf: number; recs: number; stack: number; scratch: number },
+    opts: ReturnType<typeof resolveOptions>,
+  ): void {
+    const ex = this.ex;
+    const n = scene.count;
+    const { xf, recs, stack, scratch } = at;
     const lbvh = opts.strategy === 'lbvh';
-    const scratchBytes = Math.max(n * 8, ex.binnedScratchBytes(), lbvh ? ex.lbvhScratchBytes(n) : 0) + 64;
-    this.reserve(scratch + scratchBytes + 4096);
-    const buf = this.memory.buffer;
-    new Float64Array(buf, xf, TRANSFORM_FLOATS * n).set(scene.transforms);
     let nodeCount = 0;
     if (n > 0) {
       ex.instanceRecords(xf, res.blasOf, br.table, n, recs);
@@ -228,6 +301,7 @@ export class WasmInstances {
         ex.extractPrims(recs, n, res.prims);
       }
     }
+    const buf = this.memory.buffer;
     // World boxes: the records are in build order (binned and median permute them); write them back by instance id.
     const rf = new Float32Array(buf, recs, n * 8);
     const ru = new Uint32Array(buf, recs, n * 8);

@@ -184,6 +184,96 @@ describe('WASM instances: parity with the TS core', () => {
   });
 });
 
+/** A transform entry that makes the checks work: any double, the limits, and values near the singular bound. */
+const entryArb = fc.oneof(
+  { weight: 6, arbitrary: fc.double({ min: -4, max: 4, noNaN: true }) },
+  { weight: 2, arbitrary: fc.double() },
+  { weight: 1, arbitrary: fc.constantFrom(0, -0, NaN, Infinity, -Infinity, 1e300, -1e300, 1e-300, 5e-324) },
+);
+
+/** A transform: a good one, one with entries replaced by the above, or a nearly singular one (two rows almost equal). */
+const edgeTransformArb: fc.Arbitrary<number[]> = fc.oneof(
+  transformArb,
+  fc
+    .tuple(transformArb, fc.array(fc.tuple(fc.integer({ min: 0, max: 11 }), entryArb), { maxLength: 3 }))
+    .map(([m, edits]) => {
+      const out = m.slice();
+      for (const [k, v] of edits) out[k] = v;
+      return out;
+    }),
+  fc.tuple(transformArb, fc.double({ min: 1e-14, max: 1e-10, noNaN: true })).map(([m, eps]) => {
+    const out = m.slice();
+    for (let j = 0; j < 3; j++) out[4 + j] = out[j] * (1 + eps) + eps;
+    return out;
+  }),
+);
+
+/** The raw bits of a float array (so -0 and +0, and every NaN payload, count as different). */
+const bits = (a: Float64Array) => Array.from(new Uint32Array(a.buffer, a.byteOffset, 2 * a.length));
+
+describe('WASM transform inverses', () => {
+  it("equal invertTransform's bit for bit, and the same transforms are refused with the same words", () => {
+    const blases = [blasOf(shapedSoup(6, 5))];
+    const good = makeTransform([1, 0, 0, 0], [1, 1, 1], [0, 0, 0]);
+    let refused = 0;
+    let accepted = 0;
+    fc.assert(
+      fc.property(
+        fc.array(edgeTransformArb, { minLength: 1, maxLength: 6 }),
+        fc.constantFrom(...STRATEGIES),
+        (xs, strategy) => {
+          const ids = xs.map(() => 0);
+          const start = xs.map(() => good).flat();
+          const opts = { strategy, maxLeafSize: 1 };
+          const ts = createInstanceScene(blases, ids, start, opts);
+          const tw = createInstanceScene(blases, ids, start, opts, wasm.builder);
+          const before = { inverses: tw.inverses.slice(), tlas: tw.tlas };
+          let tsError: string | null = null;
+          let twError: string | null = null;
+          try {
+            setInstanceTransforms(ts, xs.flat());
+          } catch (e) {
+            tsError = (e as Error).message;
+          }
+          try {
+            setInstanceTransforms(tw, xs.flat(), wasm.builder);
+          } catch (e) {
+            twError = (e as Error).message;
+          }
+          expect(twError).toBe(tsError);
+          if (tsError !== null) {
+            refused++;
+            // Refused: the WASM scene is as it was, and its queries still use the old inverses.
+            expect(tw.tlas).toBe(before.tlas);
+            expect(bits(tw.inverses)).toEqual(bits(before.inverses));
+            return;
+          }
+          accepted++;
+          expect(bits(tw.inverses)).toEqual(bits(ts.inverses));
+          expect(bits(tw.transforms)).toEqual(bits(ts.transforms));
+          expect(tw.worldBoxes).toEqual(ts.worldBoxes);
+          expectSameTree(ts.tlas, tw.tlas);
+        },
+      ),
+      { seed: 2123, numRuns: 300 },
+    );
+    expect(refused).toBeGreaterThan(30);
+    expect(accepted).toBeGreaterThan(30);
+  });
+
+  it('a refused frame leaves the resident scene answering with the last good transforms', () => {
+    const blases = [blasOf(shapedSoup(12, 9))];
+    const xf = [0, 1, 2].flatMap((i) => makeTransform([1, 0.2 * i, 0, 0], [1, 1, 1], [3 * i, 0, 0]));
+    const ts = createInstanceScene(blases, [0, 0, 0], xf);
+    const tw = createInstanceScene(blases, [0, 0, 0], xf, undefined, wasm.builder);
+    const bad = xf.slice();
+    bad[12 * 2 + 3] = NaN;
+    expect(() => setInstanceTransforms(tw, bad, wasm.builder)).toThrow('instance 2: transform entry m03 is NaN');
+    const rays = [1, 2, 3, 4, 5, 6].map((s) => aimedRay(ts, s));
+    expect(expectSameAnswers(ts, tw, rays)).toBeGreaterThan(0);
+  });
+});
+
 describe('WASM refit after random motion', () => {
   it('gives every node the box of its own triangles, bound for bound, topology kept (several frames in a row)', async () => {
     const core = await createWasmCore();

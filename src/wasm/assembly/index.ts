@@ -23,5 +23,5 @@ export { buildMedian } from './build-median';
 export { buildBinned, binnedScratchBytes } from './build-binned';
 export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
 export { buildAux, buildWide, refreshWide, wideBound } from './aux';
-export { instanceRecords, traceInstances } from './instances';
+export { instanceRecords, invertTransforms, traceInstances } from './instances';
 export { transformB, collidePairs, nearestPoints, proximityCounter } from './proximity';

@@ -90,6 +90,71 @@ export function instanceRecords(xf: usize, blasOf: usize, blasTable: usize, n: u
   }
 }
 
+/** 2^-40: the singular ratio of invertTransform (src/core/instances.ts). */
+const SINGULAR_RATIO: f64 = 9.094947017729282e-13;
+
+/**
+ * Checks n transforms (12 f64 each at xf) and writes their inverses at inv, in one pass: the same f64 expressions in
+ * the same order as invertTransform of the TS core, so the inverses are bit-identical and the same transforms are
+ * refused. Returns -1, or the first refused instance (the glue asks the TS core for the words of the refusal).
+ */
+export function invertTransforms(xf: usize, inv: usize, n: u32): i32 {
+  for (let i: u32 = 0; i < n; i++) {
+    const m = xf + <usize>i * XF_BYTES;
+    const o = inv + <usize>i * XF_BYTES;
+    for (let q: usize = 0; q < 12; q++) {
+      if (!isFinite<f64>(load<f64>(m + (q << 3)))) return <i32>i;
+    }
+    const a = load<f64>(m),
+      b = load<f64>(m, 8),
+      c = load<f64>(m, 16),
+      d = load<f64>(m, 32),
+      e = load<f64>(m, 40),
+      f = load<f64>(m, 48),
+      g = load<f64>(m, 64),
+      h = load<f64>(m, 72),
+      k = load<f64>(m, 80);
+    const A = e * k - f * h;
+    const B = f * g - d * k;
+    const C = d * h - e * g;
+    const det = a * A + b * B + c * C;
+    const rows = Math.sqrt(a * a + b * b + c * c) * Math.sqrt(d * d + e * e + f * f) * Math.sqrt(g * g + h * h + k * k);
+    if (!(Math.abs(det) > rows * SINGULAR_RATIO) || !(rows < Infinity)) return <i32>i;
+    const r = 1 / det;
+    const i00 = A * r,
+      i01 = (c * h - b * k) * r,
+      i02 = (b * f - c * e) * r;
+    const i10 = B * r,
+      i11 = (a * k - c * g) * r,
+      i12 = (c * d - a * f) * r;
+    const i20 = C * r,
+      i21 = (b * g - a * h) * r,
+      i22 = (a * e - b * d) * r;
+    const tx = load<f64>(m, 24),
+      ty = load<f64>(m, 56),
+      tz = load<f64>(m, 88);
+    const t0 = -(i00 * tx + i01 * ty + i02 * tz);
+    const t1 = -(i10 * tx + i11 * ty + i12 * tz);
+    const t2 = -(i20 * tx + i21 * ty + i22 * tz);
+    store<f64>(o, i00);
+    store<f64>(o, i01, 8);
+    store<f64>(o, i02, 16);
+    store<f64>(o, t0, 24);
+    store<f64>(o, i10, 32);
+    store<f64>(o, i11, 40);
+    store<f64>(o, i12, 48);
+    store<f64>(o, t1, 56);
+    store<f64>(o, i20, 64);
+    store<f64>(o, i21, 72);
+    store<f64>(o, i22, 80);
+    store<f64>(o, t2, 88);
+    for (let q: usize = 0; q < 12; q++) {
+      if (!isFinite<f64>(load<f64>(o + (q << 3)))) return <i32>i;
+    }
+  }
+  return -1;
+}
+
 /**
  * Rays [0, rayCount) through the instances (see the file comment for the layout). `inv` holds the inverse transforms.
  * anyHit != 0 stops at the first instance hit (then only the instance is meaningful). Returns the number of hits.
