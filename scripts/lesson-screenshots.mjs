@@ -5,6 +5,8 @@
 // reduced motion (the tour then waits on its step). The lessons are read from the page's own lesson list, so a new lesson gets its
 // picture without editing this file: the step in PICKS, else its middle step. A step with a question is shown
 // answered (first choice), a step with traversal toggles with "no closest-hit pruning" on.
+// BVHLAB_SHOT_LESSONS=id,id (optional) shoots only those lessons.
+import { join } from 'node:path';
 import { chromium } from '@playwright/test';
 import { buildAndServe, LAUNCH } from './page-server.mjs';
 
@@ -21,6 +23,8 @@ const PICKS = {
   numbers: 3,
   pitfalls: 6,
   'wide-bvh': 2,
+  'two-level': 2,
+  'beyond-rays': 0,
   'check-yourself': 1,
   tour: 2,
 };
@@ -64,10 +68,12 @@ try {
 
   await page.goto(`${base}?lesson=brute-force&step=0`);
   await settled('brute-force', 0);
-  const lessons = await page
+  const listed = await page
     .getByTestId('lesson-list')
     .locator('a[data-lesson]')
     .evaluateAll((as) => as.map((a) => a.dataset.lesson));
+  const only = (process.env.BVHLAB_SHOT_LESSONS ?? '').split(',').filter(Boolean);
+  const lessons = only.length ? listed.filter((id) => only.includes(id)) : listed;
   for (const id of lessons) {
     await page.goto(`${base}?lesson=${id}&step=0`);
     await settled(id, 0);

@@ -11,6 +11,8 @@ export interface MeasuredFacts {
   facts: Facts;
   /** Triangles of small meshes for the 2D view: x, z of each vertex (6 floats per triangle). */
   tris: Float32Array | null;
+  /** Why the state could not be measured (the worker's message naming the problem); facts are then empty. */
+  error?: string;
 }
 
 export class FactsClient {
@@ -36,7 +38,8 @@ export class FactsClient {
     if (!w) return;
     this.waiting.delete(a.id);
     if ('error' in a) {
-      w.resolve(null);
+      // Not cached: the same state may measure once the problem is fixed (a point placed elsewhere).
+      w.resolve(a.id === this.latest ? { facts: {}, tris: null, error: a.error } : null);
       return;
     }
     const m = { facts: a.facts, tris: a.tris ?? null };
@@ -44,7 +47,7 @@ export class FactsClient {
     w.resolve(a.id === this.latest ? m : null);
   }
 
-  /** The facts of a state; resolves null when a newer question was asked meanwhile or measuring failed. */
+  /** The facts of a state (or why it could not be measured); null when a newer question was asked meanwhile. */
   measure(scene: string, req: FactsRequest): Promise<MeasuredFacts | null> {
     // The motion frame and policy, and a query scene's frame and placed point, are part of the state measured.
     const key = JSON.stringify([

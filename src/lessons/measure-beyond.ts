@@ -9,7 +9,7 @@
  *  - nearest point: boxes and triangles tested for the probe, against every triangle, the distance checked against
  *    brute force.
  */
-import { bruteForceCull, bruteForceNearest, collide, frustumCull, nearestPoint } from '../core';
+import { bruteForceCull, bruteForceNearest, collide, frustumCull, nearestPoint, transformPoint } from '../core';
 import { frustumPlanesFromMatrix } from '../core/query/cull';
 import type { BVH, Mesh } from '../core/types';
 import { collisionTransform } from '../effects/collision/collision-sim';
@@ -35,9 +35,8 @@ export function collisionFacts(bvh: BVH, mesh: Mesh, q: SceneFrame, f: Facts): v
   const c = { boxPairTests: 0, trianglePairTests: 0 };
   const pairs = collide(bvh, mesh, bvh, mesh, t, { counters: c });
   // B's centre as the panel shows it: the transform applied to the mesh's centre.
-  const at = [0, 1, 2].map(
-    (i) => t[4 * i] * center[0] + t[4 * i + 1] * center[1] + t[4 * i + 2] * center[2] + t[4 * i + 3],
-  );
+  const at = new Float64Array(3);
+  transformPoint(t, center[0], center[1], center[2], at, 0);
   f.collideCenterX = at[0];
   f.collideCenterY = at[1];
   f.collideCenterZ = at[2];

@@ -165,6 +165,13 @@ test('beyond rays: collision, culling and nearest point count the frame on scree
   q = await recorded(page, k);
   expect(q.visible).toBe(cu.brute);
   expect(q.nodesClassified).toBe(cu.nodesClassified);
+  // An eye placed on the point it looks at has no frustum: the lesson names the problem and shows no number.
+  await place(page, 'culling', [...df.center]);
+  await expect(page.getByTestId('lesson-panel')).toHaveAttribute('data-facts', 'error');
+  await expect(narration).toContainText(
+    'This state could not be measured: the second camera is at the point it looks at.',
+  );
+  await expect(narration).not.toContainText('node boxes');
 
   // Nearest point: frame 0, then a typed probe.
   await page.goto('./?lesson=beyond-rays&step=2');

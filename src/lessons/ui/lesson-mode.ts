@@ -410,7 +410,11 @@ export class LessonMode {
     const step = this.currentStep();
     if (!step || !this.measured) return;
     const f = this.liveFacts();
-    const text = renderNarration(step.narration, f);
+    const said = renderNarration(step.narration, f);
+    // A state the lessons worker refused (say, the second camera's eye placed on the point it looks at): the
+    // reason, named, and no number.
+    const err = this.measured.error;
+    const text = err ? `This state could not be measured: ${err}. ${said}`.trim() : said;
     // Only rewrite the live region when the words change, so screen readers are not re-read the same text.
     if (this.narration.textContent !== text) this.narration.textContent = text;
     this.renderQuestion(step, f);
@@ -441,7 +445,7 @@ export class LessonMode {
           }
         : null,
     );
-    this.root.dataset.facts = 'ready';
+    this.root.dataset.facts = err ? 'error' : 'ready';
     if (this.lesson?.tour) this.tourControls.say(false);
   }
 
