@@ -10,7 +10,7 @@
  */
 import { createRequire } from 'node:module';
 import type { Mesh } from '../src/core/types';
-import { measuresOf, resolveStep, sentencesOf } from '../src/lessons/engine';
+import { factsRequestOf, measuresOf, resolveStep, sentencesOf } from '../src/lessons/engine';
 import { findLesson } from '../src/lessons/index';
 import { measureFacts, TreeCache } from '../src/lessons/measure';
 import { templateRefs } from '../src/lessons/narrate';
@@ -40,14 +40,7 @@ for (const id of ids) {
     const step = lesson.steps[n];
     const s = resolveStep(lesson, n);
     if (!caches.has(s.scene)) caches.set(s.scene, new TreeCache(await meshOf(s.scene)));
-    const f = measureFacts(caches.get(s.scene)!, {
-      strategy: s.strategy,
-      bins: s.bins,
-      leafSize: s.leafSize,
-      ray: s.ray,
-      measure: measuresOf(step),
-      motion: s.motion,
-    });
+    const f = measureFacts(caches.get(s.scene)!, factsRequestOf(s, measuresOf(step)));
     const named = new Set<string>();
     for (const t of sentencesOf(step)) for (const name of templateRefs(t).facts) named.add(name);
     for (const b of step.bars ?? []) named.add(b);

@@ -16,9 +16,10 @@
  *       rec.timeline: BuildTimeline, filled live while the worker builds (subscribe() to follow it)
  *       rec.done: Promise<BuildRecorded> {eventCount, stats, boxes (when commit)}; rejects if cancelled/superseded
  *   const rayTl = await session.recordRay(ray, { triangle?: 'watertight' | 'moller', anyHit?, farFirst?,
- *                                              noClosestHitPruning? })
+ *                                              noClosestHitPruning?, unpaddedBoxes? })
  *       -> RayTimeline, complete; rayTl.result: {recorded, fast} (recorded == fast, asserted by the tests, unless a
- *          teaching variant was recorded: then only the answer agrees, the counts are the variant's)
+ *          teaching variant was recorded: then only the answer agrees (unpadded boxes may lose it), the counts are the
+ *          variant's)
  *       ray: {ox, oy, oz, dx, dy, dz, tMin, tMax}
  *
  *   // Timelines (timeline.ts, build-timeline.ts, ray-timeline.ts)

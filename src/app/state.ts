@@ -63,6 +63,17 @@ export interface AppState {
   farFirst: boolean;
   /** Ray mode: record the traversal without pruning by the closest hit (the article's pitfall 2, on purpose). */
   noClosestHitPruning: boolean;
+  /**
+   * Ray mode: record the traversal with the slab test exactly as the article prints it, boxes not padded (the
+   * article's pitfall 1, on purpose): a ray aimed at an edge a leaf box shares with its triangle can miss.
+   */
+  unpaddedBoxes: boolean;
+  /**
+   * The median builder's fallback for a node whose centroids all coincide (split by index). false builds without it
+   * (the article's pitfall 4, on purpose): such a node stays one leaf, whatever the leaf size. Median only (the
+   * other builders price splits and have no centroid median); the TS core builds it.
+   */
+  coincidentFallback: boolean;
   /** The open lesson (src/lessons) and its step, or null. */
   lesson: string | null;
   lessonStep: number;
@@ -158,6 +169,14 @@ export function isPageParam(name: string): boolean {
   return pageParams.has(name);
 }
 
+/**
+ * Whether the state asks for the median build without the coincident-centroid fallback (the flag means nothing to
+ * the other builders, so it does not change their tree).
+ */
+export function withoutCoincidentFallback(s: Pick<AppState, 'strategy' | 'coincidentFallback'>): boolean {
+  return s.strategy === 'median' && !s.coincidentFallback;
+}
+
 /** The build settings a scene is built with when the state does not say otherwise. */
 export function sceneBuildDefaults(scene: string): Pick<AppState, 'strategy' | 'bins' | 'leafSize'> {
   const build = scene.startsWith('file:') ? USER_FILE_BUILD : (findScene(scene)?.build ?? USER_FILE_BUILD);
@@ -183,6 +202,8 @@ export function defaultState(scene: string = DEFAULT_SCENE_ID): AppState {
     highlight: [],
     farFirst: false,
     noClosestHitPruning: false,
+    unpaddedBoxes: false,
+    coincidentFallback: true,
     lesson: null,
     lessonStep: 0,
     motionPolicy: 'threshold',
@@ -412,6 +433,8 @@ const FIELDS = [
   }),
   field({ key: 'farFirst', param: 'farfirst', check: boolean, read: readBool, write: writeBool }),
   field({ key: 'noClosestHitPruning', param: 'noprune', check: boolean, read: readBool, write: writeBool }),
+  field({ key: 'unpaddedBoxes', param: 'unpadded', check: boolean, read: readBool, write: writeBool }),
+  field({ key: 'coincidentFallback', param: 'fallback', check: boolean, read: readBool, write: writeBool }),
   field({
     key: 'lesson',
     param: 'lesson',
@@ -504,17 +527,20 @@ export function applyPatch(state: AppState, patch: StatePatch): AppState {
     next.motionPlaying = d.motionPlaying;
     next.motionFrame = d.motionFrame;
     next.probe = null;
+    next.coincidentFallback = d.coincidentFallback;
     // A mode the new scene does not offer gives way to the scene's own.
     if (!has('mode') && !sceneOffersMode(patch.scene!, state.mode)) next.mode = d.mode;
   }
   for (const [k, v] of Object.entries(patch)) if (v !== undefined) (next as unknown as Record<string, unknown>)[k] = v;
   const changed = (k: keyof AppState) => !equalValue(next[k], state[k]);
-  const newTree = ['scene', 'strategy', 'bins', 'leafSize', 'engine'].some((k) => changed(k as keyof AppState));
+  const newTree = ['scene', 'strategy', 'bins', 'leafSize', 'engine', 'coincidentFallback'].some((k) =>
+    changed(k as keyof AppState),
+  );
   if (
     !has('step') &&
     (newTree ||
-      ['mode', 'ray', 'triangle', 'motionFrame', 'probe', 'farFirst', 'noClosestHitPruning'].some((k) =>
-        changed(k as keyof AppState),
+      ['mode', 'ray', 'triangle', 'motionFrame', 'probe', 'farFirst', 'noClosestHitPruning', 'unpaddedBoxes'].some(
+        (k) => changed(k as keyof AppState),
       ))
   )
     next.step = -1;

@@ -9,6 +9,7 @@ import { FACT_SOURCE } from './fact-sources';
 import { renderSentence, templateRefs } from './narrate';
 import { MAX_HIGHLIGHT_LABEL, type Highlight as AppHighlight } from '../app/state';
 import type { Lesson, LessonStep, ResolvedState, Sentence, StepState } from './types';
+import type { FactsRequest } from './measure';
 import { findScene } from '../scenes/registry';
 
 export const STEP_DEFAULTS: Omit<ResolvedState, 'scene'> = {
@@ -24,10 +25,32 @@ export const STEP_DEFAULTS: Omit<ResolvedState, 'scene'> = {
   motion: null,
   farFirst: false,
   noClosestHitPruning: false,
+  unpaddedBoxes: false,
+  triangle: 'watertight',
+  coincidentFallback: true,
 };
 
 /** Scenes in the plane y = 0, which the 2D 'boxes' panel draws from above. */
 export const FLAT_SCENES: readonly string[] = ['flat-2d', 'overlap-bars'];
+
+/**
+ * What the lessons worker measures for a state shown with a step: the tree and the ray exactly as the page builds and
+ * records them (a median build without the coincident fallback, the ray's triangle test, unpadded boxes), so the
+ * narrated numbers are those of the run on screen; plus the step's measurements.
+ */
+export function factsRequestOf(s: ResolvedState, measure: MeasureKind[]): FactsRequest {
+  return {
+    strategy: s.strategy,
+    bins: s.bins,
+    leafSize: s.leafSize,
+    ray: s.ray,
+    measure,
+    motion: s.motion,
+    coincidentFallback: s.coincidentFallback || s.strategy !== 'median',
+    triangle: s.triangle,
+    unpaddedBoxes: s.unpaddedBoxes,
+  };
+}
 
 /** Clamps a step index into the lesson (NaN or junk -> 0). */
 export function clampStep(lesson: Lesson, n: number): number {
@@ -156,6 +179,11 @@ export function stateProblems(s: ResolvedState): string[] {
   if (typeof s.farFirst !== 'boolean' || typeof s.noClosestHitPruning !== 'boolean')
     p.push('farFirst and noClosestHitPruning must be true or false');
   if ((s.farFirst || s.noClosestHitPruning) && s.mode !== 'ray') p.push('a traversal variant needs mode "ray"');
+  if (typeof s.unpaddedBoxes !== 'boolean' || typeof s.coincidentFallback !== 'boolean')
+    p.push('unpaddedBoxes and coincidentFallback must be true or false');
+  if (s.triangle !== 'watertight' && s.triangle !== 'moller') p.push(`unknown triangle test ${String(s.triangle)}`);
+  if (!s.coincidentFallback && s.strategy !== 'median')
+    p.push('coincidentFallback: false is a variant of the median builder only');
   return p;
 }
 

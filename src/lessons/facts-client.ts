@@ -59,6 +59,9 @@ export class FactsClient {
       [...req.measure].sort(),
       req.motion,
       req.frame,
+      req.coincidentFallback,
+      req.triangle,
+      req.unpaddedBoxes,
     ]);
     const id = this.nextId++;
     this.latest = id;

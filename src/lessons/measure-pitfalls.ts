@@ -240,6 +240,31 @@ export function stackFacts(bvh: BVH, mesh: Mesh, rays: Ray[], f: Facts): void {
   f.stackBound = computeMetrics(bvh).maxDepth;
 }
 
+/** Rounds of the side-by-side rebuild and refit timing of the last frame. */
+export const DRIFT_ROUNDS = 5;
+
+/**
+ * The work of one refit and one rebuild of `bvh`, counted from its shape (the same every run, unlike a timing):
+ * a refit reads each leaf's triangles and each inner node's two child boxes once (O(n)); a rebuild passes over
+ * every triangle at each node above it, once to choose the split and once to partition, so at least the sum over
+ * leaves of triangles times (depth + 1) (O(n log n)).
+ */
+export function updateWork(bvh: BVH): { refit: number; rebuild: number } {
+  const depth = nodeDepths(bvh);
+  let refitWork = 0;
+  let rebuildWork = 0;
+  for (let i = 0; i < bvh.nodeCount; i++) {
+    const meta = bvh.u32[8 * i + 7];
+    if (meta < 4) {
+      refitWork += 2;
+      continue;
+    }
+    refitWork += meta >>> 2;
+    rebuildWork += (meta >>> 2) * (depth[i] + 1);
+  }
+  return { refit: refitWork, rebuild: rebuildWork };
+}
+
 /** The frame measured when the step names none: 5 s of drifting apart (docs/motion.md's example). */
 export const DRIFT_FRAMES = 150;
 /** The threshold of the threshold policy when the step names none (the motion scenes' default). */
@@ -282,11 +307,24 @@ export function driftFacts(mesh: Mesh, rays: Ray[], f: Facts, step: MotionStepSt
   }
   const end = testsPerRay(refitted, moving, rays);
   const kept = testsPerRay(policy, moving, rays);
-  const t0 = performance.now();
-  const rebuilt = buildBVH(moving, opts);
-  const rebuildMs = performance.now() - t0;
+  // Rebuild and refit timed side by side, round by round, on the last frame (a rebuild is one figure per round,
+  // so its median and spread need several).
+  let rebuilt = refitted;
+  const rebuildMs: number[] = [];
+  const refitSideMs: number[] = [];
+  for (let r = 0; r < DRIFT_ROUNDS; r++) {
+    let t0 = performance.now();
+    rebuilt = buildBVH(moving, opts);
+    rebuildMs.push(performance.now() - t0);
+    t0 = performance.now();
+    refit(rebuilt, moving);
+    refitSideMs.push(performance.now() - t0);
+  }
   const fresh = testsPerRay(rebuilt, moving, rays);
+  const work = updateWork(rebuilt);
   refitMs.sort((a, b) => a - b);
+  rebuildMs.sort((a, b) => a - b);
+  refitSideMs.sort((a, b) => a - b);
   f.driftFrames = frames;
   f.driftSeconds = frames / FRAME_RATE;
   f.driftPolicyQuality = policyQuality;
@@ -296,7 +334,16 @@ export function driftFacts(mesh: Mesh, rays: Ray[], f: Facts, step: MotionStepSt
   f.driftBoxEnd = end.box;
   f.driftBoxRebuilt = fresh.box;
   f.driftRefitMs = refitMs[refitMs.length >> 1];
-  f.driftRebuildMs = rebuildMs;
+  f.driftRefitMsLo = refitMs[0];
+  f.driftRefitMsHi = refitMs[refitMs.length - 1];
+  f.driftRebuildMs = rebuildMs[rebuildMs.length >> 1];
+  f.driftRebuildMsLo = rebuildMs[0];
+  f.driftRebuildMsHi = rebuildMs[rebuildMs.length - 1];
+  f.driftRounds = DRIFT_ROUNDS;
+  f.driftSideRefitMs = refitSideMs[refitSideMs.length >> 1];
+  f.driftRefitVisits = work.refit;
+  f.driftRebuildVisits = work.rebuild;
+  f.rebuildOverRefitVisits = work.rebuild / work.refit;
   f.driftThreshold = threshold;
   f.driftRebuilds = rebuilds;
   if (firstRebuild > 0) f.driftFirstRebuildSecond = firstRebuild / FRAME_RATE;
@@ -383,9 +430,22 @@ export function costFacts(bvh: BVH, mesh: Mesh, rays: Ray[], f: Facts): void {
   }
   boxRounds.sort((a, b) => a - b);
   triRounds.sort((a, b) => a - b);
+  f.costRounds = boxRounds.length;
   f.nsPerBoxTest = boxRounds[2];
+  f.nsPerBoxTestLo = boxRounds[0];
+  f.nsPerBoxTestHi = boxRounds[4];
   f.nsPerTriangleTest = triRounds[2];
+  f.nsPerTriangleTestLo = triRounds[0];
+  f.nsPerTriangleTestHi = triRounds[4];
   f.triOverBoxCost = triRounds[2] / boxRounds[2];
+  // What a traversal does, counted (the same every run): the question is judged on these, the timings are context.
+  const per = testsPerRay(bvh, mesh, rays);
+  f.costRays = rays.length;
+  f.faqBoxTests = per.box;
+  f.faqTriTests = per.tri;
+  f.boxesPerTriangleTest = per.box / per.tri;
+  const boxTime = per.box * boxRounds[2];
+  f.boxTimePct = (100 * boxTime) / (boxTime + per.tri * triRounds[2]);
   f.costSink = sink > 0 ? 1 : 0;
 }
 

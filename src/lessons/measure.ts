@@ -11,7 +11,7 @@ import { computePrimData } from '../core/build/common';
 import { CountingRecorder } from '../core/record/counting';
 import { PRUNE_MISSED } from '../core/record/recorder';
 import { recordTraversal } from '../core/record/traverse';
-import type { BVH, Mesh, Strategy } from '../core/types';
+import type { BVH, Mesh, Strategy, TriangleTest } from '../core/types';
 import type { Ray } from '../core/query/traverse';
 import type { Facts, MeasureKind } from './facts';
 import { slabIntervals, slabTrace } from './slab';
@@ -49,6 +49,11 @@ export interface FactsRequest {
    * learner placed; the beyond-rays and two-level facts are measured there, as the effect shows it.
    */
   frame?: SceneFrame | null;
+  /** The tree on screen is the median build without the coincident-centroid fallback (default true: with it). */
+  coincidentFallback?: boolean;
+  /** The step's ray is traced as the page records it: with this triangle test, with unpadded boxes. */
+  triangle?: TriangleTest;
+  unpaddedBoxes?: boolean;
 }
 
 const PIXELS_1080 = 1920 * 1080;
@@ -60,12 +65,19 @@ export class TreeCache {
   private readonly trees = new Map<string, { bvh: BVH; ms: number }>();
   constructor(readonly mesh: Mesh) {}
 
-  get(strategy: Strategy, bins: number, leafSize: number): { bvh: BVH; ms: number } {
-    const key = `${strategy}/${bins}/${leafSize}`;
+  /** `coincidentFallback` false: the median build without it (the page's tree for such a state). */
+  get(strategy: Strategy, bins: number, leafSize: number, coincidentFallback = true): { bvh: BVH; ms: number } {
+    const fallback = coincidentFallback || strategy !== 'median';
+    const key = `${strategy}/${bins}/${leafSize}${fallback ? '' : '/no-fallback'}`;
     let t = this.trees.get(key);
     if (!t) {
       const t0 = performance.now();
-      const bvh = buildBVH(this.mesh, { strategy, bins, maxLeafSize: leafSize });
+      const bvh = buildBVH(this.mesh, {
+        strategy,
+        bins,
+        maxLeafSize: leafSize,
+        ...(fallback ? {} : { coincidentFallback: false }),
+      });
       t = { bvh, ms: performance.now() - t0 };
       this.trees.set(key, t);
     }
@@ -209,12 +221,15 @@ function treeFacts(bvh: BVH, f: Facts): void {
   }
 }
 
-function rayFacts(bvh: BVH, mesh: Mesh, ray: Ray, f: Facts): void {
+/** The page's recording options for the step's ray (its triangle test, unpadded boxes). */
+type RecordedAs = Pick<FactsRequest, 'triangle' | 'unpaddedBoxes'>;
+
+function rayFacts(bvh: BVH, mesh: Mesh, ray: Ray, f: Facts, as: RecordedAs = {}): void {
   const rec = new LessonRecorder();
   rec.keepTested = bvh.nodeCount <= TREE_2D_MAX_NODES;
   const hit = { t: Infinity, prim: -1, u: 0, v: 0 };
   const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
-  recordTraversal(bvh, mesh, ray, hit, rec, { counters: c });
+  recordTraversal(bvh, mesh, ray, hit, rec, { counters: c, triangle: as.triangle, unpaddedBoxes: as.unpaddedBoxes });
   const n = f.triangles ?? 0;
   f.rayValid = 1;
   f.hit = hit.prim >= 0 ? 1 : 0;
@@ -556,10 +571,10 @@ export interface MeasureEngines {
 /** All the facts of one state on one mesh. */
 export function measureFacts(cache: TreeCache, req: FactsRequest, engines: MeasureEngines = { wasm: null }): Facts {
   const f: Facts = {};
-  const { bvh } = cache.get(req.strategy, req.bins, req.leafSize);
+  const { bvh } = cache.get(req.strategy, req.bins, req.leafSize, req.coincidentFallback ?? true);
   treeFacts(bvh, f);
   const ray = req.ray ? toCoreRay(req.ray) : null;
-  if (ray) rayFacts(bvh, cache.mesh, ray, f);
+  if (ray) rayFacts(bvh, cache.mesh, ray, f, req);
   const m = new Set(req.measure);
   if (m.has('variants')) {
     if (ray) variantFacts(bvh, cache.mesh, ray, f);

@@ -4,7 +4,7 @@
  * step into the app state, the narration (narrate.ts) turns templates into sentences from the live facts
  * (facts.ts) of the run on screen, and the lesson UI (ui/) shows it. Pure types: no DOM.
  */
-import type { Strategy } from '../core/types';
+import type { Strategy, TriangleTest } from '../core/types';
 import type { AppState } from '../app/state';
 import type { ControlId } from './controls';
 import type { FactName, Facts, MeasureKind } from './facts';
@@ -59,6 +59,14 @@ export interface StepState {
    */
   farFirst?: boolean;
   noClosestHitPruning?: boolean;
+  /**
+   * Ray mode: record the traversal with the article's slab test, boxes unpadded (pitfall 1, on purpose), and with
+   * this ray-triangle test ('moller': the one that leaks at shared edges). Defaults false and 'watertight'.
+   */
+  unpaddedBoxes?: boolean;
+  triangle?: TriangleTest;
+  /** Median builds: false builds the tree without the coincident-centroid fallback (pitfall 4). Default true. */
+  coincidentFallback?: boolean;
 }
 
 /**
@@ -186,4 +194,7 @@ export interface ResolvedState {
   frame?: number;
   farFirst: boolean;
   noClosestHitPruning: boolean;
+  unpaddedBoxes: boolean;
+  triangle: TriangleTest;
+  coincidentFallback: boolean;
 }

@@ -28,7 +28,8 @@ function differences(recorded: RayResult, fast: RayResult, anyHit: boolean): str
 
 /**
  * `variant` names a teaching variant the recording ran with ("far child first"): the fast query runs the real
- * traversal, so only the answer must agree, and the counts are set side by side as what the mistake costs.
+ * traversal, so only the answer must agree, and the counts are set side by side as what the mistake costs. A
+ * `lossy` variant (unpadded boxes) is allowed to lose the fast query's hit, and says so.
  */
 export function agreementOf(
   recorded: RayResult,
@@ -36,8 +37,9 @@ export function agreementOf(
   fastEngine: EngineName,
   anyHit = false,
   variant: string | null = null,
+  lossy = false,
 ): Agreement {
-  if (variant !== null) return variantAgreement(recorded, fast, fastEngine, anyHit, variant);
+  if (variant !== null) return variantAgreement(recorded, fast, fastEngine, anyHit, variant, lossy);
   const diff = differences(recorded, fast, anyHit);
   const who = fastEngine === 'wasm' ? 'Both cores agree' : 'The fast TypeScript query and the recorded traversal agree';
   if (diff.length === 0) {
@@ -59,8 +61,17 @@ function variantAgreement(
   fastEngine: EngineName,
   anyHit: boolean,
   variant: string,
+  lossy: boolean,
 ): Agreement {
   const diff = differences(recorded, fast, anyHit).filter((d) => !/^(boxTests|triangleTests|nodesVisited) /.test(d));
+  // A lossy variant (unpadded boxes) may lose the hit (none, a farther one, or the other triangle of an edge at the
+  // same t) but never find a nearer one.
+  if (diff.length > 0 && lossy && !anyHit && fast.hit && (!recorded.hit || recorded.t >= fast.t)) {
+    return {
+      agree: true,
+      text: `Recorded with ${variant}: ${recorded.hit ? answer(recorded, false) : 'no hit'} after ${recorded.boxTests} box and ${recorded.triangleTests} triangle tests; the ${CORE[fastEngine]} query, with padded boxes, finds ${answer(fast, false)}: the hit this variant lost.`,
+    };
+  }
   if (diff.length > 0) {
     return {
       agree: false,

@@ -4,7 +4,7 @@
  * result on screen (view, panel, visualizer). Also the two ways a user's own mesh comes in (the drop zone, and the
  * embed API's loadMesh), which change the state only once the file has loaded, so a bad file loses nothing.
  */
-import { sceneBuildDefaults, type AppState, type StateStore } from '../app/state';
+import { sceneBuildDefaults, withoutCoincidentFallback, type AppState, type StateStore } from '../app/state';
 import type { WorkTracker } from '../app/work';
 import { formatBytes } from '../scenes/files';
 import {
@@ -23,17 +23,16 @@ import { loadReport } from './load-stages';
 import type { Panel } from './panel';
 
 /** The part of the state that decides the tree. */
-type TreeKey = Pick<AppState, 'scene' | 'engine' | 'strategy' | 'bins' | 'leafSize'>;
+type TreeKey = Pick<AppState, 'scene' | 'engine' | 'strategy' | 'bins' | 'leafSize' | 'coincidentFallback'>;
 
 const keyOf = (s: Readonly<AppState>): string =>
-  JSON.stringify([s.scene, s.engine, s.strategy, s.bins, s.leafSize] satisfies unknown[]);
+  JSON.stringify([s.scene, s.engine, s.strategy, s.bins, s.leafSize, withoutCoincidentFallback(s)] satisfies unknown[]);
 
-const buildOf = (s: TreeKey, base: WireBuildOptions = { strategy: s.strategy }): WireBuildOptions => ({
-  ...base,
-  strategy: s.strategy,
-  bins: s.bins,
-  maxLeafSize: s.leafSize,
-});
+const buildOf = (s: TreeKey, base: WireBuildOptions = { strategy: s.strategy }): WireBuildOptions => {
+  const build: WireBuildOptions = { ...base, strategy: s.strategy, bins: s.bins, maxLeafSize: s.leafSize };
+  if (withoutCoincidentFallback(s)) build.coincidentFallback = false;
+  return build;
+};
 
 export interface SceneLoaderParts {
   store: StateStore;
@@ -126,8 +125,8 @@ export class SceneLoader {
       if (err.message === SUPERSEDED || err.message === CANCELLED) return;
       this.parts.panel.setStatus(this.readyStatus());
       if (this.shown) {
-        const { scene, engine, strategy, bins, leafSize } = this.shown.state;
-        this.parts.store.set({ scene, engine, strategy, bins, leafSize });
+        const { scene, engine, strategy, bins, leafSize, coincidentFallback } = this.shown.state;
+        this.parts.store.set({ scene, engine, strategy, bins, leafSize, coincidentFallback });
       }
       throw err;
     });

@@ -83,6 +83,8 @@ export interface RecordRayOptions {
   farFirst?: boolean;
   /** Test boxes against the ray's own tMax, never against the closest hit so far. */
   noClosestHitPruning?: boolean;
+  /** The slab test without padding (the article's as printed): rays at a box's edge can be lost. */
+  unpaddedBoxes?: boolean;
 }
 
 export interface CompareRequest {

@@ -313,7 +313,17 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     if (stale(job)) return;
     const triangles = triangleCountOf(mesh);
     const tPick = performance.now();
-    const pick = await engines.pick(choice, triangles);
+    // The build without the coincident-centroid fallback is a teaching variant of the TS core only (the WASM core
+    // refuses it): that one tree is built and answered by TS, whatever the engine asked for.
+    const variant = build.coincidentFallback === false;
+    const pick = await engines.pick(variant ? 'ts' : choice, triangles);
+    if (variant && choice === 'wasm')
+      send({
+        type: 'notice',
+        gen: job.gen,
+        message:
+          'The median build without the coincident-centroid fallback is a teaching variant of the TypeScript core: TypeScript built this tree.',
+      });
     const pickMs = performance.now() - tPick;
     if (pick.notice) send({ type: 'notice', gen: job.gen, message: pick.notice });
     if (stale(job)) return;
@@ -454,6 +464,7 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
       anyHit: job.anyHit,
       farFirst: job.farFirst,
       noClosestHitPruning: job.noClosestHitPruning,
+      unpaddedBoxes: job.unpaddedBoxes,
       counters,
     });
     writer.flush();

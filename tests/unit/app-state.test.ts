@@ -23,6 +23,7 @@ import {
   stateToSearch,
   STRATEGIES,
   TRIANGLE_TESTS,
+  withoutCoincidentFallback,
   type AppState,
   type Vec3,
 } from '../../src/app/state';
@@ -65,6 +66,8 @@ const stateArb: fc.Arbitrary<AppState> = fc.record({
   ),
   farFirst: fc.boolean(),
   noClosestHitPruning: fc.boolean(),
+  unpaddedBoxes: fc.boolean(),
+  coincidentFallback: fc.boolean(),
   // A lesson link carries only the lesson and its step (the step's data is the rest): tested on its own below.
   lesson: fc.constant(null),
   lessonStep: fc.constant(0),
@@ -310,6 +313,35 @@ describe('StateStore', () => {
       farFirst: true,
       noClosestHitPruning: true,
     });
+  });
+
+  it('unpadded boxes are a new timeline; a build without the coincident fallback is a new tree', () => {
+    const s0: AppState = {
+      ...defaultState('centroid-fan'),
+      strategy: 'median',
+      ray: { origin: [0, 0, 9], direction: [0, 0, -1] },
+      step: 12,
+      selected: 4,
+      highlight: [{ node: 4, label: 'leaf' }],
+    };
+    expect(applyPatch(s0, { unpaddedBoxes: true })).toMatchObject({ step: -1, selected: 4 });
+    // Another tree: node ids of the old one mean nothing in it.
+    expect(applyPatch(s0, { coincidentFallback: false })).toMatchObject({ step: -1, selected: -1, highlight: [] });
+    // The flag is a build setting: a new scene starts with the fallback on, unless the patch says otherwise.
+    const off = { ...s0, coincidentFallback: false };
+    expect(applyPatch(off, { scene: 'bunny' }).coincidentFallback).toBe(true);
+    expect(applyPatch(off, { scene: 'bunny', coincidentFallback: false }).coincidentFallback).toBe(false);
+    // It means something to the median builder only.
+    expect(withoutCoincidentFallback(off)).toBe(true);
+    expect(withoutCoincidentFallback({ ...off, strategy: 'sah-binned' })).toBe(false);
+    expect(withoutCoincidentFallback(s0)).toBe(false);
+    expect(stateFromSearch('?scene=centroid-fan&strategy=median&fallback=0&unpadded=1').state).toMatchObject({
+      coincidentFallback: false,
+      unpaddedBoxes: true,
+    });
+    expect(stateFromSearch('?scene=bunny&unpadded=yes').problems).toEqual([
+      'unpadded: expected true or false, got "yes"; using the default',
+    ]);
   });
 
   it('refuses an invalid typed patch, naming the field, and keeps the state', () => {

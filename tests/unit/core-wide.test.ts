@@ -10,7 +10,7 @@
  */
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { buildBVH, bruteForceClosestHit, computeMetrics, type Mesh } from '../../src/core/index';
+import { buildBVH, bruteForceClosestHit, closestHit, computeMetrics, type Mesh } from '../../src/core/index';
 import { CountingRecorder } from '../../src/core/record/counting';
 import { recordTraversal, textbookSlabTest } from '../../src/core/record/traverse';
 import { PreparedRay, prepareRay } from '../../src/core/query/ray';
@@ -150,6 +150,45 @@ describe('the coincident-centroid fallback', () => {
       bruteForceClosestHit(mesh, ray, g);
       expectSameClosest(h, g);
     }
+  });
+
+  it('property: without the fallback, random meshes with repeated triangles still answer as brute force', () => {
+    // Repeating triangles makes groups of coincident centroids (the case the fallback exists for) inside otherwise
+    // random meshes; the page's tree for that state is this build, answered by the fast query and the recording.
+    const withRepeats = meshArb.chain((mesh) =>
+      fc
+        .record({
+          mesh: fc.array(fc.nat(mesh.indices!.length / 3 - 1), { minLength: 1, maxLength: 12 }).map((picks) => {
+            const idx = Array.from(mesh.indices!);
+            for (const t of picks) for (let r = 0; r < 3; r++) idx.push(...idx.slice(3 * t, 3 * t + 3));
+            return { positions: mesh.positions, indices: new Uint32Array(idx) } as Mesh;
+          }),
+          leaf: fc.integer({ min: 1, max: 3 }),
+        })
+        .chain(({ mesh: m, leaf }) =>
+          fc.record({
+            mesh: fc.constant(m),
+            leaf: fc.constant(leaf),
+            rays: fc.array(rayArb(m), { minLength: 1, maxLength: 12 }),
+          }),
+        ),
+    );
+    fc.assert(
+      fc.property(withRepeats, ({ mesh, leaf, rays }) => {
+        const bvh = buildBVH(mesh, { strategy: 'median', maxLeafSize: leaf, coincidentFallback: false });
+        const h = newHit();
+        const g = newHit();
+        const r = newHit();
+        for (const ray of rays) {
+          bruteForceClosestHit(mesh, ray, g);
+          closestHit(bvh, mesh, ray, h);
+          expectSameClosest(h, g);
+          recordTraversal(bvh, mesh, ray, r, new CountingRecorder());
+          expectSameClosest(r, g);
+        }
+      }),
+      { numRuns: 150 },
+    );
   });
 
   it('only the median builder has the variant', () => {

@@ -24,10 +24,12 @@ import {
 import { textbookSlabTest } from '../../src/core/record/traverse';
 import { gatherLeafTriangles } from '../../src/core/build/common';
 import { driftApartAt, makeDriftApart } from '../../src/effects/motion/deform';
-import { resolveStep, measuresOf } from '../../src/lessons/engine';
+import { correctChoices, factsRequestOf, resolveStep, measuresOf } from '../../src/lessons/engine';
+import { CountingRecorder } from '../../src/core/record/counting';
+import { recordTraversal } from '../../src/core/record/traverse';
 import { findLesson } from '../../src/lessons/index';
-import { measureFacts, sampleRays, TreeCache } from '../../src/lessons/measure';
-import { edgeAimedRays, SAMPLE_RAYS } from '../../src/lessons/measure-pitfalls';
+import { measureFacts, sampleRays, toCoreRay, TreeCache } from '../../src/lessons/measure';
+import { edgeAimedRays, SAMPLE_RAYS, updateWork } from '../../src/lessons/measure-pitfalls';
 import { DRIFT_PARTS, DRIFT_SEED } from '../../src/effects/motion/motion-sim';
 import { FRAME_RATE } from '../../src/effects/types';
 import type { Facts } from '../../src/lessons/facts';
@@ -39,7 +41,7 @@ const meshes = new Map<string, Mesh>();
 const stepIndex = (title: string) => lesson.steps.findIndex((s) => s.title === title);
 
 beforeAll(async () => {
-  for (const id of ['shared-edges', 'centroid-fan', 'overlap-bars', 'bunny', 'drift-apart'])
+  for (const id of ['shared-edges', 'centroid-fan', 'overlap-bars', 'bunny', 'drift-apart', 'cluster-outlier'])
     meshes.set(id, await loadSceneMesh(id));
 });
 
@@ -50,15 +52,8 @@ function stepFacts(title: string): { f: Facts; mesh: Mesh; bvh: BVH } {
   const s = resolveStep(lesson, n);
   const mesh = meshes.get(s.scene)!;
   const cache = new TreeCache(mesh);
-  const f = measureFacts(cache, {
-    strategy: s.strategy,
-    bins: s.bins,
-    leafSize: s.leafSize,
-    ray: s.ray,
-    measure: measuresOf(lesson.steps[n]),
-    motion: s.motion,
-  });
-  return { f, mesh, bvh: cache.get(s.strategy, s.bins, s.leafSize).bvh };
+  const f = measureFacts(cache, factsRequestOf(s, measuresOf(lesson.steps[n])));
+  return { f, mesh, bvh: cache.get(s.strategy, s.bins, s.leafSize, s.coincidentFallback).bvh };
 }
 
 const leaked = (prim: number, t: number) => prim < 0 || t > 1 + 1e-4;
@@ -105,9 +100,19 @@ describe('pitfalls: shared edges', () => {
     }
     expect(bruteLeaks).toBe(0);
     expect(f.paddedLeaks).toBe(0);
-    // The step's own ray is one the unpadded test loses and the padded one keeps.
+    // The step's own ray is one the unpadded test loses: the page records it so (unpaddedBoxes), and the narrated
+    // hit is that recording's. The fixed step traces the same ray with padded boxes: brute force's hit.
     expect(f.rayUnpaddedHit).toBe(0);
-    expect(f.hit).toBe(1);
+    expect(f.hit).toBe(0);
+    const s0 = resolveStep(lesson, stepIndex('Boxes that hug their triangles'));
+    const s1 = resolveStep(lesson, stepIndex('Fixed: the padded box'));
+    expect([s0.unpaddedBoxes, s1.unpaddedBoxes]).toEqual([true, false]);
+    expect(s1.ray).toEqual(s0.ray);
+    const fixed = stepFacts('Fixed: the padded box').f;
+    bruteForceClosestHit(mesh, toCoreRay(s0.ray!), hit);
+    expect(fixed.hit).toBe(1);
+    expect(fixed.hitPrim).toBe(hit.prim);
+    expect(fixed.hitT).toBe(hit.t);
   });
 
   it('Moller-Trumbore leaks what brute-force Moller-Trumbore leaks; the watertight test none', () => {
@@ -127,12 +132,30 @@ describe('pitfalls: shared edges', () => {
     expect(f.watertightLeaks).toBe(watertight);
     expect(watertight).toBe(0);
     expect(f.rayMollerHit).toBe(0);
+    // The page records the step's ray with Moller-Trumbore (it leaks: no hit); the fixed step, the same ray
+    // watertight, hits what brute force with the watertight test hits.
+    const sFail = resolveStep(lesson, stepIndex('Moller-Trumbore vs watertight'));
+    const sFixed = resolveStep(lesson, stepIndex('Fixed: the watertight test'));
+    expect([sFail.triangle, sFixed.triangle]).toEqual(['moller', 'watertight']);
+    expect(sFixed.ray).toEqual(sFail.ray);
+    bruteForceClosestHit(mesh, toCoreRay(sFail.ray!), hit, 'moller');
+    expect(hit.prim).toBe(-1);
+    expect(f.hit).toBe(0);
+    const fixed = stepFacts('Fixed: the watertight test').f;
+    bruteForceClosestHit(mesh, toCoreRay(sFail.ray!), hit, 'watertight');
+    expect(fixed.hit).toBe(1);
+    expect(fixed.hitPrim).toBe(hit.prim);
   });
 });
 
 describe('pitfalls: coincident centroids', () => {
   it('no fallback: one leaf of all 32, every ray entering it tests 32; the fallback: depth 4, leaves of 2', () => {
-    const { f, mesh } = stepFacts('Coincident centroids: the split that cannot split');
+    const { f, mesh, bvh: shown } = stepFacts('Coincident centroids: the split that cannot split');
+    // The tree on screen (and the tree facts narrated) is the failing one; the fixed step's is the fallback's.
+    expect(shown.nodeCount).toBe(1);
+    expect([f.nodes, f.leaves, f.maxDepth]).toEqual([1, 1, 0]);
+    const fixedStep = stepFacts('Fixed: split by triangle index');
+    expect([fixedStep.f.nodes, fixedStep.f.leaves, fixedStep.f.maxDepth]).toEqual([31, 16, 4]);
     expect(f.noFallbackDepth).toBe(0);
     expect(f.noFallbackLargestLeaf).toBe(32);
     expect(f.noFallbackNodes).toBe(1);
@@ -371,5 +394,73 @@ describe('wide BVHs and the FAQ: the figures on the bunny', () => {
     expect(f.minLeafRefs).toBe(1);
     expect(f.maxLeafRefs).toBe(1);
     expect(f.nearestTriTests).toBeLessThan(f.triangles! / 10);
+  });
+});
+
+describe('check yourself: every answer judged on a count, never on a timing', () => {
+  const cy = findLesson('check-yourself')!;
+  /** The facts of step n measured twice, from scratch (a fresh cache: new trees, new timings). */
+  function twice(n: number): [Facts, Facts] {
+    const s = resolveStep(cy, n);
+    const mesh = meshes.get(s.scene)!;
+    const req = factsRequestOf(s, measuresOf(cy.steps[n]));
+    return [measureFacts(new TreeCache(mesh), req), measureFacts(new TreeCache(mesh), req)];
+  }
+
+  it('box tests per triangle test: the counts of a recorded traversal over the same rays, the same on every run', () => {
+    const n = cy.steps.findIndex((s) => s.title === 'Why axis-aligned boxes?');
+    const [a, b] = twice(n);
+    const s = resolveStep(cy, n);
+    const mesh = meshes.get(s.scene)!;
+    const bvh = buildBVH(mesh, { strategy: s.strategy, bins: s.bins, maxLeafSize: s.leafSize });
+    const rays = sampleRays(bvh, SAMPLE_RAYS, 5);
+    // A second count: the instrumented traversal's own counters (not the fast path the lesson counts with).
+    const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+    const hit = { t: 0, prim: 0, u: 0, v: 0 };
+    for (const r of rays) recordTraversal(bvh, mesh, r, hit, new CountingRecorder(), { counters: c });
+    expect(a.faqBoxTests).toBe(c.boxTests / rays.length);
+    expect(a.faqTriTests).toBe(c.triangleTests / rays.length);
+    expect(b.boxesPerTriangleTest).toBe(a.boxesPerTriangleTest);
+    // The timings moved between the two runs or not; the right answer did not.
+    expect(correctChoices(cy.steps[n], b)).toEqual(correctChoices(cy.steps[n], a));
+    expect(correctChoices(cy.steps[n], a)).toHaveLength(1);
+  });
+
+  it("refit against rebuild: the work counted from the tree's shape, against a recursion written here", () => {
+    const n = cy.steps.findIndex((s) => s.title === 'How is a BVH updated when things move?');
+    const [a, b] = twice(n);
+    expect(correctChoices(cy.steps[n], b)).toEqual(correctChoices(cy.steps[n], a));
+    expect(cy.steps[n].question!.choices[correctChoices(cy.steps[n], a)[0]].label).toBe('refitting');
+    // The same counts on a tree built here: a rebuild passes over each node's triangles (the size of its subtree,
+    // counted by recursion), a refit reads each leaf's triangles and each inner node's two children.
+    const bvh = buildBVH(meshes.get('bunny')!, { strategy: 'sah-binned', maxLeafSize: 4 });
+    let rebuild = 0;
+    let refitReads = 0;
+    const under = (node: number): number => {
+      const meta = bvh.u32[8 * node + 7];
+      const count = meta >= 4 ? meta >>> 2 : under(node + 1) + under(bvh.u32[8 * node + 6]);
+      refitReads += meta >= 4 ? count : 2;
+      rebuild += count;
+      return count;
+    };
+    under(0);
+    expect(updateWork(bvh)).toEqual({ refit: refitReads, rebuild });
+    expect(rebuild).toBeGreaterThan(refitReads);
+  });
+
+  it('no question of the lesson is judged on a timed fact', () => {
+    const timed = /Ms$|ms|^ns|speedRatio|Mrays|Cost$|boxTimePct/;
+    for (let n = 0; n < cy.steps.length; n++) {
+      const q = cy.steps[n].question;
+      if (!q) continue;
+      const [a] = twice(n);
+      // Every timed fact set to nonsense (and 0): the verdict does not move.
+      for (const wild of [0, 1e9]) {
+        const b: Facts = { ...a };
+        for (const k of Object.keys(b))
+          if (timed.test(k) && typeof b[k as keyof Facts] === 'number') (b as Record<string, number>)[k] = wild;
+        expect(correctChoices(cy.steps[n], b), `${cy.steps[n].title}`).toEqual(correctChoices(cy.steps[n], a));
+      }
+    }
   });
 });

@@ -18,6 +18,7 @@ import {
   stepHref,
   parseLessonQuery,
   resolveHighlights,
+  factsRequestOf,
 } from '../../src/lessons/engine';
 import { LESSONS, TOUR } from '../../src/lessons/index';
 import { TreeCache, measureFacts } from '../../src/lessons/measure';
@@ -67,12 +68,7 @@ beforeAll(async () => {
 /** Facts for a state, with the expensive timed measurements left out where only their presence matters. */
 function factsFor(s: ResolvedState, measure: ReturnType<typeof measuresOf>): Facts {
   const req = {
-    strategy: s.strategy,
-    bins: s.bins,
-    leafSize: s.leafSize,
-    ray: s.ray,
-    measure,
-    motion: s.motion,
+    ...factsRequestOf(s, measure),
     frame: s.frame !== undefined ? { frame: s.frame, probe: null } : null,
   };
   const key = JSON.stringify([s.scene, req]);

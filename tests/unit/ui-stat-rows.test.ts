@@ -138,4 +138,26 @@ describe('agreement of the fast answer and the recorded traversal', () => {
     expect(w.agree).toBe(false);
     expect(w.text).toContain('prim 90 vs 91');
   });
+  it('unpadded boxes (a lossy variant): a lost hit is what it teaches, a nearer one is still a warning', () => {
+    const lost = agreementOf(
+      { ...r, hit: false, prim: -1, t: Infinity },
+      { ...r },
+      'ts',
+      false,
+      'unpadded boxes',
+      true,
+    );
+    expect(lost).toEqual({
+      agree: true,
+      text: 'Recorded with unpadded boxes: no hit after 159 box and 39 triangle tests; the TypeScript query, with padded boxes, finds triangle 90 at t = 2.920: the hit this variant lost.',
+    });
+    expect(agreementOf({ ...r, prim: 12, t: 3.5 }, { ...r }, 'ts', false, 'unpadded boxes', true).agree).toBe(true);
+    const nearer = agreementOf({ ...r, prim: 12, t: 1 }, { ...r }, 'ts', false, 'unpadded boxes', true);
+    expect(nearer.agree).toBe(false);
+    expect(nearer.text).toMatch(/^Warning: the recorded traversal \(unpadded boxes\)/);
+    // Not lossy: the same lost hit is a disagreement.
+    expect(agreementOf({ ...r, hit: false, prim: -1, t: Infinity }, { ...r }, 'ts', false, 'far first').agree).toBe(
+      false,
+    );
+  });
 });

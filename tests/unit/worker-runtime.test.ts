@@ -7,7 +7,9 @@ import { describe, expect, it } from 'vitest';
 import { Session } from '../../src/app/session';
 import { CANCELLED, SUPERSEDED } from '../../src/worker/client';
 import type { FromWorker, ProgressPhase } from '../../src/worker/protocol';
-import { anyHit, buildBVH, closestHit } from '../../src/core';
+import { anyHit, bruteForceClosestHit, buildBVH, closestHit } from '../../src/core';
+import { edgeAimedRays } from '../../src/lessons/measure-pitfalls';
+import { loadSceneMesh } from '../../src/scenes/load';
 import { computeHeatmap } from '../../src/core/heatmap';
 import type { Mesh } from '../../src/core/types';
 import { EngineSelector } from '../../src/worker/engine';
@@ -158,6 +160,50 @@ describe('worker runtime + client', () => {
     expect(fin.best?.prim ?? -1).toBe(v.result.fast.prim);
     expect(fin.counters.boxTests).toBe(v.result.recorded.boxTests);
     expect(fin.pruned.filter((p) => p.reason !== 'missed')).toEqual([]);
+    session.dispose();
+  });
+
+  it('the pitfalls through the protocol: a median tree without the fallback, a ray recorded with unpadded boxes', async () => {
+    const h = makeHarness((id) => loadSceneMesh(id));
+    const session = new Session({ onProgress: () => {}, onError: () => {}, onNotice: () => {} }, h.spawn);
+    const fan = await loadSceneMesh('centroid-fan');
+    // The worker's tree for a build without the fallback: the core's, built here with the same options (one leaf).
+    const ready = await session.loadScene('centroid-fan', {
+      strategy: 'median',
+      maxLeafSize: 2,
+      coincidentFallback: false,
+    });
+    const here = buildBVH(fan, { strategy: 'median', maxLeafSize: 2, coincidentFallback: false });
+    expect(here.nodeCount).toBe(1);
+    expect(ready.stats).toMatchObject({ nodes: here.nodeCount, maxDepth: 0, leaves: 1, engine: 'ts' });
+    const rec = session.recordBuild(
+      { strategy: 'median', maxLeafSize: 2, coincidentFallback: false },
+      { commit: true },
+    );
+    const done = await rec.done;
+    expect(done.stats).toMatchObject({ nodes: 1, maxDepth: 0 });
+    // With the fallback: the balanced tree.
+    const fixed = await session.loadScene('centroid-fan', { strategy: 'median', maxLeafSize: 2 });
+    expect(fixed.stats).toMatchObject({ nodes: 31, maxDepth: 4 });
+    // Unpadded boxes: the recording loses what brute force (no boxes) hits on the sheet; the fast query keeps it.
+    const sheet = await loadSceneMesh('shared-edges');
+    await session.loadScene('shared-edges', { strategy: 'sah-binned', maxLeafSize: 1 });
+    const rays = edgeAimedRays(sheet).slice(0, 400);
+    const g = { t: 0, prim: 0, u: 0, v: 0 };
+    let lost = 0;
+    for (const ray of rays) {
+      const tl = await session.recordRay(ray, { unpaddedBoxes: true });
+      bruteForceClosestHit(sheet, ray, g);
+      expect(tl.result.fast.prim).toBe(g.prim);
+      expect(tl.result.fast.t).toBe(g.t);
+      if (tl.result.recorded.prim !== g.prim) {
+        lost++;
+        // Lost, never invented: no hit, or one at or behind the true one (at it: the edge's other triangle, whose
+        // leaf the unpadded test kept while it lost the first one's).
+        if (tl.result.recorded.hit) expect(tl.result.recorded.t).toBeGreaterThanOrEqual(g.t);
+      }
+    }
+    expect(lost).toBeGreaterThan(0);
     session.dispose();
   });
 

@@ -1,11 +1,13 @@
 /**
  * Lesson 15: the article's FAQ as "check yourself": one prediction per question of the FAQ, each answered from a
- * run on screen (the BVH's tests per ray, leaf references and sibling overlap, SAH vs median, the cost of a box
- * test against a triangle test, refit against rebuild, a nearest-point query).
+ * run on screen (the BVH's tests per ray, leaf references and sibling overlap, SAH vs median, box tests against
+ * triangle tests, refit against rebuild, a nearest-point query). Every answer is judged on a count of the run
+ * (tests, references, node and triangle visits), which is the same on every run; timings, which move with the
+ * machine's load, are shown beside the counts with their spread, never judged.
  */
 import type { Facts } from '../facts';
 import type { Lesson } from '../types';
-import { aboutChoices, ratio, ray } from './helpers';
+import { aboutChoices, rangeChoices, ray } from './helpers';
 
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
 
@@ -61,16 +63,15 @@ export const checkYourself: Lesson = {
       ],
       question: {
         prompt: 'Which tree needs fewer tests per ray here?',
-        choices: [
-          { label: 'the SAH tree', correct: (f: Facts) => (f.testsRatio ?? 0) > 1.05 },
-          {
-            label: 'about the same',
-            correct: (f: Facts) => (f.testsRatio ?? 0) >= 0.95 && (f.testsRatio ?? 0) <= 1.05,
-          },
-          { label: 'the median tree', correct: (f: Facts) => (f.testsRatio ?? 0) < 0.95 },
-        ],
+        choices: rangeChoices(
+          'testsRatio',
+          [0.95, 1.05],
+          { above: 'the SAH tree', between: 'about the same', below: 'the median tree' },
+          true,
+        ),
         reveal: [
-          'SAH {sahTestsPerRay|f1} tests per ray, median {medianTestsPerRay|f1} ({testsRatio|f2}x); timed, the SAH tree traced {speedRatio|f2}x as fast ({speedRounds} rounds, {speedRatioLo|f2}x to {speedRatioHi|f2}x).',
+          'SAH {sahTestsPerRay|f1} tests per ray, median {medianTestsPerRay|f1} ({testsRatio|f2}x): counted, so the same on every run, and that is what the answer is judged on.',
+          'Timed as context: the SAH tree traced {speedRatio|f2}x as fast (median of {speedRounds} rounds side by side, {speedRatioLo|f2}x to {speedRatioHi|f2}x), a figure that moves with the load of the machine.',
         ],
         why: 'The SAH prices a split by the area of each child times its triangles: the chance a ray enters it times the work inside.',
       },
@@ -83,23 +84,21 @@ export const checkYourself: Lesson = {
       ],
       question: {
         prompt:
-          'In this browser, which costs more per test: a ray against a box (the slab test) or against a triangle?',
-        choices: [
-          { label: 'the triangle test', correct: (f: Facts) => (f.triOverBoxCost ?? 0) > 1.2 },
-          {
-            label: 'about the same',
-            correct: (f: Facts) => (f.triOverBoxCost ?? 0) >= 1 / 1.2 && (f.triOverBoxCost ?? 0) <= 1.2,
-          },
-          { label: 'the box test', correct: (f: Facts) => (f.triOverBoxCost ?? 0) < 1 / 1.2 },
-        ],
+          'The article says a box test is so cheap a ray can afford to visit more boxes. Over {costRays} rays through this tree, how many box tests does a ray make for each triangle test?',
+        choices: rangeChoices('boxesPerTriangleTest', [1, 5], {
+          below: 'fewer than one: the triangles dominate',
+          between: 'one to five',
+          above: 'more than five',
+        }),
         reveal: [
-          'Measured side by side on the same rays: {nsPerBoxTest|f1} ns per box test, {nsPerTriangleTest|f1} ns per triangle test ({triOverBoxCost|f2}x).',
+          '{faqBoxTests|f1} box tests and {faqTriTests|f1} triangle tests per ray: {boxesPerTriangleTest|f1} boxes for each triangle. Counted, so the answer is the same on every run.',
+          "Timed side by side as context ({costRounds} rounds, median and range): {nsPerBoxTest|f1} ns per box test ({nsPerBoxTestLo|f1} to {nsPerBoxTestHi|f1}), {nsPerTriangleTest|f1} ns per triangle test ({nsPerTriangleTestLo|f1} to {nsPerTriangleTestHi|f1}); the boxes take {boxTimePct|pct} of the ray's test time.",
           {
-            text: 'Close: most triangles are rejected after the first edge test, so a missed triangle is cheap too. The box wins by what one test stands for: a whole subtree, in 24 bytes.',
+            text: 'The two costs are close: most triangles are rejected after the first edge test, so a missed triangle is cheap too. The box wins by what one test stands for: a whole subtree, in 24 bytes.',
             when: (f: Facts) => (f.triOverBoxCost ?? 0) <= 1.5,
           },
         ],
-        why: 'Two corners, six multiplies, no square root, no branch: so cheap that visiting a few more boxes costs less than a tighter volume would save.',
+        why: 'Two corners, six multiplies, no square root, no branch: so cheap that visiting several boxes per triangle costs less than a tighter volume would save.',
       },
     },
     {
@@ -110,13 +109,14 @@ export const checkYourself: Lesson = {
         "The bunny's parts drift apart for {driftSeconds|f1} s ({driftFrames} frames); each frame the tree is refitted.",
       ],
       question: {
-        prompt: 'Per frame, which is cheaper: refitting the tree or rebuilding it?',
+        prompt: 'Per frame, which does less work: refitting the tree or rebuilding it?',
         choices: [
-          { label: 'refitting', correct: (f: Facts) => ratio(f.driftRefitMs, f.driftRebuildMs) < 1 },
-          { label: 'rebuilding', correct: (f: Facts) => ratio(f.driftRefitMs, f.driftRebuildMs) >= 1 },
+          { label: 'refitting', correct: (f: Facts) => (f.rebuildOverRefitVisits ?? NaN) > 1 },
+          { label: 'rebuilding', correct: (f: Facts) => (f.rebuildOverRefitVisits ?? NaN) < 1 },
         ],
         reveal: [
-          'A refit took {driftRefitMs|f2} ms (median of {driftFrames} frames), a rebuild {driftRebuildMs|f1} ms.',
+          'Counted on this tree (the same on every run, and what the answer is judged on): a refit reads {driftRefitVisits} triangles and child boxes, once each; a rebuild passes over every triangle at each level above it, {driftRebuildVisits} triangle visits at least ({rebuildOverRefitVisits|f1}x).',
+          'Timed as context: a refit took {driftRefitMs|f2} ms (median of {driftFrames} frames, {driftRefitMsLo|f2} to {driftRefitMsHi|f2}), a rebuild {driftRebuildMs|f1} ms (median of {driftRounds}, {driftRebuildMsLo|f1} to {driftRebuildMsHi|f1}).',
           'But refit keeps the topology: after the drift the quality ratio is {driftQuality|f2} and a ray needs {driftBoxEnd|f1} box tests instead of {driftBoxRebuilt|f1} in a rebuilt tree. Engines refit most frames and rebuild when quality drifts (lessons 8 and 12).',
         ],
         why: 'Refit walks the nodes once, bottom-up (O(n), and parallel); a rebuild sorts and splits again (O(n log n)).',

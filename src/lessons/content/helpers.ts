@@ -47,3 +47,29 @@ export const rayChanged = (from: LessonRay) => (_f: Facts, s: ResolvedState) => 
 export function ratio(a: number | undefined, b: number | undefined): number {
   return (a ?? NaN) / (b ?? NaN);
 }
+
+/** The live number a range question is judged on: a fact, or a figure worked out from facts (a ratio). */
+export type Measured = keyof Facts | ((f: Facts) => number | undefined);
+
+/**
+ * The three-range prediction: one choice below `lo`, one from `lo` to `hi` (both included), one above `hi`, judged
+ * on the live value. An unmeasured value (absent or NaN) makes no choice right, so a missing fact is never
+ * rewarded as "the smallest". `descending` lists the choices from the top range down.
+ */
+export function rangeChoices(
+  value: Measured,
+  [lo, hi]: [number, number],
+  labels: { below: string; between: string; above: string },
+  descending = false,
+): Choice[] {
+  const read = (f: Facts): number => {
+    const v = typeof value === 'function' ? value(f) : (f[value] as number | undefined);
+    return typeof v === 'number' ? v : NaN;
+  };
+  const choices: Choice[] = [
+    { label: labels.below, correct: (f) => read(f) < lo },
+    { label: labels.between, correct: (f) => read(f) >= lo && read(f) <= hi },
+    { label: labels.above, correct: (f) => read(f) > hi },
+  ];
+  return descending ? choices.reverse() : choices;
+}

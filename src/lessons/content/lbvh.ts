@@ -4,6 +4,7 @@
  * with both trees' SAH cost and tests per ray (the article's "Variants worth knowing": LBVH).
  */
 import type { Lesson } from '../types';
+import { rangeChoices } from './helpers';
 
 export const lbvhLesson: Lesson = {
   id: 'lbvh',
@@ -81,14 +82,11 @@ export const lbvhLesson: Lesson = {
       ],
       question: {
         prompt: 'How much faster is the LBVH build than binned SAH (16 bins) on the bunny?',
-        choices: [
-          { label: 'not faster', correct: (f) => (f.lbvhBuildSpeedup ?? 0) <= 1 },
-          {
-            label: 'up to 3 times faster',
-            correct: (f) => (f.lbvhBuildSpeedup ?? 0) > 1 && (f.lbvhBuildSpeedup ?? 0) <= 3,
-          },
-          { label: 'more than 3 times faster', correct: (f) => (f.lbvhBuildSpeedup ?? 0) > 3 },
-        ],
+        choices: rangeChoices('lbvhBuildSpeedup', [1, 3], {
+          below: 'not faster',
+          between: 'up to 3 times faster',
+          above: 'more than 3 times faster',
+        }),
         reveal: [
           'LBVH: {lbvhBuildMs|f2} ms (rounds from {lbvhBuildLo|f2} to {lbvhBuildHi|f2}); binned SAH: {binnedBuildMs|f1} ms ({binnedBuildLo|f1} to {binnedBuildHi|f1}): {lbvhBuildSpeedup|x} faster (medians).',
         ],
@@ -108,14 +106,11 @@ export const lbvhLesson: Lesson = {
       question: {
         prompt:
           'Tracing the same {lbvhTestRays} seeded rays through both trees: how many more box + triangle tests per ray does the LBVH tree need?',
-        choices: [
-          { label: 'under 5% more (or fewer)', correct: (f) => (f.lbvhTestsRatio ?? 0) < 1.05 },
-          {
-            label: '5% to 50% more',
-            correct: (f) => (f.lbvhTestsRatio ?? 0) >= 1.05 && (f.lbvhTestsRatio ?? 0) <= 1.5,
-          },
-          { label: 'over 50% more', correct: (f) => (f.lbvhTestsRatio ?? 0) > 1.5 },
-        ],
+        choices: rangeChoices('lbvhTestsRatio', [1.05, 1.5], {
+          below: 'under 5% more (or fewer)',
+          between: '5% to 50% more',
+          above: 'over 50% more',
+        }),
         reveal: ['LBVH: {lbvhTestsPerRay|f1} tests per ray; binned SAH: {binnedTestsPerRay|f1} ({lbvhTestsRatio|x}).'],
         why: 'Somewhat lower quality for a much faster build: LBVH suits trees rebuilt every frame or built on the GPU; SAH suits trees traced many times.',
         hidesPanel: true,

@@ -2,7 +2,9 @@
  * Lesson 8: the article's "common bugs and edge cases", each shown failing and then fixed on a scene built to
  * expose it, both numbers measured live by the TS core on the scene on screen (measure-pitfalls.ts): unpadded
  * boxes and Moller-Trumbore at shared edges, pruning and order (lesson 6), coincident centroids, overlapping
- * siblings, recursion vs a fixed stack, and refitting forever (last).
+ * siblings, recursion vs a fixed stack, and refitting forever (last). The page builds and records the failing
+ * variant itself (app state unpaddedBoxes, triangle, coincidentFallback, farFirst, noClosestHitPruning, the
+ * motion policy), so the 3D view, the tree view and the player show the failure, not only the narration.
  */
 import type { Lesson, MotionStepState, StepState } from '../types';
 import { ray } from './helpers';
@@ -41,10 +43,11 @@ export const pitfalls: Lesson = {
   steps: [
     {
       title: 'Boxes that hug their triangles',
+      state: { unpaddedBoxes: true },
       measure: ['edges'],
       narration: [
         'Each ridge of this sheet is an edge shared by two triangles, and it lies exactly on an edge of both their leaf boxes: with {leafSize} triangle per leaf, each box hugs its triangle with no room to spare.',
-        'The ray drawn is aimed exactly at a ridge: it must hit the sheet, at the ridge or before it.',
+        'The ray drawn is aimed exactly at a ridge: it must hit the sheet, at the ridge or before it. It was traced here with the slab test exactly as the article prints it, no padding: play it to watch its boxes.',
       ],
       question: {
         prompt:
@@ -60,8 +63,8 @@ export const pitfalls: Lesson = {
         reveal: [
           '{unpaddedLeaks} of {edgeRays} rays ({unpaddedLeakPct|pct}) found no hit, or a hit behind the sheet.',
           {
-            text: 'The ray drawn is one of them: with unpadded boxes it hits nothing.',
-            when: (f) => f.rayUnpaddedHit === 0,
+            text: 'The ray drawn is one of them: with unpadded boxes it hits nothing ({boxTests} box tests, {triangleTests} triangle tests), and goes on through the sheet.',
+            when: (f) => f.hit === 0,
           },
         ],
         why: 'At a box edge the ray enters one slab exactly where it leaves another; rounding puts the entry a hair after the exit, and "tMax <= tMin" calls it a miss.',
@@ -76,18 +79,20 @@ export const pitfalls: Lesson = {
         'The core tests every box as if grown by 2^-40 of the scene size on each side, and widens the far distance by 1 + 2 gamma(3) (Ize 2013): the box can never exclude a point of its triangle.',
         "The same {edgeRays} rays: {unpaddedLeaks} lost with the article's test, {paddedLeaks} with the padded one.",
         {
-          text: 'The ray drawn hits triangle {hitPrim} at t = {hitT|f2}, as it should.',
+          text: 'The same ray, traced with the padded boxes, hits triangle {hitPrim} at t = {hitT|f2}, as it should.',
           when: (f) => f.hit === 1,
         },
       ],
     },
     {
       title: 'Moller-Trumbore vs watertight',
-      state: { ray: SEAM },
+      state: { ray: SEAM, triangle: 'moller' },
       measure: ['edges'],
       panel: 'bars',
       bars: ['mollerLeaks', 'watertightLeaks'],
-      narration: ['Now the boxes are padded, and the triangle test is on trial: the same rays aimed at shared edges.'],
+      narration: [
+        'Now the boxes are padded, and the triangle test is on trial: the same rays aimed at shared edges. The ray drawn, aimed at a shared edge, was traced with Moller-Trumbore.',
+      ],
       question: {
         prompt: 'Which triangle test lets rays slip between two triangles that share an edge?',
         hidesPanel: true,
@@ -98,32 +103,67 @@ export const pitfalls: Lesson = {
         ],
         reveal: [
           'Moller-Trumbore let {mollerLeaks} of {edgeRays} rays through ({mollerLeakPct|pct}); the watertight test {watertightLeaks}.',
-          { text: 'The ray drawn is one of the leaks with Moller-Trumbore.', when: (f) => f.rayMollerHit === 0 },
+          {
+            text: 'The ray drawn is one of the leaks: it tested {triangleTests} triangles, both neighbours of the edge among them, and hit none.',
+            when: (f) => f.hit === 0,
+          },
         ],
         why: 'Moller-Trumbore rounds each triangle\'s edge test on its own, so both neighbours can say "outside"; the watertight test (Woop et al. 2013) computes the shared edge the same way for both.',
       },
     },
     {
+      title: 'Fixed: the watertight test',
+      state: { ray: SEAM, triangle: 'watertight' },
+      measure: ['edges'],
+      panel: 'bars',
+      bars: ['mollerLeaks', 'watertightLeaks'],
+      narration: [
+        "The watertight test shears the triangle into the ray's frame and computes each edge function once per edge, the same for both triangles that share it: a point on the edge is inside one of them, never neither.",
+        'Over the {edgeRays} rays: {mollerLeaks} leaks with Moller-Trumbore, {watertightLeaks} with the watertight test.',
+        {
+          text: 'The same ray, traced with the watertight test, hits triangle {hitPrim} at t = {hitT|f2}.',
+          when: (f) => f.hit === 1,
+        },
+      ],
+    },
+    {
       title: 'No pruning, far child first (lesson 6)',
-      state: { scene: 'bunny', ray: FRONT, strategy: 'sah-binned', leafSize: 4, depth: [0, 5] },
+      state: {
+        scene: 'bunny',
+        ray: FRONT,
+        strategy: 'sah-binned',
+        leafSize: 4,
+        depth: [0, 5],
+        farFirst: true,
+        noClosestHitPruning: true,
+      },
       toggles: ['farFirst', 'noClosestHitPruning'],
       panel: 'bars',
       bars: ['boxTests', 'farFirstBoxTests', 'noPruneBoxTests', 'bothVariantsBoxTests'],
       controls: ['ray'],
       narration: [
-        'Lesson 6 ("Two mistakes, measured") made these two fail and fixed them; here they are again on the bunny, with a binned SAH tree.',
+        'Lesson 6 ("Two mistakes, measured") made these two fail and fixed them; here they are again on the bunny, with a binned SAH tree. The ray drawn was recorded with both mistakes: untick them to fix it, and play it again.',
         'This ray: {boxTests} box tests near first with pruning, {farFirstBoxTests} far first, {noPruneBoxTests} without closest-hit pruning, {bothVariantsBoxTests} with both. With your toggles: {toggledBoxTests}.',
         'Over {variantRays} rays: {meanBoxTests|f1} per ray done right, {meanFarFirstBoxTests|f1} far first, {meanNoPruneBoxTests|f1} without pruning, {meanBothBoxTests|f1} with both.',
       ],
     },
     {
       title: 'Coincident centroids: the split that cannot split',
-      state: { scene: 'centroid-fan', mode: 'build', strategy: 'median', leafSize: 2, ray: null, depth: [0, 0] },
+      state: {
+        scene: 'centroid-fan',
+        mode: 'build',
+        strategy: 'median',
+        leafSize: 2,
+        ray: null,
+        depth: [0, 0],
+        coincidentFallback: false,
+      },
       measure: ['fan'],
       panel: 'bars',
       bars: ['noFallbackDepth', 'noFallbackLargestLeaf', 'noFallbackTriTests'],
       narration: [
         'These {triangles} triangles share one centroid. A builder that partitions by centroid value puts every one of them on the same side: there is no split to make.',
+        'The tree on screen was built by the median builder with its fallback switched off: {nodes} node, {leaves} leaf. Play the build to watch it give up.',
       ],
       question: {
         prompt: 'Without a fallback for that case, what does the median builder make of these {triangles} triangles?',
@@ -150,13 +190,21 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Fixed: split by triangle index',
-      state: { scene: 'centroid-fan', mode: 'build', strategy: 'median', leafSize: 2, ray: null, depth: [0, 4] },
+      state: {
+        scene: 'centroid-fan',
+        mode: 'build',
+        strategy: 'median',
+        leafSize: 2,
+        ray: null,
+        depth: [0, 4],
+        coincidentFallback: true,
+      },
       measure: ['fan'],
       panel: 'bars',
       bars: ['noFallbackTriTests', 'fallbackTriTests', 'noFallbackBoxTests', 'fallbackBoxTests'],
       controls: ['depth'],
       narration: [
-        "The core's fallback: when all centroids of a node coincide, split its triangles by index, half and half (an object median). The tree on screen is that tree.",
+        "The core's fallback: when all centroids of a node coincide, split its triangles by index, half and half (an object median). The tree on screen is that tree: {nodes} nodes, {leaves} leaves, {maxDepth} levels below the root.",
         'Depth {noFallbackDepth} became {fallbackDepth}, the largest leaf {noFallbackLargestLeaf} triangles became {fallbackLargestLeaf}; over {fanRays} rays, triangle tests per ray fell from {noFallbackTriTests|f1} to {fallbackTriTests|f1}, box tests rose from {noFallbackBoxTests|f1} to {fallbackBoxTests|f1}.',
         {
           text: 'In all, {fallbackTests|f1} tests per ray instead of {noFallbackTests|f1}: the fallback bounds the depth and the leaves, but these triangles all pass through one point, so every box of the tree contains it and overlaps every other; no partition of the objects can separate them (a spatial split, which clips triangles, could).',
@@ -213,6 +261,7 @@ export const pitfalls: Lesson = {
       controls: ['player'],
       narration: [
         'A GPU thread has no real call stack: a recursive traversal crashes or serializes there. The fix is the loop of lesson 6 with a fixed-size array for the pending nodes.',
+        'The ray drawn is walked that way: step through it and watch the stack (the tree view marks its entries); it never holds more than {maxStackDepth} pending nodes.',
       ],
       question: {
         prompt:

@@ -1,6 +1,6 @@
 /** Lesson 3: the invariant (a missed box holds nothing the ray can hit) and what it prunes, counted live. */
 import type { Lesson } from '../types';
-import { ray } from './helpers';
+import { rangeChoices, ray } from './helpers';
 
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
 const OVER = ray([0, 20, 30], [0, 0, -1]);
@@ -46,11 +46,11 @@ export const pruning: Lesson = {
       ],
       question: {
         prompt: 'What share of the triangles does this ray never test?',
-        choices: [
-          { label: 'less than half', correct: (f) => (f.skippedPct ?? 0) < 50 },
-          { label: 'about 90%', correct: (f) => (f.skippedPct ?? 0) >= 50 && (f.skippedPct ?? 0) < 99 },
-          { label: 'more than 99%', correct: (f) => (f.skippedPct ?? 0) >= 99 },
-        ],
+        choices: rangeChoices('skippedPct', [50, 99], {
+          below: 'less than half',
+          between: 'about 90%',
+          above: 'more than 99%',
+        }),
         reveal: [
           '{trianglesSkipped} of {triangles} triangles, {skippedPct|pct}, were skipped without a test; it tested {triangleTests}.',
           '{prunedMissed} missed boxes skipped {trianglesSkippedMissed} triangles.',

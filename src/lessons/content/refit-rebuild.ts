@@ -7,6 +7,7 @@
  * view and the motion panel show the same policy and frame, set through the app state (docs/motion.md).
  */
 import type { Lesson } from '../types';
+import { rangeChoices } from './helpers';
 
 /** The motion effect's frame rate (src/effects/types.ts FRAME_RATE). */
 const FPS = 30;
@@ -26,14 +27,11 @@ export const refitRebuild: Lesson = {
       question: {
         prompt:
           'How much longer than one refit does a full rebuild (binned SAH) of the {triangles}-triangle bunny take?',
-        choices: [
-          { label: 'under 10 times as long', correct: (f) => (f.rebuildOverRefit ?? 0) < 10 },
-          {
-            label: '10 to 100 times as long',
-            correct: (f) => (f.rebuildOverRefit ?? 0) >= 10 && (f.rebuildOverRefit ?? 0) <= 100,
-          },
-          { label: 'over 100 times as long', correct: (f) => (f.rebuildOverRefit ?? 0) > 100 },
-        ],
+        choices: rangeChoices('rebuildOverRefit', [10, 100], {
+          below: 'under 10 times as long',
+          between: '10 to 100 times as long',
+          above: 'over 100 times as long',
+        }),
         reveal: [
           'Measured here: a refit takes {refitMs|f2} ms (median over {motionFrames} frames), a rebuild {rebuildMs|f1} ms: {rebuildOverRefit|x} as long.',
         ],
@@ -50,14 +48,11 @@ export const refitRebuild: Lesson = {
       question: {
         prompt:
           'Refitting every frame for {motionSeconds|f1} s of this twisting and breathing, how high does the quality ratio get?',
-        choices: [
-          { label: 'below 1.1: refit keeps the tree good', correct: (f) => (f.refitWorstRatio ?? 0) < 1.1 },
-          {
-            label: 'between 1.1 and 2',
-            correct: (f) => (f.refitWorstRatio ?? 0) >= 1.1 && (f.refitWorstRatio ?? 0) <= 2,
-          },
-          { label: 'above 2', correct: (f) => (f.refitWorstRatio ?? 0) > 2 },
-        ],
+        choices: rangeChoices('refitWorstRatio', [1.1, 2], {
+          below: 'below 1.1: refit keeps the tree good',
+          between: 'between 1.1 and 2',
+          above: 'above 2',
+        }),
         reveal: [
           'It peaked at {refitWorstRatio|f2} after {refitWorstSecond|f1} s ({refitFinalRatio|f2} at the end). At that frame a ray needs {breatheTestsRefit|f1} box + triangle tests in the refitted tree, {breatheTestsRebuilt|f1} in a fresh build of the same pose.',
         ],

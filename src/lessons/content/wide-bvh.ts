@@ -3,9 +3,8 @@
  * idea of the WASM core's four-wide walk): levels, nodes, bytes, box tests and node fetches per ray, measured on
  * the same rays; and why hardware walks wide nodes.
  */
-import type { Facts } from '../facts';
 import type { Lesson } from '../types';
-import { ratio } from './helpers';
+import { rangeChoices, ratio } from './helpers';
 
 export const wideBvh: Lesson = {
   id: 'wide-bvh',
@@ -25,18 +24,12 @@ export const wideBvh: Lesson = {
       question: {
         prompt: 'With up to four children per node, how deep is the deepest leaf?',
         hidesPanel: true,
-        choices: [
-          {
-            label: 'about as deep ({binaryLevels})',
-            correct: (f: Facts) => ratio(f.wide4Levels, f.binaryLevels) > 0.8,
-          },
-          {
-            label: 'about half as deep',
-            correct: (f: Facts) =>
-              ratio(f.wide4Levels, f.binaryLevels) > 0.35 && ratio(f.wide4Levels, f.binaryLevels) <= 0.8,
-          },
-          { label: 'a quarter as deep', correct: (f: Facts) => ratio(f.wide4Levels, f.binaryLevels) <= 0.35 },
-        ],
+        choices: rangeChoices(
+          (f) => ratio(f.wide4Levels, f.binaryLevels),
+          [0.35, 0.8],
+          { above: 'about as deep ({binaryLevels})', between: 'about half as deep', below: 'a quarter as deep' },
+          true,
+        ),
         reveal: ['{wide4Levels} levels with four children, {wide8Levels} with eight, against {binaryLevels}.'],
         why: 'Each wide node swallows two binary levels (four children) or three (eight), where the tree is full.',
       },
@@ -62,15 +55,12 @@ export const wideBvh: Lesson = {
       question: {
         prompt: 'Per ray, does the four-wide tree test more boxes than the binary tree, or fewer?',
         hidesPanel: true,
-        choices: [
-          { label: 'more', correct: (f: Facts) => ratio(f.wide4BoxTests, f.binaryBoxTests) > 1.1 },
-          {
-            label: 'about the same (within 10%)',
-            correct: (f: Facts) =>
-              ratio(f.wide4BoxTests, f.binaryBoxTests) >= 0.9 && ratio(f.wide4BoxTests, f.binaryBoxTests) <= 1.1,
-          },
-          { label: 'fewer', correct: (f: Facts) => ratio(f.wide4BoxTests, f.binaryBoxTests) < 0.9 },
-        ],
+        choices: rangeChoices(
+          (f) => ratio(f.wide4BoxTests, f.binaryBoxTests),
+          [0.9, 1.1],
+          { above: 'more', between: 'about the same (within 10%)', below: 'fewer' },
+          true,
+        ),
         reveal: [
           'Box tests per ray: {binaryBoxTests|f1} binary, {wide4BoxTests|f1} four-wide, {wide8BoxTests|f1} eight-wide.',
           'Nodes fetched per ray: {binaryFetches|f1} binary, {wide4Fetches|f1} four-wide, {wide8Fetches|f1} eight-wide.',

@@ -10,7 +10,16 @@
  */
 import { LAST_STEP, type AppState, type StateStore } from '../../app/state';
 import { CONTROLS, type ControlId } from '../controls';
-import { clampStep, correctChoices, measuresOf, resolveHighlights, resolveStep, stepHref, taskDone } from '../engine';
+import {
+  clampStep,
+  correctChoices,
+  factsRequestOf,
+  measuresOf,
+  resolveHighlights,
+  resolveStep,
+  stepHref,
+  taskDone,
+} from '../engine';
 import type { Facts } from '../facts';
 import { FactsClient, type MeasuredFacts } from '../facts-client';
 import { findLesson, LESSONS, TOUR } from '../index';
@@ -51,6 +60,9 @@ export function statePatchOf(s: ResolvedState | StepState): Partial<AppState> {
   }
   if (s.farFirst !== undefined) p.farFirst = s.farFirst;
   if (s.noClosestHitPruning !== undefined) p.noClosestHitPruning = s.noClosestHitPruning;
+  if (s.unpaddedBoxes !== undefined) p.unpaddedBoxes = s.unpaddedBoxes;
+  if (s.triangle !== undefined) p.triangle = s.triangle;
+  if (s.coincidentFallback !== undefined) p.coincidentFallback = s.coincidentFallback;
   return p;
 }
 
@@ -73,6 +85,9 @@ function resolvedOf(a: Readonly<AppState>): ResolvedState {
     motion: a.mode === 'motion' ? { policy: a.motionPolicy, frame: a.motionFrame, threshold: a.motionThreshold } : null,
     farFirst: a.farFirst,
     noClosestHitPruning: a.noClosestHitPruning,
+    unpaddedBoxes: a.unpaddedBoxes,
+    triangle: a.triangle,
+    coincidentFallback: a.coincidentFallback,
   };
 }
 
@@ -277,7 +292,14 @@ export class LessonMode {
     this.tourControls.setLesson(false, 0);
     this.applyControls(null);
     // What only a lesson step puts on screen does not outlive the lesson.
-    this.store.set({ highlight: [], farFirst: false, noClosestHitPruning: false });
+    this.store.set({
+      highlight: [],
+      farFirst: false,
+      noClosestHitPruning: false,
+      unpaddedBoxes: false,
+      triangle: 'watertight',
+      coincidentFallback: true,
+    });
   }
 
   /** Disables the app controls a step does not list (null: enable everything again). */
@@ -307,12 +329,7 @@ export class LessonMode {
     if (!step) return;
     const a = this.store.get();
     const req = {
-      strategy: a.strategy,
-      bins: a.bins,
-      leafSize: a.leafSize,
-      ray: a.ray,
-      measure: measuresOf(step),
-      motion: resolvedOf(a).motion,
+      ...factsRequestOf(resolvedOf(a), measuresOf(step)),
       // A query or instance scene's numbers are those of the frame shown (and the point the learner placed).
       frame: FRAME_MODES.includes(a.mode)
         ? { frame: a.motionFrame, probe: a.mode === 'instances' ? null : a.probe }

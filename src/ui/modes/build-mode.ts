@@ -7,7 +7,7 @@
  */
 import type { BuildEvent } from '../../app/events';
 import type { BuildTimeline } from '../../app/build-timeline';
-import type { AppState } from '../../app/state';
+import { withoutCoincidentFallback, type AppState } from '../../app/state';
 import type { Strategy } from '../../core/types';
 import type { SceneEffect } from '../../scenes/registry';
 import { CURRENT_COLOR, SPLIT_NODE_COLOR } from '../../view/palette';
@@ -16,6 +16,7 @@ import { describeBuildEvent, STRATEGY_NAMES } from '../narrate';
 import { MARK_ABSENT } from '../tree-view';
 import type { DrawFrame, ModeContext, ModeController, ShownTree } from './registry';
 import { registerMode } from './registry';
+import type { WireBuildOptions } from '../../worker/protocol';
 
 export class BuildMode implements ModeController {
   readonly section: HTMLElement;
@@ -84,7 +85,9 @@ export class BuildMode implements ModeController {
     // aria-disabled, not disabled: a disabled button would drop the keyboard focus to the page.
     this.panel.recordButton.setAttribute('aria-disabled', 'true');
     ctx.panel.setModeStatus('Recording the build…');
-    const rec = ctx.session.recordBuild({ strategy, bins: s.bins, maxLeafSize: s.leafSize }, { commit: true });
+    const build: WireBuildOptions = { strategy, bins: s.bins, maxLeafSize: s.leafSize };
+    if (withoutCoincidentFallback(s)) build.coincidentFallback = false;
+    const rec = ctx.session.recordBuild(build, { commit: true });
     const job = rec.done
       .then((done) => {
         if (ctx.tree() !== start || ctx.store.get().strategy !== strategy) return;

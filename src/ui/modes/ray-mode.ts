@@ -38,6 +38,7 @@ function variantOf(s: Readonly<AppState>): string {
   const parts: string[] = [];
   if (s.farFirst) parts.push('the far child first');
   if (s.noClosestHitPruning) parts.push('no closest-hit pruning');
+  if (s.unpaddedBoxes) parts.push('unpadded boxes');
   return parts.join(' and ');
 }
 
@@ -193,12 +194,18 @@ export class RayMode implements ModeController {
     this.ctx.timelineChanged();
     const autoplay = this.autoplayNext;
     this.autoplayNext = false;
-    const options = { triangle, farFirst: s.farFirst, noClosestHitPruning: s.noClosestHitPruning };
+    const options = {
+      triangle,
+      farFirst: s.farFirst,
+      noClosestHitPruning: s.noClosestHitPruning,
+      unpaddedBoxes: s.unpaddedBoxes,
+    };
+    const lossy = s.unpaddedBoxes;
     const job = this.ctx.session.recordRay(toWire(ray), options).then((tl) => {
       if (this.recordedFor?.ray !== ray || this.recordedFor.variant !== variant || this.ctx.tree() !== tree) return;
       this.recorded = tl;
       const r = tl.result;
-      this.trace.showAgreement(agreementOf(r.recorded, r.fast, r.fastEngine, false, variant || null));
+      this.trace.showAgreement(agreementOf(r.recorded, r.fast, r.fastEngine, false, variant || null, lossy));
       const touched = new Uint8Array(tree.topo.nodeCount);
       for (const b of tl.final().boxes) touched[b.node] = 1;
       this.touched = touched;
