@@ -340,7 +340,9 @@ export class Visualizer {
     const k = Math.max(-1, Math.min(tl.length - 1, step));
     if (tl.cursor !== k) tl.seek(k);
     this.player.refresh();
-    if (k !== step) this.store.set({ step: k });
+    // LAST_STEP ("the last step of whatever timeline is shown") stays in the state: written back as a number it
+    // would pin the cursor to the end of a timeline about to be replaced (a lesson step that rebuilds the tree).
+    if (k !== step && step !== LAST_STEP) this.store.set({ step: k });
   }
 
   private applyCamera(cam: AppState['camera']): void {

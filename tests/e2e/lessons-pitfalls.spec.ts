@@ -118,7 +118,8 @@ test('coincident centroids: the page builds and draws the one-leaf tree, then th
   const fixed = nodeFacts(failing + 1);
   expect(fixed.bvh.nodeCount).toBe(31);
   await expectTreeOnScreen(page, fixed.bvh, 4);
-  expect((await page.evaluate(() => window.__bvhlab!.drawnBoxes().nodes)).length).toBe(31);
+  // The build's recording ends on its last step: every box of the tree drawn (the depth range covers all levels).
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.drawnBoxes().nodes.length)).toBe(31);
   await expect(narration).toContainText(
     `Depth ${fmt(fixed.f.noFallbackDepth)} became ${fmt(fixed.f.fallbackDepth)}, the largest leaf ${fmt(fixed.f.noFallbackLargestLeaf)} triangles became ${fmt(fixed.f.fallbackLargestLeaf)}; over ${fmt(fixed.f.fanRays)} rays, triangle tests per ray fell from ${fixed.f.noFallbackTriTests!.toFixed(1)} to ${fixed.f.fallbackTriTests!.toFixed(1)}`,
   );
@@ -192,7 +193,7 @@ test('Moller-Trumbore: the ray drawn slips between two triangles, then the water
     `Moller-Trumbore let ${fmt(f.mollerLeaks)} of ${fmt(f.edgeRays)} rays through (${f.mollerLeakPct!.toFixed(1)}%); the watertight test ${fmt(f.watertightLeaks)}.`,
   );
   await expect(page.getByTestId('lesson-reveal')).toContainText(
-    `it tested ${fmt(leak.counters.triangleTests)} triangles, both neighbours of the edge among them, and hit none.`,
+    `it tested ${fmt(leak.counters.triangleTests)} triangles and hit none.`,
   );
 
   await page.getByTestId('lesson-next').click();

@@ -6,7 +6,8 @@
  * variant itself (app state unpaddedBoxes, triangle, coincidentFallback, farFirst, noClosestHitPruning, the
  * motion policy), so the 3D view, the tree view and the player show the failure, not only the narration.
  */
-import type { Lesson, MotionStepState, StepState } from '../types';
+import type { TriangleTest } from '../../core/types';
+import type { Lesson, LessonStep, MotionStepState, StepState } from '../types';
 import { ray } from './helpers';
 
 /**
@@ -22,6 +23,23 @@ const SEAM = ray(
   [-0.4909912929390582, -0.9737515069972407, 0.08585595204343521],
 );
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
+/** The seam ray traced with one triangle test, beside the leak counts of both (the failing and the fixed step). */
+const seamStep = (triangle: TriangleTest): Pick<LessonStep, 'state' | 'measure' | 'panel' | 'bars'> => ({
+  state: { ray: SEAM, triangle },
+  measure: ['edges'],
+  panel: 'bars',
+  bars: ['mollerLeaks', 'watertightLeaks'],
+});
+/** The fan's median build, with or without the coincident-centroid fallback, boxes drawn at `depth`. */
+const fan = (coincidentFallback: boolean, depth: [number, number]): StepState => ({
+  scene: 'centroid-fan',
+  mode: 'build',
+  strategy: 'median',
+  leafSize: 2,
+  ray: null,
+  depth,
+  coincidentFallback,
+});
 /** The frame of the drift-apart scene the last steps show: 5 s in (30 frames a second). */
 const DRIFT_FRAME = 150;
 /** The drift-apart scene paused on a frame under a policy (its tree: binned SAH, 4 triangles a leaf). */
@@ -86,10 +104,7 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Moller-Trumbore vs watertight',
-      state: { ray: SEAM, triangle: 'moller' },
-      measure: ['edges'],
-      panel: 'bars',
-      bars: ['mollerLeaks', 'watertightLeaks'],
+      ...seamStep('moller'),
       narration: [
         'Now the boxes are padded, and the triangle test is on trial: the same rays aimed at shared edges. The ray drawn, aimed at a shared edge, was traced with Moller-Trumbore.',
       ],
@@ -104,7 +119,7 @@ export const pitfalls: Lesson = {
         reveal: [
           'Moller-Trumbore let {mollerLeaks} of {edgeRays} rays through ({mollerLeakPct|pct}); the watertight test {watertightLeaks}.',
           {
-            text: 'The ray drawn is one of the leaks: it tested {triangleTests} triangles, both neighbours of the edge among them, and hit none.',
+            text: 'The ray drawn is one of the leaks: it tested {triangleTests} triangles and hit none.',
             when: (f) => f.hit === 0,
           },
         ],
@@ -113,10 +128,7 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Fixed: the watertight test',
-      state: { ray: SEAM, triangle: 'watertight' },
-      measure: ['edges'],
-      panel: 'bars',
-      bars: ['mollerLeaks', 'watertightLeaks'],
+      ...seamStep('watertight'),
       narration: [
         "The watertight test shears the triangle into the ray's frame and computes each edge function once per edge, the same for both triangles that share it: a point on the edge is inside one of them, never neither.",
         'Over the {edgeRays} rays: {mollerLeaks} leaks with Moller-Trumbore, {watertightLeaks} with the watertight test.',
@@ -149,15 +161,7 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Coincident centroids: the split that cannot split',
-      state: {
-        scene: 'centroid-fan',
-        mode: 'build',
-        strategy: 'median',
-        leafSize: 2,
-        ray: null,
-        depth: [0, 0],
-        coincidentFallback: false,
-      },
+      state: fan(false, [0, 0]),
       measure: ['fan'],
       panel: 'bars',
       bars: ['noFallbackDepth', 'noFallbackLargestLeaf', 'noFallbackTriTests'],
@@ -190,15 +194,7 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Fixed: split by triangle index',
-      state: {
-        scene: 'centroid-fan',
-        mode: 'build',
-        strategy: 'median',
-        leafSize: 2,
-        ray: null,
-        depth: [0, 4],
-        coincidentFallback: true,
-      },
+      state: fan(true, [0, 4]),
       measure: ['fan'],
       panel: 'bars',
       bars: ['noFallbackTriTests', 'fallbackTriTests', 'noFallbackBoxTests', 'fallbackBoxTests'],
