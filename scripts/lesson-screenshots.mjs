@@ -21,11 +21,11 @@ const PICKS = {
   sah: 2,
   traversal: 3,
   numbers: 3,
-  pitfalls: 6,
+  pitfalls: 5,
   'wide-bvh': 2,
   'two-level': 2,
   'beyond-rays': 0,
-  'check-yourself': 1,
+  'check-yourself': 3,
   tour: 2,
 };
 
