@@ -3,16 +3,19 @@
  *   - collision, all pairs: our collide() (TS core and WASM) vs three-mesh-bvh's bvhcast with an intersectsTriangles
  *     callback that tests each candidate pair (triangle1.intersectsTriangle(triangle2)) and never stops;
  *   - collision, any pair: collide(..., { first: true }) vs intersectsGeometry (both stop at the first pair);
- *   - nearest point: nearestPoint() per point (TS) and one WASM batch vs closestPointToPoint per point.
+ *   - nearest point: nearestPoint() per point (TS) and one WASM batch vs closestPointToPoint per point;
+ *   - range: trianglesWithin() per point (TS) and WasmProximity.range per point vs a three-mesh-bvh shapecast (boxes
+ *     kept when they meet the sphere, each triangle's closest point compared with the radius), points on the mesh
+ *     (centroids of seeded triangles), radius 2% of the mesh size; every contender counts the triangles it finds.
  * Mesh B is the same mesh rotated 0.5 rad about y and moved a fifth of its size along x, so the two overlap partly.
  * Each round runs every contender once (interleaved, so drift in the machine's load hits all alike); the first
  * round's times are the cold figures (first call in this process: JIT warm-up, WASM layout); the table reports
  * the median of the warm rounds with the spread (min..max) and the ratio three-mesh-bvh / ours of the medians,
  * with the spread of the per-round ratios. Not a test: `npx tsx bench/queries.ts [mesh ...] [--rounds N]`.
  */
-import { BufferGeometry, Matrix4, Vector3 } from 'three';
-import { MeshBVH, SAH } from 'three-mesh-bvh';
-import { buildBVH, collide, nearestPoint, type NearestHit } from '../src/core/index';
+import { BufferGeometry, Matrix4, Sphere, Vector3 } from 'three';
+import { INTERSECTED, MeshBVH, NOT_INTERSECTED, SAH } from 'three-mesh-bvh';
+import { buildBVH, collide, nearestPoint, trianglesWithin, type NearestHit } from '../src/core/index';
 import type { Mesh } from '../src/core/types';
 import { meshGeometry } from '../src/cli/three-bvh';
 import { WasmProximity } from '../src/wasm/proximity';
@@ -24,6 +27,7 @@ const ROUNDS = roundsAt >= 0 ? Number(args[roundsAt + 1]) : 11;
 const names = args.filter((a, i) => !a.startsWith('--') && (roundsAt < 0 || i !== roundsAt + 1));
 const MESHES = names.length > 0 ? names : ['bunny', 'dragon-48k'];
 const POINTS = 2000;
+const RANGE_POINTS = 2000;
 
 const median = (xs: number[]): number => {
   const s = [...xs].sort((a, b) => a - b);
@@ -105,6 +109,23 @@ async function benchMesh(name: string, wasm: WasmProximity): Promise<void> {
   const points = new Float64Array(3 * POINTS);
   for (let i = 0; i < POINTS; i++) for (let k = 0; k < 3; k++) points[3 * i + k] = c[k] + rnd();
   const out = new Float64Array(5 * POINTS);
+  // Range queries: points on the surface (centroids of seeded triangles), so every query finds something.
+  const ix = mesh.indices;
+  const centre = new Float64Array(3 * RANGE_POINTS);
+  for (let i = 0; i < RANGE_POINTS; i++) {
+    const t = Math.floor((((s = (s * 1103515245 + 12345) >>> 0) / 2 ** 32) * n) % n);
+    for (let k = 0; k < 3; k++) {
+      let sum = 0;
+      for (let c = 0; c < 3; c++) sum += mesh.positions[3 * (ix ? ix[3 * t + c] : 3 * t + c) + k];
+      centre[3 * i + k] = sum / 3;
+    }
+  }
+  const radius = 0.02 * size;
+  const sphere = new Sphere(new Vector3(), radius);
+  const closest = new Vector3();
+  let foundTs = 0;
+  let foundWasm = 0;
+  let foundThree = 0;
   const hit: NearestHit = { prim: -1, distance: 0, x: 0, y: 0, z: 0 };
   const v = new Vector3();
   const target = { point: new Vector3(), distance: 0, faceIndex: 0 };
@@ -159,6 +180,43 @@ async function benchMesh(name: string, wasm: WasmProximity): Promise<void> {
           threeA.closestPointToPoint(v.set(points[3 * i], points[3 * i + 1], points[3 * i + 2]), target);
       },
     },
+    {
+      group: 'range',
+      name: 'ours TS',
+      run: () => {
+        foundTs = 0;
+        for (let i = 0; i < RANGE_POINTS; i++)
+          foundTs += trianglesWithin(ours, mesh, centre[3 * i], centre[3 * i + 1], centre[3 * i + 2], radius).length;
+      },
+    },
+    {
+      group: 'range',
+      name: 'ours WASM',
+      run: () => {
+        foundWasm = 0;
+        for (let i = 0; i < RANGE_POINTS; i++)
+          foundWasm += wasm.range(ours, mesh, centre[3 * i], centre[3 * i + 1], centre[3 * i + 2], radius).length;
+      },
+    },
+    {
+      group: 'range',
+      name: 'three-mesh-bvh shapecast',
+      run: () => {
+        foundThree = 0;
+        const r2 = radius * radius;
+        for (let i = 0; i < RANGE_POINTS; i++) {
+          sphere.center.set(centre[3 * i], centre[3 * i + 1], centre[3 * i + 2]);
+          threeA.shapecast({
+            intersectsBounds: (box) => (sphere.intersectsBox(box) ? INTERSECTED : NOT_INTERSECTED),
+            intersectsTriangle: (tri) => {
+              tri.closestPointToPoint(sphere.center, closest);
+              if (closest.distanceToSquared(sphere.center) <= r2) foundThree++;
+              return false;
+            },
+          });
+        }
+      },
+    },
   ];
   const rows: Row[] = contenders.map((k) => ({ name: k.name, cold: [], warm: [] }));
   for (let r = 0; r < ROUNDS + 1; r++) {
@@ -182,6 +240,10 @@ async function benchMesh(name: string, wasm: WasmProximity): Promise<void> {
   report(`collision, all pairs (A vs B) ${name}`, rows.slice(0, 3), 2);
   report(`collision, first pair ${name}`, rows.slice(3, 6), 2);
   report(`nearest point, ${POINTS} points ${name}`, rows.slice(6, 9), 2);
+  console.log(
+    `   range: triangles found within ${radius.toPrecision(3)} of ${RANGE_POINTS} points on the mesh: ours TS ${foundTs}, WASM ${foundWasm}, three-mesh-bvh ${foundThree} (f32 arithmetic there: a triangle at the radius may fall either side)`,
+  );
+  report(`range (triangles within 2% of the size), ${RANGE_POINTS} points ${name}`, rows.slice(9, 12), 2);
 }
 
 const wasm = await WasmProximity.create();

@@ -161,7 +161,11 @@ function parseRadius(text: string | undefined): number {
 }
 
 export async function rangeCommand(argv: string[], io: Output): Promise<void> {
-  const { positionals, flags } = await treeFor(argv, { points: { type: 'string' }, radius: { type: 'string' } });
+  const { positionals, flags } = await treeFor(argv, {
+    points: { type: 'string' },
+    radius: { type: 'string' },
+    ...CORE_FLAG,
+  });
   if (flags.points === undefined) throw new UsageError('range needs --points P.json (see bvhlab --help)');
   const radius = parseRadius(flags.radius as string | undefined);
   const path = flags.points as string;
@@ -171,11 +175,11 @@ export async function rangeCommand(argv: string[], io: Output): Promise<void> {
   const n = points.length / 3;
   const counters = { boxTests: 0, triangleTests: 0 };
   const results: { triangles: number[] }[] = [];
+  const wasm = flags.core === 'wasm' ? await wasmProximity() : null;
+  const within = wasm ? wasm.range.bind(wasm) : trianglesWithin;
   const ms = timeMs(() => {
     for (let i = 0; i < n; i++) {
-      const found = trianglesWithin(bvh, mesh, points[3 * i], points[3 * i + 1], points[3 * i + 2], radius, {
-        counters,
-      });
+      const found = within(bvh, mesh, points[3 * i], points[3 * i + 1], points[3 * i + 2], radius, { counters });
       results.push({ triangles: Array.from(found) });
     }
   });

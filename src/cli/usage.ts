@@ -13,4 +13,4 @@ export const NEAREST_USAGE =
   'bvhlab nearest MESH --points P.json [--strategy ...] [--bins N] [--leaf N] [--json] [--core ts|wasm]';
 export const CULL_USAGE = 'bvhlab cull MESH --frustum F.json [--strategy ...] [--bins N] [--leaf N] [--json]';
 export const RANGE_USAGE =
-  'bvhlab range MESH --points P.json --radius R [--strategy ...] [--bins N] [--leaf N] [--json]';
+  'bvhlab range MESH --points P.json --radius R [--strategy ...] [--bins N] [--leaf N] [--json] [--core ts|wasm]';

@@ -1,7 +1,7 @@
 /**
- * Collision and nearest point in WASM (glue of src/wasm/assembly/proximity.ts), with the TS core's answers exactly:
- * the same pairs as collide() (src/core/query/collide.ts) and the same prim, distance and point as nearestPoint()
- * (src/core/query/nearest.ts), with the same counters (collision's differ only in first-pair mode when an undecided
+ * Collision, nearest point and range in WASM (glue of src/wasm/assembly/proximity.ts), with the TS core's answers
+ * exactly: the same pairs as collide() (src/core/query/collide.ts), the same prim, distance and point as
+ * nearestPoint() and the same triangles as trianglesWithin() (src/core/query/nearest.ts), with the same counters (collision's differ only in first-pair mode when an undecided
  * pair comes before the first certain one: WASM then tests a few more pairs).
  *
  * The kernels use only floating-point filters; a triangle pair they cannot decide (touching, coplanar, degenerate)
@@ -12,7 +12,7 @@
  * it never disturbs WasmCore's resident scene and each query keeps its trees resident. Collision layout from heapBase: A (nodes 32 B/node, leaf triangles 36 B/tri) | B (nodes, leaf triangles, transformed
  * triangles 72 B/tri, transformed boxes 48 B/node) | transform (96 B) | pair stack (8 B per entry, one per node of
  * A and B: the descent depth is at most depthA + depthB) | out (12 B per pair). Nearest's layout: nodes |
- * prims | leaf triangles | stack (12 B per node) | points (24 B) | answers (40 B per point). Trees stay resident
+ * prims | leaf triangles | stack (12 B per node) | points (24 B) | answers (40 B per point) | range ids (4 B/tri). Trees stay resident
  * while the same BVH objects are queried again.
  */
 import {
@@ -69,6 +69,19 @@ interface ProximityExports {
     stack: number,
     out: number,
   ): void;
+  trianglesWithin(
+    nodes: number,
+    nodeCount: number,
+    prims: number,
+    tri: number,
+    qx: number,
+    qy: number,
+    qz: number,
+    r2: number,
+    scale: number,
+    stack: number,
+    out: number,
+  ): number;
   proximityCounter(i: number): number;
 }
 
@@ -106,6 +119,8 @@ interface NearestLayout {
   points: number;
   answers: number;
   pointCap: number;
+  /** The range query's ids: room for every triangle. */
+  found: number;
 }
 
 export interface WasmCollideOptions {
@@ -317,12 +332,14 @@ export class WasmProximity {
     p = align16(p + 24 * pointCap);
     const answers = p;
     p = align16(p + 40 * pointCap);
+    const found = p;
+    p = align16(p + 4 * n);
     this.ensure(p, this.nearWasm);
     const u8 = new Uint8Array(this.nearMemory.buffer);
     u8.set(new Uint8Array(bvh.buffer, 0, 32 * bvh.nodeCount), nodes);
     u8.set(new Uint8Array(bvh.primIndices.buffer, bvh.primIndices.byteOffset, 4 * n), prims);
     u8.set(new Uint8Array(tri.buffer, tri.byteOffset, 36 * n), triP);
-    const layout = { bvh, buf: bvh.buffer, nodes, prims, tri: triP, stack, points, answers, pointCap };
+    const layout = { bvh, buf: bvh.buffer, nodes, prims, tri: triP, stack, points, answers, pointCap, found };
     this.nearestLayout = layout;
     return layout;
   }
@@ -373,5 +390,46 @@ export class WasmProximity {
       c.boxTests += boxes;
       c.triangleTests += tris;
     }
+  }
+  /**
+   * trianglesWithin() of the TS core: input-order ids, ascending, of every triangle within `radius` of the point,
+   * with the same counters (the same boxes opened, the same triangles tested) and the same errors.
+   */
+  range(
+    bvh: BVH,
+    mesh: Mesh,
+    px: number,
+    py: number,
+    pz: number,
+    radius: number,
+    options?: { counters?: NearestCounters | null },
+  ): Uint32Array {
+    if (Number.isNaN(radius) || radius < 0) {
+      throw new RangeError(`radius is ${radius}, expected a number >= 0 (or Infinity)`);
+    }
+    if (!Number.isFinite(px) || !Number.isFinite(py) || !Number.isFinite(pz)) {
+      throw new RangeError(`query point (${px}, ${py}, ${pz}) is not finite`);
+    }
+    const tri = leafTrianglesOf(bvh, mesh);
+    const L = this.layoutNearest(bvh, tri, 1);
+    const n = this.nearWasm.trianglesWithin(
+      L.nodes,
+      bvh.nodeCount,
+      L.prims,
+      L.tri,
+      px,
+      py,
+      pz,
+      radius * radius,
+      sceneScale(bvh),
+      L.stack,
+      L.found,
+    );
+    const c = options?.counters;
+    if (c !== null && c !== undefined) {
+      c.boxTests += this.nearWasm.proximityCounter(2);
+      c.triangleTests += this.nearWasm.proximityCounter(3);
+    }
+    return new Uint32Array(this.nearMemory.buffer, L.found, n).slice().sort();
   }
 }

@@ -155,7 +155,7 @@ describe('bvhlab collide / nearest / cull', { timeout: 240_000 }, () => {
     expect(bad.stderr).toMatch(/--radius "far" is not a finite number >= 0/);
   });
 
-  it('--core wasm gives the same pairs and nearest answers as the TS core', () => {
+  it('--core wasm gives the same pairs, nearest answers and range sets as the TS core (and brute force)', () => {
     const ts = JSON.parse(
       bvhlab('collide', path('a.ply'), path('b.ply'), '--transform', path('t.json'), '--json').stdout,
     );
@@ -169,6 +169,12 @@ describe('bvhlab collide / nearest / cull', { timeout: 240_000 }, () => {
       bvhlab('nearest', path('a.ply'), '--points', path('p.json'), '--json', '--core', 'wasm').stdout,
     );
     expect(nw.results).toEqual(nt.results);
+    const rw = JSON.parse(
+      bvhlab('range', path('a.ply'), '--points', path('p.json'), '--radius', '2.5', '--json', '--core', 'wasm').stdout,
+    );
+    expect(rw.results).toEqual(
+      POINTS.map(([x, y, z]) => ({ triangles: Array.from(bruteForceWithin(A.mesh, x, y, z, 2.5)) })),
+    );
   });
 
   it('bad inputs: one line naming the file and the entry, exit 1; missing flags exit 2', () => {

@@ -2,12 +2,21 @@
  * Parity of the WASM collision and nearest-point kernels (src/wasm/proximity.ts) with the TS core: on random meshes
  * (coplanar integer faces, degenerate triangles) and transforms, the same pairs and the same counters as collide(),
  * the same first pair, and the same prim, distance and point (bit for bit) and counters as nearestPoint(); plus the
- * bunny against a moved bunny, where most pairs are decided by the WASM filters alone.
+ * bunny against a moved bunny, where most pairs are decided by the WASM filters alone. The range query: the same
+ * triangles and counters as trianglesWithin() and the same set as brute force (bruteForceWithin), the same errors.
  */
 import bunny from 'bunny';
 import fc from 'fast-check';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { buildBVH, collide, nearestPoint, type Mesh, type NearestHit } from '../../src/core/index';
+import {
+  bruteForceWithin,
+  buildBVH,
+  collide,
+  nearestPoint,
+  trianglesWithin,
+  type Mesh,
+  type NearestHit,
+} from '../../src/core/index';
 import { ensureWasmBuilt } from '../../src/wasm/ensure-built.mjs';
 import { WasmProximity } from '../../src/wasm/proximity';
 import { meshArb, STRATEGIES } from './core-helpers';
@@ -109,6 +118,63 @@ describe('WASM nearest point equals the TS core bit for bit', () => {
       expect(out[5 * i]).toBe(h.prim);
       expect(out[5 * i + 1]).toBe(h.distance);
       expect(out[5 * i + 2]).toBe(h.x);
+    }
+  });
+});
+
+describe('WASM range query equals the TS core and brute force', () => {
+  it('random meshes, points and radii: the same triangles and counters as trianglesWithin, and as brute force', () => {
+    const coord = fc.double({ min: -8, max: 8, noNaN: true });
+    let nonEmpty = 0;
+    fc.assert(
+      fc.property(
+        meshArb,
+        fc.array(fc.tuple(coord, coord, coord), { minLength: 1, maxLength: 6 }),
+        treeArgs,
+        fc.oneof(fc.double({ min: 0, max: 6, noNaN: true }), fc.constantFrom(0, Infinity)),
+        (mesh, pts, ta, radius) => {
+          const bvh = buildBVH(mesh, { strategy: ta.strategy, maxLeafSize: ta.leaf });
+          for (const [x, y, z] of pts) {
+            const cw = { boxTests: 0, triangleTests: 0 };
+            const ct = { boxTests: 0, triangleTests: 0 };
+            const got = Array.from(wasm.range(bvh, mesh, x, y, z, radius, { counters: cw }));
+            expect(got).toEqual(Array.from(trianglesWithin(bvh, mesh, x, y, z, radius, { counters: ct })));
+            expect(cw).toEqual(ct);
+            expect(got).toEqual(Array.from(bruteForceWithin(mesh, x, y, z, radius)));
+            if (got.length > 0) nonEmpty++;
+          }
+        },
+      ),
+      { seed: 2124, numRuns: 200 },
+    );
+    expect(nonEmpty).toBeGreaterThan(100);
+  });
+
+  it('the bunny: 300 points around it at three radii, then the same errors as the TS core for bad input', () => {
+    const bvh = buildBVH(bunnyMesh);
+    let seed = 9;
+    const rnd = (): number => ((seed = (seed * 1103515245 + 12345) >>> 0) / 2 ** 32) * 16 - 8;
+    for (let i = 0; i < 300; i++) {
+      const [x, y, z] = [rnd(), rnd() + 4, rnd()];
+      const r = [0.2, 1, 3][i % 3];
+      const got = Array.from(wasm.range(bvh, bunnyMesh, x, y, z, r));
+      expect(got).toEqual(Array.from(bruteForceWithin(bunnyMesh, x, y, z, r)));
+    }
+    for (const [p, r] of [
+      [[0, NaN, 0], 1],
+      [[0, 0, Infinity], 1],
+      [[0, 0, 0], -1],
+      [[0, 0, 0], NaN],
+    ] as [number[], number][]) {
+      const ts = () => trianglesWithin(bvh, bunnyMesh, p[0], p[1], p[2], r);
+      expect(ts).toThrow(RangeError);
+      let message = '';
+      try {
+        ts();
+      } catch (e) {
+        message = (e as Error).message;
+      }
+      expect(() => wasm.range(bvh, bunnyMesh, p[0], p[1], p[2], r)).toThrow(message);
     }
   });
 });

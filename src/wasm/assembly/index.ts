@@ -24,4 +24,4 @@ export { buildBinned, binnedScratchBytes } from './build-binned';
 export { buildLbvh, lbvhScratchBytes } from './build-lbvh';
 export { buildAux, buildWide, refreshWide, wideBound } from './aux';
 export { instanceRecords, invertTransforms, traceInstances } from './instances';
-export { transformB, collidePairs, nearestPoints, proximityCounter } from './proximity';
+export { transformB, collidePairs, nearestPoints, trianglesWithin, proximityCounter } from './proximity';

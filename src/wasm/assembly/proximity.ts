@@ -6,7 +6,7 @@
 //   src/core/query/exact.ts only: a pair whose answer needs a sign the filter cannot certify (touching, coplanar,
 //   degenerate) is written out as UNCERTAIN and the glue (src/wasm/proximity.ts) decides it with the TS exact test,
 //   so the final pairs are the TS core's exactly;
-// - nearestPoints: nearest.ts's branch and bound for a batch of points.
+// - nearestPoints: nearest.ts's branch and bound for a batch of points; trianglesWithin: its range query.
 //
 // Memory (laid out by the glue): nodes 32 B/node; triA f32 9 per leaf primitive; triB64 f64 9 per leaf primitive;
 // boxesB f64 6 per node; stack u32 pairs; out u32 triples (kA, kB, flag) in traversal order.
@@ -699,4 +699,91 @@ export function nearestPoints(
   }
   nearBoxTests = nBox;
   nearTriTests = nTri;
+}
+
+/**
+ * The range query of nearest.ts (trianglesWithin) for one point: every triangle whose squared distance from
+ * (qx, qy, qz) is <= r2, by the same branch and bound with the bound fixed at r2 (the same boxes opened, the same
+ * triangles tested, so the same counters). Writes the input-order ids to out (room for every triangle: the glue
+ * sizes it) in traversal order and returns their number; proximityCounter(2) and (3) give the box and triangle tests.
+ */
+export function trianglesWithin(
+  nodes: usize,
+  nodeCount: u32,
+  prims: usize,
+  tri: usize,
+  qx: f64,
+  qy: f64,
+  qz: f64,
+  r2: f64,
+  scale: f64,
+  stack: usize,
+  out: usize,
+): u32 {
+  let nBox: u32 = 0;
+  let nTri: u32 = 0;
+  let found: u32 = 0;
+  if (nodeCount > 0 && r2 >= 0) {
+    let m = scale;
+    const a = Math.max(Math.max(Math.abs(qx), Math.abs(qy)), Math.abs(qz));
+    if (a > m) m = a;
+    const limit = pruneBound(r2, SLACK * m + 1e-300);
+    nBox++;
+    if (boxDistance2(nodes, qx, qy, qz) <= limit) {
+      let node: u32 = 0;
+      let sp: usize = 0;
+      while (true) {
+        const o = nodes + <usize>node * 32;
+        const meta = load<u32>(o, 28);
+        if (meta >= 4) {
+          const first = load<u32>(o, 24);
+          const end = first + (meta >>> 2);
+          for (let k = first; k < end; k++) {
+            nTri++;
+            if (closestOnTriangle(tri + <usize>k * 36, qx, qy, qz) <= r2) {
+              store<u32>(out + ((<usize>found) << 2), load<u32>(prims + <usize>k * 4));
+              found++;
+            }
+          }
+        } else {
+          const left = node + 1;
+          const right = load<u32>(o, 24);
+          const dl = boxDistance2(nodes + <usize>left * 32, qx, qy, qz);
+          const dr = boxDistance2(nodes + <usize>right * 32, qx, qy, qz);
+          nBox += 2;
+          const inL = dl <= limit;
+          const inR = dr <= limit;
+          if (inL && inR) {
+            // The order the TS core visits them in (nearer first), though the bound never tightens here.
+            const e = stack + sp * 12;
+            if (dr < dl) {
+              store<u32>(e, left);
+              store<f64>(e, dl, 4);
+              node = right;
+            } else {
+              store<u32>(e, right);
+              store<f64>(e, dr, 4);
+              node = left;
+            }
+            sp++;
+            continue;
+          }
+          if (inL) {
+            node = left;
+            continue;
+          }
+          if (inR) {
+            node = right;
+            continue;
+          }
+        }
+        if (sp == 0) break;
+        sp--;
+        node = load<u32>(stack + sp * 12);
+      }
+    }
+  }
+  nearBoxTests = nBox;
+  nearTriTests = nTri;
+  return found;
 }
