@@ -7,6 +7,7 @@
  * from the page's worker).
  */
 import { expect, test, type Page } from '@playwright/test';
+import bunny from 'bunny';
 import { stepShown, watchErrors } from './lesson-helpers';
 import { buildBVH, closestHit, type BVH, type Mesh } from '../../src/core/index';
 import { CountingRecorder } from '../../src/core/record/counting';
@@ -228,4 +229,41 @@ test('leaving the lesson drops the failing variants: the page builds and traces 
   const fan = sceneMesh('centroid-fan');
   const real = buildBVH(fan, { strategy: 'median', maxLeafSize: 2 });
   await expect(page.getByTestId('stat-nodes')).toHaveText(String(real.nodeCount));
+});
+
+test('no pruning, far child first: the ray drawn starts with both mistakes; unticking them records the real walk', async ({
+  page,
+}) => {
+  const errors = watchErrors(page);
+  const n = stepOf('No pruning, far child first (lesson 6)');
+  const s = resolveStep(lesson, n);
+  expect([s.farFirst, s.noClosestHitPruning]).toEqual([true, true]);
+  // The scene's mesh (the npm bunny) and the step's tree, built here; the ray recorded both ways.
+  const b = bunny as unknown as { positions: number[][]; cells: number[][] };
+  const mesh = { positions: new Float32Array(b.positions.flat()), indices: new Uint32Array(b.cells.flat()) };
+  const bvh = buildBVH(mesh, { strategy: s.strategy, bins: s.bins, maxLeafSize: s.leafSize });
+  const count = (opts: { farFirst?: boolean; noClosestHitPruning?: boolean }) => {
+    const c = { boxTests: 0, triangleTests: 0, nodesVisited: 0 };
+    const h = { t: Infinity, prim: -1, u: 0, v: 0 };
+    recordTraversal(bvh, mesh, toCoreRay(s.ray!), h, new CountingRecorder(), { ...opts, counters: c });
+    return { boxes: c.boxTests, prim: h.prim };
+  };
+  const wrong = count({ farFirst: true, noClosestHitPruning: true });
+  const right = count({});
+  expect(wrong.boxes).toBeGreaterThan(right.boxes);
+  expect(wrong.prim).toBe(right.prim);
+  await page.goto(`./?lesson=pitfalls&step=${n}`);
+  await stepShown(page, 'pitfalls', n, 'bunny');
+  await expect(page.getByTestId('lesson-toggle-farFirst')).toBeChecked();
+  await expect(page.getByTestId('lesson-toggle-noClosestHitPruning')).toBeChecked();
+  const boxes = page.getByTestId('ray-box-tests');
+  await expect(boxes).toHaveText(`${wrong.boxes} of ${wrong.boxes}`);
+  await expect(page.getByTestId('ray-agreement')).toHaveText(
+    /^Recorded with the far child first and no closest-hit pruning: the same answer/,
+  );
+  await page.getByTestId('lesson-toggle-farFirst').uncheck();
+  await page.getByTestId('lesson-toggle-noClosestHitPruning').uncheck();
+  await expect(boxes).toHaveText(`${right.boxes} of ${right.boxes}`);
+  await expect(page.getByTestId('ray-agreement')).toHaveText(new RegExp(`^${AGREE}: triangle ${right.prim} at t = `));
+  expect(errors).toEqual([]);
 });
