@@ -28,6 +28,8 @@ export interface LabState {
   highlight: { node: number; label: string }[];
   farFirst: boolean;
   noClosestHitPruning: boolean;
+  unpaddedBoxes: boolean;
+  coincidentFallback: boolean;
   lesson: string | null;
   lessonStep: number;
   [field: string]: unknown;
