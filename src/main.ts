@@ -6,7 +6,7 @@
  */
 import './ui/style.css';
 import { exposeSessionForTests, Session } from './app/session';
-import { StateStore, stateFromSearch } from './app/state';
+import { registerPageParam, StateStore, stateFromSearch } from './app/state';
 import { UrlSync } from './app/url-sync';
 import { WorkTracker } from './app/work';
 import { readEmbedOptions } from './embed/options';
@@ -19,6 +19,7 @@ import { Panel } from './ui/panel';
 import { SceneLoader } from './ui/scene-loader';
 import { ShareLink } from './ui/share-link';
 import { installTestHooks } from './ui/test-hooks';
+import { preferredHost } from './view/render-host';
 import { SceneView } from './view/scene-view';
 import { BVHWorkerClient } from './worker/client';
 import { mountLessons } from './lessons/ui/mount';
@@ -29,6 +30,8 @@ function boot(): void {
   // A sandbox without allow-same-origin: index.html's inline script has said so (and told the host); stop here.
   if ((window as { __bvhlabSandboxed?: boolean }).__bvhlabSandboxed) return;
 
+  // ?render=main|worker picks the renderer's host (render-host.ts): a page option, not state.
+  registerPageParam('render');
   const options = readEmbedOptions(location.search);
   const { state: initial, problems } = stateFromSearch(location.search);
   const store = new StateStore(initial);
@@ -82,7 +85,8 @@ function boot(): void {
   if (!initial.scene.startsWith('file:') && !new URLSearchParams(location.search).has('lesson')) {
     client.prefetchScene(initial.scene, initial.engine);
   }
-  const view = new SceneView(viewEl);
+  // The renderer runs in its own worker on the canvas's OffscreenCanvas (?render=main: on the page, for A/B runs).
+  const view = new SceneView(viewEl, { render: preferredHost(location.search) });
   app.append(header, viewEl, panel.root);
   const session = Session.fromClient(client);
   // The visualizer lays out the page (view, player, tree view, panel) and draws the state through the modes.

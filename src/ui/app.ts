@@ -147,7 +147,7 @@ export class Visualizer {
       this.viewText,
       this.keys.root,
     );
-    parts.view.renderer.domElement.setAttribute('aria-describedby', 'view-text');
+    parts.view.canvas.setAttribute('aria-describedby', 'view-text');
     parts.viewEl.append(this.viewTools());
     parts.root.replaceChildren(parts.header, stage, parts.panel.root);
     // In one column the panel (the mode's controls) comes right after the player and the tree view goes last.

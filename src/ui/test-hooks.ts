@@ -13,10 +13,15 @@ export interface BVHLabTestHooks {
   visibleBoxCount(): number;
   /** Boxes the mode and the shell draw on top of the tree's boxes (overlays) now. */
   overlayCount(): number;
-  /** Node ids of the boxes drawn now and the instance ranges (per depth) that draw them. */
-  drawnBoxes(): ReturnType<SceneView['drawnBoxes']>;
-  /** Renders a frame now and reads it back in the same task: RGBA rows, bottom row first. */
-  readPixels(): { width: number; height: number; data: Uint8Array };
+  /**
+   * Node ids of the boxes the renderer drew and the instance ranges (per depth) it drew them with, as reported by it
+   * for a frame drawn after this call (so the state set before the call is in it).
+   */
+  drawnBoxes(): Promise<ReturnType<SceneView['drawnBoxes']>>;
+  /** Renders the current state and reads it back: RGBA rows, bottom row first (the renderer may be in a worker). */
+  readPixels(): Promise<{ width: number; height: number; data: Uint8Array }>;
+  /** Where the renderer runs ('worker': the render worker, on the canvas's OffscreenCanvas; 'main': the page). */
+  renderHost(): { kind: 'worker' | 'main'; gpu: string; fallback: string | null };
   /** The visualizer's mode, player cursor, hovered/selected nodes, ray and heatmap (null before it exists). */
   app(): VisualizerSnapshot | null;
   /** Canvas rectangle [x0, y0, x1, y1] in CSS pixels covering a node's box (null if unknown). */
@@ -43,16 +48,12 @@ export function installTestHooks(
     renderPending: () => view.renderPending,
     visibleBoxCount: () => view.visibleBoxCount(),
     overlayCount: () => view.overlayCount(),
-    drawnBoxes: () => view.drawnBoxes(),
-    readPixels() {
-      view.render();
-      const gl = view.renderer.getContext();
-      const width = gl.drawingBufferWidth;
-      const height = gl.drawingBufferHeight;
-      const data = new Uint8Array(width * height * 4);
-      gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, data);
-      return { width, height, data };
+    drawnBoxes: async () => {
+      await view.whenFramed();
+      return view.drawnBoxes();
     },
+    readPixels: () => view.readPixels(),
+    renderHost: () => ({ kind: view.renderHost, gpu: view.gpu, fallback: view.fallbackReason }),
     app: () => (visualizer ? visualizer.snapshot() : null),
     boxScreenRect: (node) => (visualizer ? visualizer.boxScreenRect(node) : null),
     project: (p) => view.project(p),

@@ -13,31 +13,19 @@
  * drawn and at most `budget` bytes of new chunks per frame (pump): a slider move to the deepest levels of the 871k
  * dragon (14 MB of boxes) fills in over a few frames instead of blocking one task. Levels never shown never upload.
  *
+ * Which ranges are drawn is worked out by BoxSelection (box-selection.ts), which the page shares.
+ *
  * Only the `only` filter (the nodes a recorded build has created so far, or the boxes one ray touched) picks boxes
  * one by one: the chosen boxes are copied into a second, compact buffer, in the same order, and drawn the same way.
  */
 import * as THREE from 'three';
-import type { BoxSet } from '../worker/protocol';
+import { BoxSelection, type BoxFilter, type DrawnBoxSet, type InstanceRange } from './box-selection';
 import { DIMMED_BOX_COLOR, depthColor } from './palette';
+
+export type { BoxFilter, InstanceRange } from './box-selection';
 
 /** Corner index pairs of a box's 12 edges; corner c has x = bit 0, y = bit 1, z = bit 2. */
 export const BOX_EDGES: readonly number[] = [0, 1, 2, 3, 4, 5, 6, 7, 0, 2, 1, 3, 4, 6, 5, 7, 0, 4, 1, 5, 2, 6, 3, 7];
-
-/** Which boxes are drawn. `only` (indexed by node id) keeps just the flagged nodes when given. */
-export interface BoxFilter {
-  minDepth: number;
-  maxDepth: number;
-  leavesOnly: boolean;
-  only: Uint8Array | null;
-}
-
-/** One draw: `count` instances from box `start` of the full BoxSet ('all') or of the compact subset. */
-export interface InstanceRange {
-  depth: number;
-  buffer: 'all' | 'subset';
-  start: number;
-  count: number;
-}
 
 /** Writes the 8 corners of box `b` (6 floats at bounds[6b]) into out at float offset `o`. */
 export function writeCorners(bounds: ArrayLike<number>, b: number, out: Float32Array, o: number): void {
@@ -138,7 +126,8 @@ function bind(d: Drawn, buffer: THREE.InstancedInterleavedBuffer, start: number)
 export class BoxLines {
   /** The group of line objects (added to the scene as one). */
   readonly object: THREE.Group;
-  private readonly boxes: BoxSet;
+  private readonly boxes: DrawnBoxSet;
+  private readonly selection: BoxSelection;
   private readonly chunks: Chunk[] = [];
   /** Per level: one object drawing that level's part of the compact subset buffer. */
   private readonly subsetLevels: Drawn[] = [];
@@ -148,11 +137,11 @@ export class BoxLines {
   private dimmedOn = false;
   private ranges: InstanceRange[] = [];
   private shown = 0;
-  private filter: BoxFilter;
 
   /** `chunkBoxes`: boxes per GPU buffer (tests use small ones to see chunks split levels). */
-  constructor(boxes: BoxSet, chunkBoxes = CHUNK_BOXES) {
+  constructor(boxes: DrawnBoxSet, chunkBoxes = CHUNK_BOXES) {
     this.boxes = boxes;
+    this.selection = new BoxSelection(boxes);
     // No renderOrder on the group: three.js sorts by a group's order before its members', and the overlay's group
     // (order 0) must still draw over the boxes (members at order 1, as one line object had before).
     this.object = new THREE.Group();
@@ -183,7 +172,6 @@ export class BoxLines {
       this.subsetLevels.push(sub);
       this.object.add(sub.object);
     }
-    this.filter = { minDepth: 0, maxDepth: this.maxDepth, leavesOnly: false, only: null };
     this.apply();
   }
 
@@ -197,27 +185,27 @@ export class BoxLines {
     this.boxes.bounds.set(bounds);
     for (const c of this.chunks) if (c.uploaded) c.buffer.needsUpdate = true;
     // The compact subset holds copies: refilled from the new bounds.
-    if (this.filter.only !== null) this.apply();
+    if (this.selection.getFilter().only !== null) this.apply();
     return true;
   }
 
   /** The deepest level present. */
   get maxDepth(): number {
-    return this.boxes.depthStart.length - 2;
+    return this.selection.maxDepth;
   }
 
   /** Shows only boxes with depth in [min, max] (inclusive), keeping the other filter settings. */
   setDepthRange(min: number, max: number): void {
-    this.setFilter({ ...this.filter, minDepth: min, maxDepth: max });
+    this.setFilter({ ...this.selection.getFilter(), minDepth: min, maxDepth: max });
   }
 
   setFilter(filter: BoxFilter): void {
-    this.filter = { ...filter };
+    this.selection.setFilter(filter);
     this.apply();
   }
 
   getFilter(): BoxFilter {
-    return { ...this.filter };
+    return this.selection.getFilter();
   }
 
   /** Fades every box to one grey so traversal or build highlights stand out (false: colour by depth). */
@@ -231,35 +219,19 @@ export class BoxLines {
     return this.dimmedOn;
   }
 
-  /** True when box index b (at depth `depth`) passes the filter. */
-  private passes(b: number, depth: number): boolean {
-    const f = this.filter;
-    if (depth < f.minDepth || depth > f.maxDepth) return false;
-    if (f.leavesOnly && this.boxes.isLeaf[b] === 0) return false;
-    if (f.only !== null && f.only[this.boxes.nodeIds[b]] !== 1) return false;
-    return true;
-  }
-
   /** The depth range clamped to the levels present: [lo, hi) of levels. */
   levelSpan(): [number, number] {
-    const levels = this.boxes.depthStart.length - 1;
-    const lo = Math.max(0, Math.min(Math.floor(this.filter.minDepth), levels));
-    const hi = Math.max(lo, Math.min(Math.floor(this.filter.maxDepth) + 1, levels));
-    return [lo, hi];
+    return this.selection.levelSpan();
   }
 
   private apply(): void {
-    const { depthStart, leafStart } = this.boxes;
     const [lo, hi] = this.levelSpan();
-    let ranges: InstanceRange[] = [];
+    let ranges: InstanceRange[];
     for (const c of this.chunks) c.count = 0;
     for (const l of this.subsetLevels) l.object.visible = false;
-    if (this.filter.only === null) {
+    if (this.selection.getFilter().only === null) {
+      ranges = this.selection.ranges();
       // The common case: per level one contiguous range of the full list. No per-box work at all.
-      for (let d = lo; d < hi; d++) {
-        const start = this.filter.leavesOnly ? leafStart[d] : depthStart[d];
-        ranges.push({ depth: d, buffer: 'all', start, count: depthStart[d + 1] - start });
-      }
       for (const c of this.chunks) {
         if (c.depth < lo || c.depth >= hi) continue;
         const r = ranges[c.depth - lo];
@@ -321,7 +293,8 @@ export class BoxLines {
   private fillSubset(lo: number, hi: number): InstanceRange[] {
     const { depthStart, bounds } = this.boxes;
     let need = 0;
-    for (let d = lo; d < hi; d++) for (let b = depthStart[d]; b < depthStart[d + 1]; b++) if (this.passes(b, d)) need++;
+    for (let d = lo; d < hi; d++)
+      for (let b = depthStart[d]; b < depthStart[d + 1]; b++) if (this.selection.passes(b, d)) need++;
     if (!this.subset || this.subset.count < need) {
       // Grown by doubling: a new buffer uploads in full, so it is sized to what is drawn, not to the whole tree.
       const boxes = Math.max(64, need, 2 * (this.subset?.count ?? 0));
@@ -340,7 +313,7 @@ export class BoxLines {
     for (let d = lo; d < hi; d++) {
       const start = k;
       for (let b = depthStart[d]; b < depthStart[d + 1]; b++) {
-        if (!this.passes(b, d)) continue;
+        if (!this.selection.passes(b, d)) continue;
         out.set(bounds.subarray(6 * b, 6 * b + 6), 6 * k);
         k++;
       }
@@ -360,17 +333,7 @@ export class BoxLines {
 
   /** Node ids drawn now, recovered from the drawn ranges (the subset holds the passing boxes in order). */
   drawnNodeIds(): number[] {
-    const out: number[] = [];
-    const { nodeIds, depthStart } = this.boxes;
-    for (const r of this.ranges) {
-      if (r.buffer === 'all') {
-        for (let k = 0; k < r.count; k++) out.push(nodeIds[r.start + k]);
-      } else {
-        for (let b = depthStart[r.depth]; b < depthStart[r.depth + 1]; b++)
-          if (this.passes(b, r.depth)) out.push(nodeIds[b]);
-      }
-    }
-    return out;
+    return this.selection.nodeIdsOf(this.ranges);
   }
 
   /** Number of boxes drawn (once every wanted chunk is uploaded, which takes a few frames at most). */
@@ -380,7 +343,7 @@ export class BoxLines {
 
   /** True when the box of this node is currently drawn. */
   isShown(boxIndex: number, depth: number): boolean {
-    return this.passes(boxIndex, depth);
+    return this.selection.passes(boxIndex, depth);
   }
 
   dispose(): void {

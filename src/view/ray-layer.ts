@@ -16,23 +16,32 @@ export interface TriangleMark {
   best: boolean;
 }
 
+/**
+ * The entry (filled disc) and exit (ring) marks' sprite: white, its alpha the disc's or ring's coverage of each
+ * pixel (a one-pixel soft edge). Computed, not drawn on a canvas: it is a DataTexture, so the renderer in the worker
+ * receives it with the ray layer (object-mirror.ts).
+ */
 function discTexture(ring: boolean): THREE.Texture {
   const size = 64;
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = size;
-  const g = canvas.getContext('2d')!;
-  g.beginPath();
-  g.arc(size / 2, size / 2, size / 2 - 6, 0, Math.PI * 2);
-  if (ring) {
-    g.lineWidth = 12;
-    g.strokeStyle = '#fff';
-    g.stroke();
-  } else {
-    g.fillStyle = '#fff';
-    g.fill();
+  const data = new Uint8Array(size * size * 4);
+  const c = size / 2;
+  // The disc: radius 26. The ring: 12 wide, centred on radius 26.
+  const [inner, outer] = ring ? [20, 32] : [0, 26];
+  for (let y = 0; y < size; y++) {
+    for (let x = 0; x < size; x++) {
+      const r = Math.hypot(x + 0.5 - c, y + 0.5 - c);
+      const cover = Math.max(0, Math.min(1, outer - r + 0.5, inner === 0 ? 1 : r - inner + 0.5));
+      const k = 4 * (y * size + x);
+      data[k] = data[k + 1] = data[k + 2] = 255;
+      data[k + 3] = Math.round(cover * 255);
+    }
   }
-  const t = new THREE.CanvasTexture(canvas);
+  const t = new THREE.DataTexture(data, size, size, THREE.RGBAFormat);
   t.colorSpace = THREE.SRGBColorSpace;
+  t.magFilter = THREE.LinearFilter;
+  t.minFilter = THREE.LinearMipmapLinearFilter;
+  t.generateMipmaps = true;
+  t.needsUpdate = true;
   return t;
 }
 

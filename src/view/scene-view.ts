@@ -1,17 +1,21 @@
 /**
- * The three.js view: the lit mesh, its BVH boxes (batched), the highlight overlay, the ray layer, text labels pinned
- * to 3D points, and the cost heatmap. Renders on demand only: a frame is drawn when something changed (camera,
- * settings, data, a player step), never in a continuous loop. Pointer input is turned into intents (aim here, move
- * the origin there, hovering this box) for the app controller; the view keeps no app state of its own.
+ * The 3D view, page side: the canvas element, the label layer, pointer and keys, OrbitControls driving the camera,
+ * picking (the CPU copy of the mesh and the box list) and the labels' placement. What is drawn is drawn by the
+ * renderer side (render-core.ts), in the render worker on the canvas's OffscreenCanvas, or on the page as the
+ * fallback (render-host.ts): each requestRender sends it, once per animation frame, the camera and what changed
+ * (RenderCommands; the overlay, the ray layer and the effects' plain three.js objects through the object mirror).
+ * The renderer reports each frame it drew, so renderCount, renderPending and whenFramed say what is on screen.
+ * Renders on demand only: a still scene draws no frames. The view keeps no app state of its own.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { BoxSet, MeshAttributes } from '../worker/protocol';
-import { BoxLines, type BoxFilter, type InstanceRange } from './box-lines';
-import { MeshUpload, UPLOAD_BYTES_PER_FRAME } from './mesh-upload';
+import { BoxSelection, type BoxFilter, type DrawnBoxSet, type InstanceRange } from './box-selection';
+import { MirrorSource, assertMirrorable, transferablesOf } from './object-mirror';
 import { OverlayBoxes, type OverlayBox } from './overlay-boxes';
-import { BACKGROUND, MESH_COLOR } from './palette';
 import { RayLayer, type Vec3 } from './ray-layer';
+import type { FrameReport, FromRenderer, RenderCommand } from './render-protocol';
+import { mainHost, workerHost, type RenderHost, type RenderHostKind } from './render-host';
 
 export interface SceneData {
   positions: Float32Array;
@@ -59,51 +63,74 @@ export interface HeatmapImage {
   rgba: Uint8ClampedArray;
 }
 
-/** The lit mesh's material (also used to compile its shader program ahead of the first scene). */
-function meshMaterial(): THREE.MeshStandardMaterial {
-  return new THREE.MeshStandardMaterial({
-    color: MESH_COLOR,
-    roughness: 0.75,
-    metalness: 0,
-    side: THREE.DoubleSide,
-    polygonOffset: true,
-    polygonOffsetFactor: 1,
-    polygonOffsetUnits: 1,
-  });
-}
-
 const CLICK_SLOP_PX = 5;
-/** Meshes with more bytes than this (positions, normals, indices) upload a slice per frame (mesh-upload.ts). */
-const SPLIT_UPLOAD_BYTES = 4 * 1024 * 1024;
 const HANDLE_GRAB_PX = 16;
 /** A finger is less exact than a mouse: the origin dot can be grabbed from further away by touch. */
 const HANDLE_GRAB_TOUCH_PX = 28;
 
+/** What the renderer reported last, and what the page has sent since. */
+interface RendererStatus {
+  ready: boolean;
+  gpu: string;
+  /** Frames the renderer drew (its report). */
+  count: number;
+  /** The last frame message the renderer had applied when it drew. */
+  seq: number;
+  ranges: InstanceRange[];
+  uploading: boolean;
+  pending: boolean;
+}
+
+export interface SceneViewOptions {
+  /** Where the renderer runs: the render worker (default where possible) or the page (`?render=main`). */
+  render?: RenderHostKind;
+}
+
 export class SceneView {
-  readonly renderer: THREE.WebGLRenderer;
+  /** The canvas on the page (its drawing is done by the renderer side, possibly in the render worker). */
+  readonly canvas: HTMLCanvasElement;
   readonly ray = new RayLayer();
-  private readonly scene = new THREE.Scene();
+  private host!: RenderHost;
   private readonly camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   private readonly controls: OrbitControls;
   private readonly overlay = new OverlayBoxes();
+  /** The page's objects the renderer draws a mirror of (overlay, ray layer, effects' objects); never drawn here. */
+  private readonly objects = new THREE.Group();
+  private readonly mirror = new MirrorSource(this.objects);
   private overlayBoxes = 0;
   private readonly labelLayer: HTMLElement;
   private labels: { label: ViewLabel; el: HTMLElement }[] = [];
-  private mesh: THREE.Mesh | null = null;
-  /** The mesh on the CPU, for picking (the drawn geometry may live on the GPU only). */
+  /** The mesh on the CPU, for picking. */
   private pickMesh: THREE.Mesh | null = null;
-  private upload: MeshUpload | null = null;
-  private boxes: BoxLines | null = null;
+  private data: SceneData | null = null;
   private boxSet: BoxSet | null = null;
+  private selection: BoxSelection | null = null;
+  /** The ranges the filter asks for (the renderer reports those it drew: drawnBoxes). */
+  private wanted: InstanceRange[] = [];
+  private boxesVisible = true;
+  private boxesDimmed = false;
+  private meshVisible = true;
+  private meshOpacity = 1;
+  private heatmap: HeatmapImage | null = null;
   private sphere = new THREE.Sphere(new THREE.Vector3(), 1);
-  private readonly heatScene = new THREE.Scene();
-  private readonly heatCamera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
-  private readonly heatQuad: THREE.Mesh;
-  private heatTexture: THREE.DataTexture | null = null;
+  /** Commands for the renderer, sent with the next frame message. */
+  private queue: RenderCommand[] = [];
+  private transfers: Transferable[] = [];
+  private seq = 0;
+  /** The frame message that carried the latest data or boxes (uploads follow it). */
+  private dataSeq = -1;
+  private status: RendererStatus = {
+    ready: false,
+    gpu: '',
+    count: 0,
+    seq: 0,
+    ranges: [],
+    uploading: false,
+    pending: false,
+  };
   private frameRequested = false;
   private suspended = false;
   private frameWanted = false;
-  private warmed = false;
   private readonly resizeObserver: ResizeObserver;
   private intents: ViewIntents = {};
   private readonly cameraListeners = new Set<(moving: boolean) => void>();
@@ -119,17 +146,48 @@ export class SceneView {
   private hoverXY: [number, number] | null = null;
   private hovered = -1;
   private readonly raycaster = new THREE.Raycaster();
-  /** Frames drawn so far (tests read it to prove that a still scene draws nothing). */
-  renderCount = 0;
+  private size = { width: 1, height: 1, ratio: 1 };
   private sizeKey = '';
-  private frameProbes: ((t: { render: number; present: number }) => void)[] = [];
+  private frameProbes: { seq: number; resolve: (t: { render: number; present: number }) => void }[] = [];
+  private pixelRequests = new Map<number, (px: { width: number; height: number; data: Uint8Array }) => void>();
+  private nextPixelId = 1;
+  /** Why the render worker was given up for the page's renderer (null: it was not). */
+  fallbackReason: string | null = null;
 
-  constructor(private readonly container: HTMLElement) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(BACKGROUND, 1);
-    this.renderer.autoClear = false;
-    const canvas = this.renderer.domElement;
+  constructor(
+    private readonly container: HTMLElement,
+    options: SceneViewOptions = {},
+  ) {
+    this.canvas = this.makeCanvas();
+    container.appendChild(this.canvas);
+    this.labelLayer = document.createElement('div');
+    this.labelLayer.className = 'view-labels';
+    this.labelLayer.setAttribute('aria-hidden', 'true');
+    container.appendChild(this.labelLayer);
+    this.startHost(options.render ?? 'worker');
+
+    this.objects.add(this.overlay.group, this.ray.group);
+
+    // Registered before OrbitControls so a grab of the ray origin can switch the controls off first.
+    this.listen(this.canvas);
+    this.controls = new OrbitControls(this.camera, this.canvas);
+    this.controls.addEventListener('change', () => {
+      this.requestRender();
+      for (const fn of this.cameraListeners) fn(true);
+    });
+    this.controls.addEventListener('end', () => {
+      for (const fn of this.cameraListeners) fn(false);
+      for (const fn of this.gestureListeners) fn();
+    });
+
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(container);
+    this.watchPixelRatio();
+    this.resize();
+  }
+
+  private makeCanvas(): HTMLCanvasElement {
+    const canvas = document.createElement('canvas');
     canvas.setAttribute('data-testid', 'view-canvas');
     // It takes keys (arrows turn the camera), so it is an interactive widget, not an image; its description
     // (aria-describedby, set by the page) is the view's state in words.
@@ -140,89 +198,129 @@ export class SceneView {
       'The mesh and its bounding boxes. Keys: arrows turn the camera, + and - zoom, Space plays, D describes the view, ? lists every key. Click or tap to aim the ray, shift-click to select a box, drag to turn.',
     );
     canvas.tabIndex = 0;
-    container.appendChild(canvas);
-    this.labelLayer = document.createElement('div');
-    this.labelLayer.className = 'view-labels';
-    this.labelLayer.setAttribute('aria-hidden', 'true');
-    container.appendChild(this.labelLayer);
+    canvas.style.width = '100%';
+    canvas.style.height = '100%';
+    canvas.style.display = 'block';
+    return canvas;
+  }
 
-    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303040, 1.6));
-    const sun = new THREE.DirectionalLight(0xffffff, 1.8);
-    sun.position.set(1, 2, 1.5);
-    this.camera.add(sun);
-    this.scene.add(this.camera, this.overlay.group, this.ray.group);
-
-    this.heatQuad = new THREE.Mesh(
-      new THREE.PlaneGeometry(2, 2),
-      new THREE.MeshBasicMaterial({ transparent: true, depthTest: false, depthWrite: false }),
-    );
-    this.heatQuad.visible = false;
-    this.heatScene.add(this.heatQuad);
-
-    // Registered before OrbitControls so a grab of the ray origin can switch the controls off first.
+  private listen(canvas: HTMLCanvasElement): void {
     canvas.addEventListener('pointerdown', (e) => this.pointerDown(e));
     canvas.addEventListener('pointermove', (e) => this.pointerMove(e));
     canvas.addEventListener('pointerup', (e) => this.pointerUp(e));
     canvas.addEventListener('pointerleave', () => this.setHovered(-1));
     canvas.addEventListener('keydown', (e) => this.keyDown(e));
+  }
 
-    this.controls = new OrbitControls(this.camera, canvas);
-    this.controls.addEventListener('change', () => {
-      this.requestRender();
-      for (const fn of this.cameraListeners) fn(true);
-    });
-    this.controls.addEventListener('end', () => {
-      for (const fn of this.cameraListeners) fn(false);
-      for (const fn of this.gestureListeners) fn();
-    });
-
-    this.resizeObserver = new ResizeObserver(() => {
-      this.resize();
-      // After the first real resize, not before: the drawing buffer's reallocation waits for the GPU process, which
-      // would otherwise be busy with the compiles (1.4 s of setSize in a profile at load 12).
-      if (!this.warmed) {
-        this.warmed = true;
-        this.warmShaders();
+  private startHost(kind: RenderHostKind): void {
+    const receive = (msg: FromRenderer) => this.receive(msg);
+    if (kind === 'worker') {
+      try {
+        this.host = workerHost(this.canvas, receive);
+        return;
+      } catch (e) {
+        this.fallbackReason = e instanceof Error ? e.message : String(e);
       }
-    });
-    this.resizeObserver.observe(container);
-    this.watchPixelRatio();
-    this.resize();
+    }
+    this.host = mainHost(this.canvas, receive);
   }
 
   /**
-   * Starts compiling the shader programs of the first frames (the lit mesh, the box lines, the overlay, the ray
-   * layer) at start-up, while the worker is still fetching and building. The GPU process compiles them in
-   * the background; a program's first use (three.js reads its link status and uniform locations, in the first frame
-   * that draws with it) waits for that compile to finish. Stand-ins with the same materials are compiled for the mesh
-   * and the box lines; three.js keeps the programs, keyed by the material settings, for the real objects.
-   * (Making the first uses earlier, one program per task before the scene arrives, was tried and measured: on the
-   * loaded machine the compiles were not done by then, and the blocking moved before "Ready": docs/performance.md.)
+   * The render worker could not draw (no WebGL 2 in workers, a failed start): the page's own renderer takes over, on
+   * a fresh canvas (the old one belongs to the worker now), and is sent the whole state again.
    */
-  private warmShaders(): void {
-    const tri = new THREE.BufferGeometry();
-    tri.setAttribute('position', new THREE.BufferAttribute(new Float32Array(9), 3));
-    tri.setAttribute('normal', new THREE.BufferAttribute(new Float32Array(9), 3));
-    tri.setIndex(new THREE.BufferAttribute(new Uint32Array([0, 1, 2]), 1));
-    const material = meshMaterial();
-    const mesh = new THREE.Mesh(tri, material);
-    mesh.visible = false;
-    const one = new Uint32Array([0, 1]);
-    const lines = new BoxLines({
-      bounds: new Float32Array(6),
-      nodeIds: new Uint32Array(1),
-      depthStart: one,
-      leafStart: new Uint32Array([0]),
-      isLeaf: new Uint8Array([1]),
-    });
-    this.scene.add(mesh, lines.object);
-    // compile() prepares every object's material, shown or not: the ray layer and the overlay are in the scene.
-    // (Not the heatmap quad: only the heatmap mode needs it, and the GPU process has enough to do before the first
-    // frame.)
-    this.renderer.compile(this.scene, this.camera);
-    // Taken out of the scene but not disposed: three.js frees a program when the last material using it is
-    // disposed, and these keep the programs alive for the scenes to come.
-    this.scene.remove(mesh, lines.object);
+  private fallBack(reason: string): void {
+    this.fallbackReason = reason;
+    console.warn(`BVH Lab: drawing on the page instead of the render worker (${reason})`);
+    this.host.dispose();
+    const fresh = this.makeCanvas();
+    for (const a of ['aria-describedby']) {
+      const v = this.canvas.getAttribute(a);
+      if (v !== null) fresh.setAttribute(a, v);
+    }
+    this.canvas.replaceWith(fresh);
+    (this as { canvas: HTMLCanvasElement }).canvas = fresh;
+    this.listen(fresh);
+    this.controls.disconnect();
+    this.controls.connect(fresh);
+    this.status = { ...this.status, ready: false, pending: false };
+    this.host = mainHost(fresh, (msg) => this.receive(msg));
+    this.resendAll();
+  }
+
+  /** Which host draws: the render worker or the page. */
+  get renderHost(): RenderHostKind {
+    return this.host.kind;
+  }
+
+  /** The GPU the renderer reported (SwiftShader: software WebGL); empty until it is ready. */
+  get gpu(): string {
+    return this.status.gpu;
+  }
+
+  /** Kept for callers that only need the element (the renderer itself may live in another thread). */
+  get renderer(): { domElement: HTMLCanvasElement } {
+    return { domElement: this.canvas };
+  }
+
+  private receive(msg: FromRenderer): void {
+    switch (msg.kind) {
+      case 'ready':
+        this.status.ready = true;
+        this.status.gpu = msg.gpu;
+        break;
+      case 'failed':
+        if (this.host.kind === 'worker' && !this.status.ready) this.fallBack(msg.message);
+        else console.error(`BVH Lab renderer: ${msg.message}`);
+        break;
+      case 'framed':
+        this.framed(msg);
+        break;
+      case 'presented': {
+        const done = this.frameProbes.filter((p) => p.seq <= msg.seq);
+        this.frameProbes = this.frameProbes.filter((p) => p.seq > msg.seq);
+        for (const p of done) p.resolve({ render: msg.renderMs, present: msg.present });
+        break;
+      }
+      case 'pixels': {
+        const r = this.pixelRequests.get(msg.id);
+        this.pixelRequests.delete(msg.id);
+        r?.({ width: msg.width, height: msg.height, data: msg.data });
+        break;
+      }
+    }
+  }
+
+  private framed(r: FrameReport): void {
+    this.status.count = r.count;
+    this.status.seq = r.seq;
+    this.status.ranges = r.ranges;
+    this.status.uploading = r.uploading;
+    this.status.pending = r.pending;
+  }
+
+  /** Everything the renderer draws, queued again (a new renderer: the fallback). */
+  private resendAll(): void {
+    this.queue = [];
+    this.transfers = [];
+    this.sizeKey = '';
+    this.resize();
+    if (this.data && this.boxSet) {
+      this.queueData(this.data, this.boxSet);
+      if (this.selection) this.send({ type: 'box-filter', filter: this.selection.getFilter() });
+      this.send({ type: 'boxes-visible', visible: this.boxesVisible });
+      this.send({ type: 'boxes-dimmed', dimmed: this.boxesDimmed });
+      this.send({ type: 'mesh-visible', visible: this.meshVisible });
+      this.send({ type: 'mesh-opacity', opacity: this.meshOpacity });
+    }
+    if (this.heatmap) this.send({ type: 'heatmap', image: this.heatmap });
+    this.mirror.forget();
+    this.requestRender();
+  }
+
+  private send(c: RenderCommand, transfer: Transferable[] = []): void {
+    this.queue.push(c);
+    this.transfers.push(...transfer);
   }
 
   setIntents(intents: ViewIntents): void {
@@ -252,78 +350,72 @@ export class SceneView {
 
   setData(data: SceneData): void {
     this.clear();
-    const attributes = data.attributes ?? null;
     const cpu = new THREE.BufferGeometry();
     cpu.setAttribute('position', new THREE.BufferAttribute(data.positions, 3));
     cpu.setIndex(new THREE.BufferAttribute(data.indices, 1));
-    if (attributes) {
-      // Derived in the worker: the main thread only uploads them.
-      cpu.setAttribute('normal', new THREE.BufferAttribute(attributes.normals, 3));
-      const { center, radius } = attributes.sphere;
+    if (data.attributes) {
+      const { center, radius } = data.attributes.sphere;
       cpu.boundingSphere = new THREE.Sphere(new THREE.Vector3(...center), radius);
     } else {
-      cpu.computeVertexNormals();
       cpu.computeBoundingSphere();
     }
-    let geometry = cpu;
-    const bytes = data.positions.byteLength * 2 + data.indices.byteLength;
-    if (bytes > SPLIT_UPLOAD_BYTES) {
-      // Big: the GPU copy is filled a slice per frame (render() drives it); picking reads the CPU copy.
-      const normals = cpu.getAttribute('normal').array as Float32Array;
-      this.upload = new MeshUpload(this.renderer, data.positions, normals, data.indices);
-      geometry = new THREE.BufferGeometry();
-      geometry.setAttribute('position', this.upload.position as unknown as THREE.BufferAttribute);
-      geometry.setAttribute('normal', this.upload.normal as unknown as THREE.BufferAttribute);
-      geometry.setIndex(this.upload.index as unknown as THREE.BufferAttribute);
-      geometry.boundingSphere = cpu.boundingSphere!.clone();
-      geometry.setDrawRange(0, 0);
-    }
-    const material = meshMaterial();
-    this.mesh = new THREE.Mesh(geometry, material);
-    this.pickMesh = geometry === cpu ? this.mesh : new THREE.Mesh(cpu, material);
-    this.scene.add(this.mesh);
-    this.boxSet = data.boxes;
-    this.boxes = new BoxLines(data.boxes);
-    this.scene.add(this.boxes.object);
+    // Picking reads this copy; the renderer draws its own (normals are worked out there when absent).
+    this.pickMesh = new THREE.Mesh(cpu);
+    this.data = data;
+    this.setBoxSet(data.boxes);
     this.sphere = cpu.boundingSphere?.clone() ?? new THREE.Sphere();
     if (!(this.sphere.radius > 0)) this.sphere.radius = 1;
     this.ray.setMesh(data.positions, data.indices, this.sphere.radius);
     this.overlay.setDashScale(this.sphere.radius * 0.02);
+    this.meshVisible = true;
+    this.meshOpacity = 1;
+    this.queueData(data, data.boxes);
     this.framing = data.camera;
     this.frame(data.camera);
     this.requestRender();
   }
 
+  private queueData(data: SceneData, boxes: BoxSet): void {
+    const s = this.sphere;
+    this.send({ type: 'clear' });
+    this.send({
+      type: 'data',
+      positions: data.positions,
+      indices: data.indices,
+      normals: data.attributes?.normals ?? null,
+      sphere: [s.center.x, s.center.y, s.center.z, s.radius],
+      boxes: drawnPart(boxes),
+    });
+    this.dataSeq = this.seq + 1;
+  }
+
+  private setBoxSet(boxes: BoxSet): void {
+    const filter = this.selection?.getFilter();
+    this.boxSet = boxes;
+    this.selection = new BoxSelection(boxes);
+    if (filter) this.selection.setFilter({ ...filter, only: null });
+    this.wanted = this.selection.ranges().filter((r) => r.count > 0);
+  }
+
   /**
-   * Moves the mesh's vertices (a frame of a moving scene: same vertex count), keeping the camera; the normals follow.
-   * Returns false (and changes nothing) when the count differs.
+   * Moves the mesh's vertices (a frame of a moving scene: same vertex count), keeping the camera; the normals follow
+   * (worked out by the renderer). Returns false (and changes nothing) when the count differs.
    */
   setPositions(positions: Float32Array): boolean {
-    const g = this.mesh?.geometry;
-    const attr = g?.getAttribute('position') as THREE.BufferAttribute | undefined;
-    if (!g || !attr || attr.array.length !== positions.length) return false;
+    const attr = this.pickMesh?.geometry.getAttribute('position') as THREE.BufferAttribute | undefined;
+    if (!attr || attr.array.length !== positions.length) return false;
     (attr.array as Float32Array).set(positions);
     attr.needsUpdate = true;
-    g.computeVertexNormals();
+    this.send({ type: 'positions', positions });
     this.requestRender();
     return true;
   }
 
   /** Replaces the tree's boxes (a rebuilt tree over the same mesh), keeping the mesh, camera and filter. */
   setBoxes(boxes: BoxSet): void {
-    const filter = this.boxes?.getFilter();
-    const dimmed = this.boxes ? this.boxes.isDimmed : false;
-    const visible = this.boxes ? this.boxes.object.visible : true;
-    if (this.boxes) {
-      this.scene.remove(this.boxes.object);
-      this.boxes.dispose();
-    }
-    this.boxSet = boxes;
-    this.boxes = new BoxLines(boxes);
-    if (filter) this.boxes.setFilter({ ...filter, only: null });
-    this.boxes.setDimmed(dimmed);
-    this.boxes.object.visible = visible;
-    this.scene.add(this.boxes.object);
+    this.setBoxSet(boxes);
+    this.send({ type: 'boxes', boxes: drawnPart(boxes) });
+    this.dataSeq = this.seq + 1;
     this.requestRender();
   }
 
@@ -332,7 +424,9 @@ export class SceneView {
    * place and re-uploaded: no new geometry. Returns false (and changes nothing) when the box count differs.
    */
   updateBoxBounds(bounds: Float32Array): boolean {
-    if (!this.boxes || !this.boxes.setBounds(bounds)) return false;
+    if (!this.boxSet || bounds.length !== this.boxSet.bounds.length) return false;
+    this.boxSet.bounds.set(bounds);
+    this.send({ type: 'box-bounds', bounds });
     this.requestRender();
     return true;
   }
@@ -346,42 +440,45 @@ export class SceneView {
 
   /** Deepest box level of the current tree (-1 when there is none). */
   get maxDepth(): number {
-    return this.boxes ? this.boxes.maxDepth : -1;
+    return this.selection ? this.selection.maxDepth : -1;
   }
 
   setDepthRange(min: number, max: number): void {
-    this.boxes?.setDepthRange(min, max);
-    this.requestRender();
+    if (this.selection) this.setBoxFilter({ ...this.selection.getFilter(), minDepth: min, maxDepth: max });
   }
 
   setBoxFilter(filter: BoxFilter): void {
-    this.boxes?.setFilter(filter);
+    if (this.selection) {
+      this.selection.setFilter(filter);
+      this.wanted = this.selection.ranges().filter((r) => r.count > 0);
+      this.send({ type: 'box-filter', filter: { ...filter } });
+    }
     this.requestRender();
   }
 
   setBoxesVisible(visible: boolean): void {
-    if (this.boxes) this.boxes.object.visible = visible;
+    this.boxesVisible = visible;
+    this.send({ type: 'boxes-visible', visible });
     this.requestRender();
   }
 
   setBoxesDimmed(dimmed: boolean): void {
-    this.boxes?.setDimmed(dimmed);
+    this.boxesDimmed = dimmed;
+    this.send({ type: 'boxes-dimmed', dimmed });
     this.requestRender();
   }
 
   /** Shows or hides the scene's mesh (an effect that draws the scene its own way, e.g. as instanced meshes). */
   setMeshVisible(visible: boolean): void {
-    if (this.mesh) this.mesh.visible = visible;
+    this.meshVisible = visible;
+    this.send({ type: 'mesh-visible', visible });
     this.requestRender();
   }
 
   setMeshOpacity(opacity: number): void {
-    if (!this.mesh) return;
-    const m = this.mesh.material as THREE.MeshStandardMaterial;
-    m.transparent = opacity < 1;
-    m.opacity = opacity;
-    m.depthWrite = opacity >= 1;
-    m.needsUpdate = true;
+    if (!this.data) return;
+    this.meshOpacity = opacity;
+    this.send({ type: 'mesh-opacity', opacity });
     this.requestRender();
   }
 
@@ -396,30 +493,25 @@ export class SceneView {
     return this.overlayBoxes;
   }
 
-  /** Node ids of the boxes drawn now, and the instance ranges drawing them (tests). */
+  /**
+   * Node ids of the boxes the renderer drew in its last frame, and the instance ranges it drew them with (tests;
+   * wait for a frame after a change, e.g. whenFramed, for this to include it).
+   */
   drawnBoxes(): { nodes: number[]; ranges: InstanceRange[] } {
-    return this.boxes
-      ? { nodes: this.boxes.drawnNodeIds(), ranges: this.boxes.drawnRanges() }
-      : { nodes: [], ranges: [] };
+    if (!this.selection || !this.boxSet) return { nodes: [], ranges: [] };
+    const ranges = this.status.ranges.map((r) => ({ ...r }));
+    return { nodes: this.selection.nodeIdsOf(ranges), ranges };
   }
 
   /** The tree's boxes as drawn now: shown at all, dimmed to one grey, and the depths with a box on screen. */
   boxesDrawn(): { visible: boolean; dimmed: boolean; depths: number[] } {
-    const b = this.boxes;
-    if (!b || !b.object.visible) return { visible: false, dimmed: false, depths: [] };
-    const depths = [
-      ...new Set(
-        b
-          .drawnRanges()
-          .filter((r) => r.count > 0)
-          .map((r) => r.depth),
-      ),
-    ].sort((x, y) => x - y);
-    return { visible: depths.length > 0, dimmed: b.isDimmed, depths };
+    if (!this.selection || !this.boxesVisible) return { visible: false, dimmed: false, depths: [] };
+    const depths = [...new Set(this.wanted.map((r) => r.depth))].sort((x, y) => x - y);
+    return { visible: depths.length > 0, dimmed: this.boxesDimmed, depths };
   }
 
   visibleBoxCount(): number {
-    return this.boxes ? this.boxes.visibleCount() : 0;
+    return this.wanted.reduce((s, r) => s + r.count, 0);
   }
 
   setLabels(labels: readonly ViewLabel[]): void {
@@ -437,31 +529,13 @@ export class SceneView {
 
   /** Shows a heatmap image over the whole view (null: back to the normal scene). */
   setHeatmap(image: HeatmapImage | null): void {
-    const mat = this.heatQuad.material as THREE.MeshBasicMaterial;
-    if (this.heatTexture) {
-      this.heatTexture.dispose();
-      this.heatTexture = null;
-    }
-    if (image) {
-      // DataTexture rows go bottom-up; the image is top-down, so flip while copying.
-      const { width: w, height: h } = image;
-      const flipped = new Uint8Array(w * h * 4);
-      for (let y = 0; y < h; y++) flipped.set(image.rgba.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
-      const t = new THREE.DataTexture(flipped, w, h, THREE.RGBAFormat);
-      t.colorSpace = THREE.SRGBColorSpace;
-      t.magFilter = THREE.NearestFilter;
-      t.minFilter = THREE.NearestFilter;
-      t.needsUpdate = true;
-      this.heatTexture = t;
-      mat.map = t;
-      mat.needsUpdate = true;
-    }
-    this.heatQuad.visible = image !== null;
+    this.heatmap = image;
+    this.send({ type: 'heatmap', image });
     this.requestRender();
   }
 
   get heatmapShown(): boolean {
-    return this.heatQuad.visible;
+    return this.heatmap !== null;
   }
 
   /** Camera rays for a w x h image of the current view: origin and directions through the 4 image corners. */
@@ -495,7 +569,7 @@ export class SceneView {
   // ---- pointer and keyboard ----
 
   private pointerRay(clientX: number, clientY: number): THREE.Ray {
-    const r = this.renderer.domElement.getBoundingClientRect();
+    const r = this.canvas.getBoundingClientRect();
     const ndc = new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
     this.raycaster.setFromCamera(ndc, this.camera);
     return this.raycaster.ray;
@@ -503,10 +577,11 @@ export class SceneView {
 
   /** Screen position (CSS px relative to the view) of a 3D point; null when behind the camera. */
   project(p: Vec3): [number, number] | null {
+    this.camera.updateMatrixWorld();
     const v = new THREE.Vector3(...p).project(this.camera);
     if (v.z > 1) return null;
-    // The size of the last frame drawn (the container may have been resized since; the next frame follows).
-    const { x: width, y: height } = this.renderer.getSize(new THREE.Vector2());
+    // The size the renderer was last given (the container may have been resized since; the next frame follows).
+    const { width, height } = this.size;
     return [((v.x + 1) / 2) * width, ((1 - v.y) / 2) * height];
   }
 
@@ -529,9 +604,9 @@ export class SceneView {
 
   /** The deepest drawn box the pointer ray passes through (nearest entry among equals), -1 if none. */
   boxAt(clientX: number, clientY: number): number {
-    const boxes = this.boxes;
+    const sel = this.selection;
     const set = this.boxSet;
-    if (!boxes || !set || !boxes.object.visible) return -1;
+    if (!sel || !set || !this.boxesVisible) return -1;
     const ray = this.pointerRay(clientX, clientY);
     const box = new THREE.Box3();
     const hit = new THREE.Vector3();
@@ -539,10 +614,10 @@ export class SceneView {
     let bestDepth = -1;
     let bestT = Infinity;
     // Only the levels drawn can be hit: the default range keeps this to the top few levels even on big trees.
-    const [lo, hi] = boxes.levelSpan();
+    const [lo, hi] = sel.levelSpan();
     for (let d = lo; d < hi; d++) {
       for (let b = set.depthStart[d]; b < set.depthStart[d + 1]; b++) {
-        if (d < bestDepth || !boxes.isShown(b, d)) continue;
+        if (d < bestDepth || !sel.passes(b, d)) continue;
         const o = b * 6;
         box.min.set(set.bounds[o], set.bounds[o + 1], set.bounds[o + 2]);
         box.max.set(set.bounds[o + 3], set.bounds[o + 4], set.bounds[o + 5]);
@@ -560,15 +635,17 @@ export class SceneView {
 
   /**
    * Adds an effect's own objects to the scene (a second mesh, a probe, a frustum); removeObject takes them out. The
-   * effect owns and disposes them.
+   * effect owns and disposes them. They stay plain three.js objects on the page, mutated as usual: the renderer
+   * draws a mirror of them (object-mirror.ts; an object it cannot mirror is refused here, by name).
    */
   addObject(...objects: THREE.Object3D[]): void {
-    this.scene.add(...objects);
+    for (const o of objects) assertMirrorable(o);
+    this.objects.add(...objects);
     this.requestRender();
   }
 
   removeObject(...objects: THREE.Object3D[]): void {
-    this.scene.remove(...objects);
+    this.objects.remove(...objects);
     this.requestRender();
   }
 
@@ -591,7 +668,7 @@ export class SceneView {
   private nearPoint(clientX: number, clientY: number, p: THREE.Vector3, touch = false): boolean {
     const s = this.project([p.x, p.y, p.z]);
     if (!s) return false;
-    const r = this.renderer.domElement.getBoundingClientRect();
+    const r = this.canvas.getBoundingClientRect();
     return (
       Math.hypot(clientX - r.left - s[0], clientY - r.top - s[1]) <= (touch ? HANDLE_GRAB_TOUCH_PX : HANDLE_GRAB_PX)
     );
@@ -603,7 +680,7 @@ export class SceneView {
     if (this.handleGrabbed(e.clientX, e.clientY, e.pointerType === 'touch')) {
       this.dragging = true;
       this.controls.enabled = false;
-      this.renderer.domElement.setPointerCapture(e.pointerId);
+      this.canvas.setPointerCapture(e.pointerId);
       e.preventDefault();
     }
   }
@@ -727,15 +804,13 @@ export class SceneView {
   private resize(): void {
     const { width: w, height: h } = this.cssSize();
     const ratio = Math.min(window.devicePixelRatio || 1, 2);
-    // Resizing the drawing buffer reallocates it (hundreds of ms in software WebGL), even to the same size: only
-    // a real change of size or density does it. The ResizeObserver also fires for layout changes that keep the size.
+    // The renderer reallocates its drawing buffer on a size message (hundreds of ms in software WebGL): only a real
+    // change of size or density sends one. The ResizeObserver also fires for layout changes that keep the size.
     const key = `${w}x${h}@${ratio}`;
     if (key === this.sizeKey) return;
     this.sizeKey = key;
-    this.renderer.setPixelRatio(ratio);
-    this.renderer.setSize(w, h, false);
-    this.renderer.domElement.style.width = '100%';
-    this.renderer.domElement.style.height = '100%';
+    this.size = { width: w, height: h, ratio };
+    this.send({ type: 'size', width: w, height: h, ratio });
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.requestRender();
@@ -796,12 +871,20 @@ export class SceneView {
     }
   }
 
-  /** Asks for one frame; several requests before the next animation frame draw once. */
-  /** A frame is asked for and not drawn yet (tests wait for it before counting frames). */
+  /**
+   * A frame is asked for and not drawn yet: not sent to the renderer, sent and not drawn, or the renderer has
+   * more frames of its own to draw (uploads). Tests wait for it to clear before counting frames.
+   */
   get renderPending(): boolean {
-    return this.frameRequested || this.frameWanted;
+    return this.frameRequested || this.frameWanted || this.status.seq < this.seq || this.status.pending;
   }
 
+  /** Frames the renderer drew so far (tests read it to prove that a still scene draws nothing). */
+  get renderCount(): number {
+    return this.status.count;
+  }
+
+  /** Asks for one frame; several requests before the next animation frame send one frame message. */
   requestRender(): void {
     if (this.suspended) {
       this.frameWanted = true;
@@ -812,91 +895,79 @@ export class SceneView {
     requestAnimationFrame(() => {
       this.frameRequested = false;
       if (this.suspended) this.frameWanted = true;
-      else this.render();
+      else this.flush(false);
     });
   }
 
   /**
-   * Uploads the next slice of pending GPU data (box chunks first: the top levels are the coarse first picture, then
-   * the mesh), at most UPLOAD_BYTES_PER_FRAME per frame. Returns true while more is left for later frames.
+   * Sends the renderer the camera and everything that changed since the last frame message, as one message; the
+   * labels follow the camera here, on the page.
    */
-  private feedGpu(): boolean {
-    let more = false;
-    let budget = UPLOAD_BYTES_PER_FRAME;
-    if (this.boxes && this.boxes.object.visible) {
-      more = this.boxes.pump(budget);
-      if (more) budget = 0;
-    }
-    const up = this.upload;
-    if (up && this.mesh) {
-      if (!up.done && budget > 0) up.step(budget);
-      // Drawn once complete: drawing a growing part of it every frame kept the GPU (software WebGL: the GPU
-      // process) busy, and the next slice's upload then waited for it on the main thread. Until then the first
-      // picture is the coarse one, the tree's top boxes.
-      this.mesh.visible = up.done;
-      this.mesh.geometry.setDrawRange(0, up.done ? Infinity : 0);
-      if (up.done) this.upload = null;
-      else more = true;
-    }
-    return more;
+  private flush(probe: boolean): void {
+    this.objects.updateMatrixWorld();
+    this.camera.updateMatrixWorld();
+    this.send({
+      type: 'camera',
+      matrix: this.camera.matrixWorld.toArray(),
+      projection: this.camera.projectionMatrix.toArray(),
+    });
+    const ops = this.mirror.diff();
+    if (ops.length > 0) this.send({ type: 'mirror', ops }, transferablesOf(ops));
+    const commands = this.queue;
+    const transfer = this.transfers;
+    this.queue = [];
+    this.transfers = [];
+    this.seq++;
+    this.host.post({ kind: 'frame', seq: this.seq, commands, probe }, transfer);
+    this.placeLabels();
   }
 
   /** True while GPU uploads are still being spread over frames (tests wait for the full picture). */
   get uploading(): boolean {
-    return this.upload !== null || (this.boxes !== null && this.boxes.pump(0, false));
+    return this.status.seq < this.dataSeq || this.status.uploading;
   }
 
   /**
-   * Resolves once the next frame is drawn and on screen: `render` = ms in that render call (GPU buffers created and
-   * uploaded for new data, draw calls issued), `present` = ms from its end to the next animation frame.
+   * Resolves once the next frame is drawn and on screen: `render` = ms of that frame's draw in the renderer (GPU
+   * buffers created and uploaded for new data, draw calls issued), `present` = ms from its end to the renderer's
+   * next animation frame.
    */
   whenFramed(): Promise<{ render: number; present: number }> {
     return new Promise((resolve) => {
-      this.frameProbes.push(resolve);
-      this.requestRender();
+      if (this.suspended) {
+        this.frameWanted = true;
+        this.frameProbes.push({ seq: this.seq + 1, resolve });
+        return;
+      }
+      this.frameRequested = false;
+      this.flush(true);
+      this.frameProbes.push({ seq: this.seq, resolve });
     });
   }
 
-  /** Draws now (used by requestRender, and by tests that read pixels in the same task). */
-  render(): void {
-    const t0 = performance.now();
-    if (this.feedGpu()) this.requestRender();
-    this.renderer.clear();
-    // Before the first scene there is nothing to draw; three.js would still make every visible (empty) layer's
-    // program current, and that waits for its compile (warmShaders): up to seconds on a loaded machine.
-    if (this.mesh) this.renderer.render(this.scene, this.camera);
-    if (this.heatQuad.visible) this.renderer.render(this.heatScene, this.heatCamera);
-    this.placeLabels();
-    this.renderCount++;
-    if (this.frameProbes.length > 0) {
-      const probes = this.frameProbes;
-      this.frameProbes = [];
-      const t1 = performance.now();
-      requestAnimationFrame(() => {
-        const present = performance.now() - t1;
-        for (const p of probes) p({ render: t1 - t0, present });
-      });
-    }
+  /**
+   * Draws the current state now and reads the drawing buffer back (tests): RGBA rows, bottom row first. Asynchronous:
+   * the renderer may be in the worker.
+   */
+  readPixels(): Promise<{ width: number; height: number; data: Uint8Array }> {
+    this.frameRequested = false;
+    this.flush(false);
+    const id = this.nextPixelId++;
+    return new Promise((resolve) => {
+      this.pixelRequests.set(id, resolve);
+      this.host.post({ kind: 'read-pixels', id });
+    });
   }
 
   private clear(): void {
-    if (this.mesh) {
-      this.scene.remove(this.mesh);
-      this.mesh.geometry.dispose();
-      if (this.pickMesh && this.pickMesh !== this.mesh) this.pickMesh.geometry.dispose();
-      (this.mesh.material as THREE.Material).dispose();
-      this.mesh = null;
-      this.pickMesh = null;
-      this.upload?.dispose();
-      this.upload = null;
-    }
-    if (this.boxes) {
-      this.scene.remove(this.boxes.object);
-      this.boxes.dispose();
-      this.boxes = null;
-    }
+    this.pickMesh?.geometry.dispose();
+    this.pickMesh = null;
+    this.data = null;
     this.boxSet = null;
-    this.setHeatmap(null);
+    this.selection = null;
+    this.wanted = [];
+    this.heatmap = null;
+    this.send({ type: 'clear' });
     this.setLabels([]);
     this.overlay.set([]);
     this.overlayBoxes = 0;
@@ -910,6 +981,11 @@ export class SceneView {
     this.controls.dispose();
     this.overlay.dispose();
     this.ray.dispose();
-    this.renderer.dispose();
+    this.host.dispose();
   }
+}
+
+/** The parts of a BoxSet the renderer draws from (not the topology, which only the page's tree view reads). */
+function drawnPart(b: BoxSet): DrawnBoxSet {
+  return { bounds: b.bounds, nodeIds: b.nodeIds, depthStart: b.depthStart, leafStart: b.leafStart, isLeaf: b.isLeaf };
 }

@@ -337,8 +337,8 @@ function candidateClasses(): { key: string; rgb: [number, number, number][] }[] 
  */
 async function census(page: Page, min = 25): Promise<string[]> {
   const classes = candidateClasses();
-  const counts = await page.evaluate((classes) => {
-    const { width, height, data } = window.__bvhlab!.readPixels();
+  const counts = await page.evaluate(async (classes) => {
+    const { width, height, data } = await window.__bvhlab!.readPixels();
     const n = classes.map(() => 0);
     for (let i = 0; i < width * height; i++) {
       const r = data[4 * i];

@@ -375,8 +375,8 @@ test('a deep link reproduces ray, step and camera: two loads of the copied link 
     await expect.poll(() => p.evaluate(() => window.__bvhlab!.app()!.cursor)).toBe(14);
     await p.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     const state = await p.evaluate(() => window.__bvhlab!.state()!);
-    const px = await p.evaluate(() => {
-      const { width, height, data } = window.__bvhlab!.readPixels();
+    const px = await p.evaluate(async () => {
+      const { width, height, data } = await window.__bvhlab!.readPixels();
       return { width, height, data: Array.from(data) };
     });
     await p.close();

@@ -18,12 +18,12 @@ interface PixelCensus {
   meshRect: [number, number, number, number] | null;
 }
 
-/** Renders a frame in the page and classifies every pixel, in the same task. */
+/** Renders a frame (in the render worker) and classifies every pixel of it. */
 async function census(page: Page): Promise<PixelCensus> {
   return page.evaluate(
-    ({ boxColors, meshColor, background }) => {
+    async ({ boxColors, meshColor, background }) => {
       const hooks = window.__bvhlab!;
-      const { width, height, data } = hooks.readPixels();
+      const { width, height, data } = await hooks.readPixels();
       const rgb = (hex: number) => [(hex >> 16) & 255, (hex >> 8) & 255, hex & 255];
       const bg = rgb(background);
       // Lines are drawn at 90% opacity over the background or the mesh; accept both blends.
@@ -169,7 +169,8 @@ test('the depth sliders change what is drawn', async ({ page }) => {
 
 test('a still scene draws no frames', async ({ page }) => {
   await openDefault(page, []);
-  await page.waitForTimeout(300);
+  // The frames the load asked for are drawn (by the render worker: they are reported a little after Ready).
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
   const before = await page.evaluate(() => window.__bvhlab!.renderCount());
   await page.waitForTimeout(2000);
   const after = await page.evaluate(() => window.__bvhlab!.renderCount());

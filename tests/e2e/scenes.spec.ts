@@ -17,8 +17,8 @@ async function open(page: Page, path: string, sceneId: string) {
 
 /** Pixels that differ from the background colour in a freshly rendered frame. */
 async function drawnPixels(page: Page): Promise<number> {
-  return page.evaluate((background) => {
-    const { data } = window.__bvhlab!.readPixels();
+  return page.evaluate(async (background) => {
+    const { data } = await window.__bvhlab!.readPixels();
     const bg = [(background >> 16) & 255, (background >> 8) & 255, background & 255];
     let n = 0;
     for (let k = 0; k < data.length; k += 4) {

@@ -136,8 +136,8 @@ const count = (text: string | null) => Number((text ?? '').split(' of ')[0].repl
 /** Pixels near canvas point (x, y) (CSS px, device scale 1) within `tol` of an RGB colour. */
 async function pixelsNear(page: Page, x: number, y: number, radius: number, color: number, tol = 40) {
   return page.evaluate(
-    ({ x, y, radius, color, tol }) => {
-      const { width, height, data } = window.__bvhlab!.readPixels();
+    async ({ x, y, radius, color, tol }) => {
+      const { width, height, data } = await window.__bvhlab!.readPixels();
       const c = [(color >> 16) & 255, (color >> 8) & 255, color & 255];
       let n = 0;
       for (let py = Math.max(0, Math.floor(y - radius)); py <= Math.min(height - 1, y + radius); py++) {
@@ -306,8 +306,8 @@ test('hovering a node in the tree view highlights its box in the 3D view', async
   const node = 1;
   const rect = (await page.evaluate((k) => window.__bvhlab!.boxScreenRect(k), node))!;
   const white = () =>
-    page.evaluate((r) => {
-      const { width, height, data } = window.__bvhlab!.readPixels();
+    page.evaluate(async (r) => {
+      const { width, height, data } = await window.__bvhlab!.readPixels();
       let n = 0;
       for (let y = Math.max(0, Math.floor(r[1])); y <= Math.min(height - 1, Math.ceil(r[3])); y++) {
         for (let x = Math.max(0, Math.floor(r[0])); x <= Math.min(width - 1, Math.ceil(r[2])); x++) {
@@ -355,8 +355,8 @@ test('the cost heatmap renders in false colour with a legend, and its totals are
   expect(snap.max).toBe(max);
 
   // Most pixels over the mesh are now false-coloured (saturated), not the grey mesh or the background.
-  const saturated = await page.evaluate((bg) => {
-    const { width, height, data } = window.__bvhlab!.readPixels();
+  const saturated = await page.evaluate(async (bg) => {
+    const { width, height, data } = await window.__bvhlab!.readPixels();
     let n = 0;
     for (let k = 0; k < width * height * 4; k += 4) {
       const r = data[k],
@@ -394,9 +394,12 @@ test('a still scene with a ray on screen draws no frames for 2 s', async ({ page
 
 test.describe('golden screenshots of the view', () => {
   const shot = { maxDiffPixelRatio: 0.02, animations: 'disabled' as const, caret: 'hide' as const };
+  /** The frames asked for are drawn (the renderer runs in its own worker: it reports each frame it drew). */
+  const drawn = (page: Page) => expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
 
   test('the bunny and its first levels', async ({ page }) => {
     await open(page);
+    await drawn(page);
     await expect(page.getByTestId('view')).toHaveScreenshot('view-boxes.png', shot);
   });
 
@@ -405,6 +408,7 @@ test.describe('golden screenshots of the view', () => {
     await castRay(page);
     await page.locator('body').click({ position: { x: 5, y: 5 } });
     await page.keyboard.press('End');
+    await drawn(page);
     await expect(page.getByTestId('view')).toHaveScreenshot('view-ray-end.png', shot);
     await expect(page.getByTestId('tree-svg')).toHaveScreenshot('tree-ray-end.png', shot);
   });
@@ -418,6 +422,7 @@ test.describe('golden screenshots of the view', () => {
     await page.locator('body').click({ position: { x: 5, y: 5 } });
     for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowRight');
     await expect(page.getByTestId('build-chosen')).toBeVisible();
+    await drawn(page);
     await expect(page.getByTestId('view')).toHaveScreenshot('view-build-sah.png', shot);
     await expect(page.getByTestId('build-chart')).toHaveScreenshot('chart-build-sah.png', shot);
   });
@@ -426,6 +431,7 @@ test.describe('golden screenshots of the view', () => {
     await open(page);
     await page.getByTestId('mode-heatmap').check();
     await expect(page.locator('body')).toHaveAttribute('data-heatmap', 'ready');
+    await drawn(page);
     await expect(page.getByTestId('view')).toHaveScreenshot('view-heatmap.png', shot);
   });
 });

@@ -67,7 +67,7 @@ class CompareController implements ModeController {
   }
 
   enter(): void {
-    const stage = this.ctx.view.renderer.domElement.closest('.stage');
+    const stage = this.ctx.view.canvas.closest('.stage');
     if (stage && this.compare.root.parentElement !== stage) stage.append(this.compare.root);
     this.compare.root.hidden = false;
     this.compare.opened();

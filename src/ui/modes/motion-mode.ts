@@ -43,7 +43,7 @@ export class MotionMode implements ModeController {
         sceneId: this.ctx.store.get().scene,
         store: this.ctx.store,
         view: this.ctx.view,
-        viewElement: this.ctx.view.renderer.domElement,
+        viewElement: this.ctx.view.canvas,
         slot,
         positions: tree.positions,
         indices: tree.indices,
