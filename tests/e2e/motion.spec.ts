@@ -95,7 +95,8 @@ test('a moving scene draws frames while playing, none paused, none hidden', asyn
   // Playing: frames keep coming and each is drawn.
   const r0 = await page.evaluate(() => window.__bvhlab!.renderCount());
   await waitForFrames(page, first.frame + 5);
-  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBeGreaterThan(r0);
+  // The renderer draws in its own worker and reports each frame: its first frames may come after the effect's.
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderCount())).toBeGreaterThan(r0);
 
   // Paused: no frames and no rendering.
   await page.getByTestId('effect-play').click();
