@@ -349,6 +349,9 @@ export class RenderLoop {
   private seq = 0;
   private count = 0;
   private probeSeq = -1;
+  private suspended = false;
+  /** A frame was due while suspended: drawn on resume. */
+  private deferred = false;
 
   constructor(
     private readonly send: Send,
@@ -360,6 +363,14 @@ export class RenderLoop {
       if (msg.kind === 'init') {
         this.core = this.makeCore(msg.canvas);
         this.send({ kind: 'ready', gpu: this.core.gpuName() });
+        return;
+      }
+      if (msg.kind === 'suspend') {
+        this.suspended = msg.suspended;
+        if (!this.suspended && this.deferred) {
+          this.deferred = false;
+          this.schedule();
+        }
         return;
       }
       const core = this.ensureCore();
@@ -388,10 +399,18 @@ export class RenderLoop {
   }
 
   private schedule(): void {
+    if (this.suspended) {
+      this.deferred = true;
+      return;
+    }
     if (this.scheduled) return;
     this.scheduled = true;
     nextFrame(() => {
       this.scheduled = false;
+      if (this.suspended) {
+        this.deferred = true;
+        return;
+      }
       try {
         this.drawFrame();
       } catch (e) {
@@ -415,7 +434,7 @@ export class RenderLoop {
       renderMs: t1 - t0,
       ranges: core.ranges(),
       uploading: core.uploading,
-      pending: this.scheduled,
+      pending: this.scheduled || this.deferred,
     });
     if (this.probeSeq >= 0 && this.probeSeq <= seq) {
       this.probeSeq = -1;

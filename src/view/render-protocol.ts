@@ -37,7 +37,9 @@ export type ToRenderer =
   | { kind: 'init'; canvas: OffscreenCanvas }
   /** `seq` increases per frame message; `probe`: report when the frame is on screen ('presented'). */
   | { kind: 'frame'; seq: number; commands: RenderCommand[]; probe: boolean }
-  | { kind: 'read-pixels'; id: number };
+  | { kind: 'read-pixels'; id: number }
+  /** While suspended (an embed scrolled away, a hidden tab) frames are applied but not drawn until resumed. */
+  | { kind: 'suspend'; suspended: boolean };
 
 /** What the renderer says after each frame it drew. */
 export interface FrameReport {

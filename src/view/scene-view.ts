@@ -865,6 +865,8 @@ export class SceneView {
   setSuspended(suspended: boolean): void {
     if (this.suspended === suspended) return;
     this.suspended = suspended;
+    // The renderer holds back frames already sent too (it may be behind the page by a frame or more).
+    this.host.post({ kind: 'suspend', suspended });
     if (!suspended && this.frameWanted) {
       this.frameWanted = false;
       this.requestRender();
