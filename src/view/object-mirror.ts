@@ -605,6 +605,16 @@ function makeTexture(d: TexDesc): THREE.DataTexture {
   return t;
 }
 
+const ONE_MATERIAL_KINDS: Record<
+  'Line' | 'LineSegments' | 'LineLoop' | 'Points',
+  new (g?: THREE.BufferGeometry, m?: THREE.Material) => THREE.Object3D
+> = {
+  Line: THREE.Line,
+  LineSegments: THREE.LineSegments,
+  LineLoop: THREE.LineLoop,
+  Points: THREE.Points,
+};
+
 function makeObject(d: NodeDesc, r: SinkRoot): THREE.Object3D {
   const geometry = d.geometry ? r.geoms.get(d.geometry) : undefined;
   const mat = d.material;
@@ -623,16 +633,10 @@ function makeObject(d: NodeDesc, r: SinkRoot): THREE.Object3D {
       break;
     }
     case 'Line':
-      o = new THREE.Line(geometry, material as THREE.Material);
-      break;
     case 'LineSegments':
-      o = new THREE.LineSegments(geometry, material as THREE.Material);
-      break;
     case 'LineLoop':
-      o = new THREE.LineLoop(geometry, material as THREE.Material);
-      break;
     case 'Points':
-      o = new THREE.Points(geometry, material as THREE.Material);
+      o = new ONE_MATERIAL_KINDS[d.type](geometry, material as THREE.Material);
       break;
     default:
       o = new THREE.Group();
