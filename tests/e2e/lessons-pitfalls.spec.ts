@@ -105,7 +105,7 @@ test('coincident centroids: the page builds and draws the one-leaf tree, then th
   });
   await expectTreeOnScreen(page, bvh, 0);
   // The 3D view draws that one box.
-  await expect.poll(() => page.evaluate(() => window.__bvhlab!.drawnBoxes().nodes)).toEqual([0]);
+  await expect.poll(() => page.evaluate(async () => (await window.__bvhlab!.drawnBoxes()).nodes)).toEqual([0]);
   const narration = page.getByTestId('lesson-narration');
   await expect(narration).toContainText(`${fmt(f.nodes)} node, ${fmt(f.leaves)} leaf`);
   await answerRight(page);
@@ -120,7 +120,7 @@ test('coincident centroids: the page builds and draws the one-leaf tree, then th
   expect(fixed.bvh.nodeCount).toBe(31);
   await expectTreeOnScreen(page, fixed.bvh, 4);
   // The build's recording ends on its last step: every box of the tree drawn (the depth range covers all levels).
-  await expect.poll(() => page.evaluate(() => window.__bvhlab!.drawnBoxes().nodes.length)).toBe(31);
+  await expect.poll(() => page.evaluate(async () => (await window.__bvhlab!.drawnBoxes()).nodes.length)).toBe(31);
   await expect(narration).toContainText(
     `Depth ${fmt(fixed.f.noFallbackDepth)} became ${fmt(fixed.f.fallbackDepth)}, the largest leaf ${fmt(fixed.f.noFallbackLargestLeaf)} triangles became ${fmt(fixed.f.fallbackLargestLeaf)}; over ${fmt(fixed.f.fanRays)} rays, triangle tests per ray fell from ${fixed.f.noFallbackTriTests!.toFixed(1)} to ${fixed.f.fallbackTriTests!.toFixed(1)}`,
   );
