@@ -16,6 +16,9 @@ export function buildChrome(parts: EmbedParts): void {
   const stage = app.querySelector('.stage');
   if (!stage) return;
 
+  // The page's header (and its heading) is left out of the frame: the frame's document still needs a top heading,
+  // which screen-reader users jump to and which names what the frame is.
+  const heading = el('h1', { class: 'sr-only', 'data-testid': 'embed-heading' }, 'BVH Lab, embedded visualizer');
   const strip = el('nav', { class: 'embed-strip', 'aria-label': 'BVH Lab controls', 'data-testid': 'embed-strip' });
   const mode = el('select', { 'aria-label': 'Show', 'data-testid': 'embed-mode' });
   for (const reg of registeredModes()) mode.append(el('option', { value: reg.id }, reg.label));
@@ -29,10 +32,20 @@ export function buildChrome(parts: EmbedParts): void {
   });
   menu.textContent = '☰ Menu';
   panel.root.id = 'bvhlab-panel';
-  menu.addEventListener('click', () => {
-    const open = !document.body.classList.contains('embed-menu-open');
+  // The open menu lies over the view's corner and the player's right end: what it covers is inert meanwhile (a
+  // covered control must not take the focus or a click), the strip stays live, and Escape closes the menu.
+  const setMenu = (open: boolean) => {
+    // The menu ends above the strip, so the strip (Menu, Open in BVH Lab, Fullscreen) is never covered.
+    document.body.style.setProperty('--embed-strip-height', `${strip.offsetHeight}px`);
     document.body.classList.toggle('embed-menu-open', open);
     menu.setAttribute('aria-expanded', String(open));
+    for (const child of stage.children) if (child !== strip && child !== heading) (child as HTMLElement).inert = open;
+  };
+  menu.addEventListener('click', () => setMenu(!document.body.classList.contains('embed-menu-open')));
+  document.addEventListener('keydown', (e) => {
+    if (e.key !== 'Escape' || !document.body.classList.contains('embed-menu-open')) return;
+    setMenu(false);
+    menu.focus();
   });
 
   const open = el('a', { target: '_blank', rel: 'noopener', 'data-testid': 'embed-open' }, 'Open in BVH Lab');
@@ -60,4 +73,5 @@ export function buildChrome(parts: EmbedParts): void {
 
   strip.append(mode, menu, el('span', { class: 'embed-spacer' }), open, full);
   stage.append(strip);
+  stage.prepend(heading);
 }

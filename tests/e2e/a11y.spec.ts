@@ -3,7 +3,8 @@
  * - layouts at 390 x 844, 768 x 1024, 1280 x 800 and a 700 x 500 frame: no horizontal scroll, the view and the
  *   mode's main control both in the first screen, every control at least 24 px;
  * - axe-core (with WCAG 2.2 AA and best-practice rules) finds no violation and leaves nothing for review in every
- *   mode (a ray, the build, the heatmap, the comparison, a lesson, the moving scene's mode) at the three widths;
+ *   mode and effect scene (a ray, the build, the heatmap, the comparison before and after a run, a lesson, the
+ *   moving scene, the instances, the three query scenes, the embed) at the three widths;
  * - a keyboard-only walk of a ray and of a build; Space and the arrows do what the labels say; the "?" dialog;
  * - the scene picker loads nothing on arrow keys, only on Enter;
  * - the screen reader's live region during playback: at most one announcement a second, while the narration
@@ -122,40 +123,123 @@ test('at phone, tablet and desktop widths (and a 700 x 500 frame): no sideways s
   }
 });
 
-// FIXME (#20, open): ray, build (before a split) and heatmap pass at every width; compare at 390 px fails on
-// needs-review items: the results table scrolls sideways inside its region, so axe cannot tell the background of
-// the clipped header cells, and the empty table (before a run) has header cells without data cells. The build
-// chart's axis words (once a split is drawn) are also left for review at 390 px. See docs/accessibility.md.
-test.fixme('axe finds nothing to fix or review in any mode, at every width', async ({ page }) => {
-  test.setTimeout(240_000);
-  await open(page, '?scene=bunny');
-  await page.getByTestId('ray-cast').click();
-  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
-  await page.keyboard.press('End');
-  await axeAtEveryWidth(page, 'ray');
+/**
+ * axe at the three widths, one test per mode and effect scene (a failure names the mode). No rule is disabled and
+ * no needs-review item is filtered: text over the 3D view sits on opaque grounds, chart words are HTML
+ * (src/ui/plot-words.ts), the comparison's table never scrolls sideways.
+ */
+test.describe('axe finds nothing to fix or review', () => {
+  test.setTimeout(180_000);
 
-  await page.getByTestId('mode-build').check();
-  await page.getByTestId('build-record').click();
-  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(0);
-  // At the build's start (no split drawn yet). OPEN (#20): with a split drawn, axe at 390 px leaves the chart's
-  // axis words for review ("partially obscured by another element"); not resolved yet, see docs/accessibility.md.
-  await axeAtEveryWidth(page, 'build');
+  test('ray mode, a ray cast to its end', async ({ page }) => {
+    await open(page, '?scene=bunny');
+    await page.getByTestId('ray-cast').click();
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.recorded)).toBe(true);
+    await page.keyboard.press('End');
+    await expect(page.getByTestId('narration')).toContainText('Done:');
+    await axeAtEveryWidth(page, 'ray');
+  });
 
-  await page.getByTestId('mode-heatmap').check();
-  await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.heatmap !== null)).toBe(true);
-  await axeAtEveryWidth(page, 'heatmap');
+  test('build mode, with a split drawn in the chart', async ({ page }) => {
+    await open(page, '?scene=bunny&mode=build');
+    await page.getByTestId('build-record').click();
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(0);
+    const caption = page.getByTestId('build-chart-caption');
+    for (let k = 0; k < 20 && !/is split/.test((await caption.textContent()) ?? ''); k++)
+      await page.keyboard.press('ArrowRight');
+    await expect(caption).toContainText('is split');
+    await expect(page.getByTestId('build-median')).toHaveCount(1);
+    await axeAtEveryWidth(page, 'build');
+  });
 
-  await page.getByTestId('mode-compare').check();
-  await expect(page.getByTestId('compare-table')).toBeVisible();
-  await axeAtEveryWidth(page, 'compare');
+  test('heatmap mode', async ({ page }) => {
+    await open(page, '?scene=bunny&mode=heatmap');
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.heatmap !== null)).toBe(true);
+    await axeAtEveryWidth(page, 'heatmap');
+  });
 
-  await open(page, '?lesson=brute-force&step=0');
-  await expect(page.getByTestId('lesson-steps')).toBeVisible();
-  await axeAtEveryWidth(page, 'lesson');
+  test('comparison mode, before a run and after a quick run (cards or table, both charts)', async ({ page }) => {
+    await open(page, '?scene=bunny&mode=compare');
+    // Before a run: a sentence, not a table of headers without data.
+    await expect(page.getByTestId('compare-table-empty')).toBeVisible();
+    await expect(page.getByTestId('compare-table')).toBeHidden();
+    await axeAtEveryWidth(page, 'compare before a run');
+    await page.getByTestId('compare-preset').selectOption('quick');
+    await page.getByTestId('compare-run').click();
+    await expect(page.getByTestId('compare')).toHaveAttribute('data-state', 'done', { timeout: 150_000 });
+    await expect(page.getByTestId('compare')).not.toHaveAttribute('data-charted', '0');
+    await expect(page.getByTestId('compare-table')).toBeVisible();
+    await expect(page.getByTestId('compare-table-empty')).toBeHidden();
+    // The charts' words, as drawn in HTML, are Plot's own SVG words (the oracle): nothing invented, some kept.
+    const words = await page.getByTestId('compare-pareto').evaluate((fig) => ({
+      svg: [...fig.querySelectorAll('svg text')].map((t) => (t.textContent ?? '').trim()),
+      html: [...fig.querySelectorAll('.plot-words-layer span')].map((t) => t.textContent ?? ''),
+      shown: [...fig.querySelectorAll('svg text')].filter((t) => getComputedStyle(t).visibility !== 'hidden').length,
+    }));
+    expect(words.html.length).toBeGreaterThan(3);
+    for (const w of words.html) expect(words.svg).toContain(w);
+    expect(words.shown).toBe(0);
+    for (const size of WIDTHS) {
+      await resize(page, size);
+      const at = `${size.width} x ${size.height}`;
+      // The results never scroll sideways, neither the page nor the table's own box.
+      const fit = await page.getByTestId('compare-table').evaluate((t) => ({
+        table: t.getBoundingClientRect().right,
+        box: t.parentElement!.getBoundingClientRect().right,
+        page: document.documentElement.scrollWidth,
+      }));
+      expect(fit.table, at).toBeLessThanOrEqual(fit.box + 0.5);
+      expect(fit.page, at).toBeLessThanOrEqual(size.width);
+      expect(await axe(page), `compare after a run at ${at}`).toEqual([]);
+    }
+  });
 
-  await open(page, '?scene=bunny-breathing');
-  await expect(page.getByTestId('motion-section')).toBeVisible();
-  await axeAtEveryWidth(page, 'motion');
+  test('a lesson', async ({ page }) => {
+    await open(page, '?lesson=brute-force&step=0');
+    await expect(page.getByTestId('lesson-steps')).toBeVisible();
+    await axeAtEveryWidth(page, 'lesson');
+  });
+
+  test('the moving scene (refit or rebuild), its charts drawn', async ({ page }) => {
+    await open(page, '?scene=bunny-breathing');
+    // Reduced motion opens it paused: play until the charts are drawn, then pause (axe reads a still page).
+    await page.getByTestId('effect-play').click();
+    await expect(page.getByTestId('motion-chart').locator('.plot-words').first()).toBeVisible({ timeout: 60_000 });
+    await page.getByTestId('effect-play').click();
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.state()!.motionPlaying)).toBe(false);
+    await axeAtEveryWidth(page, 'motion');
+  });
+
+  test('the instances scene (two-level BVH), its chart drawn', async ({ page }) => {
+    await open(page, '?scene=instances-tumble');
+    await expect(page.locator('.plot-words').first()).toBeVisible({ timeout: 60_000 });
+    await axeAtEveryWidth(page, 'instances');
+  });
+
+  for (const scene of ['collide-bunnies', 'cull-frustum', 'nearest-probe']) {
+    test(`the query scene ${scene}, its steps recorded`, async ({ page }) => {
+      await open(page, `?scene=${scene}`);
+      await expect
+        .poll(() => page.evaluate(() => window.__bvhlab!.app()!.length), { timeout: 60_000 })
+        .toBeGreaterThan(0);
+      await axeAtEveryWidth(page, scene);
+    });
+  }
+
+  test('the embedded view (?embed=1), also at a 700 x 450 frame, its menu open', async ({ page }) => {
+    await open(page, '?embed=1&scene=bunny');
+    await axeAtEveryWidth(page, 'embed');
+    await resize(page, { width: 700, height: 450 });
+    expect(await axe(page), 'embed at 700 x 450').toEqual([]);
+    // The open menu covers the view's corner and the player's end: those are inert meanwhile, Escape closes it.
+    await page.getByTestId('embed-menu').click();
+    await expect(page.locator('.player')).toHaveJSProperty('inert', true);
+    expect(await axe(page), 'embed at 700 x 450, menu open').toEqual([]);
+    await page.keyboard.press('Escape');
+    await expect(page.getByTestId('stats')).toBeHidden();
+    await expect(page.locator('.player')).toHaveJSProperty('inert', false);
+    await expect(page.getByTestId('embed-menu')).toBeFocused();
+  });
 });
 
 test('keyboard only: a ray cast, stepped and played; a build recorded and stepped; Space plays wherever focus is', async ({

@@ -17,6 +17,7 @@ import { CLOSEST_HIT_COLOR, CURRENT_COLOR, HIT_COLOR, MISS_COLOR, VISITED_COLOR 
 import type { BoxSet, TreeStats } from '../../worker/protocol';
 import type { EffectContext, EffectFrameData, EffectModule, EffectParams, EffectTimeline, EffectView } from '../types';
 import { EV, EVENT_FLOATS } from './events';
+import { plotWordsAsHtml } from '../../ui/plot-words';
 
 interface Library {
   names: string[];
@@ -374,6 +375,7 @@ class InstancesView implements EffectView {
         'Blue: the TLAS rebuilt each frame. Dashed orange: one flat BVH over all the triangles, built once. Measured in this run.',
       ),
     );
+    plotWordsAsHtml(this.chart);
   }
 
   // ---- the recorded ray's steps ----

@@ -9,6 +9,7 @@ import * as Plot from '@observablehq/plot';
 import { DEFAULT_MOTION_THRESHOLD, MOTION_THRESHOLD_RANGE, type AppState, type MotionPolicy } from '../../app/state';
 import type { BoxSet, TreeStats } from '../../worker/protocol';
 import type { EffectContext, EffectFrameData, EffectModule, EffectParams, EffectView } from '../types';
+import { plotWordsAsHtml } from '../../ui/plot-words';
 
 interface FrameRow {
   frame: number;
@@ -202,6 +203,7 @@ class MotionView implements EffectView {
       panel('boxTestsPerRay', 'box tests / ray'),
       caption,
     );
+    plotWordsAsHtml(this.chart);
   }
 
   narration(): string {

@@ -14,6 +14,7 @@ import type { MeasureProgress, MeasureRow, Preset } from '../../core/measure/typ
 import type { CompareListener, CompareStop } from '../../worker/client';
 import type { CompareRequest, CompareSummary, EngineChoice } from '../../worker/protocol';
 import { el } from '../dom';
+import { plotWordsAsHtml } from '../plot-words';
 import { lowerEnvelope } from './analysis';
 import type { BuildAxis, TraceAxis } from './points';
 import { baseName, download, exportCsv, exportJson } from './export';
@@ -48,6 +49,9 @@ export class CompareMode {
   private readonly leafNote: HTMLElement;
   private readonly hoverLine: HTMLElement;
   private readonly tableBody: HTMLTableSectionElement;
+  private readonly table: HTMLTableElement;
+  /** Said instead of the table before a run: a table of headers without data cells reads as broken. */
+  private readonly tableEmpty: HTMLElement;
   private readonly charts: HTMLElement;
   private readonly paretoBox: HTMLElement;
   private readonly totalBox: HTMLElement;
@@ -169,14 +173,16 @@ export class CompareMode {
 
     const t = rowsTable(this.actions);
     this.tableBody = t.body;
-    // Scrolls sideways on a narrow panel: a named, focusable region, so the keyboard can scroll it too.
-    const tableWrap = el('div', {
-      class: 'compare-table-wrap',
-      tabindex: '0',
-      role: 'region',
-      'aria-label': 'Measured settings (table)',
-    });
-    tableWrap.append(t.root, this.leafNote);
+    this.table = t.root;
+    this.tableEmpty = el(
+      'p',
+      { class: 'compare-note', 'data-testid': 'compare-table-empty' },
+      'No measurements yet: press “Measure” to fill the table, one row per configuration, as each is measured.',
+    );
+    // Never scrolls sideways: where the panel is too narrow for every column, each configuration is a card of
+    // labelled values (compare.css), still the same table to a screen reader.
+    const tableWrap = el('div', { class: 'compare-table-wrap' });
+    tableWrap.append(this.tableEmpty, t.root, this.leafNote);
     this.root.append(
       intro,
       controls,
@@ -189,6 +195,7 @@ export class CompareMode {
       tableWrap,
     );
     this.showPresetNote();
+    this.showTable();
     this.updateButtons();
   }
 
@@ -211,6 +218,7 @@ export class CompareMode {
     this.rows = [];
     this.summary = null;
     this.tableBody.replaceChildren();
+    this.showTable();
     this.progress.value = 0;
     this.eta.textContent = '';
     this.claim.textContent = '';
@@ -230,6 +238,12 @@ export class CompareMode {
   /** Rows measured so far (tests read them through the page's hooks). */
   get measured(): readonly MeasureRow[] {
     return this.rows;
+  }
+
+  private showTable(): void {
+    const empty = this.tableBody.rows.length === 0;
+    this.table.hidden = empty;
+    this.tableEmpty.hidden = !empty;
   }
 
   private showPresetNote(): void {
@@ -265,6 +279,7 @@ export class CompareMode {
         if (id !== this.runId) return;
         this.rows.push(row);
         this.tableBody.append(rowLine(row, this.actions));
+        this.showTable();
         this.showClaim();
         this.showLeafNote();
         // The charts are drawn when the run ends, not as rows stream in: drawing them takes the main thread (and a
@@ -405,6 +420,7 @@ export class CompareMode {
     this.totalBox.replaceChildren(
       lines.length ? charts.totalTimeChart(lines, width, events) : el('p', {}, 'No measurements yet.'),
     );
+    for (const box of [this.paretoBox, this.totalBox]) plotWordsAsHtml(box.firstElementChild!);
     this.paretoData.replaceChildren(paretoTable(points, xKey, yKey));
     this.totalData.replaceChildren(totalTimeTable(lines, env.pieces, env.crossovers));
     this.root.dataset.charted = String(rows.length);

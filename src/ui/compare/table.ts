@@ -81,8 +81,9 @@ export function rowLine(r: MeasureRow, actions: RowActions): HTMLTableRowElement
   ];
   const th = el('th', { scope: 'row' }, cells[0]);
   tr.append(th);
-  for (const c of cells.slice(1)) tr.append(el('td', {}, c));
-  const open = el('td', { class: 'compare-open' });
+  // data-label: the column's name, shown beside each value where the rows are laid out as cards (compare.css).
+  cells.slice(1).forEach((c, i) => tr.append(el('td', { 'data-label': COLUMNS[i + 1][0] }, c)));
+  const open = el('td', { class: 'compare-open', 'data-label': COLUMNS[COLUMNS.length - 1][0] });
   const deformed = r.kind !== 'build';
   for (const mode of ['ray', 'heatmap'] as const) {
     const b = el(
@@ -109,7 +110,10 @@ export function rowLine(r: MeasureRow, actions: RowActions): HTMLTableRowElement
   return tr;
 }
 
-function simpleTable(caption: string, headers: string[], rows: string[][], testid: string): HTMLTableElement {
+/** A table with its caption, or (no rows yet) the caption's sentence and "No measurements yet.": never a table of
+ * headers without data cells. */
+function simpleTable(caption: string, headers: string[], rows: string[][], testid: string): HTMLElement {
+  if (rows.length === 0) return el('p', { 'data-testid': testid }, `${caption}: no measurements yet.`);
   const t = el('table', { class: 'compare-data', 'data-testid': testid });
   t.append(el('caption', {}, caption));
   const head = el('tr');
@@ -126,7 +130,7 @@ function simpleTable(caption: string, headers: string[], rows: string[][], testi
   return t;
 }
 
-export function paretoTable(points: ParetoPoint[], xKey: BuildAxis, yKey: TraceAxis): HTMLTableElement {
+export function paretoTable(points: ParetoPoint[], xKey: BuildAxis, yKey: TraceAxis): HTMLElement {
   return simpleTable(
     'The Pareto chart as a table (smaller is better on both axes)',
     ['Configuration', AXIS_LABELS[xKey], AXIS_LABELS[yKey], 'On the frontier'],
@@ -135,7 +139,7 @@ export function paretoTable(points: ParetoPoint[], xKey: BuildAxis, yKey: TraceA
   );
 }
 
-export function totalTimeTable(lines: CostLine[], pieces: EnvelopePiece[], crossovers: Crossover[]): HTMLTableElement {
+export function totalTimeTable(lines: CostLine[], pieces: EnvelopePiece[], crossovers: Crossover[]): HTMLElement {
   const rows = lines.map((l) => {
     const wins = pieces.filter((p) => p.line.id === l.id).map((p) => `${fmtRays(p.from)} – ${fmtRays(p.to)}`);
     return [l.label, l.buildMs.toPrecision(3), (l.msPerRay * 1000).toPrecision(3), wins.join(', ') || 'never'];
@@ -146,7 +150,7 @@ export function totalTimeTable(lines: CostLine[], pieces: EnvelopePiece[], cross
     rows,
     'compare-total-table',
   );
-  if (crossovers.length > 0) {
+  if (crossovers.length > 0 && t instanceof HTMLTableElement) {
     const p = el('p', { class: 'compare-crossovers' });
     p.textContent =
       'Crossovers: ' +
