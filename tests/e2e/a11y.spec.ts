@@ -123,6 +123,18 @@ test('at phone, tablet and desktop widths (and a 700 x 500 frame): no sideways s
   }
 });
 
+/** Reduced motion opens a moving scene paused: play until its chart is drawn, then pause (axe reads a still page). */
+async function playUntilCharted(page: Page): Promise<void> {
+  const playing = () => page.evaluate(() => window.__bvhlab!.state()!.motionPlaying);
+  await expect.poll(playing).toBe(false);
+  await expect(page.getByTestId('effect-play')).toBeEnabled();
+  await page.getByTestId('effect-play').click();
+  await expect.poll(playing).toBe(true);
+  await expect(page.locator('.plot-words').first()).toBeVisible({ timeout: 60_000 });
+  await page.getByTestId('effect-play').click();
+  await expect.poll(playing).toBe(false);
+}
+
 /**
  * axe at the three widths, one test per mode and effect scene (a failure names the mode). No rule is disabled and
  * no needs-review item is filtered: text over the 3D view sits on opaque grounds, chart words are HTML
@@ -202,17 +214,13 @@ test.describe('axe finds nothing to fix or review', () => {
 
   test('the moving scene (refit or rebuild), its charts drawn', async ({ page }) => {
     await open(page, '?scene=bunny-breathing');
-    // Reduced motion opens it paused: play until the charts are drawn, then pause (axe reads a still page).
-    await page.getByTestId('effect-play').click();
-    await expect(page.getByTestId('motion-chart').locator('.plot-words').first()).toBeVisible({ timeout: 60_000 });
-    await page.getByTestId('effect-play').click();
-    await expect.poll(() => page.evaluate(() => window.__bvhlab!.state()!.motionPlaying)).toBe(false);
+    await playUntilCharted(page);
     await axeAtEveryWidth(page, 'motion');
   });
 
   test('the instances scene (two-level BVH), its chart drawn', async ({ page }) => {
     await open(page, '?scene=instances-tumble');
-    await expect(page.locator('.plot-words').first()).toBeVisible({ timeout: 60_000 });
+    await playUntilCharted(page);
     await axeAtEveryWidth(page, 'instances');
   });
 
