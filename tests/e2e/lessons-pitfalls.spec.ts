@@ -267,3 +267,25 @@ test('no pruning, far child first: the ray drawn starts with both mistakes; unti
   await expect(page.getByTestId('ray-agreement')).toHaveText(new RegExp(`^${AGREE}: triangle ${right.prim} at t = `));
   expect(errors).toEqual([]);
 });
+
+test('recursion vs a fixed stack: the ray drawn is the one that needs the deepest stack, as Node counts it', async ({
+  page,
+}) => {
+  const n = stepOf('Recursion vs a fixed stack');
+  const s = resolveStep(lesson, n);
+  const b = bunny as unknown as { positions: number[][]; cells: number[][] };
+  const mesh = { positions: new Float32Array(b.positions.flat()), indices: new Uint32Array(b.cells.flat()) };
+  const f = measureFacts(new TreeCache(mesh), factsRequestOf(s, measuresOf(lesson.steps[n])));
+  expect(f.maxStackDepth).toBe(f.stackMaxNeeded);
+  await page.goto(`./?lesson=pitfalls&step=${n}`);
+  await stepShown(page, 'pitfalls', n, 'bunny');
+  await expect(page.getByTestId('lesson-narration')).toContainText(`grow to ${fmt(f.stackMaxNeeded)} pending nodes`);
+  // The page's worker records the step's ray: the deepest its stack gets, step by step, is that figure.
+  const deepest = await page.evaluate(async (ray) => {
+    const tl = await window.__bvhlabSession!.recordRay(ray);
+    let most = 0;
+    for (let k = 0; k < tl.length; k++) most = Math.max(most, tl.step(1).stack.length);
+    return most;
+  }, toCoreRay(s.ray!));
+  expect(deepest).toBe(f.stackMaxNeeded);
+});

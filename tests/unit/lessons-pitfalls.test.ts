@@ -279,6 +279,8 @@ describe('pitfalls: recursion vs a fixed stack', () => {
       if (intersectRayAABB(pr, bvh.f32, 0, Infinity) !== Infinity) rec(0, 1, 0);
     }
     expect(f.stackMaxNeeded).toBe(maxPending);
+    // The ray drawn is the worst of them: its own stack reaches the deepest any of them needed.
+    expect(f.maxStackDepth).toBe(maxPending);
     expect(f.recursionMaxCalls).toBe(maxCalls);
     expect(f.stackBound).toBe(treeDepth(bvh));
     expect(maxPending).toBeLessThanOrEqual(treeDepth(bvh));

@@ -23,6 +23,14 @@ const SEAM = ray(
   [-0.4909912929390582, -0.9737515069972407, 0.08585595204343521],
 );
 const FRONT = ray([0, 4.8, 30], [0, 0, -1]);
+/**
+ * The seeded ray (measure.ts sampleRays(tree, 1000, 5), number 377) that needs the deepest stack of the 1,000 on the
+ * bunny's binned SAH tree, 4 per leaf: the stack step draws the worst case it talks about.
+ */
+const DEEPEST = ray(
+  [-5.1365180496705065, -6.449695549446332, 9.777837157976476],
+  [3.495101886382015, 8.670889359632621, -8.946467618621268],
+);
 /** The seam ray traced with one triangle test, beside the leak counts of both (the failing and the fixed step). */
 const seamStep = (triangle: TriangleTest): Pick<LessonStep, 'state' | 'measure' | 'panel' | 'bars'> => ({
   state: { ray: SEAM, triangle },
@@ -250,14 +258,21 @@ export const pitfalls: Lesson = {
     },
     {
       title: 'Recursion vs a fixed stack',
-      state: { scene: 'bunny', strategy: 'sah-binned', leafSize: 4, ray: FRONT, depth: [0, 5] },
+      state: { scene: 'bunny', strategy: 'sah-binned', leafSize: 4, ray: DEEPEST, depth: [0, 5] },
       measure: ['stack'],
       panel: 'bars',
       bars: ['stackMeanNeeded', 'stackMaxNeeded', 'stackBound'],
       controls: ['player'],
       narration: [
         'A GPU thread has no real call stack: a recursive traversal crashes or serializes there. The fix is the loop of lesson 6 with a fixed-size array for the pending nodes.',
-        'The ray drawn is walked that way: step through it and watch the stack (the tree view marks its entries); it never holds more than {maxStackDepth} pending nodes.',
+        {
+          text: 'The ray drawn is, of the {stackRays} rays measured here, the one that needs the deepest stack, walked that way: step through it and watch the stack (the tree view marks its entries) grow to {maxStackDepth} pending nodes.',
+          when: (f) => f.maxStackDepth === f.stackMaxNeeded,
+        },
+        {
+          text: 'The ray drawn is walked that way: step through it and watch the stack (the tree view marks its entries); it never holds more than {maxStackDepth} pending nodes.',
+          when: (f) => f.maxStackDepth !== f.stackMaxNeeded,
+        },
       ],
       question: {
         prompt:
