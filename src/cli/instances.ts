@@ -22,7 +22,7 @@ import {
 } from '../core/instances';
 import { computeMetrics } from '../core/metrics';
 import { anyHitInstances, closestHitInstances, type InstanceCounters, type InstanceHit } from '../core/query/instances';
-import type { Ray } from '../core/query/traverse';
+import { rayFromArray, type Ray } from '../core/query/traverse';
 import type { BuildOptions, BVH, Mesh, TriangleTest } from '../core/types';
 import { MeshFileError } from '../mesh/errors';
 import { isBuiltinMeshId } from '../mesh/node';
@@ -260,12 +260,7 @@ export async function instanceTrace(
   let hitCount = 0;
   const ms = timeMs(() => {
     for (let i = 0; i < n; i++) {
-      ray.ox = rays[6 * i];
-      ray.oy = rays[6 * i + 1];
-      ray.oz = rays[6 * i + 2];
-      ray.dx = rays[6 * i + 3];
-      ray.dy = rays[6 * i + 4];
-      ray.dz = rays[6 * i + 5];
+      rayFromArray(ray, rays, 6 * i);
       if (flags.any) {
         const h = L.any(ray, flags.triangle, counters);
         hits.push(h);

@@ -1,5 +1,6 @@
 /** The Engine (see engine.ts) backed by the pure TypeScript core in src/core. */
 import { type Ray, anyHit, buildBVH, computeMetrics, refit, traceClosestBatch } from '../core/index';
+import { rayFromArray } from '../core/query/traverse';
 import type { RefitResult } from '../core/refit';
 import type { BVH, BuildOptions, Mesh, Strategy } from '../core/types';
 import type { Engine, EngineMetrics, EngineTree, TraceOptions } from './engine';
@@ -54,14 +55,7 @@ export function createTsEngine(): Engine & { refit(tree: EngineTree): RefitResul
       const n = (rays.length / 6) | 0;
       let hits = 0;
       for (let i = 0; i < n; i++) {
-        const r = 6 * i;
-        scratchRay.ox = rays[r];
-        scratchRay.oy = rays[r + 1];
-        scratchRay.oz = rays[r + 2];
-        scratchRay.dx = rays[r + 3];
-        scratchRay.dy = rays[r + 4];
-        scratchRay.dz = rays[r + 5];
-        const hit = anyHit(t.bvh, t.mesh, scratchRay, options);
+        const hit = anyHit(t.bvh, t.mesh, rayFromArray(scratchRay, rays, 6 * i), options);
         outHit[i] = hit ? 1 : 0;
         if (hit) hits++;
       }

@@ -52,6 +52,8 @@ test('instances: the TLAS is rebuilt per frame; a cast ray steps into a BLAS; th
   // Cast: the scene pauses on the frame on screen and the ray's steps come to the player.
   await page.getByTestId('instances-cast').click();
   await expect.poll(async () => (await effect(page))?.raySteps ?? 0, { timeout: 30_000 }).toBeGreaterThan(0);
+  // A step asked for before the pause may land with the ray first; the paused frame's recording comes after it.
+  await expect.poll(async () => (await effect(page))?.inFlight, { timeout: 30_000 }).toBe(false);
   const cast = (await effect(page))!;
   expect(cast.playing).toBe(false);
   expect(cast.rayHit!.instance).toBeGreaterThanOrEqual(0);

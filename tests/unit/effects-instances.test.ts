@@ -114,6 +114,31 @@ describe('the instance scene', () => {
     expect(ev[ev.length - EVENT_FLOATS]).toBe(EV.done);
   }, 60_000);
 
+  it("the TS core's counts of the fixed rays and the heatmap equal the WASM core's (two implementations)", async () => {
+    // A 24 x 16 heatmap of a camera at (30, 22, 26) looking at the origin: origin, 4 corner directions, width, height.
+    const camera = [30, 22, 26, -38, -8, -34, -30, -8, -42, -30, -36, -14, -22, -36, -22, 24, 16].join(',');
+    const frames: Record<string, unknown>[] = [];
+    for (const tsOnly of [true, false]) {
+      const sim = createInstancesSimulation({ tsOnly });
+      await sim.start({ ...sceneMsg, params: { ray: '', camera } });
+      frames.push(sim.step(9).data);
+    }
+    const [ts, wasm] = frames as {
+      engine: string;
+      boxTestsPerRay: number;
+      instanceTestsPerRay: number;
+      heatmap: { rgba: Uint8ClampedArray; max: number; mean: number };
+    }[];
+    expect([ts.engine, wasm.engine]).toEqual(['ts', 'wasm']);
+    expect(ts.boxTestsPerRay).toBeGreaterThan(1);
+    expect(ts.boxTestsPerRay).toBe(wasm.boxTestsPerRay);
+    expect(ts.instanceTestsPerRay).toBe(wasm.instanceTestsPerRay);
+    expect(ts.heatmap.max).toBeGreaterThan(1);
+    expect(ts.heatmap.max).toBe(wasm.heatmap.max);
+    expect(ts.heatmap.mean).toBe(wasm.heatmap.mean);
+    expect(Array.from(ts.heatmap.rgba)).toEqual(Array.from(wasm.heatmap.rgba));
+  }, 60_000);
+
   it('a singular or NaN transform is refused naming the instance; the scene stays at the last good frame', async () => {
     const base = tumbleMotion();
     const sim = createInstancesSimulation({

@@ -32,6 +32,17 @@ export interface Ray {
   tMin: number;
   tMax: number;
 }
+/** Sets ray's origin and direction from a flat ray array at offset o (ox, oy, oz, dx, dy, dz); tMin, tMax kept. */
+export function rayFromArray(ray: Ray, a: ArrayLike<number>, o: number): Ray {
+  ray.ox = a[o];
+  ray.oy = a[o + 1];
+  ray.oz = a[o + 2];
+  ray.dx = a[o + 3];
+  ray.dy = a[o + 4];
+  ray.dz = a[o + 5];
+  return ray;
+}
+
 /** A query result: prim = input-order triangle index, -1 on a miss (then t = Infinity). u, v weight vertices 1, 2. */
 export interface Hit {
   t: number;

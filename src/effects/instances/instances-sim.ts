@@ -25,7 +25,7 @@ import { computeMetrics } from '../../core/metrics';
 import { closestHitInstances, type InstanceCounters, type InstanceHit } from '../../core/query/instances';
 import { recordInstanceTraversal, type InstanceRecorder } from '../../core/record/instances';
 import type { TraversalRecorder } from '../../core/record/recorder';
-import type { Ray } from '../../core/query/traverse';
+import { rayFromArray, type Ray } from '../../core/query/traverse';
 import { mulberry32 } from '../../core/random';
 import { paintCounts } from '../../view/colormap';
 import { boxSetOf } from '../../worker/boxes';
@@ -153,6 +153,31 @@ interface WasmParts {
   traceRays: (scene: InstanceScene, rays: Float64Array) => InstanceRayAnswers;
 }
 
+/** Per ray, what the simulation counts of a batch of rays (8 f64 each): its box tests and instances entered. */
+type RayTests = Pick<InstanceRayAnswers, 'boxTests' | 'instanceTests'>;
+
+/**
+ * The TS core's answer to a batch of rays (the WASM traceRays's shape, for when WASM is off): closestHitInstances per
+ * ray with one reused ray and counter object, into grow-only arrays.
+ */
+function tsRayTests(): (scene: InstanceScene, rays: Float64Array) => RayTests {
+  let out: RayTests = { boxTests: new Uint32Array(0), instanceTests: new Uint32Array(0) };
+  const r: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 0, tMin: 0, tMax: Infinity };
+  const c: InstanceCounters = { boxTests: 0, triangleTests: 0, nodesVisited: 0, instanceTests: 0 };
+  const hit: InstanceHit = { t: 0, prim: -1, instance: -1, u: 0, v: 0 };
+  return (scene, rays) => {
+    const n = rays.length / 8;
+    if (out.boxTests.length < n) out = { boxTests: new Uint32Array(n), instanceTests: new Uint32Array(n) };
+    for (let k = 0; k < n; k++) {
+      c.boxTests = c.instanceTests = 0;
+      closestHitInstances(scene, rayFromArray(r, rays, 8 * k), hit, { counters: c });
+      out.boxTests[k] = c.boxTests;
+      out.instanceTests[k] = c.instanceTests;
+    }
+    return out;
+  };
+}
+
 async function loadWasmParts(): Promise<WasmParts> {
   const { createWasmInstances, createInstanceRayAnswers } = await import('../../wasm/instances');
   const inst = await createWasmInstances();
@@ -185,12 +210,11 @@ export function createInstancesSimulation(options: InstancesSimOptions = {}): Ef
   let engine: EngineName = 'ts';
   let notice: string | null = null;
   let trace: WasmParts['traceRays'] | null = null;
+  const tsTrace = tsRayTests();
   let flatMs = NaN;
   let flatTriangles = 0;
   let sentLibrary = false;
   const rays = probeRays(11);
-  const probeCounters: InstanceCounters = { boxTests: 0, triangleTests: 0, nodesVisited: 0, instanceTests: 0 };
-  const probeHit: InstanceHit = { t: 0, prim: -1, instance: -1, u: 0, v: 0 };
   let ray: Ray | null = null;
   let camera: { origin: number[]; corners: number[]; width: number; height: number } | null = null;
   let heatRays = new Float64Array(0);
@@ -240,25 +264,8 @@ export function createInstancesSimulation(options: InstancesSimOptions = {}): Ef
     }
     const counts = new Uint32Array(w * h);
     let max = 0;
-    if (trace !== null) {
-      const ans = trace(s, heatRays);
-      for (let k = 0; k < counts.length; k++) counts[k] = ans.boxTests[k];
-    } else {
-      const r: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 0, tMin: 0, tMax: Infinity };
-      const cn: InstanceCounters = { boxTests: 0, triangleTests: 0, nodesVisited: 0, instanceTests: 0 };
-      for (let k = 0; k < counts.length; k++) {
-        const q = 8 * k;
-        r.ox = heatRays[q];
-        r.oy = heatRays[q + 1];
-        r.oz = heatRays[q + 2];
-        r.dx = heatRays[q + 3];
-        r.dy = heatRays[q + 4];
-        r.dz = heatRays[q + 5];
-        cn.boxTests = 0;
-        closestHitInstances(s, r, probeHit, { counters: cn });
-        counts[k] = cn.boxTests;
-      }
-    }
+    const ans = (trace ?? tsTrace)(s, heatRays);
+    for (let k = 0; k < counts.length; k++) counts[k] = ans.boxTests[k];
     let sum = 0;
     for (let k = 0; k < counts.length; k++) {
       if (counts[k] > max) max = counts[k];
@@ -320,27 +327,10 @@ export function createInstancesSimulation(options: InstancesSimOptions = {}): Ef
       // The fixed rays through the moving scene.
       let boxTests = 0;
       let instanceTests = 0;
-      if (trace !== null) {
-        const a = trace(s, rays);
-        for (let i = 0; i < PROBE_RAYS; i++) {
-          boxTests += a.boxTests[i];
-          instanceTests += a.instanceTests[i];
-        }
-      } else {
-        probeCounters.boxTests = probeCounters.instanceTests = probeCounters.triangleTests = 0;
-        const r: Ray = { ox: 0, oy: 0, oz: 0, dx: 0, dy: 0, dz: 0, tMin: 0, tMax: Infinity };
-        for (let i = 0; i < PROBE_RAYS; i++) {
-          const q = 8 * i;
-          r.ox = rays[q];
-          r.oy = rays[q + 1];
-          r.oz = rays[q + 2];
-          r.dx = rays[q + 3];
-          r.dy = rays[q + 4];
-          r.dz = rays[q + 5];
-          closestHitInstances(s, r, probeHit, { counters: probeCounters });
-        }
-        boxTests = probeCounters.boxTests;
-        instanceTests = probeCounters.instanceTests;
+      const a = (trace ?? tsTrace)(s, rays);
+      for (let i = 0; i < PROBE_RAYS; i++) {
+        boxTests += a.boxTests[i];
+        instanceTests += a.instanceTests[i];
       }
       // The learner's ray, every step recorded (TS core, the instrumented walk).
       let recorded: { events: Float64Array; transforms: Float64Array; hit: InstanceHit } | null = null;
