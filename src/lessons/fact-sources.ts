@@ -301,6 +301,7 @@ export const FACT_SOURCE: Readonly<Record<FactName, 'tree' | 'ray' | MeasureKind
   flatBuildMs: 'instances',
   flatBuildLo: 'instances',
   flatBuildHi: 'instances',
+  flatBuildFirstMs: 'instances',
   tlasRounds: 'instances',
   flatOverTlas: 'instances',
   tlasNodes: 'instances',

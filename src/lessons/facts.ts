@@ -379,6 +379,7 @@ export const FACT_DOCS = {
   flatBuildMs: 'flat rebuild at the frame: flatten + one BVH (ms, median of rounds)',
   flatBuildLo: 'fastest flat round (ms)',
   flatBuildHi: 'slowest flat round (ms)',
+  flatBuildFirstMs: 'the first flat round, cold in this worker (ms)',
   tlasRounds: 'rounds of the side-by-side timing',
   flatOverTlas: 'flatBuildMs / tlasBuildMs',
   tlasNodes: 'nodes of the TLAS',

@@ -111,6 +111,7 @@ export function instanceFacts(meshes: Mesh[], at: SceneFrame, f: Facts): void {
   f.flatBuildMs = median(flatMs);
   f.flatBuildLo = Math.min(...flatMs);
   f.flatBuildHi = Math.max(...flatMs);
+  f.flatBuildFirstMs = flatMs[0];
   f.tlasRounds = INSTANCE_ROUNDS;
   f.flatOverTlas = f.flatBuildMs / f.tlasBuildMs;
   f.tlasNodes = scene.tlas.nodeCount;

@@ -26,7 +26,7 @@ import { createInstancesSimulation } from '../../src/effects/instances/instances
 import { tumbleBlases, tumbleMeshes, tumbleSceneAt } from '../../src/effects/instances/tumble-scene';
 import { frameOf } from '../../src/effects/motion/deform';
 import type { EffectParams, EffectSimulationFactory } from '../../src/effects/types';
-import { measuresOf, resolveStep, validateLesson } from '../../src/lessons/engine';
+import { factsRequestOf, measuresOf, resolveStep, validateLesson } from '../../src/lessons/engine';
 import type { Facts } from '../../src/lessons/facts';
 import { findLesson } from '../../src/lessons/index';
 import { measureFacts, TreeCache } from '../../src/lessons/measure';
@@ -54,14 +54,7 @@ beforeAll(async () => {
 function stepFacts(n: number, at: SceneFrame): { f: Facts; mesh: Mesh } {
   const s = resolveStep(beyond, n);
   const mesh = meshes.get(s.scene)!;
-  const f = measureFacts(new TreeCache(mesh), {
-    strategy: s.strategy,
-    bins: s.bins,
-    leafSize: s.leafSize,
-    ray: s.ray,
-    measure: measuresOf(beyond.steps[n]),
-    frame: at,
-  });
+  const f = measureFacts(new TreeCache(mesh), { ...factsRequestOf(s, measuresOf(beyond.steps[n])), frame: at });
   return { f, mesh };
 }
 
@@ -237,6 +230,8 @@ describe('two levels: the instance scene at the frame shown', () => {
     expect(f.tlasBuildLo!).toBeLessThanOrEqual(f.tlasBuildMs!);
     expect(f.tlasBuildMs!).toBeLessThanOrEqual(f.tlasBuildHi!);
     expect(f.flatBuildLo!).toBeLessThanOrEqual(f.flatBuildMs!);
+    expect(f.flatBuildLo!).toBeLessThanOrEqual(f.flatBuildFirstMs!);
+    expect(f.flatBuildFirstMs!).toBeLessThanOrEqual(f.flatBuildHi!);
     expect(f.flatOverTlas).toBeCloseTo(f.flatBuildMs! / f.tlasBuildMs!, 10);
     expect(f.queryFrame).toBeUndefined();
   }, 120_000);

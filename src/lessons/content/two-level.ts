@@ -68,6 +68,7 @@ export const twoLevel: Lesson = {
         ],
         reveal: [
           'At frame {queryFrame}, side by side in {tlasRounds} rounds: the TLAS rebuild took {tlasBuildMs|f2} ms (median; {tlasBuildLo|f2} to {tlasBuildHi|f2}), the flat rebuild (world triangles transformed, one BVH built) {flatBuildMs|int} ms ({flatBuildLo|int} to {flatBuildHi|int}): {flatOverTlas|x} as long.',
+          'The first runs, the coldest of this measurement: the TLAS built with the instances placed, {tlasFirstMs|f1} ms; the first flat round, {flatBuildFirstMs|int} ms.',
           'Measured with the TS core in the lessons worker. The panel times the page’s engine instead, once per frame drawn (the first frame cold), and charts them as the scene plays.',
         ],
         why: 'The TLAS sorts {instanceCount} boxes; a flat rebuild transforms and sorts every triangle of every instance.',
