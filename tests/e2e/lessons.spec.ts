@@ -49,8 +49,10 @@ for (const [index, lesson] of [...LESSONS, TOUR].entries()) {
       if (lesson.id === 'numbers' && lesson.steps[n].measure?.includes('speed'))
         await expect(narration, where).toContainText(/WASM engine.*: \d+\.\d\dx/);
       await expect(page.getByTestId('lesson-step-title'), where).toContainText(lesson.steps[n].title);
-      // The 3D view drew frames of the scene.
-      expect(await page.evaluate(() => window.__bvhlab!.renderCount()), where).toBeGreaterThan(0);
+      // The 3D view drew frames of the scene (the renderer, in its worker, reports each frame once drawn).
+      await expect
+        .poll(() => page.evaluate(() => window.__bvhlab!.renderCount()), { message: where })
+        .toBeGreaterThan(0);
       if (lesson.steps[n].panel && !lesson.steps[n].question?.hidesPanel) {
         const drawn = Number(await page.getByTestId('lesson-2d').getAttribute('data-drawn'));
         expect(drawn, `${where}: 2D picture`).toBeGreaterThan(3);
