@@ -9,6 +9,7 @@
  */
 import type { TreeStats } from '../worker/protocol';
 import { fmtInt } from './dom';
+import { STRATEGY_NAMES } from './narrate';
 
 export type StatKey =
   | 'triangles'
@@ -95,7 +96,8 @@ export function statTexts(s: TreeStats): Record<StatKey, string> {
         ? `${fmtInt(b.traversal)} (${CORE_NAME[s.rays]})`
         : 'not laid out yet (made by the first query)',
     buildMs: `${s.buildMs.toFixed(1)} ms (${s.engine})`,
-    strategy: s.strategy,
+    // The name the build picker, the narration and the status line use, never the id.
+    strategy: STRATEGY_NAMES[s.strategy] ?? s.strategy,
     rays: s.rays,
     engineNotice: s.engineNotice ?? '',
   };

@@ -86,6 +86,22 @@ export interface SceneViewOptions {
   render?: RenderHostKind;
 }
 
+/**
+ * The sphere the camera frames: the mesh's bounding sphere grown to hold the root box's corners too. The root box
+ * is drawn and reaches past the mesh's sphere (its half-diagonal is the larger radius), so framing the mesh alone
+ * clipped the root box at the view's edge.
+ */
+export function framingSphere(meshSphere: THREE.Sphere, boxes: BoxSet | null): THREE.Sphere {
+  const out = meshSphere.clone();
+  const b = boxes?.bounds;
+  if (!b || b.length < 6) return out;
+  const min = new THREE.Vector3(b[0], b[1], b[2]);
+  const max = new THREE.Vector3(b[3], b[4], b[5]);
+  if (!(max.x >= min.x && max.y >= min.y && max.z >= min.z)) return out;
+  const root = new THREE.Sphere(min.clone().add(max).multiplyScalar(0.5), min.distanceTo(max) / 2);
+  return out.radius > 0 ? out.union(root) : root;
+}
+
 export class SceneView {
   /** The canvas on the page (its drawing is done by the renderer side, possibly in the render worker). */
   readonly canvas: HTMLCanvasElement;
@@ -136,6 +152,8 @@ export class SceneView {
   private readonly cameraListeners = new Set<(moving: boolean) => void>();
   private readonly gestureListeners = new Set<() => void>();
   private framing: SceneData['camera'] | null = null;
+  /** The camera is where the scene's framing put it (no gesture or link moved it since): a resize frames again. */
+  private atFraming = false;
   private down: { x: number; y: number; id: number } | null = null;
   private dragging = false;
   /** A draggable point an effect put in the scene (the nearest-point probe, the moving mesh, the second camera). */
@@ -176,6 +194,7 @@ export class SceneView {
       for (const fn of this.cameraListeners) fn(true);
     });
     this.controls.addEventListener('end', () => {
+      this.atFraming = false;
       for (const fn of this.cameraListeners) fn(false);
       for (const fn of this.gestureListeners) fn();
     });
@@ -765,6 +784,7 @@ export class SceneView {
     offset.setFromSpherical(sph);
     this.camera.position.copy(this.controls.target).add(offset);
     this.controls.update();
+    this.atFraming = false;
     for (const fn of this.cameraListeners) fn(false);
     for (const fn of this.gestureListeners) fn();
   }
@@ -772,7 +792,7 @@ export class SceneView {
   // ---- framing, sizing, drawing ----
 
   private frame(cam: SceneData['camera']): void {
-    const sphere = this.sphere;
+    const sphere = framingSphere(this.sphere, this.data?.boxes ?? null);
     const dir = new THREE.Vector3(...cam.direction).normalize();
     // The narrower of the two fields of view decides: on an upright phone the width, not the height, is tighter.
     const halfV = THREE.MathUtils.degToRad(this.camera.fov / 2);
@@ -785,6 +805,7 @@ export class SceneView {
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(sphere.center);
     this.controls.update();
+    this.atFraming = true;
   }
 
   /** Re-renders at the new pixel ratio when the page moves to a screen of another density (or zooms). */
@@ -813,6 +834,8 @@ export class SceneView {
     this.send({ type: 'size', width: w, height: h, ratio });
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    // A new shape of view (a phone turned, the one-column layout) needs its own distance to keep the scene in view.
+    if (this.atFraming && this.framing) this.frame(this.framing);
     this.requestRender();
     for (const fn of this.cameraListeners) fn(false);
   }
@@ -845,6 +868,7 @@ export class SceneView {
 
   /** Puts the camera at `position` looking at `target` (a link's camera); the scene's own up vector stays. */
   setCamera(cam: { position: Vec3; target: Vec3 }): void {
+    this.atFraming = false;
     this.camera.position.set(...cam.position);
     this.controls.target.set(...cam.target);
     // Near and far stay as the scene's framing set them; far grows if the camera was moved out beyond it.

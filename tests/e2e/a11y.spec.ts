@@ -14,6 +14,7 @@
  * Small scenes only (the bunny, flat-2d, the breathing bunny).
  */
 import AxeBuilder from '@axe-core/playwright';
+import bunny from 'bunny';
 import { expect, test, type Page } from '@playwright/test';
 import {
   BACKGROUND,
@@ -120,6 +121,34 @@ test('at phone, tablet and desktop widths (and a 700 x 500 frame): no sideways s
     expect(await smallTargets(page), at).toEqual([]);
     if (process.env.BVHLAB_SHOTS)
       await page.screenshot({ path: `docs/images/a11y/bunny-${size.width}x${size.height}.png` });
+  }
+});
+
+test('the root box is in view at every layout: its 8 corners, from the mesh in Node, project inside the canvas', async ({
+  page,
+}) => {
+  // Oracle: the bunny's bounding box from the npm package's vertices (what the page loads), not from the page.
+  const { positions } = bunny as { positions: number[][] };
+  const lo = [0, 1, 2].map((a) => Math.min(...positions.map((p) => p[a])));
+  const hi = [0, 1, 2].map((a) => Math.max(...positions.map((p) => p[a])));
+  const corners: [number, number, number][] = [];
+  for (let k = 0; k < 8; k++) corners.push([k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]]);
+  await open(page, '?scene=bunny');
+  for (const size of [...WIDTHS, { width: 700, height: 500 }]) {
+    await resize(page, size);
+    const at = `${size.width} x ${size.height}`;
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending()), { timeout: 30_000 }).toBe(false);
+    const { w, h, points } = await page.evaluate((cs) => {
+      const r = document.querySelector('[data-testid="view-canvas"]')!.getBoundingClientRect();
+      return { w: r.width, h: r.height, points: cs.map((c) => window.__bvhlab!.project(c)) };
+    }, corners);
+    for (const p of points) {
+      expect(p, at).not.toBeNull();
+      expect(p![0], at).toBeGreaterThanOrEqual(0);
+      expect(p![0], at).toBeLessThanOrEqual(w);
+      expect(p![1], at).toBeGreaterThanOrEqual(0);
+      expect(p![1], at).toBeLessThanOrEqual(h);
+    }
   }
 });
 

@@ -173,7 +173,7 @@ test('every command gets exactly one reply once its effect is on screen; malform
   // setStrategy rebuilds the tree before it answers.
   const strat = await send(page, 'setStrategy', { strategy: 'lbvh' });
   expect(strat).toMatchObject({ ok: true, result: { strategy: 'lbvh' } });
-  await expect(f.getByTestId('stat-strategy')).toHaveText('lbvh');
+  await expect(f.getByTestId('stat-strategy')).toHaveText('LBVH (Morton codes)');
 
   // setMode build, then a seek records the build first.
   expect(await send(page, 'setMode', { mode: 'build' })).toMatchObject({ ok: true, result: { mode: 'build' } });
@@ -401,7 +401,7 @@ test('bad link parameters are listed by name, and the rest of the link still app
   await expect(notices).toContainText('ray: expected 6 numbers, got 5');
   await expect(notices).toContainText('step: expected an integer, got "x"');
   await expect(notices).toContainText('zoom: unknown parameter');
-  await expect(page.getByTestId('stat-strategy')).toHaveText('lbvh');
+  await expect(page.getByTestId('stat-strategy')).toHaveText('LBVH (Morton codes)');
 });
 
 test('inside sandbox="allow-scripts" alone the frame names the flags it needs and posts an error event', async ({

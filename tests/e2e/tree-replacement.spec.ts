@@ -104,7 +104,7 @@ for (const engine of ['ts', 'wasm']) {
       await page.getByTestId('build-strategy').selectOption(strategy);
       await page.getByTestId('build-record').click();
       await expect(page.getByTestId('mode-status')).toContainText(`Recorded the ${STRATEGY_NAMES[strategy]} build`);
-      await expect(page.getByTestId('stat-strategy')).toHaveText(strategy);
+      await expect(page.getByTestId('stat-strategy')).toHaveText(STRATEGY_NAMES[strategy]);
       await expect(page.getByTestId('stat-rays')).toHaveText(engine);
       // The recorded tree carries its leaf triangle copy: 36 bytes per triangle (the bug: 0 after the build).
       await expect(page.getByTestId('stat-bytesLeafTriangles')).toHaveText(

@@ -74,7 +74,18 @@ describe('stat rows', () => {
     }
   });
 
-  it('bytes by part from the buffers: a tree with no leaf copy or entries shows so, per triangle and per node', () => {
+  it('the strategy by its name for people, as the build picker says it (not the id)', () => {
+    const named: [Strategy, string][] = [
+      ['median', 'Median split'],
+      ['sah-sweep', 'SAH, full sweep'],
+      ['sah-binned', 'SAH, binned'],
+      ['lbvh', 'LBVH (Morton codes)'],
+    ];
+    for (const [strategy, name] of named)
+      expect(statTexts(statsOf(buildBVH(mesh, { strategy }), 1, 'ts')).strategy).toBe(name);
+  });
+
+    it('bytes by part from the buffers: a tree with no leaf copy or entries shows so, per triangle and per node', () => {
     const bvh = buildBVH(mesh, { strategy: 'sah-binned' });
     const bare = statTexts(statsOf(bvh, 1, 'ts'));
     expect(bare.bytesLeafTriangles).toBe('0 (0.0 B / triangle)');
