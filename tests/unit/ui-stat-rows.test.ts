@@ -85,7 +85,7 @@ describe('stat rows', () => {
       expect(statTexts(statsOf(buildBVH(mesh, { strategy }), 1, 'ts')).strategy).toBe(name);
   });
 
-    it('bytes by part from the buffers: a tree with no leaf copy or entries shows so, per triangle and per node', () => {
+  it('bytes by part from the buffers: a tree with no leaf copy or entries shows so, per triangle and per node', () => {
     const bvh = buildBVH(mesh, { strategy: 'sah-binned' });
     const bare = statTexts(statsOf(bvh, 1, 'ts'));
     expect(bare.bytesLeafTriangles).toBe('0 (0.0 B / triangle)');
