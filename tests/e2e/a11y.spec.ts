@@ -119,8 +119,11 @@ test('at phone, tablet and desktop widths (and a 700 x 500 frame): no sideways s
       expect(r.right, at).toBeLessThanOrEqual(size.width);
     }
     expect(await smallTargets(page), at).toEqual([]);
-    if (process.env.BVHLAB_SHOTS)
+    if (process.env.BVHLAB_SHOTS) {
+      // The renderer (in its worker) has drawn the frame of this size.
+      await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
       await page.screenshot({ path: `docs/images/a11y/bunny-${size.width}x${size.height}.png` });
+    }
   }
 });
 
