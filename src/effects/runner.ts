@@ -11,6 +11,7 @@ import type { SceneView } from '../view/scene-view';
 import type { BoxSet, TreeStats } from '../worker/protocol';
 import { EFFECT_MODULES } from './registry';
 import { FrameLoop } from './frame-loop';
+import { FrameRequests, type FrameRequest } from './frame-requests';
 import type { FromEffectWorker, ToEffectWorker } from './worker/protocol';
 import type { EffectFrameData, EffectParams, EffectView } from './types';
 
@@ -58,15 +59,11 @@ export class EffectRunner {
   private readonly root: HTMLElement;
   private effectView: EffectView | null = null;
   private started = false;
-  private inFlight = false;
-  private frame = 0;
   private drawn = 0;
   private error: string | null = null;
-  /** A frame asked for out of sequence (a link, a lesson or the embed API set motionFrame), sent when none is in flight. */
-  private seekTo = -1;
   private sentParams = '';
-  /** Query effects: paused frames are recorded (EffectModule.records). */
-  private records = false;
+  /** What to ask the worker for next; query effects (EffectModule.records) record their paused frames. */
+  private requests = new FrameRequests(false);
   private readonly listener = (msg: FromEffectWorker) => this.receive(msg);
 
   private constructor(
@@ -106,7 +103,7 @@ export class EffectRunner {
     if (!load) throw new Error(`no module for effect "${effect}"`);
     const mod = await load();
     const r = new EffectRunner(effect, host);
-    r.records = mod.records === true;
+    r.requests = new FrameRequests(mod.records === true);
     const view = mod.createView({
       view: host.view,
       store: host.store,
@@ -134,16 +131,19 @@ export class EffectRunner {
     });
     view.stateChanged?.(state);
     const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
-    // A link to a paused frame shows that frame; frame 0 is the mesh as loaded, already on screen.
-    r.frame = 0;
-    // A query effect records its first frame too (the mesh as loaded is not its query).
-    if (state.motionFrame > 0 || r.records) r.seekTo = state.motionFrame;
+    // A link to a paused frame shows that frame; frame 0 is the mesh as loaded, already on screen. A query effect
+    // records its first frame too (the mesh as loaded is not its query).
+    if (state.motionFrame > 0 || mod.records === true) r.requests.seek(state.motionFrame);
     if (reduced && state.motionPlaying) host.store.set({ motionPlaying: false });
     else r.applyPlaying(state.motionPlaying);
     return r;
   }
 
-  /** The state changed: play or pause, seek, or send the effect's new params. */
+  /**
+   * The state changed: play or pause, seek, or send the effect's new params. Everything the change asks for is
+   * settled before one request goes out (a cast changes the ray and pauses at once: one record, not a step then a
+   * record).
+   */
   stateChanged(s: Readonly<AppState>, prev: Readonly<AppState>): void {
     this.effectView?.stateChanged?.(s);
     const params = this.effectView?.params(s);
@@ -152,16 +152,11 @@ export class EffectRunner {
       this.sentParams = key;
       this.post({ type: 'params', run: this.run, params });
       // A query effect's paused frame is recorded again with the new params (a new probe, say).
-      if (this.records && !s.motionPlaying && this.seekTo < 0) {
-        this.seekTo = s.motionFrame;
-        this.pump();
-      }
+      if (!s.motionPlaying) this.requests.recordHere();
     }
-    if (s.motionFrame !== prev.motionFrame && s.motionFrame !== this.frame) {
-      this.seekTo = s.motionFrame;
-      this.pump();
-    }
+    if (s.motionFrame !== prev.motionFrame && s.motionFrame !== this.requests.frame) this.requests.seek(s.motionFrame);
     if (s.motionPlaying !== this.loop.isPlaying) this.applyPlaying(s.motionPlaying);
+    else this.pump();
   }
 
   private post(msg: ToEffectWorker): void {
@@ -171,25 +166,26 @@ export class EffectRunner {
   /** Play or Pause (the button, a key): written to the state; pausing also writes the frame on screen. */
   setPlaying(playing: boolean): void {
     if (playing && this.error !== null) return;
-    this.host.store.set(playing ? { motionPlaying: true } : { motionPlaying: false, motionFrame: this.frame });
+    this.host.store.set(playing ? { motionPlaying: true } : { motionPlaying: false, motionFrame: this.requests.frame });
   }
 
   private applyPlaying(playing: boolean): void {
-    // A query effect paused: record the frame reached.
-    if (this.records && !playing && this.loop.isPlaying && this.seekTo < 0) this.seekTo = this.frame;
+    // A query effect paused: record the frame reached (once a step in flight has landed).
+    if (!playing && this.loop.isPlaying) this.requests.recordHere();
+    if (playing) this.requests.resumed();
     this.loop.setPlaying(playing && this.error === null);
     this.showPlaying();
     this.pump();
     this.host.changed();
   }
 
-  /** Sends a pending seek when nothing is in flight. */
+  /** Sends a pending seek or record when nothing is in flight. */
   private pump(): void {
-    if (!this.started || this.inFlight || this.seekTo < 0) return;
-    const k = this.seekTo;
-    this.seekTo = -1;
-    this.inFlight = true;
-    this.post({ type: this.records && !this.loop.isPlaying ? 'record' : 'step', run: this.run, frame: k });
+    if (this.started) this.send(this.requests.next(this.loop.isPlaying));
+  }
+
+  private send(req: FrameRequest | null): void {
+    if (req) this.post({ type: req.type, run: this.run, frame: req.frame });
   }
 
   /** Whether the loop plays. */
@@ -199,7 +195,7 @@ export class EffectRunner {
 
   /** A frame is asked for and not drawn yet. */
   get busy(): boolean {
-    return this.inFlight || this.seekTo >= 0;
+    return this.requests.busy;
   }
 
   /** The effect's page part (a query mode reads its timeline and drawing from it). */
@@ -216,19 +212,15 @@ export class EffectRunner {
     if (!params) return;
     this.post({ type: 'params', run: this.run, params });
     this.sentParams = JSON.stringify(params);
-    if (this.inFlight) return;
-    this.inFlight = true;
-    this.post({ type: 'step', run: this.run, frame: this.frame });
+    this.send(this.requests.again());
   }
 
   /** Params from the effect's own controls (not the state): sent, and (query effects, paused) recorded again. */
   private sendParams(params: EffectParams): void {
     this.sentParams = JSON.stringify(params);
     this.post({ type: 'params', run: this.run, params });
-    if (this.records && !this.loop.isPlaying && this.seekTo < 0) {
-      this.seekTo = this.frame;
-      this.pump();
-    }
+    if (!this.loop.isPlaying) this.requests.recordHere();
+    this.pump();
   }
 
   /** Sends the state's params again and (query effects, paused) records the frame on screen again. */
@@ -238,24 +230,19 @@ export class EffectRunner {
     if (!params) return;
     this.sentParams = JSON.stringify(params);
     this.post({ type: 'params', run: this.run, params });
-    if (this.records && !s.motionPlaying && this.seekTo < 0) {
-      this.seekTo = this.frame;
-      this.pump();
-    }
+    if (!s.motionPlaying) this.requests.recordHere();
+    this.pump();
   }
 
   private showPlaying(): void {
     const p = this.loop.isPlaying;
     this.button.textContent = p ? 'Pause' : 'Play';
     this.button.setAttribute('aria-pressed', String(p));
-    this.readout.textContent = `frame ${this.frame}`;
+    this.readout.textContent = `frame ${this.requests.frame}`;
   }
 
   private tick(): void {
-    if (!this.started || this.inFlight) return;
-    if (this.seekTo >= 0) return this.pump();
-    this.inFlight = true;
-    this.post({ type: 'step', run: this.run, frame: this.frame + 1 });
+    if (this.started) this.send(this.requests.tick());
   }
 
   private receive(msg: FromEffectWorker): void {
@@ -265,7 +252,7 @@ export class EffectRunner {
       this.pump();
       return;
     }
-    this.inFlight = false;
+    this.requests.answered(msg.type === 'error' ? -1 : msg.frame);
     if (msg.type === 'error') {
       // The last good frame stays on screen; the loop stops until the scene is loaded again.
       this.error = msg.message;
@@ -277,14 +264,13 @@ export class EffectRunner {
       return;
     }
     // A frame asked for just before a pause is still drawn (at most one: one request is in flight at a time).
-    this.frame = msg.frame;
     this.drawn++;
     this.effectView?.frame(msg.data as EffectFrameData, msg.frame);
-    this.readout.textContent = `frame ${this.frame}`;
+    this.readout.textContent = `frame ${msg.frame}`;
     this.host.view.requestRender();
     // Paused (or seeking): the state names the frame on screen, so a link reproduces it.
-    if (!this.loop.isPlaying && this.host.store.get().motionFrame !== this.frame) {
-      this.host.store.set({ motionFrame: this.frame });
+    if (!this.loop.isPlaying && this.host.store.get().motionFrame !== msg.frame) {
+      this.host.store.set({ motionFrame: msg.frame });
     }
     this.pump();
     this.host.changed();
@@ -302,8 +288,8 @@ export class EffectRunner {
       running: this.loop.running,
       started: this.started,
       /** A step request is out (its frame is still to be drawn, even when paused). */
-      inFlight: this.inFlight || this.seekTo >= 0,
-      frame: this.frame,
+      inFlight: this.requests.busy,
+      frame: this.requests.frame,
       framesDrawn: this.drawn,
       error: this.error,
       ...this.effectView?.snapshot?.(),

@@ -49,13 +49,17 @@ test('instances: the TLAS is rebuilt per frame; a cast ray steps into a BLAS; th
   expect(urls.some((u) => /instances-effect-/.test(u))).toBe(true);
   expect(urls.some((u) => /motion-effect-/.test(u))).toBe(false);
 
-  // Cast: the scene pauses on the frame on screen and the ray's steps come to the player.
+  // Cast: the scene pauses on the frame on screen and the ray's steps come to the player. A step asked for before
+  // the pause still lands; the ray is recorded once, at the frame on screen after it (never an earlier one: the
+  // state's motionFrame is not written while playing, so a pause that took it went back to frame 0).
+  const before = (await effect(page))!.frame;
   await page.getByTestId('instances-cast').click();
-  await expect.poll(async () => (await effect(page))?.raySteps ?? 0, { timeout: 30_000 }).toBeGreaterThan(0);
-  // A step asked for before the pause may land with the ray first; the paused frame's recording comes after it.
   await expect.poll(async () => (await effect(page))?.inFlight, { timeout: 30_000 }).toBe(false);
   const cast = (await effect(page))!;
   expect(cast.playing).toBe(false);
+  expect(cast.raySteps).toBeGreaterThan(0);
+  expect(cast.frame).toBeGreaterThanOrEqual(before);
+  expect(await page.evaluate(() => window.__bvhlab!.state()!.motionFrame)).toBe(cast.frame);
   expect(cast.rayHit!.instance).toBeGreaterThanOrEqual(0);
   await expect.poll(async () => (await app(page)).length, { timeout: 30_000 }).toBe(cast.raySteps);
   // The step where the walk enters its first instance: the narration names the instance and its transform.
