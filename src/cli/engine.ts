@@ -5,6 +5,7 @@
  * The WASM implementation is src/wasm/engine.ts (createWasmEngine, types from this file); when its module cannot
  * load (e.g. src/wasm/build/bvh.wasm was not built), `--core wasm` fails with a one-line error saying why.
  */
+import type { BVHMetrics } from '../core/metrics';
 import type { BuildOptions, Mesh, Strategy, TriangleTest } from '../core/types';
 import { CliError } from './errors';
 
@@ -22,17 +23,8 @@ export interface TraceOptions {
   counters: EngineCounters | null;
 }
 
-export interface EngineMetrics {
-  triangles: number;
-  nodes: number;
-  leaves: number;
-  maxDepth: number;
-  meanLeafDepth: number;
-  sahCost: number;
-  bytes: number;
-  /** leafSizeHistogram[k] = number of leaves holding k triangles. */
-  leafSizeHistogram: number[];
-}
+/** A tree's metrics: both cores report the TS core's computeMetrics of the tree they built. */
+export type EngineMetrics = BVHMetrics;
 
 /** A built tree, opaque to the CLI; an engine may keep the mesh, WASM memory handles, etc. in it. */
 export interface EngineTree {

@@ -89,16 +89,12 @@ export async function statsCommand(argv: string[], io: Output): Promise<void> {
     tree = engine.build(mesh, options);
   });
   const built = tree as unknown as EngineTree;
-  const m = engine.metrics(built);
+  // The histogram is not part of the summary.
+  const { leafSizeHistogram: _histogram, bytes, ...shape } = engine.metrics(built);
   const result = {
-    triangles: m.triangles,
-    nodes: m.nodes,
-    leaves: m.leaves,
-    maxDepth: m.maxDepth,
-    meanLeafDepth: m.meanLeafDepth,
-    sahCost: m.sahCost,
+    ...shape,
     buildMs,
-    bytes: m.bytes,
+    bytes,
     // The WASM engine's warm-up before this first build, overlapped with reading the mesh (absent for TS): its
     // tier-up builds, and growing its memory (0 when the triangle count is not known before the mesh is read).
     ...(warmed ? { warmUpMs, memoryMs } : {}),

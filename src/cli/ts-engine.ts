@@ -34,17 +34,7 @@ export function createTsEngine(): Engine & { refit(tree: EngineTree): RefitResul
       return new TsTree(buildBVH(mesh, options), mesh);
     },
     metrics(tree: EngineTree): EngineMetrics {
-      const m = computeMetrics(asTsTree(tree).bvh);
-      return {
-        triangles: m.triangles,
-        nodes: m.nodes,
-        leaves: m.leaves,
-        maxDepth: m.maxDepth,
-        meanLeafDepth: m.meanLeafDepth,
-        sahCost: m.sahCost,
-        bytes: m.bytes,
-        leafSizeHistogram: m.leafSizeHistogram,
-      };
+      return computeMetrics(asTsTree(tree).bvh);
     },
     traceClosest(tree, rays, outT, outPrim, options: TraceOptions): number {
       const t = asTsTree(tree);

@@ -163,17 +163,7 @@ export async function createWasmEngine(options?: LoadOptions): Promise<WasmEngin
       return new WasmTree(buildBVH(mesh, buildOptions), mesh, 'ts');
     },
     metrics(tree: EngineTree): EngineMetrics {
-      const m = computeMetrics(asWasmTree(tree).bvh);
-      return {
-        triangles: m.triangles,
-        nodes: m.nodes,
-        leaves: m.leaves,
-        maxDepth: m.maxDepth,
-        meanLeafDepth: m.meanLeafDepth,
-        sahCost: m.sahCost,
-        bytes: m.bytes,
-        leafSizeHistogram: m.leafSizeHistogram,
-      };
+      return computeMetrics(asWasmTree(tree).bvh);
     },
     traceClosest(tree, rays, outT, outPrim, traceOptions: TraceOptions): number {
       const t = asWasmTree(tree);

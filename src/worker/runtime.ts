@@ -13,7 +13,7 @@
  * changes the scene tree in place (a refit: src/core/refit.ts keeps the copy up to date) must then call
  * sc.rays.treeChanged(bvh), or a WASM engine keeps answering from its resident copy of the old tree.
  */
-import { computeMetrics, buildBVH } from '../core';
+import { buildBVH } from '../core';
 import { gatherLeafTriangles } from '../core/build/common';
 import { recordTraversal } from '../core/record/traverse';
 import type { BVH, Mesh } from '../core/types';
@@ -22,6 +22,7 @@ import { checkHeatmapRequest } from '../core/heatmap';
 import { emptyStageTimings, type StageTimings } from '../mesh/parse';
 import { findScene } from '../scenes/registry';
 import { boxSetOf } from './boxes';
+import { treeStatsOf } from './tree-stats';
 import { meshAttributesOf, unionSphere } from './mesh-attributes';
 import { EngineSelector, tsRays, type Engine, type RayEngine } from './engine';
 import { EventWriter, toWire, type EventBatch } from './event-codec';
@@ -35,7 +36,6 @@ import {
   type Lane,
   type RayResult,
   type ToWorker,
-  type TreeBytes,
   type TreeStats,
   type WireBuildOptions,
 } from './protocol';
@@ -95,16 +95,6 @@ export function soupFromTree(bvh: BVH): Mesh {
   return { positions: out, indices: null };
 }
 
-/** What a tree occupies by part, each from the byteLength of its buffer; traversal entries as `rays` laid them out. */
-export function bytesOf(bvh: BVH, rays: RayEngine): TreeBytes {
-  return {
-    nodes: bvh.buffer.byteLength,
-    index: bvh.primIndices.byteLength,
-    leafTriangles: bvh.leafTriangles ? bvh.leafTriangles.byteLength : 0,
-    traversal: rays.traversalBytes(bvh),
-  };
-}
-
 /** `engine` built the tree; `rays` answers its rays; `engineNotice` says why that is not the engine asked for. */
 export function statsOf(
   bvh: BVH,
@@ -113,24 +103,13 @@ export function statsOf(
   rays: RayEngine = tsRays,
   engineNotice: string | null = null,
 ): TreeStats {
-  const m = computeMetrics(bvh);
-  const bytesByPart = bytesOf(bvh, rays);
-  return {
-    triangles: m.triangles,
-    nodes: m.nodes,
-    leaves: m.leaves,
-    maxDepth: m.maxDepth,
-    meanLeafDepth: m.meanLeafDepth,
-    sahCost: m.sahCost,
-    bytes: bytesByPart.nodes + bytesByPart.index + bytesByPart.leafTriangles + bytesByPart.traversal,
-    bytesByPart,
-    maxLeafSize: bvh.maxLeafSize,
+  return treeStatsOf(bvh, {
     buildMs,
-    strategy: bvh.strategy,
     engine,
     rays: rays.name,
     engineNotice,
-  };
+    traversalBytes: rays.traversalBytes(bvh),
+  });
 }
 
 /**

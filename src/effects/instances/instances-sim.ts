@@ -21,7 +21,6 @@ import {
   type InstanceScene,
   type TlasBuilder,
 } from '../../core/instances';
-import { computeMetrics } from '../../core/metrics';
 import { closestHitInstances, type InstanceCounters, type InstanceHit } from '../../core/query/instances';
 import { recordInstanceTraversal, type InstanceRecorder } from '../../core/record/instances';
 import type { TraversalRecorder } from '../../core/record/recorder';
@@ -30,6 +29,7 @@ import { mulberry32 } from '../../core/random';
 import { paintCounts } from '../../view/colormap';
 import { boxSetOf } from '../../worker/boxes';
 import type { EngineName, TreeStats } from '../../worker/protocol';
+import { treeStatsOf } from '../../worker/tree-stats';
 import type { InstanceRayAnswers } from '../../wasm/instances';
 import {
   FRAME_RATE,
@@ -122,30 +122,7 @@ function probeRays(seed: number): Float64Array {
 
 /** The TLAS in the page's stats shape (its primitives, and so its "triangles" count, are instances). */
 export function tlasStats(tlas: BVH, buildMs: number, engine: EngineName, notice: string | null): TreeStats {
-  const m = computeMetrics(tlas);
-  const bytesByPart = {
-    nodes: tlas.buffer.byteLength,
-    index: tlas.primIndices.byteLength,
-    leafTriangles: 0,
-    traversal: 0,
-  };
-  return {
-    primitives: 'instances',
-    triangles: m.triangles,
-    nodes: m.nodes,
-    leaves: m.leaves,
-    maxDepth: m.maxDepth,
-    meanLeafDepth: m.meanLeafDepth,
-    sahCost: m.sahCost,
-    bytes: bytesByPart.nodes + bytesByPart.index,
-    bytesByPart,
-    maxLeafSize: tlas.maxLeafSize,
-    buildMs,
-    strategy: tlas.strategy,
-    engine,
-    rays: engine,
-    engineNotice: notice,
-  };
+  return treeStatsOf(tlas, { buildMs, engine, engineNotice: notice, primitives: 'instances' });
 }
 
 interface WasmParts {

@@ -14,13 +14,13 @@
  * policy from the rest pose, and is then the same frame a run from the start would show.
  */
 import { buildBVH } from '../../core/build/index';
-import { computeMetrics } from '../../core/metrics';
 import { traceClosestBatch } from '../../core/query/traverse';
 import { refit } from '../../core/refit';
 import { mulberry32 } from '../../core/random';
 import type { BVH, Mesh } from '../../core/types';
 import { boxSetOf } from '../../worker/boxes';
-import type { BoxSet, TreeStats } from '../../worker/protocol';
+import type { BoxSet } from '../../worker/protocol';
+import { treeStatsOf } from '../../worker/tree-stats';
 import {
   FRAME_RATE,
   type EffectParams,
@@ -63,33 +63,6 @@ function probeRays(positions: Float32Array, seed: number): Float64Array {
     rays.set([o[0], o[1], o[2], t[0] - o[0], t[1] - o[1], t[2] - o[2]], 6 * i);
   }
   return rays;
-}
-
-/** The panel's stats of a tree this simulation built (TS core; traversal entries not counted: none made here). */
-function statsOf(bvh: BVH, buildMs: number): TreeStats {
-  const m = computeMetrics(bvh);
-  const bytesByPart = {
-    nodes: bvh.buffer.byteLength,
-    index: bvh.primIndices.byteLength,
-    leafTriangles: bvh.leafTriangles ? bvh.leafTriangles.byteLength : 0,
-    traversal: 0,
-  };
-  return {
-    triangles: m.triangles,
-    nodes: m.nodes,
-    leaves: m.leaves,
-    maxDepth: m.maxDepth,
-    meanLeafDepth: m.meanLeafDepth,
-    sahCost: m.sahCost,
-    bytes: bytesByPart.nodes + bytesByPart.index + bytesByPart.leafTriangles,
-    bytesByPart,
-    maxLeafSize: bvh.maxLeafSize,
-    buildMs,
-    strategy: bvh.strategy,
-    engine: 'ts',
-    rays: 'ts',
-    engineNotice: null,
-  };
 }
 
 /** Bounds of `bvh`'s nodes in the order of a box set's nodeIds (a refit keeps the topology, so the page updates the
@@ -245,7 +218,7 @@ export const createMotionSimulation: EffectSimulationFactory = (): EffectSimulat
         rebuildMs: rebuilt ? lastRebuildMs : NaN,
         lastRebuildMs,
         boxTestsPerRay: counters.boxTests / PROBE_RAYS,
-        stats: boxes ? statsOf(tree, lastRebuildMs) : null,
+        stats: boxes ? treeStatsOf(tree, { buildMs: lastRebuildMs, engine: 'ts' }) : null,
       };
       return { data, transfer };
     },
