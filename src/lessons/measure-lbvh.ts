@@ -1,13 +1,15 @@
 /**
  * The LBVH lesson's measurements (lessons worker): the Morton codes, sorted order and splits of the scene on screen
  * seen from above (morton2d.ts; the flat scene's picture), and the LBVH build timed against binned SAH on the same
- * mesh, with both trees' SAH cost and box + triangle tests per ray over the same seeded rays. Timed figures are
- * medians of rounds run side by side in one worker, alternating which builder goes first.
+ * mesh, with both trees' SAH cost and box + triangle tests per ray over the same seeded rays, and each build's work
+ * counted from the tree it made (build-work.ts: the same on every run, so the lesson judges on it). Timed figures are
+ * medians of rounds run side by side in one worker, alternating which builder goes first: context, never judged.
  */
 import { buildBVH, closestHit, computeMetrics } from '../core';
 import { computePrimData } from '../core/build/common';
 import type { BVH, Mesh, Strategy } from '../core/types';
 import type { Facts } from './facts';
+import { binnedBuildWork, lbvhBuildWork } from './build-work';
 import { median, sampleRays } from './measure';
 import { morton2D } from './morton2d';
 
@@ -50,11 +52,12 @@ export function mortonFacts(mesh: Mesh, leafSize: number, f: Facts): void {
 }
 
 const LEAF = 4;
+const BINS = 16;
 const ROUNDS = 7;
 const RAYS = 2000;
 
 export function lbvhBuildFacts(mesh: Mesh, f: Facts): void {
-  const build = (strategy: Strategy) => buildBVH(mesh, { strategy, bins: 16, maxLeafSize: LEAF });
+  const build = (strategy: Strategy) => buildBVH(mesh, { strategy, bins: BINS, maxLeafSize: LEAF });
   // Warm both builders (JIT) before timing.
   build('lbvh');
   build('sah-binned');
@@ -91,6 +94,13 @@ export function lbvhBuildFacts(mesh: Mesh, f: Facts): void {
   f.binnedBuildHi = Math.max(...binnedMs);
   f.lbvhRounds = ROUNDS;
   if (f.lbvhBuildMs > 0) f.lbvhBuildSpeedup = f.binnedBuildMs / f.lbvhBuildMs;
+  // Each round's two builds ran back to back, so their ratio is the side-by-side figure; its range is the spread.
+  const speedups = lbvhMs.map((ms, r) => binnedMs[r] / ms);
+  f.lbvhBuildSpeedupLo = Math.min(...speedups);
+  f.lbvhBuildSpeedupHi = Math.max(...speedups);
+  f.lbvhBuildWork = lbvhBuildWork(a);
+  f.binnedBuildWork = binnedBuildWork(b, BINS);
+  f.lbvhWorkRatio = f.binnedBuildWork / f.lbvhBuildWork;
   f.lbvhSah = computeMetrics(a).sahCost;
   f.binnedSah = computeMetrics(b).sahCost;
   f.lbvhSahLoss = 100 * (f.lbvhSah / f.binnedSah - 1);

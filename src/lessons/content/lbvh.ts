@@ -1,7 +1,8 @@
 /**
  * Lesson 9: LBVH, the linear BVH: Morton codes of the centroids (the Z curve drawn through them on the flat scene),
- * the sorted order, the split at the highest differing bit, and the build timed against binned SAH on the bunny
- * with both trees' SAH cost and tests per ray (the article's "Variants worth knowing": LBVH).
+ * the sorted order, the split at the highest differing bit, and the build against binned SAH on the bunny: its work
+ * counted (judged) and timed (shown beside it), with both trees' SAH cost and tests per ray (the article's "Variants
+ * worth knowing": LBVH).
  */
 import type { Lesson } from '../types';
 import { rangeChoices } from './helpers';
@@ -81,16 +82,18 @@ export const lbvhLesson: Lesson = {
         'On the bunny ({triangles} triangles) both builders run here, in this browser, {lbvhRounds} rounds each, side by side.',
       ],
       question: {
-        prompt: 'How much faster is the LBVH build than binned SAH (16 bins) on the bunny?',
-        choices: rangeChoices('lbvhBuildSpeedup', [1, 3], {
-          below: 'not faster',
-          between: 'up to 3 times faster',
-          above: 'more than 3 times faster',
+        prompt:
+          'Count the work of each build on the bunny: every triangle read in every pass, every bin or bucket swept. How much less work is the LBVH build than binned SAH (16 bins)?',
+        choices: rangeChoices('lbvhWorkRatio', [1, 3], {
+          below: 'no less',
+          between: 'up to 3 times less',
+          above: 'more than 3 times less',
         }),
         reveal: [
-          'LBVH: {lbvhBuildMs|f2} ms (rounds from {lbvhBuildLo|f2} to {lbvhBuildHi|f2}); binned SAH: {binnedBuildMs|f1} ms ({binnedBuildLo|f1} to {binnedBuildHi|f1}): {lbvhBuildSpeedup|x} faster (medians).',
+          'Counted from the two trees built here: LBVH {lbvhBuildWork} steps, binned SAH {binnedBuildWork} ({lbvhWorkRatio|x} as many). A count is the same on every run, and that is what the answer is judged on.',
+          'Timed as context, {lbvhRounds} rounds side by side: LBVH {lbvhBuildMs|f2} ms (median; {lbvhBuildLo|f2} to {lbvhBuildHi|f2}), binned SAH {binnedBuildMs|f1} ms ({binnedBuildLo|f1} to {binnedBuildHi|f1}): {lbvhBuildSpeedup|x} as fast ({lbvhBuildSpeedupLo|f1}x to {lbvhBuildSpeedupHi|f1}x round by round), a figure that moves with the load of the machine. The count predicts its order, not its exact value: a binning step computes a bin and grows its box, dearer than a radix step.',
         ],
-        why: 'LBVH sorts once and scans bits; SAH bins every node on three axes and scores every bin boundary.',
+        why: 'LBVH sorts once (three radix passes) and reads the tree off the codes; binned SAH passes over every triangle again at every level, binning it on three axes and partitioning it.',
         hidesPanel: true,
       },
     },

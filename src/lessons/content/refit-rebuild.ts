@@ -1,8 +1,8 @@
 /**
- * Lesson 12: refit + rebuild on the moving scenes: refit timed against a rebuild on the breathing bunny, the
- * quality ratio climbing under "always refit" (and the frame where it peaks, shown), parts drifting apart
- * (drift-apart: the swollen boxes of refitting forever), and the threshold policy with the learner's own threshold:
- * rebuilds and cost per frame. Every figure is measured in the lessons worker with the core, on the scene's mesh
+ * Lesson 12: refit + rebuild on the moving scenes: refit against a rebuild on the breathing bunny (the work counted,
+ * which the question is judged on, and both timed beside it), the quality ratio climbing under "always refit" (and
+ * the frame where it peaks, shown), parts drifting apart (drift-apart: the swollen boxes of refitting forever), and
+ * the threshold policy with the learner's own threshold: rebuilds and cost per frame. Every figure is measured in the lessons worker with the core, on the scene's mesh
  * under the motion effect's own motions (measure-motion.ts; the drift figures are measure-pitfalls.ts'); the 3D
  * view and the motion panel show the same policy and frame, set through the app state (docs/motion.md).
  */
@@ -26,16 +26,17 @@ export const refitRebuild: Lesson = {
       ],
       question: {
         prompt:
-          'How much longer than one refit does a full rebuild (binned SAH) of the {triangles}-triangle bunny take?',
-        choices: rangeChoices('rebuildOverRefit', [10, 100], {
-          below: 'under 10 times as long',
-          between: '10 to 100 times as long',
-          above: 'over 100 times as long',
+          'Count the work: every triangle read, every child box, every bin swept. How many times the work of one refit is a full rebuild (binned SAH) of the {triangles}-triangle bunny?',
+        choices: rangeChoices('rebuildOverRefitWork', [10, 100], {
+          below: 'under 10 times',
+          between: '10 to 100 times',
+          above: 'over 100 times',
         }),
         reveal: [
-          'Measured here: a refit takes {refitMs|f2} ms (median over {motionFrames} frames), a rebuild {rebuildMs|f1} ms: {rebuildOverRefit|x} as long.',
+          'Counted on this tree: a refit takes {motionRefitWork} steps, a rebuild {motionRebuildWork}: {rebuildOverRefitWork|x} as many. A count is the same on every run, and that is what the answer is judged on.',
+          'Timed as context: a refit {refitMs|f2} ms (median over {motionFrames} frames, {refitMsLo|f2} to {refitMsHi|f2}), a rebuild {rebuildMs|f1} ms (median of {motionRebuildRounds} rounds, {rebuildMsLo|f1} to {rebuildMsHi|f1}): {rebuildOverRefit|x} as long, {rebuildOverRefitLo|f1}x to {rebuildOverRefitHi|f1}x round by round beside a refit of the same tree. That figure moves with the load of the machine; it runs above the count because a binning step computes a bin and grows its box, dearer than a refit step.',
         ],
-        why: 'A refit touches each node once; a build sorts or bins the triangles at every level (O(n log n)).',
+        why: 'A refit touches each node once; a build bins and partitions the triangles again at every level (O(n log n)).',
       },
     },
     {
