@@ -21,19 +21,15 @@ test('a build-only scene offers no ray and computes none', async ({ page }) => {
   expect(snap.ray).toBeNull();
   expect(snap.recorded).toBe(false);
 
-  // Settled: no frames are drawn while nothing changes. The click's hover highlight is one frame, which a cold
-  // SwiftShader may finish well after the click: wait until it is drawn (the count stops moving) first.
+  // Settled: no frames are drawn while nothing changes. The click's hover highlight is one frame, which the render
+  // worker reports after it drew it (a cold SwiftShader may take a while): wait until no frame is asked for or in
+  // flight, then nothing may be drawn.
   const frames = () => page.evaluate(() => window.__bvhlab!.renderCount());
-  await expect
-    .poll(async () => {
-      const a = await frames();
-      await page.waitForTimeout(400);
-      return (await frames()) - a;
-    })
-    .toBe(0);
+  await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
   const before = await frames();
   await page.waitForTimeout(1500);
-  expect(await page.evaluate(() => window.__bvhlab!.renderCount())).toBe(before);
+  expect(await frames()).toBe(before);
+  expect(await page.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
 });
 
 test('a scene that declares rays offers the ray and heatmap modes', async ({ page }) => {
