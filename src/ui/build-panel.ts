@@ -91,7 +91,8 @@ export class BuildPanel {
   }
 
   show(s: BuildStepState, tl: BuildTimeline): void {
-    this.counts.textContent = `${s.nodesCreated.toLocaleString('en-US')} nodes, ${s.leaves.toLocaleString('en-US')} leaves so far`;
+    const count = (n: number, one: string, many: string) => `${n.toLocaleString('en-US')} ${n === 1 ? one : many}`;
+    this.counts.textContent = `${count(s.nodesCreated, 'node', 'nodes')}, ${count(s.leaves, 'leaf', 'leaves')} so far`;
     this.chart.replaceChildren();
     this.chartLabels.replaceChildren();
     const nodes = tl.nodesUpTo(s.step);

@@ -330,6 +330,8 @@ test('keyboard only: a ray cast, stepped and played; a build recorded and steppe
   await expect.poll(() => page.evaluate(() => window.__bvhlab!.app()!.length)).toBeGreaterThan(0);
   await page.keyboard.press('ArrowRight');
   await expect(page.getByTestId('narration')).toContainText('Create node 0');
+  // One node made: said in the singular (hand-written: the counts line is prose, not a number dump).
+  await expect(page.getByTestId('build-counts')).toHaveText('1 node, 0 leaves so far');
   await page.keyboard.press('End');
   await expect(page.getByTestId('narration')).toContainText('Build done');
   // No raw strategy id in what is said.
