@@ -2,12 +2,17 @@
  * The second half's lessons end to end (Chromium, production build); every step's deep link is checked with the
  * others in lessons.spec.ts. Here: the wide-BVH lesson walked by keyboard alone, its predictions answered by
  * keyboard, the revealed depth checked against the app's own stats panel (the page's BVH worker, not the lessons
- * worker that measured it); and the overlap of the median split's children shaded in the 2D picture.
+ * worker that measured it); the overlap of the median split's children shaded in the 2D picture; and the LBVH and
+ * refit + rebuild questions judged in the page on the work the page's run counted, the same counts as in Node.
  */
 import { expect, test, type Page } from '@playwright/test';
 import { stepShown, watchErrors } from './lesson-helpers';
 import { LESSONS } from '../../src/lessons/index';
-import { resolveStep } from '../../src/lessons/engine';
+import { factsRequestOf, measuresOf, resolveStep } from '../../src/lessons/engine';
+import bunny from 'bunny';
+import { measureFacts, TreeCache } from '../../src/lessons/measure';
+import { formatFact } from '../../src/lessons/narrate';
+import { meshFromNested } from '../../src/scenes/registry';
 
 /**
  * From the lesson's "Leave" link (the last focusable element before the question), presses Tab until the focused
@@ -93,3 +98,31 @@ test('refitting forever: the quality the lesson measured is the one the moving s
     `quality ratio (SAH cost against the last build) is ${(snap.quality as number).toFixed(2)}`,
   );
 });
+
+for (const [id, title, facts] of [
+  ['lbvh', 'Build time: LBVH against binned SAH', ['lbvhBuildWork', 'binnedBuildWork']],
+  ['refit-rebuild', 'Refit: same tree, new boxes', ['motionRefitWork', 'motionRebuildWork']],
+] as const) {
+  test(`${id}: "how much faster" judged on the work the page counted, the counts Node makes`, async ({ page }) => {
+    const errors = watchErrors(page);
+    const lesson = LESSONS.find((l) => l.id === id)!;
+    const n = lesson.steps.findIndex((s) => s.title === title);
+    const s = resolveStep(lesson, n);
+    // The step's scene is the npm bunny (bunny, bunny-breathing): its facts measured here as the lessons worker does.
+    const b = bunny as unknown as { positions: number[][]; cells: number[][] };
+    const f = measureFacts(
+      new TreeCache(meshFromNested(b.positions, b.cells)),
+      factsRequestOf(s, measuresOf(lesson.steps[n])),
+    );
+    await page.goto(`./?lesson=${id}&step=${n}`);
+    await stepShown(page, id, n, s.scene);
+    const right = page.locator('[data-testid^="lesson-choice-"][data-correct="true"]');
+    await expect(right).toHaveCount(1);
+    await right.click();
+    const reveal = page.getByTestId('lesson-reveal');
+    // Counts are the same on every run: the page's equal Node's, digit for digit, and the timings are beside them.
+    for (const k of facts) await expect(reveal).toContainText(formatFact(f[k]!, undefined));
+    await expect(reveal).toContainText(/Timed as context.* ms \(median/);
+    expect(errors).toEqual([]);
+  });
+}

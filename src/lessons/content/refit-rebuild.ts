@@ -34,7 +34,7 @@ export const refitRebuild: Lesson = {
         }),
         reveal: [
           'Counted on this tree: a refit takes {motionRefitWork} steps, a rebuild {motionRebuildWork}: {rebuildOverRefitWork|x} as many. A count is the same on every run, and that is what the answer is judged on.',
-          'Timed as context: a refit {refitMs|f2} ms (median over {motionFrames} frames, {refitMsLo|f2} to {refitMsHi|f2}), a rebuild {rebuildMs|f1} ms (median of {motionRebuildRounds} rounds, {rebuildMsLo|f1} to {rebuildMsHi|f1}): {rebuildOverRefit|x} as long, {rebuildOverRefitLo|f1}x to {rebuildOverRefitHi|f1}x round by round beside a refit of the same tree. That figure moves with the load of the machine; it runs above the count because a binning step computes a bin and grows its box, dearer than a refit step.',
+          'Timed as context: a refit {refitMs|f2} ms (median over {motionFrames} frames, {refitMsLo|f2} to {refitMsHi|f2}), a rebuild {rebuildMs|f1} ms (median of {motionRebuildRounds} rounds, {rebuildMsLo|f1} to {rebuildMsHi|f1}): {rebuildOverRefit|x} as long, {rebuildOverRefitLo|f1}x to {rebuildOverRefitHi|f1}x round by round beside a refit of the same tree. That figure moves with the load of the machine; it tends to run above the count, as a binning step (a bin computed, its box grown) costs more than a refit step.',
         ],
         why: 'A refit touches each node once; a build bins and partitions the triangles again at every level (O(n log n)).',
       },
