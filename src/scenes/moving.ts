@@ -12,7 +12,7 @@
 import type { Mesh } from '../core/types';
 import type { MeshAttributes } from '../worker/protocol';
 import type { StageTimings } from '../mesh/parse';
-import { meshFromNested, type MovingGenerator } from './registry';
+import { meshFromNested, type MovingGenerator, type SceneDescription } from './registry';
 
 /** A mesh with every triangle's corners copied out (no shared vertices), same triangle order. */
 export function triangleSoup(mesh: Mesh): Mesh {
@@ -57,12 +57,19 @@ export async function movingMesh(generator: MovingGenerator, timings?: StageTimi
 }
 
 /**
- * The sphere a moving scene fills over its whole motion, worked out from the motion itself (null: the first frame's
- * sphere frames it, as for the instances, which tumble inside a fixed box around it). The page frames its camera on
- * it, so the drifted parts stay in view.
+ * The sphere a moving scene fills over its whole motion, worked out from the motion itself (null: the scene does not
+ * move). The page frames its camera on it, so what moves stays in view: the drifted parts, the twisting and breathing
+ * bunny (bunny-breathing, a mesh scene with the motion effect) and the tumbling instances.
  */
-export async function movingBounds(generator: MovingGenerator, mesh: Mesh): Promise<MeshAttributes['sphere'] | null> {
-  if (generator !== 'drift-apart') return null;
-  const { DRIFT_PARTS, DRIFT_SEED, driftApartCycleSphere, makeDriftApart } = await import('../effects/motion/deform');
-  return driftApartCycleSphere(makeDriftApart(mesh, DRIFT_SEED, DRIFT_PARTS));
+export async function movingBounds(scene: SceneDescription, mesh: Mesh): Promise<MeshAttributes['sphere'] | null> {
+  if (scene.source.kind === 'moving' && scene.source.generator === 'instances-tumble') {
+    const { tumbleMeshes, tumbleSceneSphere } = await import('../effects/instances/tumble-scene');
+    return tumbleSceneSphere(await tumbleMeshes());
+  }
+  const deform = await import('../effects/motion/deform');
+  if (scene.source.kind === 'moving' && scene.source.generator === 'drift-apart') {
+    return deform.driftApartCycleSphere(deform.makeDriftApart(mesh, deform.DRIFT_SEED, deform.DRIFT_PARTS));
+  }
+  if (scene.effects.includes('motion')) return deform.twistBreatheSphere(deform.sceneTwistBreathe(mesh.positions));
+  return null;
 }

@@ -328,10 +328,10 @@ export function createRuntime(post: Post, deps: RuntimeDeps): Runtime {
     }
     const attributes = meshAttributesOf(mesh.positions, indices);
     const described = findScene(sceneId);
-    if (described?.source.kind === 'moving') {
+    if (described && (described.source.kind === 'moving' || described.effects.includes('motion'))) {
       // A moving scene is framed on where its motion takes it, not on its first frame.
       const { movingBounds } = await import('../scenes/moving');
-      const cycle = await movingBounds(described.source.generator, mesh);
+      const cycle = await movingBounds(described, mesh);
       if (cycle) attributes.sphere = unionSphere(attributes.sphere, cycle);
     }
     const boxes = boxSetOf(bvh);

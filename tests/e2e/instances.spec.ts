@@ -7,7 +7,14 @@
  */
 import { expect, test, type Page } from '@playwright/test';
 import { FRAME_RATE } from '../../src/effects/types';
-import { tumbleBlases, tumbleMeshes, tumbleSceneAt } from '../../src/effects/instances/tumble-scene';
+import { tumbleAt } from '../../src/effects/instances/tumble';
+import {
+  tumbleBlasOf,
+  tumbleBlases,
+  tumbleMeshes,
+  tumbleMotion,
+  tumbleSceneAt,
+} from '../../src/effects/instances/tumble-scene';
 import { oracleClosest } from '../unit/instance-helpers';
 
 interface InstSnap {
@@ -168,4 +175,48 @@ test('instances: a click on the view casts the ray through that pixel; its hit i
   expect(hit.prim).toBe(want.prim);
   expect(Math.abs(hit.t - want.t)).toBeLessThan(1e-5 * want.t);
   await expect(page.getByTestId('instances-ray')).toContainText(`instance ${want.instance}`);
+});
+
+test('instances: the camera frames the tumble; every instance stays in view at every sampled time of two minutes', async ({
+  page,
+}) => {
+  test.setTimeout(180_000);
+  await page.goto('./?scene=instances-tumble&play=0');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect.poll(async () => (await effect(page))?.frame ?? -1, { timeout: 60_000 }).toBeGreaterThanOrEqual(0);
+  // The oracle: the motion's own transforms (Node) every half second for two minutes (the orbits never line up
+  // again), each instance's world box from every vertex of its mesh; per instance the box holding all of them. Its
+  // corners in view put every one of its boxes in view (the view's frustum is convex).
+  const meshes = await tumbleMeshes();
+  const motion = tumbleMotion();
+  const blasOf = tumbleBlasOf(motion.count);
+  const xf = new Float64Array(12 * motion.count);
+  const lo = new Float64Array(3 * motion.count).fill(Infinity);
+  const hi = new Float64Array(3 * motion.count).fill(-Infinity);
+  for (let t = 0; t <= 120; t += 0.5) {
+    tumbleAt(motion, t, xf);
+    for (let i = 0; i < motion.count; i++) {
+      const p = meshes[blasOf[i]].positions;
+      for (let v = 0; v < p.length; v += 3) {
+        for (let a = 0; a < 3; a++) {
+          const o = 12 * i + 4 * a;
+          const x = xf[o] * p[v] + xf[o + 1] * p[v + 1] + xf[o + 2] * p[v + 2] + xf[o + 3];
+          lo[3 * i + a] = Math.min(lo[3 * i + a], x);
+          hi[3 * i + a] = Math.max(hi[3 * i + a], x);
+        }
+      }
+    }
+  }
+  const corners: number[][] = [];
+  for (let i = 0; i < motion.count; i++) {
+    for (let m = 0; m < 8; m++) corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[3 * i + a]));
+  }
+  const box = (await page.getByTestId('view-canvas').boundingBox())!;
+  const shown = await page.evaluate(
+    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
+    corners,
+  );
+  let outside = 0;
+  for (const p of shown) if (!p || p[0] < 0 || p[1] < 0 || p[0] > box.width || p[1] > box.height) outside++;
+  expect(outside).toBe(0);
 });

@@ -7,10 +7,17 @@
  * from the motion's own positions at every frame, projects inside the view.
  */
 import { expect, test, type Page } from '@playwright/test';
-import { driftApartAt, DRIFT_PERIOD_S, makeDriftApart } from '../../src/effects/motion/deform';
+import {
+  driftApartAt,
+  DRIFT_PERIOD_S,
+  makeDriftApart,
+  sceneTwistBreathe,
+  twistBreatheAt,
+} from '../../src/effects/motion/deform';
 import { DRIFT_PARTS, DRIFT_SEED } from '../../src/effects/motion/motion-sim';
 import { FRAME_RATE } from '../../src/effects/types';
 import { movingMesh } from '../../src/scenes/moving';
+import { meshFromNested } from '../../src/scenes/registry';
 
 /** Effect chunks: the framework's, the motion effect's and the query effects' (collision, culling, nearest). */
 const EFFECT_CODE =
@@ -212,6 +219,40 @@ test('drift-apart: the camera frames the whole cycle; every part stays in view a
         corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[3 * p + a]));
       }
     }
+  }
+  const box = (await page.getByTestId('view-canvas').boundingBox())!;
+  const shown = await page.evaluate(
+    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
+    corners,
+  );
+  let outside = 0;
+  for (const p of shown) if (!p || p[0] < 0 || p[1] < 0 || p[0] > box.width || p[1] > box.height) outside++;
+  expect(outside).toBe(0);
+});
+
+test('bunny-breathing: the camera frames the motion; the mesh stays in view at every frame of a minute', async ({
+  page,
+}) => {
+  await page.goto('./?scene=bunny-breathing&play=0');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect.poll(async () => (await effect(page))?.started ?? false, { timeout: 30_000 }).toBe(true);
+  // The oracle: the motion's own positions of the bunny (from the package, in Node) at every frame of a minute (it
+  // never repeats exactly), the mesh's box at each. Each box's corners in view put the whole box in view (the view's
+  // frustum is convex).
+  const bunny = (await import('bunny')) as unknown as { positions: number[][]; cells: number[][] };
+  const rest = meshFromNested(bunny.positions, bunny.cells).positions;
+  const motion = sceneTwistBreathe(rest);
+  const out = new Float32Array(rest.length);
+  const corners: number[][] = [];
+  for (let frame = 0; frame <= 60 * FRAME_RATE; frame++) {
+    expect(twistBreatheAt(motion, frame / FRAME_RATE, out)).toBe(-1);
+    const lo = [Infinity, Infinity, Infinity];
+    const hi = [-Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < out.length; i++) {
+      lo[i % 3] = Math.min(lo[i % 3], out[i]);
+      hi[i % 3] = Math.max(hi[i % 3], out[i]);
+    }
+    for (let m = 0; m < 8; m++) corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[a]));
   }
   const box = (await page.getByTestId('view-canvas').boundingBox())!;
   const shown = await page.evaluate(

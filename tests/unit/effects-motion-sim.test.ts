@@ -16,8 +16,11 @@ import {
   frameOf,
   makeDriftApart,
   makeTwistBreathe,
+  sceneTwistBreathe,
   twistBreatheAt,
+  twistBreatheSphere,
 } from '../../src/effects/motion/deform';
+import { tumbleBlasOf, tumbleMeshes, tumbleMotion, tumbleSceneSphere } from '../../src/effects/instances/tumble-scene';
 import { makeTumble, tumbleAt } from '../../src/effects/instances/tumble';
 import { unionSphere } from '../../src/worker/mesh-attributes';
 
@@ -127,6 +130,62 @@ describe('framing a moving scene', () => {
     }
     // At half the period the parts are farthest out: a vertex there touches the sphere.
     expect(farthest).toBeGreaterThan(s.radius * (1 - 1e-6));
+  });
+
+  /** Largest distance from `c` of a corner of the box [lo, hi]. */
+  const farCorner = (lo: number[], hi: number[], c: number[]) =>
+    Math.hypot(...[0, 1, 2].map((a) => Math.max(Math.abs(lo[a] - c[a]), Math.abs(hi[a] - c[a]))));
+
+  it("the breathing bunny's sphere holds the mesh's box at every frame of a minute, and is not much bigger", () => {
+    const mesh = torus(24, 12);
+    const m = sceneTwistBreathe(mesh.positions);
+    const s = twistBreatheSphere(m);
+    const out = new Float32Array(mesh.positions.length);
+    let farthest = 0;
+    // The motion never repeats: every frame of a minute at 30 frames per second, and half-frames.
+    for (let k = 0; k <= 60 * 30; k += 0.5) {
+      expect(twistBreatheAt(m, k / 30, out)).toBe(-1);
+      const lo = [Infinity, Infinity, Infinity];
+      const hi = [-Infinity, -Infinity, -Infinity];
+      for (let i = 0; i < out.length; i++) {
+        lo[i % 3] = Math.min(lo[i % 3], out[i]);
+        hi[i % 3] = Math.max(hi[i % 3], out[i]);
+      }
+      const d = farCorner(lo, hi, s.center);
+      expect(d).toBeLessThanOrEqual(s.radius * (1 + 1e-6));
+      farthest = Math.max(farthest, d);
+    }
+    expect(farthest).toBeGreaterThan(s.radius * 0.9);
+  });
+
+  it("the tumbling scene's sphere holds every instance's world box at every sampled time, and is not much bigger", async () => {
+    const meshes = await tumbleMeshes();
+    const s = tumbleSceneSphere(meshes);
+    const motion = tumbleMotion();
+    const blasOf = tumbleBlasOf(motion.count);
+    const xf = new Float64Array(12 * motion.count);
+    let farthest = 0;
+    // Two minutes, every 0.5 s (the world boxes from every vertex of every instance).
+    for (let t = 0; t <= 120; t += 0.5) {
+      tumbleAt(motion, t, xf);
+      for (let i = 0; i < motion.count; i++) {
+        const p = meshes[blasOf[i]].positions;
+        const lo = [Infinity, Infinity, Infinity];
+        const hi = [-Infinity, -Infinity, -Infinity];
+        for (let v = 0; v < p.length; v += 3) {
+          for (let a = 0; a < 3; a++) {
+            const w = xf[12 * i + 4 * a] * p[v] + xf[12 * i + 4 * a + 1] * p[v + 1] + xf[12 * i + 4 * a + 2] * p[v + 2];
+            const x = w + xf[12 * i + 4 * a + 3];
+            if (x < lo[a]) lo[a] = x;
+            if (x > hi[a]) hi[a] = x;
+          }
+        }
+        const d = farCorner(lo, hi, s.center);
+        expect(d).toBeLessThanOrEqual(s.radius * (1 + 1e-9));
+        farthest = Math.max(farthest, d);
+      }
+    }
+    expect(farthest).toBeGreaterThan(s.radius * 0.9);
   });
 
   it('the union of two spheres holds both and touches each', () => {

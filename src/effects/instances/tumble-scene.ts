@@ -19,7 +19,7 @@ import type { Mesh } from '../../core/types';
 import { meshFromNested } from '../../scenes/registry';
 import { tessellatedMesh } from '../../scenes/tessellated-mesh';
 import { frameOf } from '../motion/deform';
-import { makeTumble, tumbleAt, type Tumble } from './tumble';
+import { makeTumble, tumbleAt, tumbleSphere, type Tumble } from './tumble';
 
 export const TUMBLE_INSTANCES = 1_000;
 export const TUMBLE_SEED = 21;
@@ -94,4 +94,23 @@ export function tumbleSceneAt(
   tumbleAt(motion, time, transforms);
   const scene = createInstanceScene(blases, tumbleBlasOf(count), transforms, DEFAULT_TLAS_OPTIONS, builder);
   return { scene, motion, transforms };
+}
+
+/** The sphere the tumbling scene stays in at every time (./tumble.ts tumbleSphere), framed by the page. */
+export function tumbleSceneSphere(
+  meshes: Mesh[],
+  count = TUMBLE_INSTANCES,
+): { center: [number, number, number]; radius: number } {
+  const radius = meshes.map((m) => {
+    let r = 0;
+    for (let i = 0; i < m.positions.length; i += 3) {
+      r = Math.max(r, Math.hypot(m.positions[i], m.positions[i + 1], m.positions[i + 2]));
+    }
+    return r;
+  });
+  const blasOf = tumbleBlasOf(count);
+  return tumbleSphere(
+    tumbleMotion(count),
+    Array.from(blasOf, (b) => radius[b]),
+  );
 }

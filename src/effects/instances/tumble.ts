@@ -75,3 +75,36 @@ export function tumbleAt(m: Tumble, time: number, out: Float64Array): void {
     out[w + 11] = tz;
   }
 }
+
+/**
+ * A sphere that holds every instance's world box at every time (the orbits never line up again, so no sampling could
+ * be complete). An instance's translation stays within its orbit radius of the orbit centre on each axis (cos, sin
+ * and sin of the orbit angle are at most 1), and its points within |scale| * (its mesh's radius) of the translation,
+ * so its box stays in the cube of that half-size about the orbit centre; the sphere holds every cube's corners.
+ * `meshRadius[i]`: the largest distance of instance i's mesh's vertices from its object-space origin.
+ */
+export function tumbleSphere(
+  m: Tumble,
+  meshRadius: ArrayLike<number>,
+): { center: [number, number, number]; radius: number } {
+  const p = m.params;
+  const half = new Float64Array(m.count);
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < m.count; i++) {
+    const o = P * i;
+    half[i] = Math.abs(p[o + 9]) + Math.abs(p[o + 5]) * meshRadius[i];
+    for (let a = 0; a < 3; a++) {
+      lo[a] = Math.min(lo[a], p[o + 6 + a] - half[i]);
+      hi[a] = Math.max(hi[a], p[o + 6 + a] + half[i]);
+    }
+  }
+  const center: [number, number, number] = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])];
+  let r2 = 0;
+  for (let i = 0; i < m.count; i++) {
+    let d2 = 0;
+    for (let a = 0; a < 3; a++) d2 += (Math.abs(p[P * i + 6 + a] - center[a]) + half[i]) ** 2;
+    r2 = Math.max(r2, d2);
+  }
+  return { center, radius: Math.sqrt(r2) };
+}

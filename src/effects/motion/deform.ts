@@ -87,6 +87,35 @@ export function twistBreatheAt(m: TwistBreathe, time: number, out: Float32Array)
   return bad;
 }
 
+/** The breathing bunny's motion (its simulation and the page's framing): strong enough that a refitted tree visibly
+ * drifts within a second (quality ratio ~1.3 after 10 frames). */
+export function sceneTwistBreathe(rest: Float32Array): TwistBreathe {
+  return makeTwistBreathe(rest, 2121, 2.0, 0.12);
+}
+
+/**
+ * A sphere that holds the mesh's bounding box at every time, from the motion itself (it never repeats exactly, so no
+ * sampling could be complete): the twist turns a vertex about the vertical axis through the centre, keeping its
+ * distance from that axis and its height, and the breathing scales both by w = 1 + amp * sin(...) / (|p| + R/4), at
+ * most 1 + amp / (|p| + R/4). So every vertex stays in the cylinder of the largest scaled axis distance H and height
+ * Y, every frame's box in the box [-H, H] x [-Y, Y] x [-H, H] about the centre, and that box in this sphere.
+ */
+export function twistBreatheSphere(m: TwistBreathe): { center: [number, number, number]; radius: number } {
+  const [cx, cy, cz] = m.center;
+  const amp = m.breathe * m.radius;
+  let h = 0;
+  let y = 0;
+  for (let i = 0; i < m.rest.length; i += 3) {
+    const dx = m.rest[i] - cx;
+    const dy = m.rest[i + 1] - cy;
+    const dz = m.rest[i + 2] - cz;
+    const grow = 1 + amp / (Math.hypot(dx, dy, dz) + m.radius * 0.25);
+    h = Math.max(h, Math.hypot(dx, dz) * grow);
+    y = Math.max(y, Math.abs(dy) * grow);
+  }
+  return { center: [cx, cy, cz], radius: Math.sqrt(2 * h * h + y * y) };
+}
+
 /** Triangles grouped into clusters that drift apart, each along its own seeded direction. */
 export interface DriftApart {
   /** Non-indexed rest positions (9 floats per triangle: drifting parts must not share vertices). */

@@ -35,7 +35,7 @@ import {
   driftApartAt,
   frameOf,
   makeDriftApart,
-  makeTwistBreathe,
+  sceneTwistBreathe,
   twistBreatheAt,
 } from './deform';
 
@@ -90,8 +90,7 @@ function motionOf(scene: EffectScene): (time: number, out: Float32Array) => numb
     const drift = makeDriftApart({ positions: scene.positions, indices: scene.indices }, DRIFT_SEED, DRIFT_PARTS);
     return (time, out) => driftApartAt(drift, time, out);
   }
-  // Strong enough that a refitted tree visibly drifts within a second (quality ratio ~1.3 after 10 frames).
-  const twist = makeTwistBreathe(scene.positions, 2121, 2.0, 0.12);
+  const twist = sceneTwistBreathe(scene.positions);
   return (time, out) => twistBreatheAt(twist, time, out);
 }
 
