@@ -65,7 +65,11 @@ function boot(): void {
     onProgress(phase, fraction) {
       const pct = `${Math.round(fraction * 100)}%`;
       const label = loader?.loadingLabel ?? 'Loading mesh';
-      panel.setStatus(phase === 'load' ? `${label}… ${pct}` : `Building BVH… ${pct}`, fraction);
+      // A build of the scene on screen (a recorded build, a new strategy) that has finished leaves no "Building…
+      // 100%" behind: the line goes back to what is on screen.
+      const ready = phase !== 'load' && fraction >= 1 && loader && !loader.loading ? loader.readyStatus() : '';
+      if (ready) panel.setStatus(ready);
+      else panel.setStatus(phase === 'load' ? `${label}… ${pct}` : `Building BVH… ${pct}`, fraction);
     },
     onError(message) {
       panel.setError(message);

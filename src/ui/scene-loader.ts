@@ -61,6 +61,11 @@ export class SceneLoader {
     parts.store.subscribe((s) => this.follow(s));
   }
 
+  /** A load or rebuild of the scene is in flight (it will set the status line itself when it lands). */
+  get loading(): boolean {
+    return this.inflight !== null;
+  }
+
   /** "Ready: N triangles.", with an engine fallback (WASM failed to load) kept as long as the scene is shown. */
   readyStatus(): string {
     const s = this.shown;

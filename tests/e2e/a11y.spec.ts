@@ -334,8 +334,9 @@ test('keyboard only: a ray cast, stepped and played; a build recorded and steppe
   await expect(page.getByTestId('build-counts')).toHaveText('1 node, 0 leaves so far');
   await page.keyboard.press('End');
   await expect(page.getByTestId('narration')).toContainText('Build done');
-  // No raw strategy id in what is said.
+  // No raw strategy id in what is said, and no "Building BVH… 100%" left behind by the recording's build.
   await expect(page.getByTestId('mode-status')).toContainText('Recorded the Median split build');
+  await expect(page.getByTestId('status')).toHaveText(/^Ready: 3,674 triangles\./);
 
   // "?" lists every key; Escape closes the list and gives the focus back.
   await page.keyboard.press('?');
