@@ -315,6 +315,29 @@ function geomDesc(g: THREE.BufferGeometry, where: string): GeomDesc {
   };
 }
 
+/**
+ * Material.toJSON() without its textures, which are named by uuid only (they travel as TexDesc, typed arrays):
+ * three.js would serialise their images as plain arrays (tens of ms for the ray layer's two 64 x 64 sprites).
+ */
+function materialJSON(mat: THREE.Material): Record<string, unknown> {
+  const rec = mat as unknown as Record<string, THREE.Texture | null | undefined>;
+  const held: [string, THREE.Texture][] = [];
+  for (const slot of TEXTURE_SLOTS) {
+    const t = rec[slot];
+    if (t) {
+      held.push([slot, t]);
+      rec[slot] = null;
+    }
+  }
+  try {
+    const json = mat.toJSON() as unknown as Record<string, unknown>;
+    for (const [slot, t] of held) json[slot] = t.uuid;
+    return json;
+  } finally {
+    for (const [slot, t] of held) rec[slot] = t;
+  }
+}
+
 /** Describes a root in full and starts tracking it. Throws (naming the object) what cannot be mirrored. */
 function describe(root: THREE.Object3D): { desc: RootDesc; track: RootTrack } {
   const track: RootTrack = { object: root, shape: shapeOf(root), nodes: new Map(), geoms: new Map(), mats: new Map() };
@@ -371,8 +394,7 @@ function describe(root: THREE.Object3D): { desc: RootDesc; track: RootTrack } {
             textures.push(texDesc(t, `${where} (${slot})`));
           }
         }
-        // With a meta object the textures go there (as uuids in the material), not inline: they are sent as TexDesc.
-        const json = mat.toJSON({ textures: {}, images: {} } as unknown as Parameters<THREE.Material['toJSON']>[0]);
+        const json = materialJSON(mat);
         materials.push({ uuid: mat.uuid, json });
         track.mats.set(mat.uuid, { material: mat, version: mat.version, props: materialProps(mat) });
       }

@@ -10,7 +10,7 @@ import { BoxLines } from './box-lines';
 import { MeshUpload, UPLOAD_BYTES_PER_FRAME } from './mesh-upload';
 import { MirrorSink } from './object-mirror';
 import { BACKGROUND, MESH_COLOR } from './palette';
-import type { FromRenderer, RenderCommand, ToRenderer } from './render-protocol';
+import type { FromRenderer, RenderCommand, StreamedArray, ToRenderer } from './render-protocol';
 
 /** The lit mesh's material (also used to compile its shader program ahead of the first scene). */
 function meshMaterial(): THREE.MeshStandardMaterial {
@@ -352,6 +352,8 @@ export class RenderLoop {
   private suspended = false;
   /** A frame was due while suspended: drawn on resume. */
   private deferred = false;
+  /** Arrays being assembled from chunks, per stream id and path. */
+  private readonly streams = new Map<number, Map<string, StreamedArray>>();
 
   constructor(
     private readonly send: Send,
@@ -373,9 +375,13 @@ export class RenderLoop {
         }
         return;
       }
+      if (msg.kind === 'chunk') {
+        this.chunk(msg);
+        return;
+      }
       const core = this.ensureCore();
       if (msg.kind === 'frame') {
-        for (const c of msg.commands) core.apply(c);
+        for (const c of msg.commands) core.apply(c.stream === undefined ? c : this.assemble(c, c.stream));
         this.seq = msg.seq;
         if (msg.probe) this.probeSeq = msg.seq;
         this.schedule();
@@ -388,6 +394,30 @@ export class RenderLoop {
     } catch (e) {
       this.send({ kind: 'failed', message: e instanceof Error ? e.message : String(e) });
     }
+  }
+
+  private chunk(msg: Extract<ToRenderer, { kind: 'chunk' }>): void {
+    let arrays = this.streams.get(msg.stream);
+    if (!arrays) this.streams.set(msg.stream, (arrays = new Map()));
+    let a = arrays.get(msg.path);
+    if (!a) {
+      const Ctor = msg.data.constructor as new (n: number) => StreamedArray;
+      arrays.set(msg.path, (a = new Ctor(msg.length)));
+    }
+    a.set(msg.data, msg.offset);
+  }
+
+  /** The command with its streamed arrays put back; streams before this one were abandoned by the page. */
+  private assemble(c: RenderCommand, stream: number): RenderCommand {
+    const arrays = this.streams.get(stream) ?? new Map<string, StreamedArray>();
+    for (const id of [...this.streams.keys()]) if (id <= stream) this.streams.delete(id);
+    const out = { ...c } as Record<string, unknown>;
+    for (const [path, a] of arrays) {
+      const [head, tail] = path.split('.');
+      if (tail === undefined) out[head] = a;
+      else out[head] = { ...(out[head] as object), [tail]: a };
+    }
+    return out as RenderCommand;
   }
 
   private ensureCore(): RenderCore {

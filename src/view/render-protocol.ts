@@ -8,8 +8,12 @@ import type { MirrorOp } from './object-mirror';
 
 export type Sphere4 = [number, number, number, number];
 
-/** One change of what the renderer draws. Applied in order, before the frame they arrive with is drawn. */
-export type RenderCommand =
+/**
+ * One change of what the renderer draws. Applied in order, before the frame they arrive with is drawn. A command
+ * with `stream` had its big arrays sent ahead as chunks (ToRenderer 'chunk', same stream id): the renderer puts the
+ * assembled arrays back at their paths ('positions', 'boxes.bounds') before applying it.
+ */
+export type RenderCommand = (
   | { type: 'size'; width: number; height: number; ratio: number }
   | { type: 'camera'; matrix: number[]; projection: number[] }
   | {
@@ -31,13 +35,22 @@ export type RenderCommand =
   | { type: 'mesh-opacity'; opacity: number }
   | { type: 'heatmap'; image: { width: number; height: number; rgba: Uint8ClampedArray } | null }
   | { type: 'clear' }
-  | { type: 'mirror'; ops: MirrorOp[] };
+  | { type: 'mirror'; ops: MirrorOp[] }
+) & { stream?: number };
+
+export type StreamedArray = Float32Array | Uint32Array | Uint8Array;
 
 export type ToRenderer =
   | { kind: 'init'; canvas: OffscreenCanvas }
   /** `seq` increases per frame message; `probe`: report when the frame is on screen ('presented'). */
   | { kind: 'frame'; seq: number; commands: RenderCommand[]; probe: boolean }
   | { kind: 'read-pixels'; id: number }
+  /**
+   * A slice of a big array, copied for the message and transferred (so the page never structured-clones a whole
+   * mesh in one task): elements [offset, offset + data.length) of the array at `path` of stream `stream`, which has
+   * `length` elements in all.
+   */
+  | { kind: 'chunk'; stream: number; path: string; length: number; offset: number; data: StreamedArray }
   /** While suspended (an embed scrolled away, a hidden tab) frames are applied but not drawn until resumed. */
   | { kind: 'suspend'; suspended: boolean };
 

@@ -14,7 +14,7 @@ import { BoxSelection, type BoxFilter, type DrawnBoxSet, type InstanceRange } fr
 import { MirrorSource, assertMirrorable, transferablesOf } from './object-mirror';
 import { OverlayBoxes, type OverlayBox } from './overlay-boxes';
 import { RayLayer, type Vec3 } from './ray-layer';
-import type { FrameReport, FromRenderer, RenderCommand } from './render-protocol';
+import type { FrameReport, FromRenderer, RenderCommand, StreamedArray } from './render-protocol';
 import { mainHost, workerHost, type RenderHost, type RenderHostKind } from './render-host';
 
 export interface SceneData {
@@ -79,6 +79,22 @@ interface RendererStatus {
   ranges: InstanceRange[];
   uploading: boolean;
   pending: boolean;
+}
+
+/**
+ * Elements per chunk of a streamed array (256 KB of floats: a 1 MB chunk's copy and post took 30-90 ms of one task
+ * at load 16 in a profile), and the main-thread time spent streaming per task.
+ */
+const STREAM_CHUNK = 64 * 1024;
+const STREAM_SLICE_MS = 6;
+
+interface Stream {
+  id: number;
+  /** A newer stream of the same slot replaces one not yet complete. */
+  slot: string;
+  parts: { path: string; array: StreamedArray; offset: number }[];
+  /** Queued once every chunk is posted. */
+  command: RenderCommand;
 }
 
 export interface SceneViewOptions {
@@ -169,6 +185,11 @@ export class SceneView {
   private frameProbes: { seq: number; resolve: (t: { render: number; present: number }) => void }[] = [];
   private pixelRequests = new Map<number, (px: { width: number; height: number; data: Uint8Array }) => void>();
   private nextPixelId = 1;
+  private streams: Stream[] = [];
+  private streamId = 0;
+  private streamScheduled = false;
+  /** Yields between stream slices (a message, not a timer: no 4 ms clamp). */
+  private readonly streamTick = new MessageChannel();
   /** Why the render worker was given up for the page's renderer (null: it was not). */
   fallbackReason: string | null = null;
 
@@ -183,6 +204,10 @@ export class SceneView {
     this.labelLayer.setAttribute('aria-hidden', 'true');
     container.appendChild(this.labelLayer);
     this.startHost(options.render ?? 'worker');
+    this.streamTick.port1.onmessage = () => {
+      this.streamScheduled = false;
+      this.streamSlice();
+    };
 
     this.objects.add(this.overlay.group, this.ray.group);
 
@@ -324,14 +349,8 @@ export class SceneView {
     this.transfers = [];
     this.sizeKey = '';
     this.resize();
-    if (this.data && this.boxSet) {
-      this.queueData(this.data, this.boxSet);
-      if (this.selection) this.send({ type: 'box-filter', filter: this.selection.getFilter() });
-      this.send({ type: 'boxes-visible', visible: this.boxesVisible });
-      this.send({ type: 'boxes-dimmed', dimmed: this.boxesDimmed });
-      this.send({ type: 'mesh-visible', visible: this.meshVisible });
-      this.send({ type: 'mesh-opacity', opacity: this.meshOpacity });
-    }
+    this.streams = [];
+    if (this.data && this.boxSet) this.queueData(this.data, this.boxSet);
     if (this.heatmap) this.send({ type: 'heatmap', image: this.heatmap });
     this.mirror.forget();
     this.requestRender();
@@ -397,15 +416,81 @@ export class SceneView {
   private queueData(data: SceneData, boxes: BoxSet): void {
     const s = this.sphere;
     this.send({ type: 'clear' });
-    this.send({
-      type: 'data',
-      positions: data.positions,
-      indices: data.indices,
-      normals: data.attributes?.normals ?? null,
-      sphere: [s.center.x, s.center.y, s.center.z, s.radius],
-      boxes: drawnPart(boxes),
-    });
-    this.dataSeq = this.seq + 1;
+    this.stream(
+      'data',
+      {
+        type: 'data',
+        positions: data.positions,
+        indices: data.indices,
+        normals: data.attributes?.normals ?? null,
+        sphere: [s.center.x, s.center.y, s.center.z, s.radius],
+        boxes: drawnPart(boxes),
+      },
+      ['positions', 'indices', ...(data.attributes ? ['normals'] : []), ...BOX_PATHS],
+    );
+  }
+
+  /**
+   * Sends a command whose big arrays go ahead as chunks, each copied and transferred in its own slice of main-thread
+   * time (a structured clone of the 871k dragon's arrays was one 1.2 s task: docs/performance.md). The command itself
+   * follows the last chunk, with the renderer state that must hold after it (filter, switches).
+   */
+  private stream(slot: string, command: RenderCommand, paths: string[]): void {
+    this.streams = this.streams.filter((x) => x.slot !== slot);
+    const id = ++this.streamId;
+    const skeleton = { ...command, stream: id } as Record<string, unknown>;
+    const parts: Stream['parts'] = [];
+    for (const path of paths) {
+      const [head, tail] = path.split('.');
+      const holder = tail ? (skeleton[head] = { ...(skeleton[head] as object) }) : skeleton;
+      const key = tail ?? head;
+      const a = (holder as Record<string, StreamedArray>)[key];
+      if (a.length === 0) continue;
+      (holder as Record<string, StreamedArray>)[key] = new (a.constructor as new (n: number) => StreamedArray)(0);
+      parts.push({ path, array: a, offset: 0 });
+    }
+    this.streams.push({ id, slot, parts, command: skeleton as RenderCommand });
+    this.pumpStreams();
+  }
+
+  private pumpStreams(): void {
+    if (this.streamScheduled || this.streams.length === 0) return;
+    this.streamScheduled = true;
+    this.streamTick.port2.postMessage(null);
+  }
+
+  private streamSlice(): void {
+    const t0 = performance.now();
+    while (this.streams.length > 0 && performance.now() - t0 < STREAM_SLICE_MS) {
+      const s = this.streams[0];
+      const part = s.parts[0];
+      if (!part) {
+        this.streams.shift();
+        this.send(s.command);
+        if (s.command.type === 'data' || s.command.type === 'boxes') {
+          this.dataSeq = this.seq + 1;
+          this.sendSwitches();
+        }
+        this.requestRender();
+        continue;
+      }
+      const n = Math.min(part.array.length - part.offset, STREAM_CHUNK);
+      const data = part.array.slice(part.offset, part.offset + n);
+      const { path, offset } = part;
+      this.host.post({ kind: 'chunk', stream: s.id, path, length: part.array.length, offset, data }, [data.buffer]);
+      part.offset += n;
+      if (part.offset >= part.array.length) s.parts.shift();
+    }
+    this.pumpStreams();
+  }
+
+  /** The page's filter and switches, for a renderer that has just replaced its boxes or mesh. */
+  private sendSwitches(): void {
+    if (this.selection) this.send({ type: 'box-filter', filter: this.selection.getFilter() });
+    this.send({ type: 'boxes-visible', visible: this.boxesVisible });
+    this.send({ type: 'boxes-dimmed', dimmed: this.boxesDimmed });
+    this.send({ type: 'mesh-visible', visible: this.meshVisible });
+    this.send({ type: 'mesh-opacity', opacity: this.meshOpacity });
   }
 
   private setBoxSet(boxes: BoxSet): void {
@@ -425,7 +510,7 @@ export class SceneView {
     if (!attr || attr.array.length !== positions.length) return false;
     (attr.array as Float32Array).set(positions);
     attr.needsUpdate = true;
-    this.send({ type: 'positions', positions });
+    this.stream('positions', { type: 'positions', positions }, ['positions']);
     this.requestRender();
     return true;
   }
@@ -433,8 +518,7 @@ export class SceneView {
   /** Replaces the tree's boxes (a rebuilt tree over the same mesh), keeping the mesh, camera and filter. */
   setBoxes(boxes: BoxSet): void {
     this.setBoxSet(boxes);
-    this.send({ type: 'boxes', boxes: drawnPart(boxes) });
-    this.dataSeq = this.seq + 1;
+    this.stream('boxes', { type: 'boxes', boxes: drawnPart(boxes) }, BOX_PATHS);
     this.requestRender();
   }
 
@@ -445,7 +529,7 @@ export class SceneView {
   updateBoxBounds(bounds: Float32Array): boolean {
     if (!this.boxSet || bounds.length !== this.boxSet.bounds.length) return false;
     this.boxSet.bounds.set(bounds);
-    this.send({ type: 'box-bounds', bounds });
+    this.stream('box-bounds', { type: 'box-bounds', bounds }, ['bounds']);
     this.requestRender();
     return true;
   }
@@ -902,7 +986,13 @@ export class SceneView {
    * more frames of its own to draw (uploads). Tests wait for it to clear before counting frames.
    */
   get renderPending(): boolean {
-    return this.frameRequested || this.frameWanted || this.status.seq < this.seq || this.status.pending;
+    return (
+      this.frameRequested ||
+      this.frameWanted ||
+      this.streams.length > 0 ||
+      this.status.seq < this.seq ||
+      this.status.pending
+    );
   }
 
   /** Frames the renderer drew so far (tests read it to prove that a still scene draws nothing). */
@@ -950,7 +1040,11 @@ export class SceneView {
 
   /** True while GPU uploads are still being spread over frames (tests wait for the full picture). */
   get uploading(): boolean {
-    return this.status.seq < this.dataSeq || this.status.uploading;
+    return (
+      this.streams.some((x) => x.slot === 'data' || x.slot === 'boxes') ||
+      this.status.seq < this.dataSeq ||
+      this.status.uploading
+    );
   }
 
   /**
@@ -986,6 +1080,8 @@ export class SceneView {
   }
 
   private clear(): void {
+    // What was still streaming belongs to the scene going away.
+    this.streams = [];
     this.pickMesh?.geometry.dispose();
     this.pickMesh = null;
     this.data = null;
@@ -1004,12 +1100,15 @@ export class SceneView {
   dispose(): void {
     this.clear();
     this.resizeObserver.disconnect();
+    this.streamTick.port1.close();
     this.controls.dispose();
     this.overlay.dispose();
     this.ray.dispose();
     this.host.dispose();
   }
 }
+
+const BOX_PATHS = ['boxes.bounds', 'boxes.nodeIds', 'boxes.depthStart', 'boxes.leafStart', 'boxes.isLeaf'];
 
 /** The parts of a BoxSet the renderer draws from (not the topology, which only the page's tree view reads). */
 function drawnPart(b: BoxSet): DrawnBoxSet {
