@@ -369,6 +369,7 @@ export class RenderLoop {
       }
       if (msg.kind === 'suspend') {
         this.suspended = msg.suspended;
+        if (this.suspended) this.send({ kind: 'held', count: this.count });
         if (!this.suspended && this.deferred) {
           this.deferred = false;
           this.schedule();

@@ -77,4 +77,6 @@ export type FromRenderer =
   /** The frame of message `seq` reached the screen: `present` ms after its draw ended (next animation frame). */
   | { kind: 'presented'; seq: number; renderMs: number; present: number }
   | { kind: 'pixels'; id: number; width: number; height: number; data: Uint8Array }
+  /** The renderer is holding frames back (suspended): `count` frames were drawn before, none until resumed. */
+  | { kind: 'held'; count: number }
   | { kind: 'failed'; message: string };

@@ -163,6 +163,8 @@ export class SceneView {
   private frameRequested = false;
   private suspended = false;
   private frameWanted = false;
+  /** The renderer has confirmed the suspension (its count then is final until resumed). */
+  private held = false;
   private readonly resizeObserver: ResizeObserver;
   private intents: ViewIntents = {};
   private readonly cameraListeners = new Set<(moving: boolean) => void>();
@@ -319,6 +321,10 @@ export class SceneView {
         break;
       case 'framed':
         this.framed(msg);
+        break;
+      case 'held':
+        this.status.count = msg.count;
+        this.held = this.suspended;
         break;
       case 'presented': {
         const done = this.frameProbes.filter((p) => p.seq <= msg.seq);
@@ -973,6 +979,7 @@ export class SceneView {
   setSuspended(suspended: boolean): void {
     if (this.suspended === suspended) return;
     this.suspended = suspended;
+    this.held = false;
     // The renderer holds back frames already sent too (it may be behind the page by a frame or more).
     this.host.post({ kind: 'suspend', suspended });
     if (!suspended && this.frameWanted) {
@@ -986,6 +993,9 @@ export class SceneView {
    * more frames of its own to draw (uploads). Tests wait for it to clear before counting frames.
    */
   get renderPending(): boolean {
+    // Suspended: nothing more is drawn once the renderer has said it holds frames back (frames sent before that
+    // are drawn and counted first).
+    if (this.suspended) return !this.held;
     return (
       this.frameRequested ||
       this.frameWanted ||

@@ -338,6 +338,8 @@ test('scrolled out of view the frame draws nothing for 2 s and pauses; scrolled 
   await f.getByTestId('player-speed').selectOption('1');
   await page.evaluate(() => window.scrollTo(0, 2000));
   await expect.poll(() => f.evaluate(() => window.__bvhlab!.app()!.playing)).toBe(false);
+  // The render worker has confirmed it holds frames back (frames it drew before that are counted first).
+  await expect.poll(() => f.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
   const before = await f.evaluate(() => window.__bvhlab!.renderCount());
   const cursor = await f.evaluate(() => window.__bvhlab!.app()!.cursor);
   await page.waitForTimeout(2000);
