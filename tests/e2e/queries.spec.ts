@@ -211,6 +211,12 @@ test('cull-frustum: verdicts step forwards and back; the visible count equals br
   expect(end.atStep!.trianglesTested).toBe(counters.trianglesTested);
   expect(end.readouts).toContain(`${fmt.format(brute.length)} of ${fmt.format(11_102)}`);
   await expect(page.getByTestId('narration')).toContainText(`${fmt.format(brute.length)} triangles to draw`);
+  if (process.env.BVHLAB_SHOTS) {
+    // docs/images: the last step with its kept and culled marks, once the renderer has drawn them.
+    await expect.poll(marked).toEqual(steps[steps.length - 1]);
+    await expect.poll(() => page.evaluate(() => window.__bvhlab!.renderPending())).toBe(false);
+    await page.screenshot({ path: 'docs/images/query-cull-frustum.png' });
+  }
 
   // The second camera moved (its eye typed in): the mesh marks what the new frustum keeps, brute force's set.
   const eye = [center[0] + 1.2 * radius, center[1] + 0.2 * radius, center[2] - 1.6 * radius];
