@@ -7,6 +7,7 @@
  */
 import { expect, test, type Page } from '@playwright/test';
 import { FRAME_RATE } from '../../src/effects/types';
+import { pointsOutsideView, pushBoxCorners } from './in-view';
 import { tumbleAt } from '../../src/effects/instances/tumble';
 import {
   tumbleBlasOf,
@@ -208,15 +209,6 @@ test('instances: the camera frames the tumble; every instance stays in view at e
     }
   }
   const corners: number[][] = [];
-  for (let i = 0; i < motion.count; i++) {
-    for (let m = 0; m < 8; m++) corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[3 * i + a]));
-  }
-  const box = (await page.getByTestId('view-canvas').boundingBox())!;
-  const shown = await page.evaluate(
-    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
-    corners,
-  );
-  let outside = 0;
-  for (const p of shown) if (!p || p[0] < 0 || p[1] < 0 || p[0] > box.width || p[1] > box.height) outside++;
-  expect(outside).toBe(0);
+  for (let i = 0; i < motion.count; i++) pushBoxCorners(corners, lo, hi, i);
+  expect(await pointsOutsideView(page, corners)).toBe(0);
 });

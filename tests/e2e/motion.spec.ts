@@ -16,6 +16,7 @@ import {
 } from '../../src/effects/motion/deform';
 import { DRIFT_PARTS, DRIFT_SEED } from '../../src/effects/motion/motion-sim';
 import { FRAME_RATE } from '../../src/effects/types';
+import { pointsOutsideView, pushBoxCorners } from './in-view';
 import { movingMesh } from '../../src/scenes/moving';
 import { meshFromNested } from '../../src/scenes/registry';
 
@@ -214,20 +215,9 @@ test('drift-apart: the camera frames the whole cycle; every part stays in view a
         hi[a] = Math.max(hi[a], out[k]);
       }
     }
-    for (let p = 0; p < DRIFT_PARTS; p++) {
-      for (let m = 0; m < 8; m++) {
-        corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[3 * p + a]));
-      }
-    }
+    for (let p = 0; p < DRIFT_PARTS; p++) pushBoxCorners(corners, lo, hi, p);
   }
-  const box = (await page.getByTestId('view-canvas').boundingBox())!;
-  const shown = await page.evaluate(
-    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
-    corners,
-  );
-  let outside = 0;
-  for (const p of shown) if (!p || p[0] < 0 || p[1] < 0 || p[0] > box.width || p[1] > box.height) outside++;
-  expect(outside).toBe(0);
+  expect(await pointsOutsideView(page, corners)).toBe(0);
 });
 
 test('bunny-breathing: the camera frames the motion; the mesh stays in view at every frame of a minute', async ({
@@ -252,14 +242,7 @@ test('bunny-breathing: the camera frames the motion; the mesh stays in view at e
       lo[i % 3] = Math.min(lo[i % 3], out[i]);
       hi[i % 3] = Math.max(hi[i % 3], out[i]);
     }
-    for (let m = 0; m < 8; m++) corners.push([0, 1, 2].map((a) => (m & (1 << a) ? hi : lo)[a]));
+    pushBoxCorners(corners, lo, hi);
   }
-  const box = (await page.getByTestId('view-canvas').boundingBox())!;
-  const shown = await page.evaluate(
-    (cs) => cs.map((c) => window.__bvhlab!.project(c as [number, number, number])),
-    corners,
-  );
-  let outside = 0;
-  for (const p of shown) if (!p || p[0] < 0 || p[1] < 0 || p[0] > box.width || p[1] > box.height) outside++;
-  expect(outside).toBe(0);
+  expect(await pointsOutsideView(page, corners)).toBe(0);
 });
