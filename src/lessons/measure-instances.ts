@@ -12,12 +12,14 @@
  *  - the same seeded world rays through both trees: tests per ray, and whether both find the same hits.
  */
 import { buildBVH, closestHit, computeMetrics } from '../core';
+import { DEFAULT_BINS } from '../core/build/common';
 import { flattenInstances, setInstanceTransforms } from '../core/instances';
 import type { BVH, Mesh } from '../core/types';
 import { closestHitInstances } from '../core/query/instances';
 import { FRAME_RATE } from '../effects/types';
 import { TUMBLE_MESH_NAMES, tumbleBlases, tumbleBlasOf, tumbleSceneAt } from '../effects/instances/tumble-scene';
 import type { Facts, FactName } from './facts';
+import { binnedBuildWork } from './build-work';
 import { median, sampleRays } from './measure';
 import type { SceneFrame } from './measure-beyond';
 
@@ -114,6 +116,12 @@ export function instanceFacts(meshes: Mesh[], at: SceneFrame, f: Facts): void {
   f.flatBuildFirstMs = flatMs[0];
   f.tlasRounds = INSTANCE_ROUNDS;
   f.flatOverTlas = f.flatBuildMs / f.tlasBuildMs;
+  // What the question is judged on: the work counted from the two trees (build-work.ts), the same on every run where
+  // the timed ratio moves with the machine's load. The TLAS rebuild reads each instance once (its world box from its
+  // transform) and bins those boxes; the flat rebuild transforms every world triangle once and bins them.
+  f.tlasRebuildWork = scene.count + binnedBuildWork(scene.tlas, DEFAULT_BINS);
+  f.flatRebuildWork = flatBvh.triangleCount + binnedBuildWork(flatBvh, DEFAULT_BINS);
+  f.flatOverTlasWork = f.flatRebuildWork / f.tlasRebuildWork;
   f.tlasNodes = scene.tlas.nodeCount;
   f.tlasSah = computeMetrics(scene.tlas).sahCost;
   f.flatNodes = flatBvh.nodeCount;

@@ -28,6 +28,7 @@ import { nearestProbe } from '../../src/effects/nearest/nearest-sim';
 import { frameOf } from '../../src/effects/motion/deform';
 import { tumbleBlases, tumbleMeshes, tumbleSceneAt } from '../../src/effects/instances/tumble-scene';
 import { instanceRays } from '../../src/lessons/measure-instances';
+import { binnedBuildWork } from '../../src/lessons/build-work';
 import { loadMeshFile } from '../../src/mesh/node';
 import { meshFromNested } from '../../src/scenes/registry';
 import type { Vec3 } from '../../src/app/state';
@@ -237,12 +238,24 @@ test('two levels: BLASes, TLAS and flat tree of the instance scene at the frame 
   });
   await expect(page.getByTestId('stat-nodes')).toHaveText(fmt(nodesK));
 
-  // The timed question: both rebuilds side by side, the ratio of the two medians shown.
+  // The question is judged on the work counted from the two trees at the frame (the same counts Node makes for
+  // frame 0; tests/unit/lessons-judge.test.ts recounts them by walking the trees); the timings are shown beside it:
+  // both rebuilds side by side, the ratio of the two medians.
   await page.getByTestId('lesson-next').click();
   await stepShown(page, 'two-level', 2, 'instances-tumble');
   await page.locator('[data-testid^="lesson-choice-"][data-correct="true"]').click();
   const reveal = page.getByTestId('lesson-reveal');
-  await expect(reveal).toContainText('At frame 0, side by side in 3 rounds');
+  {
+    const { scene } = tumbleSceneAt(blases, 0);
+    const flatTree = buildBVH(flattenInstances(scene), { strategy: 'sah-binned', maxLeafSize: 4 });
+    const tlasWork = scene.count + binnedBuildWork(scene.tlas, 16);
+    const flatWork = flatTree.triangleCount + binnedBuildWork(flatTree, 16);
+    await expect(reveal).toContainText(
+      `Counted from the two trees at frame 0: a TLAS rebuild is ${fmt(tlasWork)} steps`,
+    );
+    await expect(reveal).toContainText(`a flat rebuild ${fmt(flatWork)} (each world triangle`);
+  }
+  await expect(reveal).toContainText('Timed, side by side in 3 rounds');
   const m = /took ([\d.]+) ms .* the flat rebuild .* ([\d,]+) ms \(.*\): ([\d.]+)x as long/.exec(
     (await reveal.textContent())!,
   );

@@ -9,7 +9,10 @@
  *    triangle count as the builder created it, and whether it split) instead of the tree's flat layout.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { buildBVH, type BuildRecorder, type Mesh } from '../../src/core/index';
+import { buildBVH, type BuildRecorder, type BVH, type Mesh } from '../../src/core/index';
+import { flattenInstances } from '../../src/core/instances';
+import { tumbleBlases, tumbleMeshes, tumbleSceneAt } from '../../src/effects/instances/tumble-scene';
+import { instanceFacts } from '../../src/lessons/measure-instances';
 import { correctChoices, factsRequestOf, measuresOf, resolveStep } from '../../src/lessons/engine';
 import { FACT_DOCS, FACT_NAMES, type FactName, type Facts } from '../../src/lessons/facts';
 import { LESSONS, findLesson } from '../../src/lessons/index';
@@ -74,9 +77,6 @@ function factsRead(lesson: Lesson): Map<string, Set<string>> {
   return out;
 }
 
-/** Lessons another engineer owns that still judge on a timing (two-level: lessons-beyond's flatOverTlas). */
-const OWNED_ELSEWHERE = new Set(['two-level']);
-
 describe('no lesson question reads a timed fact', () => {
   it('the timed facts are the ones the lessons time (the classifier finds them)', () => {
     const timed = ['lbvhBuildMs', 'lbvhBuildSpeedup', 'rebuildOverRefit', 'refitMs', 'nsPerBoxTest', 'speedRatioLo'];
@@ -92,9 +92,7 @@ describe('no lesson question reads a timed fact', () => {
       const timedReads = [...factsRead(lesson)].flatMap(([title, keys]) =>
         [...keys].filter((k) => TIMED.has(k as FactName)).map((k) => `${title}: ${k}`),
       );
-      // An owned-elsewhere lesson must still need its exemption: once fixed, this fails until the entry goes.
-      if (OWNED_ELSEWHERE.has(lesson.id)) expect(timedReads).not.toEqual([]);
-      else expect(timedReads).toEqual([]);
+      expect(timedReads).toEqual([]);
     });
   }
 });
@@ -190,4 +188,51 @@ describe('refit + rebuild: how many times the work, judged on the count', () => 
     expect(f.motionRebuildRounds).toBeGreaterThan(1);
     expectVerdictIgnoresTimings(lesson, n, f);
   });
+});
+
+/** Triangles (instances, for a TLAS) under each node, by a recursive walk of the tree's child links. */
+function subtreeCounts(bvh: BVH): number[] {
+  const counts: number[] = [];
+  const u = bvh.u32;
+  const walk = (i: number): number => {
+    const meta = u[8 * i + 7];
+    counts[i] = meta >= 4 ? meta >>> 2 : walk(i + 1) + walk(u[8 * i + 6]);
+    return counts[i];
+  };
+  walk(0);
+  return counts;
+}
+
+/** A binned build's steps, as build-work.ts documents them, from the walked counts. */
+function binnedSteps(bvh: BVH): number {
+  const counts = subtreeCounts(bvh);
+  let w = 2 * bvh.triangleCount;
+  counts.forEach((count, i) => {
+    if (count > 1) w += 3 * count + 6 * (Math.min(16, count) - 1) + (bvh.u32[8 * i + 7] < 4 ? count : 0);
+  });
+  return w;
+}
+
+describe('two levels: how much cheaper the TLAS rebuild is, judged on the count', () => {
+  it('the steps of a TLAS and a flat rebuild, counted from the walked trees; the verdict ignores the timings', async () => {
+    const lesson = findLesson('two-level')!;
+    const n = lesson.steps.findIndex((s) => s.question?.choices.some((c) => c.label.includes('1,000 times')));
+    expect(n).toBeGreaterThanOrEqual(0);
+    const meshes = await tumbleMeshes();
+    const frame = 30;
+    const f: Facts = {};
+    instanceFacts(meshes, { frame, probe: null }, f);
+    f.queryFrame = frame; // what measureFacts adds for a step at a frame (the reveal names it)
+    // The same frame, placed again here: its TLAS and the flat tree over its world triangles.
+    const { scene } = tumbleSceneAt(tumbleBlases(meshes), frame / FRAME_RATE);
+    const flat = buildBVH(flattenInstances(scene), { strategy: 'sah-binned', maxLeafSize: 4 });
+    const tlas = scene.count + binnedSteps(scene.tlas);
+    const whole = flat.triangleCount + binnedSteps(flat);
+    expect(f.tlasRebuildWork).toBe(tlas);
+    expect(f.flatRebuildWork).toBe(whole);
+    expect(f.flatOverTlasWork).toBe(whole / tlas);
+    // Every world triangle against every instance: the flat rebuild is the dearer one, whatever the clock says.
+    expect(whole).toBeGreaterThan(tlas);
+    expectVerdictIgnoresTimings(lesson, n, f);
+  }, 120_000);
 });

@@ -59,15 +59,16 @@ export const twoLevel: Lesson = {
         prompt:
           'Instances move, and the frame must be rebuilt. How much cheaper is rebuilding the TLAS over the {instanceCount} instances than rebuilding one flat BVH over all {instancedTriangles} world triangles?',
         choices: [
-          { label: 'less than 10 times cheaper', correct: (f) => (f.flatOverTlas ?? 0) < 10 },
+          { label: 'less than 10 times cheaper', correct: (f) => (f.flatOverTlasWork ?? 0) < 10 },
           {
             label: '10 to 1,000 times cheaper',
-            correct: (f) => (f.flatOverTlas ?? 0) >= 10 && (f.flatOverTlas ?? 0) <= 1000,
+            correct: (f) => (f.flatOverTlasWork ?? 0) >= 10 && (f.flatOverTlasWork ?? 0) <= 1000,
           },
-          { label: 'more than 1,000 times cheaper', correct: (f) => (f.flatOverTlas ?? 0) > 1000 },
+          { label: 'more than 1,000 times cheaper', correct: (f) => (f.flatOverTlasWork ?? 0) > 1000 },
         ],
         reveal: [
-          'At frame {queryFrame}, side by side in {tlasRounds} rounds: the TLAS rebuild took {tlasBuildMs|f2} ms (median; {tlasBuildLo|f2} to {tlasBuildHi|f2}), the flat rebuild (world triangles transformed, one BVH built) {flatBuildMs|int} ms ({flatBuildLo|int} to {flatBuildHi|int}): {flatOverTlas|x} as long.',
+          'Counted from the two trees at frame {queryFrame}: a TLAS rebuild is {tlasRebuildWork|int} steps (each instance placed once, its boxes binned), a flat rebuild {flatRebuildWork|int} (each world triangle transformed once, then binned): {flatOverTlasWork|x} the work. The answer is judged on this count, which is the same on every run.',
+          'Timed, side by side in {tlasRounds} rounds: the TLAS rebuild took {tlasBuildMs|f2} ms (median; {tlasBuildLo|f2} to {tlasBuildHi|f2}), the flat rebuild (world triangles transformed, one BVH built) {flatBuildMs|int} ms ({flatBuildLo|int} to {flatBuildHi|int}): {flatOverTlas|x} as long. Steps are not equally dear (placing an instance costs more than reading a triangle), so the timing follows the count in size, not exactly.',
           'The first runs, the coldest of this measurement: the TLAS built with the instances placed, {tlasFirstMs|f1} ms; the first flat round, {flatBuildFirstMs|int} ms.',
           'Measured with the TS core in the lessons worker. The panel times the page’s engine instead, once per frame drawn (the first frame cold), and charts them as the scene plays.',
         ],
