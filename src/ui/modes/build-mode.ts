@@ -23,6 +23,8 @@ export class BuildMode implements ModeController {
   private readonly panel: BuildPanel;
   private build: { timeline: BuildTimeline; strategy: Strategy } | null = null;
   private recording: Promise<void> | null = null;
+  /** Counts recordings asked for, so only the latest one may ask again (below). */
+  private recordings = 0;
   private createdMask: Uint8Array | null = null;
 
   constructor(private readonly ctx: ModeContext) {
@@ -88,9 +90,22 @@ export class BuildMode implements ModeController {
     const build: WireBuildOptions = { strategy, bins: s.bins, maxLeafSize: s.leafSize };
     if (withoutCoincidentFallback(s)) build.coincidentFallback = false;
     const rec = ctx.session.recordBuild(build, { commit: true });
+    const gen = ++this.recordings;
+    // The scene's tree can be replaced while this build is recorded: a new strategy or leaf size starts the loader's
+    // rebuild, and a click on "Watch the build" right after it records against the tree that rebuild replaces (or
+    // is superseded by it in the worker). The recording is then asked for again on the tree now on screen,
+    // by the latest recording only; dropping it left "Recording the build…" on screen for good.
+    let again = false;
     const job = rec.done
       .then((done) => {
-        if (ctx.tree() !== start || ctx.store.get().strategy !== strategy) return;
+        if (ctx.store.get().strategy !== strategy) {
+          if (gen === this.recordings) ctx.panel.setModeStatus('');
+          return;
+        }
+        if (ctx.tree() !== start) {
+          again = gen === this.recordings;
+          return;
+        }
         // The recorded tree is now the scene's tree: the view, the tree view and the stats follow it.
         if (done.boxes) ctx.replaceTree(done.boxes, done.stats);
         const tree = ctx.tree()!;
@@ -108,11 +123,18 @@ export class BuildMode implements ModeController {
       .catch((err: unknown) => {
         const m = err instanceof Error ? err.message : String(err);
         if (m !== 'superseded' && m !== 'cancelled') ctx.panel.setError(`Recording the build failed: ${m}`);
-        throw err;
+        else if (gen === this.recordings) {
+          // Superseded by a load of the scene (a records lane never cancels one): record again if the state still
+          // asks for this strategy, or say nothing is being recorded.
+          again = ctx.store.get().strategy === strategy && ctx.tree() !== null;
+          if (!again) ctx.panel.setModeStatus('');
+        }
+        if (!again) throw err;
       })
       .finally(() => {
         this.panel.recordButton.removeAttribute('aria-disabled');
         this.recording = null;
+        if (again) void this.record(autoplay);
       });
     this.recording = job.catch(() => undefined);
     ctx.work.track(job);
