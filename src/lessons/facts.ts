@@ -4,6 +4,7 @@
  * draws), never written into a lesson. A fact that cannot be computed for the current state is absent, and a
  * sentence that names an absent fact is not shown.
  */
+import type { MortonSplit } from './morton2d';
 
 /** Extra measurements a step can ask for (they cost time, so only the steps that need them run them). */
 export type MeasureKind =
@@ -458,16 +459,7 @@ export type Facts = Partial<Record<FactName, number>> & {
     centroids: number[];
     codes: number[];
     order: number[];
-    splits: {
-      depth: number;
-      first: number;
-      count: number;
-      nLeft: number;
-      bit: number;
-      axis: 0 | 2;
-      cut: number;
-      region: [number, number, number, number];
-    }[];
+    splits: MortonSplit[];
   };
   /** The space partitions (measure 'structures'): cells with their triangle counts, cut lines, per-triangle counts. */
   structures?: {

@@ -18,6 +18,7 @@ import type { BoxSet, TreeStats } from '../../worker/protocol';
 import type { EffectContext, EffectFrameData, EffectModule, EffectParams, EffectTimeline, EffectView } from '../types';
 import { EV, EVENT_FLOATS } from './events';
 import { plotWordsAsHtml } from '../../ui/plot-words';
+import { el } from '../../ui/dom';
 
 interface Library {
   names: string[];
@@ -55,17 +56,6 @@ const CHART_EVERY = 10;
 /** Heatmap width in pixels (the height follows the view's aspect). */
 const HEAT_WIDTH = 120;
 
-function html<K extends keyof HTMLElementTagNameMap>(
-  tag: K,
-  attrs: Record<string, string> = {},
-  text = '',
-): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
-
 const fmt = new Intl.NumberFormat('en-US');
 const ms = (x: number) => (Number.isFinite(x) ? `${x.toFixed(2)} ms` : '–');
 const num = (x: number, d = 3) => (Number.isFinite(x) ? x.toFixed(d) : '–');
@@ -101,16 +91,16 @@ interface StepContext {
 }
 
 class InstancesView implements EffectView {
-  readonly section = html('div', { class: 'motion-effect instances-effect', 'data-testid': 'instances-effect' });
-  private readonly readouts = html('dl', { class: 'motion-readouts', 'data-testid': 'instances-readouts' });
-  private readonly chart = html('div', { class: 'motion-chart', 'data-testid': 'instances-chart' });
-  private readonly cast = html('button', { type: 'button', 'data-testid': 'instances-cast' }, 'Cast a ray');
-  private readonly heat = html('input', {
+  readonly section = el('div', { class: 'motion-effect instances-effect', 'data-testid': 'instances-effect' });
+  private readonly readouts = el('dl', { class: 'motion-readouts', 'data-testid': 'instances-readouts' });
+  private readonly chart = el('div', { class: 'motion-chart', 'data-testid': 'instances-chart' });
+  private readonly cast = el('button', { type: 'button', 'data-testid': 'instances-cast' }, 'Cast a ray');
+  private readonly heat = el('input', {
     type: 'checkbox',
     id: 'instances-heatmap',
     'data-testid': 'instances-heatmap',
   });
-  private readonly rayOut = html('p', {
+  private readonly rayOut = el('p', {
     class: 'instances-ray',
     'data-testid': 'instances-ray',
     'aria-live': 'polite',
@@ -136,12 +126,12 @@ class InstancesView implements EffectView {
   );
 
   constructor(private readonly ctx: EffectContext) {
-    const heatLabel = html('label', { for: 'instances-heatmap' });
+    const heatLabel = el('label', { for: 'instances-heatmap' });
     heatLabel.append(this.heat, ' Cost heatmap of the moving scene (box tests per pixel)');
     this.cast.addEventListener('click', () => this.castRay());
     this.heat.addEventListener('change', () => this.paramsChanged());
     this.section.append(
-      html('h3', {}, 'Two-level BVH: a TLAS over the BLASes'),
+      el('h3', {}, 'Two-level BVH: a TLAS over the BLASes'),
       this.readouts,
       this.chart,
       this.cast,
@@ -348,7 +338,7 @@ class InstancesView implements EffectView {
     if (d.heatmap && this.heat.checked) {
       items.push(['Heatmap: box tests per pixel', `mean ${d.heatmap.mean.toFixed(1)}, max ${d.heatmap.max}`]);
     }
-    this.readouts.replaceChildren(...items.flatMap(([k, v]) => [html('dt', {}, k), html('dd', {}, v)]));
+    this.readouts.replaceChildren(...items.flatMap(([k, v]) => [el('dt', {}, k), el('dd', {}, v)]));
   }
 
   private drawChart(): void {
@@ -369,7 +359,7 @@ class InstancesView implements EffectView {
     });
     this.chart.replaceChildren(
       plot,
-      html(
+      el(
         'p',
         { class: 'motion-chart-caption' },
         'Blue: the TLAS rebuilt each frame. Dashed orange: one flat BVH over all the triangles, built once. Measured in this run.',

@@ -10,6 +10,7 @@ import { DEFAULT_MOTION_THRESHOLD, MOTION_THRESHOLD_RANGE, type AppState, type M
 import type { BoxSet, TreeStats } from '../../worker/protocol';
 import type { EffectContext, EffectFrameData, EffectModule, EffectParams, EffectView } from '../types';
 import { plotWordsAsHtml } from '../../ui/plot-words';
+import { el } from '../../ui/dom';
 
 interface FrameRow {
   frame: number;
@@ -25,21 +26,10 @@ const HISTORY = 240;
 /** The chart is redrawn every this many frames (an SVG redraw per frame would cost more than the simulation). */
 const CHART_EVERY = 10;
 
-function html<K extends keyof HTMLElementTagNameMap>(
-  tag: K,
-  attrs: Record<string, string> = {},
-  text = '',
-): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
-  if (text) e.textContent = text;
-  return e;
-}
-
 class MotionView implements EffectView {
-  readonly section = html('div', { class: 'motion-effect', 'data-testid': 'motion-effect' });
-  private readonly policy = html('select', { 'data-testid': 'motion-policy', id: 'motion-policy' });
-  private readonly threshold = html('input', {
+  readonly section = el('div', { class: 'motion-effect', 'data-testid': 'motion-effect' });
+  private readonly policy = el('select', { 'data-testid': 'motion-policy', id: 'motion-policy' });
+  private readonly threshold = el('input', {
     type: 'range',
     min: String(MOTION_THRESHOLD_RANGE[0]),
     max: String(MOTION_THRESHOLD_RANGE[1]),
@@ -48,9 +38,9 @@ class MotionView implements EffectView {
     id: 'motion-threshold',
     'data-testid': 'motion-threshold',
   });
-  private readonly thresholdOut = html('output', { for: 'motion-threshold' });
-  private readonly readouts = html('dl', { class: 'motion-readouts', 'data-testid': 'motion-readouts' });
-  private readonly chart = html('div', { class: 'motion-chart', 'data-testid': 'motion-chart' });
+  private readonly thresholdOut = el('output', { for: 'motion-threshold' });
+  private readonly readouts = el('dl', { class: 'motion-readouts', 'data-testid': 'motion-readouts' });
+  private readonly chart = el('div', { class: 'motion-chart', 'data-testid': 'motion-chart' });
   private rows: FrameRow[] = [];
   private last: FrameRow | null = null;
   private rebuilds = 0;
@@ -63,11 +53,11 @@ class MotionView implements EffectView {
       ['refit', 'Always refit (never rebuild)'],
       ['rebuild', 'Always rebuild'],
     ]) {
-      const o = html('option', { value }, label);
+      const o = el('option', { value }, label);
       this.policy.append(o);
     }
-    const policyLabel = html('label', { for: 'motion-policy' }, 'Refit or rebuild');
-    const thrLabel = html('label', { for: 'motion-threshold' }, 'Threshold (SAH cost / cost at the last rebuild)');
+    const policyLabel = el('label', { for: 'motion-policy' }, 'Refit or rebuild');
+    const thrLabel = el('label', { for: 'motion-threshold' }, 'Threshold (SAH cost / cost at the last rebuild)');
     this.threshold.setAttribute('aria-describedby', 'motion-threshold-out');
     this.thresholdOut.id = 'motion-threshold-out';
     // The controls only change the app state; stateChanged() shows it and the runner sends the params.
@@ -75,7 +65,7 @@ class MotionView implements EffectView {
     this.threshold.addEventListener('input', () => ctx.store.set({ motionThreshold: Number(this.threshold.value) }));
     this.stateChanged(ctx.store.get());
     this.section.append(
-      html('h3', {}, 'Refit vs rebuild'),
+      el('h3', {}, 'Refit vs rebuild'),
       policyLabel,
       this.policy,
       thrLabel,
@@ -145,7 +135,7 @@ class MotionView implements EffectView {
       ['Rebuilds', String(this.rebuilds)],
       ['Box tests per ray', f(r.boxTestsPerRay, 1)],
     ];
-    this.readouts.replaceChildren(...items.flatMap(([k, v]) => [html('dt', {}, k), html('dd', {}, v)]));
+    this.readouts.replaceChildren(...items.flatMap(([k, v]) => [el('dt', {}, k), el('dd', {}, v)]));
   }
 
   private drawChart(): void {
@@ -188,7 +178,7 @@ class MotionView implements EffectView {
         ),
       ],
     });
-    const caption = html(
+    const caption = el(
       'p',
       { class: 'motion-chart-caption' },
       'Orange rules: rebuilds. Times: refit (line) and rebuild (dots), this run. Box tests per ray of 64 fixed rays.',
